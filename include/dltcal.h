@@ -1,0 +1,277 @@
+/*
+ * dltcal.h: camera calibration by the normalized Direct Linear Transform.
+ *
+ * This header is the manual of the core library (libdltcal). The core is C99,
+ * uses no heap, no stdio, no globals and no variable-length arrays, and its
+ * memory does not depend on the number of points: it builds for
+ * microcontrollers as well as for hosts.
+ *
+ * Conventions, stated once and kept everywhere:
+ *
+ *   Pixels     (0,0) is the centre of the top-left pixel (mrcal's and
+ *              OpenCV's convention); u grows to the right, v downwards.
+ *   Camera     x right, y down, z forward (the optical axis).
+ *   Pose       a world point X maps to the camera as x_cam = R X + t
+ *              (world to camera; mrcal calls this rt_cam_ref). The camera
+ *              centre is C = -R^T t; t is never the centre.
+ *   K          [fx skew cx; 0 fy cy; 0 0 1]. fx, fy, skew, cx, cy are the
+ *              seed's alpha, beta, s, u0, v0.
+ *   Storage    matrices are row-major, vectors are columns.
+ *   RMS        reprojection error: sqrt(sum(du^2 + dv^2) / n), in pixels.
+ *
+ * All functions are reentrant: they touch only the memory passed to them.
+ * Every function that can fail returns an int status: DLTCAL_OK (0) or a
+ * negative DLTCAL_E* code; dltcal_strerror() says what a code means.
+ */
+#ifndef DLTCAL_H
+#define DLTCAL_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------
+ * Version
+ */
+#define DLTCAL_VERSION_MAJOR 0
+#define DLTCAL_VERSION_MINOR 1
+#define DLTCAL_VERSION_PATCH 0
+#define DLTCAL_VERSION_STRING "0.1.0"
+
+/* ---------------------------------------------------------------------------
+ * Build configuration. These macros are read when the library itself is
+ * compiled; defining them in a program that only links the library changes
+ * nothing. The Makefile sets them (see README, "Firmware").
+ *
+ *   DLTCAL_WITH_LAPACK   1: the homogeneous 12x12 solve calls LAPACK's
+ *                        dgesvd_. 0: a built-in fixed-size solver is used and
+ *                        nothing from LAPACK is linked. Default 1.
+ *   DLTCAL_BLOCK         points summed into a block accumulator before the
+ *                        block is added to the totals; bounds the rounding
+ *                        error of the sums for large n. Default 256.
+ *   DLTCAL_MAX_ITER      default cap on Levenberg-Marquardt iterations.
+ *                        Default 100.
+ */
+#ifndef DLTCAL_WITH_LAPACK
+#define DLTCAL_WITH_LAPACK 1
+#endif
+#ifndef DLTCAL_BLOCK
+#define DLTCAL_BLOCK 256
+#endif
+#ifndef DLTCAL_MAX_ITER
+#define DLTCAL_MAX_ITER 100
+#endif
+
+/* Only the API is exported from the shared library. */
+#if defined(DLTCAL_BUILD) && defined(__GNUC__)
+#define DLTCAL_API __attribute__((visibility("default")))
+#else
+#define DLTCAL_API
+#endif
+
+/* ---------------------------------------------------------------------------
+ * Status codes. DLTCAL_STATUS_LIST is the single list from which both the
+ * enum and dltcal_strerror()'s messages are generated.
+ */
+#define DLTCAL_STATUS_LIST(X)                                                   \
+    X(DLTCAL_OK, 0, "success")                                                  \
+    X(DLTCAL_EINVAL, -1,                                                        \
+      "invalid argument: a NULL pointer or a value out of range")               \
+    X(DLTCAL_ETOOFEW, -2,                                                       \
+      "too few points: the DLT needs at least 6 distinct world points")         \
+    X(DLTCAL_ENONFINITE, -3,                                                    \
+      "NaN or infinity in the input, or produced by the computation")           \
+    X(DLTCAL_ECOPLANAR, -4,                                                     \
+      "the world points are coplanar or collinear (exactly or within the "      \
+      "noise): this method needs a non-planar target, points spread in depth")  \
+    X(DLTCAL_EDEGENERATE, -5,                                                   \
+      "degenerate configuration: the points and the camera centre lie on a "    \
+      "twisted cubic, or on a plane and a line through the centre; the "        \
+      "projection matrix is not unique")                                        \
+    X(DLTCAL_ESINGULAR, -6,                                                     \
+      "the left 3x3 block of P is singular: not a finite projective camera")    \
+    X(DLTCAL_EMIRRORED, -7,                                                     \
+      "the solution that reproduces P puts points behind the camera: the "      \
+      "world frame is left-handed or the image is mirrored")                    \
+    X(DLTCAL_ELAPACK, -8,                                                       \
+      "LAPACK reported a failure (an illegal argument or no convergence)")
+
+#define DLTCAL_ENUM_ENTRY_(name, value, message) name = value,
+enum dltcal_status { DLTCAL_STATUS_LIST(DLTCAL_ENUM_ENTRY_) };
+#undef DLTCAL_ENUM_ENTRY_
+
+/* ---------------------------------------------------------------------------
+ * Types
+ */
+
+/* A world point, in any length unit (the unit of t follows it). */
+typedef struct { double x, y, z; } dltcal_point3;
+
+/* A pixel; (0,0) is the centre of the top-left pixel. */
+typedef struct { double u, v; } dltcal_point2;
+
+/* A 3x4 projection matrix, row-major: [u v 1]^T ~ m [X Y Z 1]^T.
+ * Defined up to a non-zero scale (of either sign). */
+typedef struct { double m[3][4]; } dltcal_projection;
+
+/* A finite projective camera: intrinsics K and the world-to-camera pose. */
+typedef struct {
+    double fx, fy, skew, cx, cy; /* K = [fx skew cx; 0 fy cy; 0 0 1] (px) */
+    double R[3][3];              /* world to camera, rows r1 r2 r3 */
+    double t[3];                 /* x_cam = R X + t (world unit) */
+} dltcal_camera;
+
+/* What a calibration saw and how much to trust it. Filled by
+ * dltcal_estimate() and dltcal_calibrate(); the caller owns it. Fields that
+ * a call does not compute are set to 0.
+ *
+ * The first-order standard deviations sigma_* are for the estimate that the
+ * call returns (the DLT for dltcal_estimate, the refined camera for
+ * dltcal_calibrate); they scale the noise measured in the residuals through
+ * the local sensitivity of the solution. Compare sigma_fx / fx with the
+ * accuracy you need: it grows without bound as the data approach a
+ * degenerate configuration, before the answer itself goes visibly bad. */
+typedef struct {
+    size_t n;              /* points used */
+    double singular[12];   /* singular values of the normalized 2n x 12 DLT
+                            * system, descending. They are the square roots
+                            * of the 12x12 normal matrix's: values below about
+                            * 1e-8 * singular[0] are at rounding level. */
+    double cond;           /* singular[0] / singular[10]: sensitivity of the
+                            * DLT solution (1 is ideal) */
+    double gap;            /* singular[10] / singular[11]: how far the
+                            * solution stands above the next candidate; near
+                            * 1 means the data do not determine P */
+    double planarity;      /* smallest / largest eigenvalue of the scatter
+                            * of the normalized world points (0: coplanar) */
+    double rms_px;         /* RMS reprojection error of the returned result */
+    double max_px;         /* largest reprojection error (px) */
+    size_t max_index;      /* index of the point with the largest error */
+    size_t n_behind;       /* points behind the camera (0 on success) */
+    size_t bad_index;      /* ENONFINITE: the first point with a NaN or
+                            * infinite coordinate (n if the input is finite
+                            * but its sums overflowed) */
+    double sigma_fx, sigma_fy, sigma_skew, sigma_cx, sigma_cy; /* 1-sigma, px */
+    double rms_dlt_px;     /* RMS of the DLT before refinement */
+    int    iterations;     /* Levenberg-Marquardt iterations (0: none) */
+    int    refined;        /* 1 if the refinement improved on its start */
+} dltcal_report;
+
+/* Options of dltcal_calibrate(). A zeroed struct (or NULL) means defaults. */
+typedef struct {
+    int free_skew;      /* nonzero: estimate the skew in the refinement;
+                         * 0 (default): hold it at 0, as mrcal and OpenCV do */
+    int no_refine;      /* nonzero: return the DLT's decomposition as is,
+                         * skew included */
+    int max_iterations; /* cap on refinement iterations; 0: DLTCAL_MAX_ITER */
+} dltcal_options;
+
+/* ---------------------------------------------------------------------------
+ * Functions
+ */
+
+/* The library's version, "MAJOR.MINOR.PATCH"; static, never NULL. */
+DLTCAL_API const char *dltcal_version(void);
+
+/* What a status code means: a static string, never NULL. For a code this
+ * library does not define it returns "unknown dltcal status code". */
+DLTCAL_API const char *dltcal_strerror(int status);
+
+/* Estimate P from n 3D-2D correspondences by the normalized DLT.
+ *
+ * world[n], image[n]: correspondence i is world[i] <-> image[i].
+ * P (out): the projection matrix, scaled so that its left 3x3 block has a
+ *   positive determinant and its third row has unit norm over the first
+ *   three columns; written only on success.
+ * report (out, may be NULL): zeroed, then filled with what was measured,
+ *   on success and on failure (on ECOPLANAR and EDEGENERATE the spectrum,
+ *   on EMIRRORED the residuals and n_behind, on ENONFINITE bad_index).
+ *
+ * Both point sets are normalized (centroid to the origin, RMS distance
+ * sqrt(3) and sqrt(2)) before anything is judged; the 2n x 12 system is
+ * never built: its 12x12 normal matrix is summed in O(1) memory and its
+ * null vector found by an SVD. Every coordinate is checked with isfinite()
+ * before the SVD sees it.
+ *
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       world, image or P is NULL;
+ *   DLTCAL_ETOOFEW      n < 6, or fewer than 6 distinct world points;
+ *   DLTCAL_ENONFINITE   a coordinate is NaN or infinite;
+ *   DLTCAL_ECOPLANAR    the world points are coplanar or collinear, exactly
+ *                       or within the noise of the pixels;
+ *   DLTCAL_EDEGENERATE  another rank loss (twisted cubic through the camera
+ *                       centre, a plane and a line through the centre);
+ *   DLTCAL_ESINGULAR    the estimated left 3x3 block is singular;
+ *   DLTCAL_EMIRRORED    the camera that reproduces P has points behind it
+ *                       (report->n_behind says how many);
+ *   DLTCAL_ELAPACK      dgesvd reported a failure. */
+DLTCAL_API int dltcal_estimate(size_t n, const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P /* out */,
+                               dltcal_report *report /* out, may be NULL */);
+
+/* Decompose P into K, R and t by the seed's closed form.
+ *
+ * With a1, a2, a3 the rows of P's left 3x3 block scaled by
+ * rho = +-1/|a3|: cx = a1.a3, cy = a2.a3, fy = |a2 x a3|,
+ * skew = (a1.a2 - cx cy) / fy, fx = sqrt(a1.a1 - skew^2 - cx^2),
+ * r1 = (a2 x a3) / fy, r3 = a3, r2 = r3 x r1, t = rho K^-1 p4.
+ * (skew and fx are evaluated as a1.r2 and |a1.r1|, the same numbers
+ * without the cancellation.) The sign of rho gives two solutions; only the
+ * one with sign(rho) = sign(det P33) reproduces P, and that one is returned
+ * in cam. Which side of it the scene lies on cannot be judged from P alone:
+ * dltcal_estimate() and dltcal_calibrate() check that with the points.
+ *
+ * P: any non-zero scale and sign; P, -P and 2.5 P give the same camera.
+ * cam (out): the solution that reproduces P: K R = rho P33 with fx, fy > 0
+ *   and det R = +1.
+ * twin (out, may be NULL): the seed's second solution, (K, [r1; -r2; -r3],
+ *   -t). It does not reproduce P and puts the scene behind the camera.
+ *
+ * Returns DLTCAL_OK, DLTCAL_EINVAL (P or cam NULL), DLTCAL_ENONFINITE (a
+ * non-finite element), DLTCAL_ESINGULAR (det P33 is zero to working
+ * precision: not a finite projective camera). */
+DLTCAL_API int dltcal_decompose(const dltcal_projection *P,
+                                dltcal_camera *cam /* out */,
+                                dltcal_camera *twin /* out, may be NULL */);
+
+/* P = K [R | t], the inverse of dltcal_decompose(). cam and P must not be
+ * NULL (nothing is written otherwise). */
+DLTCAL_API void dltcal_compose(const dltcal_camera *cam,
+                               dltcal_projection *P /* out */);
+
+/* Calibrate a camera from n 3D-2D correspondences.
+ *
+ * By default: dltcal_estimate(), dltcal_decompose(), then Levenberg-
+ * Marquardt on the reprojection error over fx, fy, cx, cy, R and t with the
+ * skew held at 0, started from the DLT. The refinement never ends worse
+ * than its start: it accepts only steps that lower the error.
+ * opt (may be NULL): see dltcal_options.
+ * cam (out): written on success.
+ * report (out, may be NULL): as for dltcal_estimate(), with the RMS, the
+ *   largest error and the sigmas of the returned camera.
+ *
+ * Returns what dltcal_estimate() returns (DLTCAL_EINVAL also when cam is
+ * NULL or opt->max_iterations is negative), and DLTCAL_EMIRRORED if the
+ * refined camera has points behind it. */
+DLTCAL_API int dltcal_calibrate(size_t n, const dltcal_point3 *world,
+                                const dltcal_point2 *image,
+                                const dltcal_options *opt /* NULL: defaults */,
+                                dltcal_camera *cam /* out */,
+                                dltcal_report *report /* out, may be NULL */);
+
+/* Project n world points with cam: image[i] = pixel of world[i].
+ * image[n] (out). A point on the camera's plane z = 0 projects to
+ * infinities; points behind the camera project as a pinhole would (mirrored
+ * through the centre). Nothing is written if a pointer is NULL. */
+DLTCAL_API void dltcal_project(const dltcal_camera *cam, size_t n,
+                               const dltcal_point3 *world,
+                               dltcal_point2 *image /* out */);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DLTCAL_H */

@@ -1,0 +1,62 @@
+/* nullspace.c: the 12x12 SVD behind the homogeneous solve.
+ *
+ * With DLTCAL_WITH_LAPACK the solve calls LAPACK's dgesvd_ directly with a
+ * fixed workspace; the built-in one-sided Jacobi SVD is always compiled so
+ * that tests and the benchmark can hold the two side by side. */
+#include "dlt.h"
+#include "linalg.h"
+
+#if DLTCAL_WITH_LAPACK
+/* Fortran LAPACK, as gfortran compiles it: every argument by reference,
+ * then one hidden length per character argument. */
+extern void dgesvd_(const char *jobu, const char *jobvt, const int *m,
+                    const int *n, double *a, const int *lda, double *s,
+                    double *u, const int *ldu, double *vt, const int *ldvt,
+                    double *work, const int *lwork, int *info, size_t jobu_len,
+                    size_t jobvt_len);
+
+int dltcal__svd12(double a[144], double sv[12], double v[144])
+{
+    /* dgesvd is column-major: hand it a^T (a transposed in place), so that
+     * it decomposes a itself. */
+    for (int i = 0; i < 12; i++)
+        for (int j = i + 1; j < 12; j++) {
+            double t = a[i * 12 + j];
+            a[i * 12 + j] = a[j * 12 + i];
+            a[j * 12 + i] = t;
+        }
+    const int m = 12, ld = 12, ldu = 1;
+    const int lwork = 64; /* >= max(3 min(m,n) + max(m,n), 5 min(m,n)) = 60 */
+    double work[64], u_unused[1];
+    int info = 0;
+    /* VT comes back column-major: read row-major, v holds V itself, the
+     * right singular vectors in its columns. */
+    dgesvd_("N", "S", &m, &m, a, &ld, sv, u_unused, &ldu, v, &ld, work,
+            &lwork, &info, 1, 1);
+    return info == 0 ? DLTCAL_OK : DLTCAL_ELAPACK;
+}
+#else
+int dltcal__svd12(double a[144], double sv[12], double v[144])
+{
+    return dltcal__svd12_builtin(a, sv, v);
+}
+#endif
+
+int dltcal__svd12_builtin(double a[144], double sv[12], double v[144])
+{
+    return dltcal__svd_jacobi(12, a, sv, v) < 0 ? DLTCAL_ELAPACK : DLTCAL_OK;
+}
+
+int dltcal__dlt_spectrum(const dltcal__moments *m, double sv[12],
+                         double v[144])
+{
+    double N[144];
+    dltcal__moments_matrix(m, N);
+    int st = dltcal__svd12(N, sv, v);
+    if (st != DLTCAL_OK)
+        return st;
+    /* The singular values of N are the squares of the system's. */
+    for (int i = 0; i < 12; i++)
+        sv[i] = dltcal__sqrt(sv[i]);
+    return DLTCAL_OK;
+}

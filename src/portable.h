@@ -1,0 +1,28 @@
+/* portable.h: the compiler builtins and attributes the core relies on.
+ *
+ * The core must link on targets without libm (riscv64 -nostdlib), so it
+ * uses only sqrt, fabs and isfinite, which GCC and Clang expand inline
+ * where the hardware has them (firmware builds add -fno-math-errno).
+ * Frames are kept small for firmware stacks (at most 2 KiB each): helpers
+ * that hold a 12x12 or 11x11 matrix are marked DLTCAL__NOINLINE so that
+ * the compiler does not merge their frames into their callers'.
+ * Internal header; never installed. */
+#ifndef DLTCAL_PORTABLE_H
+#define DLTCAL_PORTABLE_H
+
+#if defined(__GNUC__) || defined(__clang__)
+#define dltcal__sqrt(x) __builtin_sqrt(x)
+#define dltcal__fabs(x) __builtin_fabs(x)
+#define dltcal__isfinite(x) __builtin_isfinite(x)
+#define dltcal__inf() __builtin_inf()
+#define DLTCAL__NOINLINE __attribute__((noinline))
+#else
+#include <math.h>
+#define dltcal__sqrt(x) sqrt(x)
+#define dltcal__fabs(x) fabs(x)
+#define dltcal__isfinite(x) isfinite(x)
+#define dltcal__inf() HUGE_VAL
+#define DLTCAL__NOINLINE
+#endif
+
+#endif

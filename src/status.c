@@ -1,0 +1,19 @@
+/* status.c: messages for the status codes, and the version. */
+#include "dltcal.h"
+
+const char *dltcal_version(void)
+{
+    return DLTCAL_VERSION_STRING;
+}
+
+const char *dltcal_strerror(int status)
+{
+    switch (status) {
+#define DLTCAL_MESSAGE_CASE_(name, value, message) \
+    case value:                                    \
+        return message;
+        DLTCAL_STATUS_LIST(DLTCAL_MESSAGE_CASE_)
+#undef DLTCAL_MESSAGE_CASE_
+    }
+    return "unknown dltcal status code";
+}

@@ -1,0 +1,157 @@
+/* check_estimate.c: the normalized DLT against mrcal's projection. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "dltcal.h"
+#include "testutil.h"
+
+#define NMAX 500
+
+static dltcal_point3 world[NMAX];
+static dltcal_point2 image[NMAX];
+
+/* Core issue, test 1: 1000 seeded random cameras, pixels from
+ * mrcal_project, noise-free: the DLT recovers the camera to 1e-9. */
+static void recover_many(int with_skew, uint64_t seed)
+{
+    tu_rng r;
+    tu_seed(&r, seed);
+    double worst = 0;
+    for (int trial = 0; trial < 1000; trial++) {
+        dltcal_camera truth, cam;
+        double w, h;
+        tu_random_camera(&r, with_skew, &truth, &w, &h);
+        size_t n = 6 + tu_index(&r, NMAX - 6 + 1);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+
+        dltcal_projection P;
+        dltcal_report rep;
+        int st = dltcal_estimate(n, world, image, &P, &rep);
+        ck_assert_msg(st == DLTCAL_OK, "trial %d n %zu: %s", trial, n,
+                      dltcal_strerror(st));
+        ck_assert_int_eq(dltcal_decompose(&P, &cam, NULL), DLTCAL_OK);
+        double e = tu_camera_err(&cam, &truth);
+        ck_assert_msg(e <= 1e-9, "trial %d n %zu: camera error %g (fx %g/%g)",
+                      trial, n, e, cam.fx, truth.fx);
+        ck_assert_msg(rep.rms_px <= 1e-6, "trial %d: rms %g", trial, rep.rms_px);
+        ck_assert_uint_eq(rep.n_behind, 0);
+        if (e > worst)
+            worst = e;
+    }
+    printf("  1000 cameras (%s): worst relative error %.2e\n",
+           with_skew ? "skewed" : "zero skew", worst);
+}
+
+START_TEST(test_mrcal_zero_skew) { recover_many(0, 1); }
+END_TEST
+
+START_TEST(test_mrcal_skew) { recover_many(1, 2); }
+END_TEST
+
+/* Calibrate takes the same data to the same camera (refinement of exact
+ * data must not move it). */
+START_TEST(test_calibrate_noise_free)
+{
+    tu_rng r;
+    tu_seed(&r, 3);
+    for (int trial = 0; trial < 200; trial++) {
+        int skew = trial & 1;
+        dltcal_camera truth, cam;
+        double w, h;
+        tu_random_camera(&r, skew, &truth, &w, &h);
+        size_t n = 6 + tu_index(&r, 200);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+        dltcal_options opt = {0};
+        opt.free_skew = skew;
+        dltcal_report rep;
+        int st = dltcal_calibrate(n, world, image, &opt, &cam, &rep);
+        ck_assert_msg(st == DLTCAL_OK, "trial %d: %s", trial, dltcal_strerror(st));
+        double e = tu_camera_err(&cam, &truth);
+        ck_assert_msg(e <= 1e-9, "trial %d n %zu skew %d: error %g", trial, n,
+                      skew, e);
+    }
+}
+END_TEST
+
+/* Core issue, test 4: the same scenes with the world shifted by UTM-sized
+ * offsets, pixels unchanged: the same camera to 1e-6 relative. */
+START_TEST(test_far_from_origin)
+{
+    static const double shift[3] = {6.4e6, 4.5e6, 300};
+    static dltcal_point3 shifted[NMAX];
+    tu_rng r;
+    tu_seed(&r, 4);
+    for (int trial = 0; trial < 300; trial++) {
+        int skew = trial & 1;
+        dltcal_camera truth, a, b;
+        double w, h;
+        tu_random_camera(&r, skew, &truth, &w, &h);
+        size_t n = 6 + tu_index(&r, NMAX - 6 + 1);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+        if (trial % 3 == 0)
+            tu_add_noise(&r, 0.5, n, image);
+        for (size_t i = 0; i < n; i++) {
+            shifted[i].x = world[i].x + shift[0];
+            shifted[i].y = world[i].y + shift[1];
+            shifted[i].z = world[i].z + shift[2];
+        }
+        for (int pass = 0; pass < 2; pass++) {
+            dltcal_projection P;
+            int st;
+            if (pass == 0) {
+                st = dltcal_estimate(n, world, image, &P, NULL);
+                ck_assert_int_eq(st, DLTCAL_OK);
+                ck_assert_int_eq(dltcal_decompose(&P, &a, NULL), DLTCAL_OK);
+                st = dltcal_estimate(n, shifted, image, &P, NULL);
+                ck_assert_msg(st == DLTCAL_OK, "trial %d: %s", trial,
+                              dltcal_strerror(st));
+                ck_assert_int_eq(dltcal_decompose(&P, &b, NULL), DLTCAL_OK);
+            } else {
+                dltcal_options opt = {0};
+                opt.free_skew = skew;
+                ck_assert_int_eq(dltcal_calibrate(n, world, image, &opt, &a, NULL),
+                                 DLTCAL_OK);
+                st = dltcal_calibrate(n, shifted, image, &opt, &b, NULL);
+                ck_assert_msg(st == DLTCAL_OK, "trial %d: %s", trial,
+                              dltcal_strerror(st));
+            }
+            /* Same camera: t of the shifted world is t - R shift. */
+            double t_back[3];
+            for (int k = 0; k < 3; k++)
+                t_back[k] = b.t[k] + b.R[k][0] * shift[0] + b.R[k][1] * shift[1] +
+                            b.R[k][2] * shift[2];
+            for (int k = 0; k < 3; k++)
+                b.t[k] = t_back[k];
+            double e = tu_camera_err(&b, &a);
+            ck_assert_msg(e <= 1e-6, "trial %d pass %d: shifted camera differs by %g",
+                          trial, pass, e);
+        }
+    }
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("estimate");
+    TCase *tc = tcase_create("mrcal");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_mrcal_zero_skew);
+    tcase_add_test(tc, test_mrcal_skew);
+    tcase_add_test(tc, test_calibrate_noise_free);
+    tcase_add_test(tc, test_far_from_origin);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

@@ -1,0 +1,224 @@
+/* testutil.c: see testutil.h. */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <mrcal/mrcal.h>
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+void tu_seed(tu_rng *r, uint64_t seed)
+{
+    for (int i = 0; i < 4; i++)
+        r->s[i] = splitmix64(&seed);
+}
+
+static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+static uint64_t next(tu_rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return result;
+}
+
+double tu_uniform(tu_rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * ((double)(next(r) >> 11) * 0x1.0p-53);
+}
+
+double tu_normal(tu_rng *r)
+{
+    double u1 = tu_uniform(r, 0, 1), u2 = tu_uniform(r, 0, 1);
+    if (u1 < 1e-300)
+        u1 = 1e-300;
+    return sqrt(-2 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+size_t tu_index(tu_rng *r, size_t n) { return (size_t)(next(r) % n); }
+
+void tu_random_rotation(tu_rng *r, double R[3][3])
+{
+    double q[4], s = 0;
+    for (int i = 0; i < 4; i++) {
+        q[i] = tu_normal(r);
+        s += q[i] * q[i];
+    }
+    s = sqrt(s);
+    double w = q[0] / s, x = q[1] / s, y = q[2] / s, z = q[3] / s;
+    R[0][0] = 1 - 2 * (y * y + z * z);
+    R[0][1] = 2 * (x * y - w * z);
+    R[0][2] = 2 * (x * z + w * y);
+    R[1][0] = 2 * (x * y + w * z);
+    R[1][1] = 1 - 2 * (x * x + z * z);
+    R[1][2] = 2 * (y * z - w * x);
+    R[2][0] = 2 * (x * z - w * y);
+    R[2][1] = 2 * (y * z + w * x);
+    R[2][2] = 1 - 2 * (x * x + y * y);
+}
+
+void tu_random_camera(tu_rng *r, int with_skew, dltcal_camera *cam,
+                      double *w, double *h)
+{
+    double width = tu_uniform(r, 640, 4000);
+    double height = tu_uniform(r, 480, width);
+    cam->fx = tu_uniform(r, 300, 3000);
+    cam->fy = cam->fx * tu_uniform(r, 0.9, 1.1);
+    cam->skew = with_skew ? cam->fx * tu_uniform(r, -0.02, 0.02) : 0;
+    cam->cx = tu_uniform(r, 0, width);
+    cam->cy = tu_uniform(r, 0, height);
+    tu_random_rotation(r, cam->R);
+    /* The centre anywhere in a box of 100 units; t = -R C. */
+    double C[3] = {tu_uniform(r, -50, 50), tu_uniform(r, -50, 50),
+                   tu_uniform(r, -50, 50)};
+    for (int i = 0; i < 3; i++)
+        cam->t[i] = -(cam->R[i][0] * C[0] + cam->R[i][1] * C[1] +
+                      cam->R[i][2] * C[2]);
+    if (w)
+        *w = width;
+    if (h)
+        *h = height;
+}
+
+void tu_points_in_view(tu_rng *r, const dltcal_camera *cam, double w,
+                       double h, size_t n, dltcal_point3 *world)
+{
+    double d = tu_uniform(r, 1, 50);
+    for (size_t i = 0; i < n; i++) {
+        double u = tu_uniform(r, 0, w - 1), v = tu_uniform(r, 0, h - 1);
+        double z = tu_uniform(r, d, 3 * d);
+        double y = (v - cam->cy) / cam->fy * z;
+        double x = ((u - cam->cx) - cam->skew * y / z) / cam->fx * z;
+        double p[3] = {x - cam->t[0], y - cam->t[1], z - cam->t[2]};
+        world[i].x = cam->R[0][0] * p[0] + cam->R[1][0] * p[1] + cam->R[2][0] * p[2];
+        world[i].y = cam->R[0][1] * p[0] + cam->R[1][1] * p[1] + cam->R[2][1] * p[2];
+        world[i].z = cam->R[0][2] * p[0] + cam->R[1][2] * p[1] + cam->R[2][2] * p[2];
+    }
+}
+
+void tu_project_mrcal(const dltcal_camera *cam, size_t n,
+                      const dltcal_point3 *world, dltcal_point2 *image)
+{
+    mrcal_lensmodel_t model = {.type = MRCAL_LENSMODEL_PINHOLE};
+    const double intr[4] = {cam->fx, cam->fy, cam->cx, cam->cy};
+    for (size_t i = 0; i < n; i++) {
+        const double X[3] = {world[i].x, world[i].y, world[i].z};
+        double p[3];
+        for (int k = 0; k < 3; k++)
+            p[k] = cam->R[k][0] * X[0] + cam->R[k][1] * X[1] +
+                   cam->R[k][2] * X[2] + cam->t[k];
+        /* DESIGN.md: a skewed K is mrcal's pinhole on the sheared point. */
+        mrcal_point3_t ps = {.x = p[0] + cam->skew / cam->fx * p[1],
+                             .y = p[1], .z = p[2]};
+        mrcal_point2_t q;
+        if (!mrcal_project(&q, NULL, NULL, &ps, 1, &model, intr)) {
+            fprintf(stderr, "mrcal_project failed\n");
+            abort();
+        }
+        image[i].u = q.x;
+        image[i].v = q.y;
+    }
+}
+
+void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image)
+{
+    for (size_t i = 0; i < n; i++) {
+        image[i].u += sigma * tu_normal(r);
+        image[i].v += sigma * tu_normal(r);
+    }
+}
+
+double tu_rel(double a, double b) { return fabs(a - b) / fabs(b); }
+
+double tu_rot_err(const double Ra[3][3], const double Rb[3][3])
+{
+    double s = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double m = 0;
+            for (int k = 0; k < 3; k++)
+                m += Ra[k][i] * Rb[k][j];
+            m -= (i == j);
+            s += m * m;
+        }
+    return sqrt(s);
+}
+
+double tu_vec_rel(const double a[3], const double b[3])
+{
+    double d = 0, nb = 0;
+    for (int i = 0; i < 3; i++) {
+        d += (a[i] - b[i]) * (a[i] - b[i]);
+        nb += b[i] * b[i];
+    }
+    return sqrt(d / nb);
+}
+
+static double worst(double acc, double e)
+{
+    /* NaN must win: fmax would drop it. */
+    return (e > acc || e != e) ? e : acc;
+}
+
+double tu_camera_err(const dltcal_camera *a, const dltcal_camera *b)
+{
+    double e = tu_rel(a->fx, b->fx);
+    e = worst(e, tu_rel(a->fy, b->fy));
+    e = worst(e, fabs(a->cx - b->cx) / b->fx);
+    e = worst(e, fabs(a->cy - b->cy) / b->fy);
+    e = worst(e, fabs(a->skew - b->skew) / b->fx);
+    e = worst(e, tu_rot_err(a->R, b->R));
+    e = worst(e, tu_vec_rel(a->t, b->t));
+    return e;
+}
+
+const char *tu_data_dir(void)
+{
+    static const char *dir = DLTCAL_DATA;
+    struct stat st;
+    return stat(dir, &st) == 0 && S_ISDIR(st.st_mode) ? dir : NULL;
+}
+
+size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    char line[4096];
+    size_t rows = 0;
+    while (rows < max && fgets(line, sizeof line, f)) {
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || *p == 0)
+            continue;
+        size_t c = 0;
+        while (c < ncol) {
+            char *end;
+            double x = strtod(p, &end);
+            if (end == p)
+                break;
+            out[rows * ncol + c++] = x;
+            p = end;
+        }
+        if (c == ncol)
+            rows++;
+    }
+    fclose(f);
+    return rows;
+}

@@ -1,0 +1,56 @@
+/* testutil.h: what the test suites share: a seeded generator, random
+ * cameras and scenes, projection through mrcal, and camera comparisons. */
+#ifndef DLTCAL_TESTUTIL_H
+#define DLTCAL_TESTUTIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "dltcal.h"
+
+/* xoshiro256** seeded through splitmix64: the same stream on every host. */
+typedef struct { uint64_t s[4]; } tu_rng;
+void   tu_seed(tu_rng *r, uint64_t seed);
+double tu_uniform(tu_rng *r, double lo, double hi);
+double tu_normal(tu_rng *r);          /* standard normal */
+size_t tu_index(tu_rng *r, size_t n); /* uniform in [0, n) */
+
+/* A rotation uniform over SO(3). */
+void tu_random_rotation(tu_rng *r, double R[3][3]);
+
+/* A random camera as test 1 of the core issue draws them: fx 300..3000,
+ * aspect 0.9..1.1, principal point anywhere in a 640..4000 px image.
+ * skew != 0 only when with_skew. *w, *h (may be NULL) get the image size. */
+void tu_random_camera(tu_rng *r, int with_skew, dltcal_camera *cam,
+                      double *w, double *h);
+
+/* n world points in front of cam, inside its w x h image, at depths
+ * spread over [d, 3d] for a random d, and not coplanar. */
+void tu_points_in_view(tu_rng *r, const dltcal_camera *cam, double w,
+                       double h, size_t n, dltcal_point3 *world);
+
+/* Pixels of the world points through mrcal_project (LENSMODEL_PINHOLE);
+ * a skewed K is applied by shearing the camera-frame point. */
+void tu_project_mrcal(const dltcal_camera *cam, size_t n,
+                      const dltcal_point3 *world, dltcal_point2 *image);
+
+/* Add N(0, sigma^2) to both coordinates of each pixel. */
+void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image);
+
+/* |a - b| / |b|, and |R_a^T R_b - I| (Frobenius). */
+double tu_rel(double a, double b);
+double tu_rot_err(const double Ra[3][3], const double Rb[3][3]);
+double tu_vec_rel(const double a[3], const double b[3]);
+
+/* Largest relative difference of fx fy cx cy (and skew relative to fx),
+ * t relative to |t|, and R as tu_rot_err: one number for "same camera". */
+double tu_camera_err(const dltcal_camera *a, const dltcal_camera *b);
+
+/* The data directory of ../shared/data (DLTCAL_DATA) if it exists, else
+ * NULL; the suites print that they skipped when it is NULL. */
+const char *tu_data_dir(void);
+
+/* Read a whitespace-separated table of numbers with ncol columns, skipping
+ * lines that start with '#'. Returns the number of rows (at most max). */
+size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max);
+
+#endif

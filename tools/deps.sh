@@ -1,0 +1,37 @@
+#!/bin/sh
+# deps.sh: the one step that installs the Debian packages dltcal's build,
+# tests, demo and benchmark need. As root it installs what is missing with
+# apt-get; as another user it prints the exact command and fails.
+#   tools/deps.sh           check, install if root
+#   tools/deps.sh --list    print the package list
+set -eu
+
+PACKAGES="make gcc pkg-config liblapack-dev check libmrcal-dev mrcal \
+python3-mrcal python3-numpy mandoc clang libclang-rt-14-dev"
+
+if [ "${1:-}" = "--list" ]; then
+    echo $PACKAGES
+    exit 0
+fi
+
+missing=""
+for p in $PACKAGES; do
+    status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+    case "$status" in
+        *"install ok installed"*) ;;
+        *) missing="$missing $p" ;;
+    esac
+done
+[ -z "$missing" ] && exit 0
+
+if [ "$(id -u)" -eq 0 ]; then
+    echo "deps: installing:$missing" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q >&2
+    # shellcheck disable=SC2086
+    apt-get install -y -q --no-install-recommends $missing >&2
+else
+    echo "deps: missing Debian packages. As root, run:" >&2
+    echo "  apt-get install -y$missing" >&2
+    exit 1
+fi
