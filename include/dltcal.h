@@ -53,6 +53,13 @@ extern "C" {
  *                        error of the sums for large n. Default 256.
  *   DLTCAL_MAX_ITER      default cap on Levenberg-Marquardt iterations.
  *                        Default 100.
+ *   DLTCAL_CHUNK         points staged at a time in the vectorized passes
+ *                        (48 bytes of stack each). Default 32 on x86-64
+ *                        hosts, 8 elsewhere (firmware stack budgets).
+ *   DLTCAL_NO_CLONES     if defined, the passes over the points are built
+ *                        for the baseline instruction set only; otherwise,
+ *                        on x86-64 Linux, also for AVX2 and AVX-512, picked
+ *                        at load time.
  */
 #ifndef DLTCAL_WITH_LAPACK
 #define DLTCAL_WITH_LAPACK 1
@@ -62,6 +69,13 @@ extern "C" {
 #endif
 #ifndef DLTCAL_MAX_ITER
 #define DLTCAL_MAX_ITER 100
+#endif
+#ifndef DLTCAL_CHUNK
+#if defined(__x86_64__)
+#define DLTCAL_CHUNK 32
+#else
+#define DLTCAL_CHUNK 8
+#endif
 #endif
 
 /* Only the API is exported from the shared library. */
@@ -264,7 +278,7 @@ DLTCAL_API int dltcal_calibrate(size_t n, const dltcal_point3 *world,
 
 /* Project n world points with cam: image[i] = pixel of world[i].
  * image[n] (out). A point on the camera's plane z = 0 projects to
- * infinities; points behind the camera project as a pinhole would (mirrored
+ * non-finite values; points behind the camera project as a pinhole would (mirrored
  * through the centre). Nothing is written if a pointer is NULL. */
 DLTCAL_API void dltcal_project(const dltcal_camera *cam, size_t n,
                                const dltcal_point3 *world,

@@ -25,32 +25,46 @@ typedef struct {
     double s[4][10];
 } dltcal__moments;
 
-/* Pass 1: check the input and compute the normalization.
- * Every coordinate must be finite and at least 6 world points distinct.
- * On ENONFINITE, *bad (if not NULL) is the first offending index, or n
- * when no coordinate is bad but their sums overflowed.
- * Returns DLTCAL_OK, DLTCAL_ETOOFEW, DLTCAL_ENONFINITE, or
- * DLTCAL_EDEGENERATE when all pixels coincide. */
-int dltcal__normalize(size_t n, const dltcal_point3 *world,
-                      const dltcal_point2 *image, dltcal__norm *nm,
-                      size_t *bad);
+/* The first look at the input: n >= 6, at least 6 distinct world points,
+ * finite first points, and a provisional normalization prov from them.
+ * Returns DLTCAL_OK, DLTCAL_ETOOFEW, or DLTCAL_ENONFINITE with *bad the
+ * offending index. */
+int dltcal__prepare(size_t n, const dltcal_point3 *world,
+                    const dltcal_point2 *image, dltcal__norm *prov,
+                    size_t *bad);
 
-/* Pass 2: the moments of the normalized data. */
+/* The index of the first point with a non-finite coordinate, or n. */
+size_t dltcal__find_nonfinite(size_t n, const dltcal_point3 *world,
+                              const dltcal_point2 *image);
+
+/* The Hartley normalization by two exact passes over all points.
+ * Returns DLTCAL_OK, DLTCAL_ETOOFEW (no spread), DLTCAL_EDEGENERATE (all
+ * pixels alike) or DLTCAL_ENONFINITE (overflow). */
+int dltcal__normalize_exact(size_t n, const dltcal_point3 *world,
+                            const dltcal_point2 *image, dltcal__norm *nm);
+
+/* The Hartley normalization from moments mp summed in the frame prov, and
+ * the moments moved into it (m). Returns 1, or 0 when the provisional frame
+ * was too far off for an accurate move (then normalize exactly and sum
+ * again). */
+int dltcal__normalize_from_moments(const dltcal__norm *prov,
+                                   const dltcal__moments *mp,
+                                   dltcal__norm *nm, dltcal__moments *m);
+
+/* Pass over the points: the moments of the points normalized by nm. */
 void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                          const dltcal_point2 *image, const dltcal__norm *nm,
                          dltcal__moments *m);
 
-/* Add one normalized point with an extra factor f (1 for the plain
- * moments) to m. Inline: it is the inner loop of two passes. */
-static inline void dltcal__moments_add(dltcal__moments *m, double x, double y,
-                                       double z, double u, double v, double f)
-{
-    double mono[10] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
-    double wt[4] = {f, f * u, f * v, f * (u * u + v * v)};
-    for (int w = 0; w < 4; w++)
-        for (int k = 0; k < 10; k++)
-            m->s[w][k] += wt[w] * mono[k];
-}
+/* 1 if every moment is finite. */
+int dltcal__moments_finite(const dltcal__moments *m);
+
+void dltcal__moments_zero(dltcal__moments *m);
+
+/* Moments of the points moved to x' = a (x - c), q' = b (q - cq). */
+void dltcal__moments_transform(const dltcal__moments *in, double a,
+                               const double c[3], double b,
+                               const double cq[2], dltcal__moments *out);
 
 /* acc += part, elementwise. */
 void dltcal__moments_merge(dltcal__moments *acc, const dltcal__moments *part);
@@ -67,6 +81,10 @@ void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
  * dgesvd when built with DLTCAL_WITH_LAPACK, else by dltcal__svd_jacobi.
  * Returns DLTCAL_OK or DLTCAL_ELAPACK. */
 int dltcal__svd12(double a[144], double sv[12], double v[144]);
+
+/* LAPACK's INFO as a status: 0 is DLTCAL_OK; negative (an illegal
+ * argument) and positive (no convergence) are DLTCAL_ELAPACK. */
+int dltcal__lapack_status(int info);
 
 /* The spectrum of the DLT system summarized by m: sv[12] (out) its
  * singular values, descending; v[144] (out) its right singular vectors in

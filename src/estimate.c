@@ -7,35 +7,40 @@
 /* How the spectrum of the normalized system is judged.
  *
  * The solution is the singular vector of the smallest singular value s12;
- * with noise s12 measures the noise. The data determine it only if the
+ * with noise, s12 measures the noise. The data determine it only if the
  * next one, s11, stands clearly above both the noise (SPECTRUM_GAP times
  * s12) and the rounding level of the normal matrix (SPECTRUM_FLOOR times
  * s1; the square roots of its eigenvalues resolve about 1e-8 s1). Measured
  * on simulated scenes with 0.5 px noise: good rigs give s11/s12 of 200 to
- * 900 even with 6 points, a 1 %-thick slab 2.6, a twisted cubic or a plane
- * and a line through the centre about 1.5 to 1.8.
+ * 900 even with 6 points; a twisted cubic or a plane and a line through
+ * the centre give 1.5 to 3.6.
  *
  * A plane makes four directions null at once ([a pi; b pi; c pi] for the
- * plane's pi, and the solution), a line more; the other critical sets make
- * one more. So three or more small values besides the solution, or a world
- * scatter thinner than PLANARITY_SLAB, mean "coplanar". */
+ * plane's pi, besides the solution), so s9, s10 and s11 all fall; with
+ * noise on the pixels of an exact plane, s10 and s11 stay at zero. The
+ * other critical sets make only s11 fall. Points are coplanar when s10 is
+ * below the floor, or "within the noise" when the
+ * world scatter is thin (PLANARITY_THIN) and its out-of-plane signal s9 is
+ * less than PLANE_SIGNAL noise levels: a 1 %-thick slab seen with 0.5 px
+ * noise gives s9/s12 of 15 to 22 and an fx that is 3 to 10 % off; a 5 %
+ * slab gives 65 to 110 and 0.7 %. Exact data have no noise level, so a thin
+ * but noise-free slab still passes, as it should. */
 #define SPECTRUM_GAP 4.0
 #define SPECTRUM_FLOOR 1e-6
-#define PLANARITY_SLAB 1e-3
+#define PLANE_SIGNAL 30.0
+#define PLANARITY_THIN 1e-2
 
 static int judge_spectrum(const double sv[12], double planarity)
 {
     double floor = SPECTRUM_GAP * sv[11];
     if (floor < SPECTRUM_FLOOR * sv[0])
         floor = SPECTRUM_FLOOR * sv[0];
-    if (sv[10] > floor)
-        return DLTCAL_OK;
-    int small = 0;
-    for (int i = 0; i < 11; i++)
-        small += !(sv[i] > floor);
-    if (small >= 3 || planarity < PLANARITY_SLAB)
+    if (!(sv[9] > floor) ||
+        (!(sv[8] > PLANE_SIGNAL * sv[11]) && planarity < PLANARITY_THIN))
         return DLTCAL_ECOPLANAR;
-    return DLTCAL_EDEGENERATE;
+    if (!(sv[10] > floor))
+        return DLTCAL_EDEGENERATE;
+    return DLTCAL_OK;
 }
 
 /* Smallest over largest eigenvalue of the scatter of the normalized world
@@ -63,14 +68,39 @@ int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
         report->n = n;
     }
     size_t bad = 0;
-    int st = dltcal__normalize(n, world, image, &out->nm, &bad);
+    dltcal__norm prov;
+    int st = dltcal__prepare(n, world, image, &prov, &bad);
     if (st == DLTCAL_ENONFINITE && report)
         report->bad_index = bad;
     if (st != DLTCAL_OK)
         return st;
 
-    dltcal__moments m;
-    dltcal__moments_sum(n, world, image, &out->nm, &m);
+    /* One pass in the provisional frame; a second only if the input is not
+     * finite (to name the point) or the frame was too far off. */
+    dltcal__moments mp, m;
+    dltcal__moments_sum(n, world, image, &prov, &mp);
+    if (!dltcal__moments_finite(&mp)) {
+        bad = dltcal__find_nonfinite(n, world, image);
+        if (bad < n) {
+            if (report)
+                report->bad_index = bad;
+            return DLTCAL_ENONFINITE;
+        }
+    }
+    if (!dltcal__moments_finite(&mp) ||
+        !dltcal__normalize_from_moments(&prov, &mp, &out->nm, &m)) {
+        st = dltcal__normalize_exact(n, world, image, &out->nm);
+        if (st == DLTCAL_ENONFINITE && report)
+            report->bad_index = n;
+        if (st != DLTCAL_OK)
+            return st;
+        dltcal__moments_sum(n, world, image, &out->nm, &m);
+        if (!dltcal__moments_finite(&m)) {
+            if (report)
+                report->bad_index = n; /* finite input, overflowing sums */
+            return DLTCAL_ENONFINITE;
+        }
+    }
     double sv[12], v[144];
     st = dltcal__dlt_spectrum(&m, sv, v);
     if (st != DLTCAL_OK)

@@ -1,5 +1,6 @@
 /* moments.c: the DLT's normal matrix from running sums (pass 2). */
 #include "dlt.h"
+#include "chunk.h"
 
 /* Monomial index of h_i h_j, h = (X, Y, Z, 1). */
 static const unsigned char mono_of[4][4] = {
@@ -12,33 +13,42 @@ void dltcal__moments_merge(dltcal__moments *acc, const dltcal__moments *part)
             acc->s[w][k] += part->s[w][k];
 }
 
-static void moments_zero(dltcal__moments *m)
+void dltcal__moments_zero(dltcal__moments *m)
 {
     for (int w = 0; w < 4; w++)
         for (int k = 0; k < 10; k++)
             m->s[w][k] = 0;
 }
 
-void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
-                         const dltcal_point2 *image, const dltcal__norm *nm,
-                         dltcal__moments *m)
+int dltcal__moments_finite(const dltcal__moments *m)
 {
-    const double ws = nm->ws, is = nm->is;
-    const double cx = nm->wc[0], cy = nm->wc[1], cz = nm->wc[2];
-    const double cu = nm->ic[0], cv = nm->ic[1];
-    moments_zero(m);
+    double s = 0;
+    for (int w = 0; w < 4; w++)
+        for (int k = 0; k < 10; k++)
+            s += m->s[w][k] * 0; /* NaN or Inf make this NaN */
+    return s == 0;
+}
+
+DLTCAL__HOT void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
+                                     const dltcal_point2 *image,
+                                     const dltcal__norm *nm,
+                                     dltcal__moments *m)
+{
+    dltcal__moments_zero(m);
+    m->s[0][0] = (double)n;
     /* Blocks bound the rounding error of the sums: each total receives
      * n / DLTCAL_BLOCK partial sums instead of n terms. */
     for (size_t start = 0; start < n; start += DLTCAL_BLOCK) {
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
-        dltcal__moments b;
-        moments_zero(&b);
-        for (size_t i = start; i < end; i++)
-            dltcal__moments_add(&b, ws * (world[i].x - cx),
-                                ws * (world[i].y - cy), ws * (world[i].z - cz),
-                                is * (image[i].u - cu), is * (image[i].v - cv),
-                                1.0);
-        dltcal__moments_merge(m, &b);
+        dltcal__lanes lanes;
+        dltcal__lanes_zero(&lanes);
+        for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
+            dltcal__chunk c;
+            size_t k = end - i < DLTCAL__CHUNK ? end - i : DLTCAL__CHUNK;
+            dltcal__chunk_load(&c, i, k, world, image, nm);
+            dltcal__chunk_moments(&c, 1, &lanes);
+        }
+        dltcal__lanes_add_to(&lanes, m);
     }
 }
 
@@ -88,5 +98,49 @@ void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
         y[i] = a;
         y[4 + i] = b;
         y[8 + i] = c;
+    }
+}
+
+void dltcal__moments_transform(const dltcal__moments *in, double a,
+                               const double c[3], double b,
+                               const double cq[2], dltcal__moments *out)
+{
+    /* The weights first: u' = b (u - cu), v' = b (v - cv), and
+     * u'^2 + v'^2 = b^2 (r - 2 cu u - 2 cv v + cu^2 + cv^2). */
+    double M[4][4][4], W[4][4][4];
+    for (int w = 0; w < 4; w++)
+        moment4(in, w, M[w]);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double m1 = M[0][i][j], mu = M[1][i][j], mv = M[2][i][j],
+                   mr = M[3][i][j];
+            W[0][i][j] = m1;
+            W[1][i][j] = b * (mu - cq[0] * m1);
+            W[2][i][j] = b * (mv - cq[1] * m1);
+            W[3][i][j] = b * b *
+                         (mr - 2 * cq[0] * mu - 2 * cq[1] * mv +
+                          (cq[0] * cq[0] + cq[1] * cq[1]) * m1);
+        }
+    /* Then the points: h' = T h with T = [a I, -a c; 0 1], M' = T M T^T. */
+    double T[4][4] = {{a, 0, 0, -a * c[0]},
+                      {0, a, 0, -a * c[1]},
+                      {0, 0, a, -a * c[2]},
+                      {0, 0, 0, 1}};
+    for (int w = 0; w < 4; w++) {
+        double TM[4][4];
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                double s = 0;
+                for (int k = 0; k < 4; k++)
+                    s += T[i][k] * W[w][k][j];
+                TM[i][j] = s;
+            }
+        for (int i = 0; i < 4; i++)
+            for (int j = i; j < 4; j++) {
+                double s = 0;
+                for (int k = 0; k < 4; k++)
+                    s += TM[i][k] * T[j][k];
+                out->s[w][mono_of[i][j]] = s;
+            }
     }
 }

@@ -6,6 +6,11 @@
 #include "dlt.h"
 #include "linalg.h"
 
+int dltcal__lapack_status(int info)
+{
+    return info == 0 ? DLTCAL_OK : DLTCAL_ELAPACK;
+}
+
 #if DLTCAL_WITH_LAPACK
 /* Fortran LAPACK, as gfortran compiles it: every argument by reference,
  * then one hidden length per character argument. */
@@ -33,7 +38,7 @@ int dltcal__svd12(double a[144], double sv[12], double v[144])
      * right singular vectors in its columns. */
     dgesvd_("N", "S", &m, &m, a, &ld, sv, u_unused, &ldu, v, &ld, work,
             &lwork, &info, 1, 1);
-    return info == 0 ? DLTCAL_OK : DLTCAL_ELAPACK;
+    return dltcal__lapack_status(info);
 }
 #else
 int dltcal__svd12(double a[144], double sv[12], double v[144])

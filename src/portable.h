@@ -5,7 +5,10 @@
  * where the hardware has them (firmware builds add -fno-math-errno).
  * Frames are kept small for firmware stacks (at most 2 KiB each): helpers
  * that hold a 12x12 or 11x11 matrix are marked DLTCAL__NOINLINE so that
- * the compiler does not merge their frames into their callers'.
+ * the compiler does not merge their frames into their callers'. The
+ * helpers of the hot loops are DLTCAL__INLINE: they must be inlined into
+ * each SIMD clone of their caller, or the clone would call the baseline
+ * code.
  * Internal header; never installed. */
 #ifndef DLTCAL_PORTABLE_H
 #define DLTCAL_PORTABLE_H
@@ -16,6 +19,7 @@
 #define dltcal__isfinite(x) __builtin_isfinite(x)
 #define dltcal__inf() __builtin_inf()
 #define DLTCAL__NOINLINE __attribute__((noinline))
+#define DLTCAL__INLINE static inline __attribute__((always_inline))
 #else
 #include <math.h>
 #define dltcal__sqrt(x) sqrt(x)
@@ -23,6 +27,7 @@
 #define dltcal__isfinite(x) isfinite(x)
 #define dltcal__inf() HUGE_VAL
 #define DLTCAL__NOINLINE
+#define DLTCAL__INLINE static inline
 #endif
 
 #endif

@@ -11,8 +11,9 @@ void dltcal_project(const dltcal_camera *cam, size_t n,
         const double X[3] = {world[i].x, world[i].y, world[i].z};
         double p[3];
         dltcal__mat3_vec(cam->R, X, p);
-        double x = (p[0] + cam->t[0]) / (p[2] + cam->t[2]);
-        double y = (p[1] + cam->t[1]) / (p[2] + cam->t[2]);
+        double z = p[2] + cam->t[2];
+        double iz = z != 0 ? 1.0 / z : dltcal__inf();
+        double x = (p[0] + cam->t[0]) * iz, y = (p[1] + cam->t[1]) * iz;
         image[i].u = cam->fx * x + cam->skew * y + cam->cx;
         image[i].v = cam->fy * y + cam->cy;
     }

@@ -70,7 +70,8 @@ static void residuals(size_t n, const dltcal_point3 *world,
             p[1] += s->tc[1];
             p[2] += s->tc[2];
             behind += !(p[2] > 0);
-            double xn = p[0] / p[2], yn = p[1] / p[2];
+            double iz = p[2] != 0 ? 1.0 / p[2] : 0.0; /* behind counts it */
+            double xn = p[0] * iz, yn = p[1] * iz;
             double du = s->fx * xn + s->skew * yn + s->cx - image[i].u;
             double dv = s->fy * yn + s->cy - image[i].v;
             double r2 = du * du + dv * dv;
@@ -138,7 +139,8 @@ static DLTCAL__NOINLINE void linearize(size_t n, const dltcal_point3 *world,
             p[0] = y[0] + s->tc[0];
             p[1] = y[1] + s->tc[1];
             p[2] = y[2] + s->tc[2];
-            double iz = 1.0 / p[2], xn = p[0] * iz, yn = p[1] * iz;
+            double iz = p[2] != 0 ? 1.0 / p[2] : 0.0;
+            double xn = p[0] * iz, yn = p[1] * iz;
             double ru = s->fx * xn + s->skew * yn + s->cx - image[i].u;
             double rv = s->fy * yn + s->cy - image[i].v;
             /* d(u, v) / d(camera point) */
@@ -265,7 +267,9 @@ int dltcal__refine(size_t n, const dltcal_point3 *world,
             if (lm_step(&ne, np, mu, step) == 0) {
                 apply_step(&s, step, np, &trial);
                 residuals(n, world, image, centre, &trial, &trial_res);
-                if (trial_res.sum_sq < res.sum_sq) {
+                /* Better, and no point pushed behind the camera. */
+                if (trial_res.sum_sq < res.sum_sq &&
+                    trial_res.n_behind <= res.n_behind) {
                     accepted = 1;
                     break;
                 }

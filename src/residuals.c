@@ -1,57 +1,156 @@
 /* residuals.c: reprojection errors in normalized coordinates (pass 3), and
  * the change of coordinates between P and its normalized form. */
 #include "dlt.h"
+#include "chunk.h"
 
-void dltcal__residuals_sum(size_t n, const dltcal_point3 *world,
-                           const dltcal_point2 *image, const dltcal__norm *nm,
-                           const double p[12], dltcal__residuals *res,
-                           dltcal__moments *wm)
+/* The squared reprojection error (normalized units) of one normalized
+ * point under pn, and its depth. */
+DLTCAL__INLINE double point_error(const double *restrict p, double x, double y,
+                                 double z, double u, double v, double *depth)
 {
-    const double ws = nm->ws, is = nm->is, inv_is2 = 1.0 / (nm->is * nm->is);
+    double pu = p[0] * x + p[1] * y + p[2] * z + p[3];
+    double pv = p[4] * x + p[5] * y + p[6] * z + p[7];
+    double pw = p[8] * x + p[9] * y + p[10] * z + p[11];
+    double iw = pw != 0 ? 1.0 / pw : 0.0; /* behind the camera: counted */
+    double du = pu * iw - u, dv = pv * iw - v;
+    *depth = pw;
+    return du * du + dv * dv;
+}
+
+/* Running totals of a residual pass. */
+typedef struct {
+    double sum[DLTCAL__LANES], behind[DLTCAL__LANES];
+    double max_sq;
+    size_t max_index;
+} totals;
+
+/* Record the largest of the m errors e[] of points first.. */
+DLTCAL__INLINE void track_max(totals *t, const double *e, size_t m,
+                             size_t first)
+{
+    double top = e[0];
+    for (size_t j = 1; j < m; j++)
+        top = e[j] > top ? e[j] : top;
+    if (top > t->max_sq) {
+        for (size_t j = 0; j < m; j++)
+            if (e[j] == top) {
+                t->max_index = first + j;
+                break;
+            }
+        t->max_sq = top;
+    }
+}
+
+/* Points [start, end) read in place: the plain pass. */
+DLTCAL__INLINE void block_plain(size_t start, size_t end,
+                               const dltcal_point3 *restrict world,
+                               const dltcal_point2 *restrict image,
+                               const dltcal__norm *restrict nm,
+                               const double *restrict p, totals *t)
+{
+    const double ws = nm->ws, is = nm->is;
     const double cx = nm->wc[0], cy = nm->wc[1], cz = nm->wc[2];
     const double cu = nm->ic[0], cv = nm->ic[1];
-    double total = 0, max_sq = -1;
-    size_t max_index = 0, behind = 0;
+    double sum[DLTCAL__LANES] = {0}, back[DLTCAL__LANES] = {0};
+    size_t i = start;
+    for (; i + DLTCAL__CHUNK <= end; i += DLTCAL__CHUNK) {
+        double e[DLTCAL__CHUNK];
+        for (size_t j = 0; j < DLTCAL__CHUNK; j += DLTCAL__LANES)
+            for (size_t l = 0; l < DLTCAL__LANES; l++) {
+                const dltcal_point3 *w = &world[i + j + l];
+                const dltcal_point2 *q = &image[i + j + l];
+                double depth;
+                e[j + l] = point_error(p, ws * (w->x - cx), ws * (w->y - cy),
+                                       ws * (w->z - cz), is * (q->u - cu),
+                                       is * (q->v - cv), &depth);
+                sum[l] += e[j + l];
+                back[l] += depth > 0 ? 0.0 : 1.0;
+            }
+        track_max(t, e, DLTCAL__CHUNK, i);
+    }
+    for (size_t l = 0; l < DLTCAL__LANES; l++) {
+        t->sum[l] += sum[l];
+        t->behind[l] += back[l];
+    }
+    for (; i < end; i++) {
+        double depth;
+        double e = point_error(p, ws * (world[i].x - cx), ws * (world[i].y - cy),
+                               ws * (world[i].z - cz), is * (image[i].u - cu),
+                               is * (image[i].v - cv), &depth);
+        t->sum[0] += e;
+        t->behind[0] += depth > 0 ? 0.0 : 1.0;
+        track_max(t, &e, 1, i);
+    }
+}
 
+/* Points [start, end) staged in chunks, with the depth^2-weighted
+ * moments added to lanes. */
+DLTCAL__INLINE void block_weighted(size_t start, size_t end,
+                                  const dltcal_point3 *restrict world,
+                                  const dltcal_point2 *restrict image,
+                                  const dltcal__norm *restrict nm,
+                                  const double *restrict p, totals *t,
+                                  dltcal__lanes *restrict lanes)
+{
+    double sum[DLTCAL__LANES] = {0}, back[DLTCAL__LANES] = {0};
+    for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
+        dltcal__chunk c;
+        double e[DLTCAL__CHUNK];
+        size_t k = end - i < DLTCAL__CHUNK ? end - i : DLTCAL__CHUNK;
+        dltcal__chunk_load(&c, i, k, world, image, nm);
+        for (size_t j = 0; j < DLTCAL__CHUNK; j += DLTCAL__LANES)
+            for (size_t l = 0; l < DLTCAL__LANES; l++) {
+                double f = c.f[j + l], depth;
+                e[j + l] = f * point_error(p, c.x[j + l], c.y[j + l], c.z[j + l],
+                                           c.u[j + l], c.v[j + l], &depth);
+                sum[l] += e[j + l];
+                back[l] += depth > 0 ? 0.0 : f;
+                c.f[j + l] = f * depth * depth;
+            }
+        track_max(t, e, k, i);
+        dltcal__chunk_moments(&c, 0, lanes);
+    }
+    for (size_t l = 0; l < DLTCAL__LANES; l++) {
+        t->sum[l] += sum[l];
+        t->behind[l] += back[l];
+    }
+}
+
+DLTCAL__HOT void dltcal__residuals_sum(size_t n, const dltcal_point3 *world,
+                                       const dltcal_point2 *image,
+                                       const dltcal__norm *nm,
+                                       const double p[12],
+                                       dltcal__residuals *res,
+                                       dltcal__moments *wm)
+{
+    double total = 0, behind = 0;
+    totals t;
+    t.max_sq = -1;
+    t.max_index = 0;
     if (wm)
-        for (int w = 0; w < 4; w++)
-            for (int k = 0; k < 10; k++)
-                wm->s[w][k] = 0;
-
+        dltcal__moments_zero(wm);
     for (size_t start = 0; start < n; start += DLTCAL_BLOCK) {
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
-        double block = 0;
-        dltcal__moments b;
-        if (wm)
-            for (int w = 0; w < 4; w++)
-                for (int k = 0; k < 10; k++)
-                    b.s[w][k] = 0;
-        for (size_t i = start; i < end; i++) {
-            double x = ws * (world[i].x - cx), y = ws * (world[i].y - cy),
-                   z = ws * (world[i].z - cz);
-            double u = is * (image[i].u - cu), v = is * (image[i].v - cv);
-            double pu = p[0] * x + p[1] * y + p[2] * z + p[3];
-            double pv = p[4] * x + p[5] * y + p[6] * z + p[7];
-            double pw = p[8] * x + p[9] * y + p[10] * z + p[11];
-            behind += !(pw > 0);
-            double du = pu / pw - u, dv = pv / pw - v;
-            double r2 = (du * du + dv * dv) * inv_is2;
-            block += r2;
-            if (r2 > max_sq) {
-                max_sq = r2;
-                max_index = i;
-            }
-            if (wm)
-                dltcal__moments_add(&b, x, y, z, u, v, pw * pw);
+        for (size_t l = 0; l < DLTCAL__LANES; l++)
+            t.sum[l] = t.behind[l] = 0;
+        if (wm) {
+            dltcal__lanes lanes;
+            dltcal__lanes_zero(&lanes);
+            block_weighted(start, end, world, image, nm, p, &t, &lanes);
+            dltcal__lanes_add_to(&lanes, wm);
+        } else {
+            block_plain(start, end, world, image, nm, p, &t);
         }
-        total += block;
-        if (wm)
-            dltcal__moments_merge(wm, &b);
+        for (size_t l = 0; l < DLTCAL__LANES; l++) {
+            total += t.sum[l];
+            behind += t.behind[l];
+        }
     }
-    res->sum_sq = total;
-    res->max_sq = max_sq < 0 ? 0 : max_sq;
-    res->max_index = max_index;
-    res->n_behind = behind;
+    const double inv_is2 = 1.0 / (nm->is * nm->is);
+    res->sum_sq = total * inv_is2;
+    res->max_sq = t.max_sq < 0 ? 0 : t.max_sq * inv_is2;
+    res->max_index = t.max_index;
+    res->n_behind = (size_t)behind;
 }
 
 /* U^-1 = [1/is 0 cu; 0 1/is cv; 0 0 1], T = [ws I, -ws wc; 0 1]. */

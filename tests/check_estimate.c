@@ -134,6 +134,45 @@ START_TEST(test_far_from_origin)
 }
 END_TEST
 
+/* The moments are summed in a frame taken from the first points; when
+ * those are unrepresentative the library sums again in the exact frame.
+ * Either way, the order of the points must not matter. */
+START_TEST(test_point_order)
+{
+    static dltcal_point3 w2[NMAX];
+    static dltcal_point2 q2[NMAX];
+    tu_rng r;
+    tu_seed(&r, 5);
+    for (int trial = 0; trial < 100; trial++) {
+        dltcal_camera truth, a, b;
+        double w, h;
+        tu_random_camera(&r, 0, &truth, &w, &h);
+        size_t n = 100 + tu_index(&r, NMAX - 100);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        /* The first 32 points in a tiny cluster at one corner. */
+        for (size_t i = 1; i < 32; i++) {
+            world[i].x = world[0].x + 1e-3 * tu_uniform(&r, -1, 1);
+            world[i].y = world[0].y + 1e-3 * tu_uniform(&r, -1, 1);
+            world[i].z = world[0].z + 1e-3 * tu_uniform(&r, -1, 1);
+        }
+        tu_project_mrcal(&truth, n, world, image);
+        tu_add_noise(&r, 0.3, n, image);
+        /* The same points in reverse order. */
+        for (size_t i = 0; i < n; i++) {
+            w2[i] = world[n - 1 - i];
+            q2[i] = image[n - 1 - i];
+        }
+        dltcal_projection P;
+        ck_assert_int_eq(dltcal_estimate(n, world, image, &P, NULL), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_decompose(&P, &a, NULL), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_estimate(n, w2, q2, &P, NULL), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_decompose(&P, &b, NULL), DLTCAL_OK);
+        double e = tu_camera_err(&a, &b);
+        ck_assert_msg(e <= 1e-10, "trial %d: order changes the camera by %g", trial, e);
+    }
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -143,6 +182,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_mrcal_skew);
     tcase_add_test(tc, test_calibrate_noise_free);
     tcase_add_test(tc, test_far_from_origin);
+    tcase_add_test(tc, test_point_order);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -145,8 +145,9 @@ void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image)
 
 double tu_rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
-double tu_rot_err(const double Ra[3][3], const double Rb[3][3])
+double tu_rot_err(const dltcal_camera *a, const dltcal_camera *b)
 {
+    const double(*Ra)[3] = a->R, (*Rb)[3] = b->R;
     double s = 0;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
@@ -182,7 +183,7 @@ double tu_camera_err(const dltcal_camera *a, const dltcal_camera *b)
     e = worst(e, fabs(a->cx - b->cx) / b->fx);
     e = worst(e, fabs(a->cy - b->cy) / b->fy);
     e = worst(e, fabs(a->skew - b->skew) / b->fx);
-    e = worst(e, tu_rot_err(a->R, b->R));
+    e = worst(e, tu_rot_err(a, b));
     e = worst(e, tu_vec_rel(a->t, b->t));
     return e;
 }

@@ -36,9 +36,9 @@ void tu_project_mrcal(const dltcal_camera *cam, size_t n,
 /* Add N(0, sigma^2) to both coordinates of each pixel. */
 void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image);
 
-/* |a - b| / |b|, and |R_a^T R_b - I| (Frobenius). */
+/* |a - b| / |b|, and |R_a^T R_b - I| (Frobenius) of two cameras' R. */
 double tu_rel(double a, double b);
-double tu_rot_err(const double Ra[3][3], const double Rb[3][3]);
+double tu_rot_err(const dltcal_camera *a, const dltcal_camera *b);
 double tu_vec_rel(const double a[3], const double b[3]);
 
 /* Largest relative difference of fx fy cx cy (and skew relative to fx),

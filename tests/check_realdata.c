@@ -1,0 +1,132 @@
+/* check_realdata.c: published data with published answers (core issue,
+ * test 7). Skipped, and says so, when ../shared/data is absent. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "dltcal.h"
+#include "testutil.h"
+
+static size_t load_pairs(const char *dir, const char *f3, const char *f2,
+                         dltcal_point3 *world, dltcal_point2 *image, size_t max)
+{
+    double a[3 * 64], b[2 * 64];
+    char p3[512], p2[512];
+    snprintf(p3, sizeof p3, "%s/gatech-ps3-dlt/%s", dir, f3);
+    snprintf(p2, sizeof p2, "%s/gatech-ps3-dlt/%s", dir, f2);
+    size_t n3 = tu_read_table(p3, 3, a, max), n2 = tu_read_table(p2, 2, b, max);
+    ck_assert_msg(n3 == n2 && n3 > 0, "%s: %zu rows, %s: %zu", p3, n3, p2, n2);
+    for (size_t i = 0; i < n3; i++) {
+        world[i].x = a[3 * i];
+        world[i].y = a[3 * i + 1];
+        world[i].z = a[3 * i + 2];
+        image[i].u = b[2 * i];
+        image[i].v = b[2 * i + 1];
+    }
+    return n3;
+}
+
+/* The handout's M_normA, C_normA and its example projection. */
+START_TEST(test_gatech_normalized)
+{
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: %s not found (gatech-ps3-dlt)\n", DLTCAL_DATA);
+        return;
+    }
+    static const double M[3][4] = {{-0.4583, 0.2947, 0.0139, -0.0040},
+                                   {0.0509, 0.0546, 0.5410, 0.0524},
+                                   {-0.1090, -0.1784, 0.0443, -0.5968}};
+    dltcal_point3 world[64];
+    dltcal_point2 image[64];
+    size_t n = load_pairs(dir, "pts3d-norm.txt", "pts2d-norm-pic_a.txt", world,
+                          image, 64);
+    ck_assert_uint_eq(n, 20);
+    dltcal_projection P;
+    dltcal_report rep;
+    ck_assert_int_eq(dltcal_estimate(n, world, image, &P, &rep), DLTCAL_OK);
+    /* Up to scale: to the published matrix's norm and sign. */
+    double pm = 0, pp = 0;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++) {
+            pm += P.m[r][c] * M[r][c];
+            pp += P.m[r][c] * P.m[r][c];
+        }
+    double mm = 0;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++)
+            mm += M[r][c] * M[r][c];
+    double s = (pm > 0 ? 1 : -1) * sqrt(mm / pp), worst = 0;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++) {
+            double d = fabs(s * P.m[r][c] - M[r][c]);
+            worst = d > worst || d != d ? d : worst;
+        }
+    printf("  gatech normalized set: largest difference from M_normA %.1e\n", worst);
+    /* Printed with 4 decimals: within one unit of the last digit. */
+    ck_assert_msg(worst <= 1e-4, "M differs from the handout by %g", worst);
+
+    /* The camera centre C = -Q^-1 m4 = -R^T t. */
+    dltcal_camera cam;
+    ck_assert_int_eq(dltcal_decompose(&P, &cam, NULL), DLTCAL_OK);
+    double C[3];
+    for (int k = 0; k < 3; k++)
+        C[k] = -(cam.R[0][k] * cam.t[0] + cam.R[1][k] * cam.t[1] + cam.R[2][k] * cam.t[2]);
+    static const double Cpub[3] = {-1.5125, -2.3515, 0.2826};
+    for (int k = 0; k < 3; k++)
+        ck_assert_msg(fabs(C[k] - Cpub[k]) <= 5e-4, "C[%d] = %.5f, published %.4f", k,
+                      C[k], Cpub[k]);
+    /* The handout's example: (1.2323, 1.4421, 0.4506) -> (0.1419, -0.4518). */
+    dltcal_point3 X = {1.2323, 1.4421, 0.4506};
+    dltcal_point2 q;
+    dltcal_project(&cam, 1, &X, &q);
+    ck_assert_msg(fabs(q.u - 0.1419) <= 1e-4 && fabs(q.v + 0.4518) <= 1e-4,
+                  "projected to (%.5f, %.5f)", q.u, q.v);
+}
+END_TEST
+
+/* The real rig in two photographs (integer pixels): RMS below 1 px. */
+START_TEST(test_gatech_pixels)
+{
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: %s not found (gatech-ps3-dlt)\n", DLTCAL_DATA);
+        return;
+    }
+    const char *pics[2] = {"pts2d-pic_a.txt", "pts2d-pic_b.txt"};
+    for (int k = 0; k < 2; k++) {
+        dltcal_point3 world[64];
+        dltcal_point2 image[64];
+        size_t n = load_pairs(dir, "pts3d.txt", pics[k], world, image, 64);
+        ck_assert_uint_eq(n, 20);
+        dltcal_camera cam;
+        dltcal_report rep;
+        ck_assert_int_eq(dltcal_calibrate(n, world, image, NULL, &cam, &rep), DLTCAL_OK);
+        printf("  gatech %s: fx %.1f fy %.1f cx %.1f cy %.1f, RMS %.3f px (DLT %.3f)\n",
+               pics[k], cam.fx, cam.fy, cam.cx, cam.cy, rep.rms_px, rep.rms_dlt_px);
+        ck_assert_msg(rep.rms_px < 1.0, "%s: RMS %g", pics[k], rep.rms_px);
+        ck_assert(rep.rms_dlt_px < 1.0);
+        /* The photographs are 1072 x 712: the principal point is inside. */
+        ck_assert(cam.cx > 0 && cam.cx < 1072 && cam.cy > 0 && cam.cy < 712);
+    }
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("realdata");
+    TCase *tc = tcase_create("gatech");
+    tcase_add_test(tc, test_gatech_normalized);
+    tcase_add_test(tc, test_gatech_pixels);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

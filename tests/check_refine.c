@@ -1,0 +1,169 @@
+/* check_refine.c: the Levenberg-Marquardt refinement (core issue, test 6)
+ * and the options of dltcal_calibrate. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "dltcal.h"
+#include "testutil.h"
+
+#define NMAX 500
+
+static double rms_of(const dltcal_camera *cam, size_t n,
+                     const dltcal_point3 *world, const dltcal_point2 *image)
+{
+    static dltcal_point2 q[NMAX];
+    dltcal_project(cam, n, world, q);
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += (q[i].u - image[i].u) * (q[i].u - image[i].u) +
+             (q[i].v - image[i].v) * (q[i].v - image[i].v);
+    return sqrt(s / n);
+}
+
+/* The stored data sets refined by mrcal's optimizer (python3-mrcal, points
+ * fixed, no regularization): tests/data/make_refine_reference.py. */
+START_TEST(test_matches_mrcal_optimizer)
+{
+    static double rows[NMAX * 5];
+    static dltcal_point3 world[NMAX];
+    static dltcal_point2 image[NMAX];
+    for (int k = 0; k < 5; k++) {
+        char path[256];
+        snprintf(path, sizeof path, "%s/refine/set%d.vnl", DLTCAL_TESTDATA, k);
+        size_t n = tu_read_table(path, 5, rows, NMAX);
+        ck_assert_msg(n >= 30, "%s: %zu rows", path, n);
+        for (size_t i = 0; i < n; i++) {
+            world[i].x = rows[5 * i];
+            world[i].y = rows[5 * i + 1];
+            world[i].z = rows[5 * i + 2];
+            image[i].u = rows[5 * i + 3];
+            image[i].v = rows[5 * i + 4];
+        }
+        double ref[16];
+        snprintf(path, sizeof path, "%s/refine/set%d.ref", DLTCAL_TESTDATA, k);
+        ck_assert_uint_eq(tu_read_table(path, 16, ref, 1), 1);
+        dltcal_camera want = {0};
+        want.fx = ref[0];
+        want.fy = ref[1];
+        want.cx = ref[2];
+        want.cy = ref[3];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                want.R[i][j] = ref[4 + 3 * i + j];
+        for (int i = 0; i < 3; i++)
+            want.t[i] = ref[13 + i];
+
+        dltcal_camera got;
+        dltcal_report rep;
+        ck_assert_int_eq(dltcal_calibrate(n, world, image, NULL, &got, &rep), DLTCAL_OK);
+        ck_assert(got.skew == 0);
+        double e = tu_camera_err(&got, &want);
+        printf("  set%d (%zu points): fx %.6f vs mrcal %.6f, largest difference %.2e, "
+               "%d iterations\n", k, n, got.fx, want.fx, e, rep.iterations);
+        ck_assert_msg(e <= 1e-6, "set%d: dltcal and mrcal differ by %g", k, e);
+        ck_assert(rep.refined);
+        /* The reported RMS is the RMS of the returned camera. */
+        double rms = rms_of(&got, n, world, image);
+        ck_assert_msg(fabs(rep.rms_px - rms) <= 1e-9 * rms, "%g vs %g", rep.rms_px, rms);
+        /* mrcal's optimum is no better than ours. */
+        ck_assert(rms <= rms_of(&want, n, world, image) * (1 + 1e-9));
+    }
+}
+END_TEST
+
+/* Refinement never ends worse than its start, whatever the cap. */
+START_TEST(test_never_worse)
+{
+    static dltcal_point3 world[NMAX];
+    static dltcal_point2 image[NMAX];
+    tu_rng r;
+    tu_seed(&r, 60);
+    for (int trial = 0; trial < 300; trial++) {
+        dltcal_camera truth, dlt, cam;
+        double w, h;
+        tu_random_camera(&r, trial % 3 == 0, &truth, &w, &h);
+        size_t n = 6 + tu_index(&r, 100);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+        tu_add_noise(&r, tu_uniform(&r, 0.1, 3), n, image);
+        dltcal_options opt = {0};
+        opt.no_refine = 1;
+        int st = dltcal_calibrate(n, world, image, &opt, &dlt, NULL);
+        if (st != DLTCAL_OK)
+            continue; /* 6 noisy points may be judged degenerate */
+        dltcal_camera start = dlt;
+        start.skew = 0;
+        double rms_start = rms_of(&start, n, world, image);
+        for (int cap = 1; cap <= 3; cap += 2) {
+            opt.no_refine = 0;
+            opt.max_iterations = cap;
+            dltcal_report rep;
+            ck_assert_int_eq(dltcal_calibrate(n, world, image, &opt, &cam, &rep),
+                             DLTCAL_OK);
+            ck_assert_int_le(rep.iterations, cap);
+            double rms = rms_of(&cam, n, world, image);
+            ck_assert_msg(rms <= rms_start, "trial %d cap %d: %.17g > %.17g", trial,
+                          cap, rms, rms_start);
+        }
+    }
+}
+END_TEST
+
+START_TEST(test_options)
+{
+    static dltcal_point3 world[100];
+    static dltcal_point2 image[100];
+    tu_rng r;
+    tu_seed(&r, 61);
+    dltcal_camera truth, cam, dlt;
+    double w, h;
+    tu_random_camera(&r, 1, &truth, &w, &h);
+    truth.skew = 0.01 * truth.fx;
+    tu_points_in_view(&r, &truth, w, h, 100, world);
+    tu_project_mrcal(&truth, 100, world, image);
+    tu_add_noise(&r, 0.3, 100, image);
+
+    /* Default: skew held at zero. */
+    dltcal_report rep;
+    ck_assert_int_eq(dltcal_calibrate(100, world, image, NULL, &cam, &rep), DLTCAL_OK);
+    ck_assert(cam.skew == 0 && rep.sigma_skew == 0);
+    /* Free skew: estimated, with its sigma; the truth within 4 sigma. */
+    dltcal_options opt = {0};
+    opt.free_skew = 1;
+    ck_assert_int_eq(dltcal_calibrate(100, world, image, &opt, &cam, &rep), DLTCAL_OK);
+    ck_assert(rep.sigma_skew > 0);
+    ck_assert_msg(fabs(cam.skew - truth.skew) <= 4 * rep.sigma_skew, "skew %g vs %g +- %g",
+                  cam.skew, truth.skew, rep.sigma_skew);
+    /* No refinement: the DLT's decomposition, as dltcal_estimate gives it. */
+    opt.no_refine = 1;
+    ck_assert_int_eq(dltcal_calibrate(100, world, image, &opt, &cam, &rep), DLTCAL_OK);
+    ck_assert_int_eq(rep.iterations, 0);
+    dltcal_projection P;
+    ck_assert_int_eq(dltcal_estimate(100, world, image, &P, NULL), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_decompose(&P, &dlt, NULL), DLTCAL_OK);
+    ck_assert(tu_camera_err(&cam, &dlt) <= 1e-15);
+    ck_assert(rep.rms_px == rep.rms_dlt_px);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("refine");
+    TCase *tc = tcase_create("lm");
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, test_matches_mrcal_optimizer);
+    tcase_add_test(tc, test_never_worse);
+    tcase_add_test(tc, test_options);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

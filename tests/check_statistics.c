@@ -1,0 +1,131 @@
+/* check_statistics.c: residuals and predicted spreads against Monte Carlo
+ * (core issue, test 5). */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "dltcal.h"
+#include "testutil.h"
+
+#define N 50
+#define TRIALS 1000
+
+typedef struct {
+    double sum, sum_sq;
+    int count;
+} stat;
+
+static void add(stat *s, double x)
+{
+    s->sum += x;
+    s->sum_sq += x * x;
+    s->count++;
+}
+static double mean(const stat *s) { return s->sum / s->count; }
+static double sdev(const stat *s)
+{
+    double m = mean(s);
+    return sqrt((s->sum_sq / s->count - m * m) * s->count / (s->count - 1));
+}
+
+static void within(const char *what, double got, double want, double lo,
+                   double hi)
+{
+    double ratio = got / want;
+    printf("    %-28s %10.4g / %10.4g = %.3f\n", what, got, want, ratio);
+    ck_assert_msg(ratio >= lo && ratio <= hi, "%s: %g vs %g (ratio %g)", what,
+                  got, want, ratio);
+}
+
+static void monte_carlo(double sigma)
+{
+    tu_rng r;
+    tu_seed(&r, 50);
+    dltcal_camera truth = {0};
+    truth.fx = 1200;
+    truth.fy = 1180;
+    truth.cx = 650;
+    truth.cy = 470;
+    tu_random_rotation(&r, truth.R);
+    truth.t[0] = 0.5;
+    truth.t[1] = -0.3;
+    truth.t[2] = 2;
+    static dltcal_point3 world[N];
+    static dltcal_point2 exact[N], image[N];
+    tu_points_in_view(&r, &truth, 1280, 960, N, world);
+    tu_project_mrcal(&truth, N, world, exact);
+
+    /* [0]: the DLT, [1]: the refined zero-skew camera */
+    stat rms[2] = {{0}}, fx[2] = {{0}}, fy[2] = {{0}}, cx[2] = {{0}},
+         cy[2] = {{0}}, pfx[2] = {{0}}, pfy[2] = {{0}}, pcx[2] = {{0}},
+         pcy[2] = {{0}};
+    for (int trial = 0; trial < TRIALS; trial++) {
+        for (int i = 0; i < N; i++)
+            image[i] = exact[i];
+        tu_add_noise(&r, sigma, N, image);
+        dltcal_projection P;
+        dltcal_camera cam[2];
+        dltcal_report rep[2];
+        ck_assert_int_eq(dltcal_estimate(N, world, image, &P, &rep[0]), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_decompose(&P, &cam[0], NULL), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_calibrate(N, world, image, NULL, &cam[1], &rep[1]),
+                         DLTCAL_OK);
+        ck_assert(rep[1].rms_px <= rep[1].rms_dlt_px * (1 + 1e-12) || rep[1].refined);
+        for (int k = 0; k < 2; k++) {
+            add(&rms[k], rep[k].rms_px);
+            add(&fx[k], cam[k].fx);
+            add(&fy[k], cam[k].fy);
+            add(&cx[k], cam[k].cx);
+            add(&cy[k], cam[k].cy);
+            add(&pfx[k], rep[k].sigma_fx);
+            add(&pfy[k], rep[k].sigma_fy);
+            add(&pcx[k], rep[k].sigma_cx);
+            add(&pcy[k], rep[k].sigma_cy);
+        }
+    }
+    printf("  sigma %g px, %d trials of %d points:\n", sigma, TRIALS, N);
+    within("mean RMS, DLT", mean(&rms[0]),
+           sigma * sqrt(2) * sqrt(1 - 11.0 / (2 * N)), 0.95, 1.05);
+    within("mean RMS, refined", mean(&rms[1]),
+           sigma * sqrt(2) * sqrt(1 - 10.0 / (2 * N)), 0.95, 1.05);
+    const char *name[2] = {"DLT", "refined"};
+    for (int k = 0; k < 2; k++) {
+        char label[64];
+        snprintf(label, sizeof label, "spread/predicted fx, %s", name[k]);
+        within(label, sdev(&fx[k]), mean(&pfx[k]), 0.8, 1.25);
+        snprintf(label, sizeof label, "spread/predicted fy, %s", name[k]);
+        within(label, sdev(&fy[k]), mean(&pfy[k]), 0.8, 1.25);
+        snprintf(label, sizeof label, "spread/predicted cx, %s", name[k]);
+        within(label, sdev(&cx[k]), mean(&pcx[k]), 0.8, 1.25);
+        snprintf(label, sizeof label, "spread/predicted cy, %s", name[k]);
+        within(label, sdev(&cy[k]), mean(&pcy[k]), 0.8, 1.25);
+    }
+}
+
+START_TEST(test_sigma_0_1) { monte_carlo(0.1); }
+END_TEST
+START_TEST(test_sigma_1) { monte_carlo(1.0); }
+END_TEST
+START_TEST(test_sigma_5) { monte_carlo(5.0); }
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("statistics");
+    TCase *tc = tcase_create("monte-carlo");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_sigma_0_1);
+    tcase_add_test(tc, test_sigma_1);
+    tcase_add_test(tc, test_sigma_5);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
