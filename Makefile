@@ -66,9 +66,10 @@ $(LIB_A): $(CORE_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(LIB_SO): $(CORE_OBJ)
-	$(CC) -shared -Wl,-soname,libdltcal.so.$(MAJOR) $(SAN_FLAGS) $(LDFLAGS) \
-	    -o $@ $^ $(CORE_LIBS) -lm
+$(LIB_SO): $(CORE_OBJ) src/libdltcal.map
+	$(CC) -shared -Wl,-soname,libdltcal.so.$(MAJOR) \
+	    -Wl,--version-script,src/libdltcal.map $(SAN_FLAGS) $(LDFLAGS) \
+	    -o $@ $(CORE_OBJ) $(CORE_LIBS) -lm
 	ln -sf libdltcal.so.$(VERSION) $(BUILD)/libdltcal.so.$(MAJOR)
 	ln -sf libdltcal.so.$(MAJOR) $(BUILD)/libdltcal.so
 
@@ -100,9 +101,10 @@ $(BUILD)/tests/check_%: tests/check_%.c $(TEST_UTIL) $(LIB_A) tests/testutil.h
 check: deps
 	@$(MAKE) --no-print-directory check-run
 
-check-run: all $(TESTS)
+check-run: all $(TESTS) $(BUILD)/demo_core
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
-	@tests/run_readme_example.sh $(BUILD)
+	@SAN_FLAGS="$(SAN_FLAGS)" tests/run_examples.sh $(BUILD)
+	@tests/check_exports.sh $(BUILD)
 	@$(MAKE) --no-print-directory lint-man
 
 lint-man:
@@ -118,7 +120,7 @@ bench: deps
 
 $(BUILD)/bench: tools/bench.c $(LIB_A)
 	@mkdir -p $(@D)
-	$(CC) $(WARN) -Iinclude -Isrc $(CFLAGS) $< -o $@ $(LIB_A) $(LAPACK_LIBS) -lm
+	$(CC) $(WARN) -Iinclude -Isrc $(SAN_FLAGS) $(CFLAGS) $< -o $@ $(LIB_A) $(LAPACK_LIBS) -lm -lpthread
 
 # ---------------------------------------------------------------------------
 
@@ -135,3 +137,15 @@ install: all
 
 clean:
 	rm -rf build
+
+# ---------------------------------------------------------------------------
+# The demo: the main job on built-in data.
+
+.PHONY: demo
+demo: deps
+	@$(MAKE) --no-print-directory $(BUILD)/demo_core
+	@$(BUILD)/demo_core
+
+$(BUILD)/demo_core: tools/demo_core.c $(LIB_A)
+	@mkdir -p $(@D)
+	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) $< -o $@ $(LIB_A) $(CORE_LIBS) -lm

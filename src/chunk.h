@@ -24,7 +24,8 @@
 #if defined(__x86_64__) && defined(__ELF__) && defined(__linux__) &&          \
     (defined(__GNUC__) || defined(__clang__)) && !defined(DLTCAL_NO_CLONES)
 #define DLTCAL__HOT                                                            \
-    __attribute__((target_clones("default", "arch=x86-64-v3",                 \
+    __attribute__((visibility("hidden"),                                      \
+                   target_clones("default", "arch=x86-64-v3",                 \
                                  "arch=x86-64-v4")))
 #else
 #define DLTCAL__HOT
