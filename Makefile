@@ -73,10 +73,15 @@ $(LIB_SO): $(CORE_OBJ) src/libdltcal.map
 	ln -sf libdltcal.so.$(VERSION) $(BUILD)/libdltcal.so.$(MAJOR)
 	ln -sf libdltcal.so.$(MAJOR) $(BUILD)/libdltcal.so
 
-$(BUILD)/dltcal.pc: dltcal.pc.in Makefile
+# The .pc file records PREFIX: it is made again whenever PREFIX changes.
+PC_SED = sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCDIR@|$(INCDIR)|' \
+             -e 's|@VERSION@|$(VERSION)|; s|@LIBS_PRIVATE@|$(CORE_LIBS) -lm|'
+
+.PHONY: FORCE
+$(BUILD)/dltcal.pc: dltcal.pc.in FORCE
 	@mkdir -p $(@D)
-	sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCDIR@|$(INCDIR)|' \
-	    -e 's|@VERSION@|$(VERSION)|; s|@LIBS_PRIVATE@|$(CORE_LIBS) -lm|' $< > $@
+	@$(PC_SED) $< > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
 
 # ---------------------------------------------------------------------------
 # Tests (check). Each tests/check_<module>.c is one suite; all link the
