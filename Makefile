@@ -34,7 +34,7 @@ endif
 VERSION := $(shell sed -n 's/^\#define DLTCAL_VERSION_STRING "\(.*\)"/\1/p' include/dltcal.h)
 MAJOR   := $(firstword $(subst ., ,$(VERSION)))
 
-WARN      = -std=c99 -Wall -Wextra -pedantic
+WARN      = -std=c99 -Wall -Wextra -pedantic -Wvla
 LIB_CFLAGS = $(WARN) -Iinclude -DDLTCAL_BUILD -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
              -fvisibility=hidden -fPIC $(SAN_FLAGS) $(CFLAGS)
 ifeq ($(WITH_LAPACK),1)

@@ -101,6 +101,12 @@ int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
             return DLTCAL_ENONFINITE;
         }
     }
+    /* Nothing non-finite may reach the SVD: dgesvd was seen to hang on Inf. */
+    if (!dltcal__moments_finite(&m)) {
+        if (report)
+            report->bad_index = n;
+        return DLTCAL_ENONFINITE;
+    }
     double sv[12], v[144];
     st = dltcal__dlt_spectrum(&m, sv, v);
     if (st != DLTCAL_OK)
