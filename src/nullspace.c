@@ -12,13 +12,7 @@ int dltcal__lapack_status(int info)
 }
 
 #if DLTCAL_WITH_LAPACK
-/* Fortran LAPACK, as gfortran compiles it: every argument by reference,
- * then one hidden length per character argument. */
-extern void dgesvd_(const char *jobu, const char *jobvt, const int *m,
-                    const int *n, double *a, const int *lda, double *s,
-                    double *u, const int *ldu, double *vt, const int *ldvt,
-                    double *work, const int *lwork, int *info, size_t jobu_len,
-                    size_t jobvt_len);
+#include "lapack.h"
 
 int dltcal__svd12(double a[144], double sv[12], double v[144])
 {

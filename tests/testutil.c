@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <check.h>
 #include <mrcal/mrcal.h>
 
 static uint64_t splitmix64(uint64_t *x)
@@ -222,4 +223,13 @@ size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max)
     }
     fclose(f);
     return rows;
+}
+
+int tu_run(struct Suite *s)
+{
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
 }

@@ -53,4 +53,8 @@ const char *tu_data_dir(void);
  * lines that start with '#'. Returns the number of rows (at most max). */
 size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max);
 
+/* Run a suite (check's fork mode) and return the exit status for main. */
+struct Suite;
+int tu_run(struct Suite *s);
+
 #endif

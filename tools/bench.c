@@ -21,11 +21,7 @@
 
 #include "dltcal.h"
 
-extern void dgesvd_(const char *jobu, const char *jobvt, const int *m,
-                    const int *n, double *a, const int *lda, double *s,
-                    double *u, const int *ldu, double *vt, const int *ldvt,
-                    double *work, const int *lwork, int *info, size_t jobu_len,
-                    size_t jobvt_len);
+#include "lapack.h" /* the dgesvd_ prototype (src/) */
 
 static double now(void)
 {
