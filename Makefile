@@ -90,7 +90,7 @@ $(BUILD)/dltcal.pc: dltcal.pc.in FORCE
 TEST_CFLAGS = $(WARN) -Iinclude -Isrc -Itests -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
               $(SAN_FLAGS) $(CFLAGS) -DDLTCAL_DATA='"$(DATA)"' \
               -DDLTCAL_TESTDATA='"tests/data"'
-TEST_LIBS   = $(LIB_A) -lmrcal $(CORE_LIBS) $(shell pkg-config --libs check 2>/dev/null || echo -lcheck) -lm
+TEST_LIBS   = $(LIB_A) -lmrcal $(LAPACK_LIBS) $(shell pkg-config --libs check 2>/dev/null || echo -lcheck) -lm
 DATA       ?= ../shared/data
 TESTS      = $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/check_*.c))
 TEST_UTIL  = $(BUILD)/tests/testutil.o
@@ -103,13 +103,19 @@ $(BUILD)/tests/check_%: tests/check_%.c $(TEST_UTIL) $(LIB_A) tests/testutil.h
 	@mkdir -p $(@D)
 	$(CC) $(TEST_CFLAGS) $< $(TEST_UTIL) -o $@ $(TEST_LIBS)
 
+# make check runs the suites twice: with LAPACK, and with the built-in
+# solver that firmware uses (in $(BUILD)/nolapack).
 check: deps
 	@$(MAKE) --no-print-directory check-run
+	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
+	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack
 
 check-run: all $(TESTS) $(BUILD)/demo_core
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" tests/run_examples.sh $(BUILD)
 	@tests/check_exports.sh $(BUILD)
+	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
+	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
 	@$(MAKE) --no-print-directory lint-man
 
 lint-man:
@@ -154,3 +160,55 @@ demo: deps
 $(BUILD)/demo_core: tools/demo_core.c $(LIB_A)
 	@mkdir -p $(@D)
 	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) $< -o $@ $(LIB_A) $(CORE_LIBS) -lm
+
+# ---------------------------------------------------------------------------
+# Firmware: the core cross-compiled without LAPACK (the built-in solver),
+# a library and a linked program per target, and the budgets checked.
+
+FW_TARGETS = cortex-m7 cortex-m4 riscv64
+FW_CC_cortex-m7   = arm-none-eabi-gcc
+FW_ARCH_cortex-m7 = -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb
+FW_LIBS_cortex-m7 = -lm -lc -lgcc
+FW_START_cortex-m7 = tools/firmware/start_cortexm.c
+FW_LD_cortex-m7   = tools/firmware/cortex-m.ld
+FW_CC_cortex-m4   = arm-none-eabi-gcc
+FW_ARCH_cortex-m4 = -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb
+FW_LIBS_cortex-m4 = -lm -lc -lgcc
+FW_START_cortex-m4 = tools/firmware/start_cortexm.c
+FW_LD_cortex-m4   = tools/firmware/cortex-m.ld
+# No libc and no libm at all: the core brings memcpy and friends
+# (src/freestanding.c) and sqrt is the fsqrt.d instruction.
+FW_CC_riscv64     = riscv64-unknown-elf-gcc
+FW_ARCH_riscv64   = -march=rv64gc -mabi=lp64d -mcmodel=medany -ffreestanding \
+                    -DDLTCAL_FREESTANDING=1
+FW_LIBS_riscv64   = -nostdlib -lgcc
+FW_START_riscv64  = tools/firmware/start_riscv.c
+FW_LD_riscv64     = tools/firmware/riscv64.ld
+
+FW_CFLAGS = -std=c99 -Wall -Wextra -pedantic -Wvla -Werror -Os -g \
+            -ffunction-sections -fdata-sections -fno-math-errno \
+            -fno-tree-loop-distribute-patterns -DDLTCAL_WITH_LAPACK=0 \
+            -Iinclude -fstack-usage -fcallgraph-info=su
+FW_SRC = $(CORE_SRC) src/freestanding.c
+
+define FW_RULES
+build/firmware/$(1)/obj/%.o: src/%.c $(wildcard include/*.h src/*.h) Makefile
+	@mkdir -p $$(@D)
+	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) -c $$< -o $$@
+
+build/firmware/$(1)/libdltcal.a: $(FW_SRC:src/%.c=build/firmware/$(1)/obj/%.o)
+	rm -f $$@
+	$(patsubst %gcc,%ar,$(FW_CC_$(1))) rcs $$@ $$^
+
+build/firmware/$(1)/dltcal-app.elf: build/firmware/$(1)/libdltcal.a \
+        tools/firmware/app.c tools/firmware/points.h $(FW_START_$(1)) $(FW_LD_$(1))
+	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) -nostartfiles -T $(FW_LD_$(1)) \
+	    -Wl,--gc-sections -Wl,-Map=build/firmware/$(1)/dltcal-app.map \
+	    tools/firmware/app.c $(FW_START_$(1)) build/firmware/$(1)/libdltcal.a \
+	    -o $$@ $(FW_LIBS_$(1))
+endef
+$(foreach t,$(FW_TARGETS),$(eval $(call FW_RULES,$(t))))
+
+.PHONY: firmware
+firmware: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf)
+	@/usr/bin/python3 tools/firmware_budget.py build/firmware $(FW_TARGETS)

@@ -56,6 +56,9 @@ extern "C" {
  *   DLTCAL_CHUNK         points staged at a time in the vectorized passes
  *                        (48 bytes of stack each). Default 32 on x86-64
  *                        hosts, 8 elsewhere (firmware stack budgets).
+ *   DLTCAL_LANES         independent partial sums per quantity in those
+ *                        passes (SIMD width; 320 bytes of stack each).
+ *                        Default 4 on x86-64 and AArch64, 1 elsewhere.
  *   DLTCAL_NO_CLONES     if defined, the passes over the points are built
  *                        for the baseline instruction set only; otherwise,
  *                        on x86-64 Linux, also for AVX2 and AVX-512, picked
@@ -75,6 +78,13 @@ extern "C" {
 #define DLTCAL_CHUNK 32
 #else
 #define DLTCAL_CHUNK 8
+#endif
+#endif
+#ifndef DLTCAL_LANES
+#if defined(__x86_64__) || defined(__aarch64__)
+#define DLTCAL_LANES 4
+#else
+#define DLTCAL_LANES 1
 #endif
 #endif
 

@@ -15,7 +15,7 @@
 #include "portable.h"
 
 #define DLTCAL__CHUNK DLTCAL_CHUNK
-#define DLTCAL__LANES 4
+#define DLTCAL__LANES DLTCAL_LANES
 
 /* On x86-64 Linux hosts (GCC or Clang, ifunc) the functions that hold the
  * loops are compiled for the baseline and for AVX2 and AVX-512, and the
@@ -56,6 +56,19 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
     const double cu = nm->ic[0], cv = nm->ic[1];
     const dltcal_point3 *restrict w = world + start;
     const dltcal_point2 *restrict q = image + start;
+    if (m == DLTCAL__CHUNK) {
+        /* A full chunk: no test inside, so that the compiler vectorizes
+         * it. Callers pass the constant DLTCAL__CHUNK for full chunks. */
+        for (size_t i = 0; i < DLTCAL__CHUNK; i++) {
+            c->x[i] = ws * (w[i].x - cx);
+            c->y[i] = ws * (w[i].y - cy);
+            c->z[i] = ws * (w[i].z - cz);
+            c->u[i] = is * (q[i].u - cu);
+            c->v[i] = is * (q[i].v - cv);
+            c->f[i] = 1;
+        }
+        return;
+    }
     for (size_t i = 0; i < DLTCAL__CHUNK; i++) {
         if (i < m) {
             c->x[i] = ws * (w[i].x - cx);

@@ -61,7 +61,8 @@ int dltcal__moments_finite(const dltcal__moments *m);
 
 void dltcal__moments_zero(dltcal__moments *m);
 
-/* Moments of the points moved to x' = a (x - c), q' = b (q - cq). */
+/* Moments of the points moved to x' = a (x - c), q' = b (q - cq); out may
+ * be in. */
 void dltcal__moments_transform(const dltcal__moments *in, double a,
                                const double c[3], double b,
                                const double cq[2], dltcal__moments *out);
@@ -86,10 +87,16 @@ int dltcal__svd12(double a[144], double sv[12], double v[144]);
  * argument) and positive (no convergence) are DLTCAL_ELAPACK. */
 int dltcal__lapack_status(int info);
 
+/* A 12x12 R with R^T R = N, the normal matrix of the system summarized by
+ * m: the transposed (semidefinite) Cholesky factor of N, row-major. Its
+ * right singular vectors and singular values are the system's, and it is
+ * as well conditioned as the system (N is the square of that). */
+void dltcal__dlt_root(const dltcal__moments *m, double r[144]);
+
 /* The spectrum of the DLT system summarized by m: sv[12] (out) its
  * singular values, descending; v[144] (out) its right singular vectors in
- * the columns (row-major). Builds the normal matrix and calls
- * dltcal__svd12. Returns DLTCAL_OK or DLTCAL_ELAPACK. */
+ * the columns (row-major). dltcal__svd12 on dltcal__dlt_root. Returns
+ * DLTCAL_OK or DLTCAL_ELAPACK. */
 int dltcal__dlt_spectrum(const dltcal__moments *m, double sv[12],
                          double v[144]);
 

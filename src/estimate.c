@@ -58,63 +58,21 @@ static double planarity_of(const dltcal__moments *m)
     return ev[2] / ev[0];
 }
 
-int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
-                    const dltcal_point2 *image, dltcal__dlt *out,
-                    dltcal_report *report, int sigmas)
+/* From the moments on: the spectrum judged, the solution taken, the
+ * residual pass. Its own frame holds the 12x12 singular vectors. */
+static DLTCAL__NOINLINE int solve(size_t n, const dltcal_point3 *world,
+                                  const dltcal_point2 *image,
+                                  const dltcal__moments *m, dltcal__dlt *out,
+                                  dltcal_report *report, int sigmas)
 {
-    if (report) {
-        dltcal_report zero = {0};
-        *report = zero;
-        report->n = n;
-    }
-    size_t bad = 0;
-    dltcal__norm prov;
-    int st = dltcal__prepare(n, world, image, &prov, &bad);
-    if (st == DLTCAL_ENONFINITE && report)
-        report->bad_index = bad;
-    if (st != DLTCAL_OK)
-        return st;
-
-    /* One pass in the provisional frame; a second only if the input is not
-     * finite (to name the point) or the frame was too far off. */
-    dltcal__moments mp, m;
-    dltcal__moments_sum(n, world, image, &prov, &mp);
-    if (!dltcal__moments_finite(&mp)) {
-        bad = dltcal__find_nonfinite(n, world, image);
-        if (bad < n) {
-            if (report)
-                report->bad_index = bad;
-            return DLTCAL_ENONFINITE;
-        }
-    }
-    if (!dltcal__moments_finite(&mp) ||
-        !dltcal__normalize_from_moments(&prov, &mp, &out->nm, &m)) {
-        st = dltcal__normalize_exact(n, world, image, &out->nm);
-        if (st == DLTCAL_ENONFINITE && report)
-            report->bad_index = n;
-        if (st != DLTCAL_OK)
-            return st;
-        dltcal__moments_sum(n, world, image, &out->nm, &m);
-        if (!dltcal__moments_finite(&m)) {
-            if (report)
-                report->bad_index = n; /* finite input, overflowing sums */
-            return DLTCAL_ENONFINITE;
-        }
-    }
-    /* Nothing non-finite may reach the SVD: dgesvd was seen to hang on Inf. */
-    if (!dltcal__moments_finite(&m)) {
-        if (report)
-            report->bad_index = n;
-        return DLTCAL_ENONFINITE;
-    }
     double sv[12], v[144];
-    st = dltcal__dlt_spectrum(&m, sv, v);
+    int st = dltcal__dlt_spectrum(m, sv, v);
     if (st != DLTCAL_OK)
         return st;
     for (int i = 0; i < 12; i++)
         if (!dltcal__isfinite(sv[i]))
             return DLTCAL_ENONFINITE;
-    double planarity = planarity_of(&m);
+    double planarity = planarity_of(m);
     if (report) {
         for (int i = 0; i < 12; i++)
             report->singular[i] = sv[i];
@@ -137,6 +95,54 @@ int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
         for (int k = 0; k < 12; k++)
             out->pn[k] = -out->pn[k];
     return dltcal__dlt_finish(n, world, image, out, sv, v, report, sigmas);
+}
+
+int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
+                    const dltcal_point2 *image, dltcal__dlt *out,
+                    dltcal_report *report, int sigmas)
+{
+    if (report) {
+        dltcal_report zero = {0};
+        *report = zero;
+        report->n = n;
+    }
+    size_t bad = 0;
+    dltcal__norm prov;
+    int st = dltcal__prepare(n, world, image, &prov, &bad);
+    if (st == DLTCAL_ENONFINITE && report)
+        report->bad_index = bad;
+    if (st != DLTCAL_OK)
+        return st;
+
+    /* One pass in the provisional frame; a second only if the input is not
+     * finite (to name the point) or the frame was too far off. The moments
+     * are moved to the Hartley frame in place. */
+    dltcal__moments m;
+    dltcal__moments_sum(n, world, image, &prov, &m);
+    int finite = dltcal__moments_finite(&m);
+    if (!finite) {
+        bad = dltcal__find_nonfinite(n, world, image);
+        if (bad < n) {
+            if (report)
+                report->bad_index = bad;
+            return DLTCAL_ENONFINITE;
+        }
+    }
+    if (!finite || !dltcal__normalize_from_moments(&prov, &m, &out->nm, &m)) {
+        st = dltcal__normalize_exact(n, world, image, &out->nm);
+        if (st == DLTCAL_ENONFINITE && report)
+            report->bad_index = n;
+        if (st != DLTCAL_OK)
+            return st;
+        dltcal__moments_sum(n, world, image, &out->nm, &m);
+    }
+    /* Nothing non-finite may reach the SVD: dgesvd was seen to hang on Inf. */
+    if (!dltcal__moments_finite(&m)) {
+        if (report)
+            report->bad_index = n; /* finite input, overflowing sums */
+        return DLTCAL_ENONFINITE;
+    }
+    return solve(n, world, image, &m, out, report, sigmas);
 }
 
 int dltcal_estimate(size_t n, const dltcal_point3 *world,

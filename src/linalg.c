@@ -62,12 +62,21 @@ static void swap_cols(size_t n, double *m, size_t p, size_t q)
 
 int dltcal__svd_jacobi(size_t n, double *a, double *sv, double *v)
 {
-    const double tol = DBL_EPSILON;
+    /* Columns count as orthogonal when |cos| <= sqrt(n) eps, LAPACK's
+     * dgesvj criterion: below it, rounding in the dot products can keep a
+     * pair rotating for ever. */
+    const double tol = dltcal__sqrt((double)n) * DBL_EPSILON;
     int sweep;
 
     for (size_t i = 0; i < n; i++)
         for (size_t j = 0; j < n; j++)
             v[i * n + j] = (i == j);
+    /* A column below eps |A| is zero to working precision: rotating it
+     * further only chases rounding (and would not end). */
+    double negligible = 0;
+    for (size_t j = 0; j < n; j++)
+        negligible += col_dot(n, a, j, j);
+    negligible *= DBL_EPSILON * DBL_EPSILON;
 
     for (sweep = 1; sweep <= 64; sweep++) {
         int rotated = 0;
@@ -77,7 +86,8 @@ int dltcal__svd_jacobi(size_t n, double *a, double *sv, double *v)
                 double beta = col_dot(n, a, q, q);
                 double gamma = col_dot(n, a, p, q);
                 /* Orthogonal to working precision, or one column is zero. */
-                if (!(dltcal__fabs(gamma) > tol * dltcal__sqrt(alpha * beta)))
+                if (!(dltcal__fabs(gamma) > tol * dltcal__sqrt(alpha * beta)) ||
+                    !(alpha > negligible && beta > negligible))
                     continue;
                 rotated = 1;
                 double zeta = (beta - alpha) / (2.0 * gamma);
@@ -116,14 +126,19 @@ int dltcal__svd_jacobi(size_t n, double *a, double *sv, double *v)
     return sweep <= 64 ? sweep : -1;
 }
 
-int dltcal__cholesky(size_t n, double *a)
+int dltcal__cholesky(size_t n, double *a, int semidefinite)
 {
     for (size_t j = 0; j < n; j++) {
         double d = a[j * n + j];
         for (size_t k = 0; k < j; k++)
             d -= a[j * n + k] * a[j * n + k];
-        if (!(d > 0))
-            return -1;
+        if (!(d > 0)) {
+            if (!semidefinite || d != d)
+                return -1;
+            for (size_t i = j; i < n; i++)
+                a[i * n + j] = 0;
+            continue;
+        }
         d = dltcal__sqrt(d);
         a[j * n + j] = d;
         for (size_t i = j + 1; i < n; i++) {

@@ -92,9 +92,12 @@ void dltcal__rot_update(double R[3][3], const double d[3]);
 int dltcal__svd_jacobi(size_t n, double *a, double *sv, double *v);
 
 /* Cholesky factorization in place of a symmetric positive definite n x n
- * matrix (row-major; the lower triangle is read and overwritten by L).
- * Returns 0, or -1 if the matrix is not positive definite. */
-int dltcal__cholesky(size_t n, double *a);
+ * matrix (row-major; the lower triangle is read and overwritten by L, with
+ * L L^T = A). Returns 0, or -1 if a pivot is not positive. With
+ * semidefinite set, a pivot that is not positive (rank deficiency, or
+ * rounding of a zero eigenvalue) gives a zero column instead, and the call
+ * returns 0. */
+int dltcal__cholesky(size_t n, double *a, int semidefinite);
 
 /* Solve L L^T x = b with the factor from dltcal__cholesky(); x may alias b. */
 void dltcal__cholesky_solve(size_t n, const double *l, const double *b,

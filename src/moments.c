@@ -29,10 +29,11 @@ int dltcal__moments_finite(const dltcal__moments *m)
     return s == 0;
 }
 
-DLTCAL__HOT void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
-                                     const dltcal_point2 *image,
-                                     const dltcal__norm *nm,
-                                     dltcal__moments *m)
+DLTCAL__HOT void dltcal__moments_sum(size_t n,
+                                     const dltcal_point3 *restrict world,
+                                     const dltcal_point2 *restrict image,
+                                     const dltcal__norm *restrict nm,
+                                     dltcal__moments *restrict m)
 {
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
@@ -42,10 +43,15 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
         dltcal__lanes lanes;
         dltcal__lanes_zero(&lanes);
-        for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
+        size_t i = start;
+        for (; i + DLTCAL__CHUNK <= end; i += DLTCAL__CHUNK) {
             dltcal__chunk c;
-            size_t k = end - i < DLTCAL__CHUNK ? end - i : DLTCAL__CHUNK;
-            dltcal__chunk_load(&c, i, k, world, image, nm);
+            dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
+            dltcal__chunk_moments(&c, 1, &lanes);
+        }
+        if (i < end) {
+            dltcal__chunk c;
+            dltcal__chunk_load(&c, i, end - i, world, image, nm);
             dltcal__chunk_moments(&c, 1, &lanes);
         }
         dltcal__lanes_add_to(&lanes, m);

@@ -46,16 +46,21 @@ int dltcal__svd12_builtin(double a[144], double sv[12], double v[144])
     return dltcal__svd_jacobi(12, a, sv, v) < 0 ? DLTCAL_ELAPACK : DLTCAL_OK;
 }
 
+void dltcal__dlt_root(const dltcal__moments *m, double r[144])
+{
+    dltcal__moments_matrix(m, r);
+    dltcal__cholesky(12, r, 1);
+    for (int i = 0; i < 12; i++)
+        for (int j = i + 1; j < 12; j++) {
+            r[i * 12 + j] = r[j * 12 + i];
+            r[j * 12 + i] = 0;
+        }
+}
+
 int dltcal__dlt_spectrum(const dltcal__moments *m, double sv[12],
                          double v[144])
 {
-    double N[144];
-    dltcal__moments_matrix(m, N);
-    int st = dltcal__svd12(N, sv, v);
-    if (st != DLTCAL_OK)
-        return st;
-    /* The singular values of N are the squares of the system's. */
-    for (int i = 0; i < 12; i++)
-        sv[i] = dltcal__sqrt(sv[i]);
-    return DLTCAL_OK;
+    double r[144];
+    dltcal__dlt_root(m, r);
+    return dltcal__svd12(r, sv, v);
 }

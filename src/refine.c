@@ -180,7 +180,7 @@ static DLTCAL__NOINLINE int lm_step(const lm_normal *ne, int np, double mu, doub
         a[i * np + i] *= 1.0 + mu;
         rhs[i] = -ne->jtr[i];
     }
-    if (dltcal__cholesky((size_t)np, a) != 0)
+    if (dltcal__cholesky((size_t)np, a, 0) != 0)
         return -1;
     dltcal__cholesky_solve((size_t)np, a, rhs, step);
     return 0;
@@ -215,7 +215,7 @@ static DLTCAL__NOINLINE void sigmas(const lm_normal *ne, int np, size_t n,
     if (2 * n <= (size_t)np)
         return;
     unpack(ne, np, a);
-    if (dltcal__cholesky((size_t)np, a) != 0)
+    if (dltcal__cholesky((size_t)np, a, 0) != 0)
         return;
     double var = cost / (double)(2 * n - (size_t)np);
     for (int k = 0; k < 5; k++) {
@@ -283,7 +283,9 @@ int dltcal__refine(size_t n, const dltcal_point3 *world,
         s = trial;
         res = trial_res;
         mu = mu * 0.1 > 1e-12 ? mu * 0.1 : 1e-12;
-        if (gain <= 1e-15 * res.sum_sq)
+        /* Near the minimum the cost is quadratic: a relative gain of 1e-12
+         * leaves the parameters within about 1e-5 of their sigmas. */
+        if (gain <= 1e-12 * res.sum_sq)
             break;
     }
 

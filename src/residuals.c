@@ -97,7 +97,10 @@ DLTCAL__INLINE void block_weighted(size_t start, size_t end,
         dltcal__chunk c;
         double e[DLTCAL__CHUNK];
         size_t k = end - i < DLTCAL__CHUNK ? end - i : DLTCAL__CHUNK;
-        dltcal__chunk_load(&c, i, k, world, image, nm);
+        if (k == DLTCAL__CHUNK) /* the constant lets the load vectorize */
+            dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
+        else
+            dltcal__chunk_load(&c, i, k, world, image, nm);
         for (size_t j = 0; j < DLTCAL__CHUNK; j += DLTCAL__LANES)
             for (size_t l = 0; l < DLTCAL__LANES; l++) {
                 double f = c.f[j + l], depth;

@@ -5,7 +5,10 @@
  *     n from 6 to 10^6: time per call, points per second, their ratios and
  *     the agreement of the answers;
  *   - the memory each needs beyond its input (peak RSS growth in a fresh
- *     process) and the stack the library's calls use (a painted stack).
+ *     process) and the stack the library's calls use (a painted stack);
+ *   - the built-in 12x12 solver (firmware builds) against dgesvd: time per
+ *     solve and the largest difference of the null vectors over 10^4
+ *     random systems, well and ill conditioned.
  * Nothing here is a pass/fail test: the machines are shared and noisy. */
 #define _GNU_SOURCE
 #include <math.h>
@@ -20,6 +23,7 @@
 #include <unistd.h>
 
 #include "dltcal.h"
+#include "dlt.h" /* the internal solvers, dltcal__svd12_builtin (src/) */
 
 #include "lapack.h" /* the dgesvd_ prototype (src/) */
 
@@ -301,6 +305,117 @@ static long stack_used(int job, size_t n, const dltcal_point3 *w,
     return used;
 }
 
+/* A 12x12 system U diag(s) V^T with s from 1 down to 10^-decades,
+ * log-spaced, and U, V orthogonal (Gram-Schmidt on Gaussian columns). */
+static double gaussian(void)
+{
+    double u1 = uniform(1e-300, 1), u2 = uniform(0, 1);
+    return sqrt(-2 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+static void orthogonal(double Q[144])
+{
+    for (int j = 0; j < 12; j++) {
+        for (int i = 0; i < 12; i++)
+            Q[i * 12 + j] = gaussian();
+        for (int k = 0; k < j; k++) {
+            double d = 0;
+            for (int i = 0; i < 12; i++)
+                d += Q[i * 12 + j] * Q[i * 12 + k];
+            for (int i = 0; i < 12; i++)
+                Q[i * 12 + j] -= d * Q[i * 12 + k];
+        }
+        double nn = 0;
+        for (int i = 0; i < 12; i++)
+            nn += Q[i * 12 + j] * Q[i * 12 + j];
+        for (int i = 0; i < 12; i++)
+            Q[i * 12 + j] /= sqrt(nn);
+    }
+}
+
+static void random_system(double decades, double a[144])
+{
+    double U[144], V[144], s[12];
+    orthogonal(U);
+    orthogonal(V);
+    for (int k = 0; k < 12; k++)
+        s[k] = pow(10, -decades * k / 11.0);
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++) {
+            double x = 0;
+            for (int k = 0; k < 12; k++)
+                x += U[i * 12 + k] * s[k] * V[j * 12 + k];
+            a[i * 12 + j] = x;
+        }
+}
+
+/* dgesvd on a row-major 12x12 (copied), the null vector out. */
+static void dgesvd_null(const double a[144], double v[12])
+{
+    double at[144], vt[144], s[12], work[256], u[1];
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++)
+            at[j * 12 + i] = a[i * 12 + j];
+    int m = 12, one = 1, lwork = 256, info = 0;
+    dgesvd_("N", "A", &m, &m, at, &m, s, u, &one, vt, &m, work, &lwork, &info, 1, 1);
+    for (int k = 0; k < 12; k++)
+        v[k] = vt[11 + 12 * k];
+}
+
+static void builtin_null(const double a[144], double v[12])
+{
+    double w[144], sv[12], vv[144];
+    memcpy(w, a, sizeof w);
+    dltcal__svd12_builtin(w, sv, vv);
+    for (int k = 0; k < 12; k++)
+        v[k] = vv[k * 12 + 11];
+}
+
+static void solver_bench(void)
+{
+    static const double decades[] = {0, 4, 8, 12};
+    enum { SYSTEMS = 10000 };
+    static double sys[SYSTEMS][144];
+    printf("\nthe built-in 12x12 solver (one-sided Jacobi, firmware) against dgesvd,\n"
+           "%d random systems per row (singular values from 1 to 10^-k):\n", SYSTEMS);
+    printf("%6s | %12s %12s %7s | %14s\n", "k", "builtin", "dgesvd", "ratio",
+           "largest |dv|");
+    for (size_t d = 0; d < sizeof decades / sizeof decades[0]; d++) {
+        for (int i = 0; i < SYSTEMS; i++) {
+            if (decades[d] == 0)
+                for (int k = 0; k < 144; k++)
+                    sys[i][k] = gaussian(); /* plain Gaussian */
+            else
+                random_system(decades[d], sys[i]);
+        }
+        double worst = 0, vb[12], vr[12];
+        for (int i = 0; i < SYSTEMS; i++) {
+            builtin_null(sys[i], vb);
+            dgesvd_null(sys[i], vr);
+            double p = 0, m = 0;
+            for (int k = 0; k < 12; k++) {
+                p += (vb[k] - vr[k]) * (vb[k] - vr[k]);
+                m += (vb[k] + vr[k]) * (vb[k] + vr[k]);
+            }
+            worst = fmax(worst, sqrt(fmin(p, m)));
+        }
+        double t0 = now();
+        for (int i = 0; i < SYSTEMS; i++)
+            builtin_null(sys[i], vb);
+        double t1 = now();
+        for (int i = 0; i < SYSTEMS; i++)
+            dgesvd_null(sys[i], vr);
+        double t2 = now();
+        double tb = (t1 - t0) / SYSTEMS, tr = (t2 - t1) / SYSTEMS;
+        if (decades[d] == 0)
+            printf("%6s | %9.2f us %9.2f us %7.2f | %14.2e\n", "gauss", tb * 1e6,
+                   tr * 1e6, tb / tr, worst);
+        else
+            printf("%6.0f | %9.2f us %9.2f us %7.2f | %14.2e\n", decades[d], tb * 1e6,
+                   tr * 1e6, tb / tr, worst);
+    }
+}
+
 static void human(double bytes, char *out, size_t len)
 {
     if (bytes < 0)
@@ -368,6 +483,8 @@ int main(void)
         free(w);
         free(q);
     }
+
+    solver_bench();
 
     printf("\ntargets:\n");
     printf("  dltcal_estimate vs full dgesvd at n = 1000: %.1fx faster (target >= 10x): %s\n",

@@ -111,7 +111,7 @@ int main(void)
     }
     printf("\nrotation off by %.4f deg, camera centre off by %.2f mm\n", angle,
            1000 * sqrt(dc));
-    printf("RMS %.3f px (the DLT alone: %.3f px), largest %.3f px, %d iterations\n",
-           rep.rms_px, rep.rms_dlt_px, rep.max_px, rep.iterations);
+    printf("RMS %.3f px (the DLT alone: %.3f px), largest %.3f px\n", rep.rms_px,
+           rep.rms_dlt_px, rep.max_px);
     return 0;
 }

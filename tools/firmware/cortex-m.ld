@@ -1,0 +1,21 @@
+/* cortex-m.ld: a generic Cortex-M memory map (1 MiB flash, 256 KiB RAM),
+ * enough to link and place the firmware program. */
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1M
+    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
+}
+ENTRY(Reset_Handler)
+SECTIONS
+{
+    .text : {
+        KEEP(*(.vectors))
+        *(.text*) *(.rodata*)
+        . = ALIGN(4);
+    } > FLASH
+    .ARM.exidx : { *(.ARM.exidx*) } > FLASH
+    __data_load = LOADADDR(.data);
+    .data : { __data_start = .; *(.data*) . = ALIGN(4); __data_end = .; } > RAM AT > FLASH
+    .bss (NOLOAD) : { __bss_start = .; *(.bss*) *(COMMON) . = ALIGN(4); __bss_end = .; } > RAM
+    __stack_top = ORIGIN(RAM) + LENGTH(RAM);
+}

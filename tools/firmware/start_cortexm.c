@@ -1,0 +1,40 @@
+/* start_cortexm.c: the smallest Cortex-M start-up that runs app.c's main:
+ * a vector table with the initial stack and the reset handler, which copies
+ * .data, zeroes .bss, calls main and stops. */
+#include <stdint.h>
+
+extern uint32_t __data_load, __data_start, __data_end, __bss_start, __bss_end,
+    __stack_top;
+int main(void);
+
+void Reset_Handler(void);
+static void Default_Handler(void)
+{
+    for (;;)
+        ;
+}
+
+__attribute__((section(".vectors"), used)) void (*const vectors[16])(void) = {
+    (void (*)(void))(uintptr_t)&__stack_top, Reset_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, 0, 0,
+    0, 0, Default_Handler, Default_Handler, 0, Default_Handler,
+    Default_Handler};
+
+volatile int fw_exit_status;
+
+void Reset_Handler(void)
+{
+    uint32_t *src = &__data_load, *dst = &__data_start;
+    while (dst < &__data_end)
+        *dst++ = *src++;
+    for (dst = &__bss_start; dst < &__bss_end; dst++)
+        *dst = 0;
+#if defined(__ARM_FP)
+    /* Enable the FPU (CP10, CP11) before any floating-point instruction. */
+    *(volatile uint32_t *)0xE000ED88u |= 0xFu << 20;
+    __asm__ volatile("dsb\n\tisb");
+#endif
+    fw_exit_status = main();
+    for (;;)
+        ;
+}
