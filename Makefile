@@ -3,7 +3,8 @@
 #   make            the core library, static and shared, and dltcal.pc
 #   make check      the test suite (installs missing Debian packages first)
 #   make check SANITIZE=1   the same under ASan + UBSan, in build/asan
-#   make bench      the benchmark
+#   make bench      the benchmark (and the firmware sizes)
+#   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
 #   make install    PREFIX (default /usr/local) and DESTDIR honoured
 #   make clean
 
@@ -125,9 +126,12 @@ lint-man:
 # ---------------------------------------------------------------------------
 # Benchmark
 
-bench: deps
+bench:
+	@tools/deps.sh firmware
 	@$(MAKE) --no-print-directory $(BUILD)/bench
 	$(BUILD)/bench
+	@echo
+	@$(MAKE) --no-print-directory firmware
 
 $(BUILD)/bench: tools/bench.c $(LIB_A)
 	@mkdir -p $(@D)
@@ -203,12 +207,25 @@ build/firmware/$(1)/libdltcal.a: $(FW_SRC:src/%.c=build/firmware/$(1)/obj/%.o)
 build/firmware/$(1)/dltcal-app.elf: build/firmware/$(1)/libdltcal.a \
         tools/firmware/app.c tools/firmware/points.h $(FW_START_$(1)) $(FW_LD_$(1))
 	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) -nostartfiles -T $(FW_LD_$(1)) \
-	    -Wl,--gc-sections -Wl,-Map=build/firmware/$(1)/dltcal-app.map \
+	    -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Wl,-Map=build/firmware/$(1)/dltcal-app.map \
+	    tools/firmware/app.c $(FW_START_$(1)) build/firmware/$(1)/libdltcal.a \
+	    -o $$@ $(FW_LIBS_$(1))
+
+# The same program, reporting its result through semihosting, for QEMU.
+build/firmware/$(1)/dltcal-app-qemu.elf: build/firmware/$(1)/dltcal-app.elf
+	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) -DFW_SEMIHOSTING -nostartfiles \
+	    -T $(FW_LD_$(1)) -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
 	    tools/firmware/app.c $(FW_START_$(1)) build/firmware/$(1)/libdltcal.a \
 	    -o $$@ $(FW_LIBS_$(1))
 endef
 $(foreach t,$(FW_TARGETS),$(eval $(call FW_RULES,$(t))))
 
-.PHONY: firmware
-firmware: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf)
+.PHONY: firmware firmware-build
+firmware:
+	@tools/deps.sh firmware
+	@$(MAKE) --no-print-directory firmware-build
+
+firmware-build: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf \
+                     build/firmware/$(t)/dltcal-app-qemu.elf)
 	@/usr/bin/python3 tools/firmware_budget.py build/firmware $(FW_TARGETS)
+	@tools/firmware_run.sh build/firmware $(FW_TARGETS)

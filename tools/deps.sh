@@ -2,14 +2,21 @@
 # deps.sh: the one step that installs the Debian packages dltcal's build,
 # tests, demo and benchmark need. As root it installs what is missing with
 # apt-get; as another user it prints the exact command and fails.
-#   tools/deps.sh           check, install if root
-#   tools/deps.sh --list    print the package list
+#   tools/deps.sh [firmware]          check, install if root
+#   tools/deps.sh --list [firmware]   print the package list
+# "firmware" adds the cross compilers and the emulators that make firmware
+# (and make bench) need.
 set -eu
 
 PACKAGES="make gcc pkg-config liblapack-dev check libmrcal-dev mrcal \
 python3-mrcal python3-numpy mandoc clang libclang-rt-14-dev"
+FIRMWARE="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf \
+qemu-system-arm qemu-system-misc"
 
-if [ "${1:-}" = "--list" ]; then
+list=false
+[ "${1:-}" = "--list" ] && { list=true; shift; }
+[ "${1:-}" = "firmware" ] && PACKAGES="$PACKAGES $FIRMWARE"
+if $list; then
     echo $PACKAGES
     exit 0
 fi

@@ -1,8 +1,9 @@
-/* cortex-m.ld: a generic Cortex-M memory map (1 MiB flash, 256 KiB RAM),
- * enough to link and place the firmware program. */
+/* cortex-m.ld: a generic Cortex-M memory map (1 MiB of code at 0, where
+ * the core fetches its vector table after reset, and 256 KiB of RAM at
+ * 0x20000000), which QEMU's MPS2 boards also have. */
 MEMORY
 {
-    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1M
+    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 1M
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
 }
 ENTRY(Reset_Handler)

@@ -22,6 +22,22 @@ __attribute__((section(".vectors"), used)) void (*const vectors[16])(void) = {
 
 volatile int fw_exit_status;
 
+/* Semihosting SYS_EXIT: under a debugger or QEMU (-semihosting) the status
+ * becomes the exit status; on a board without a debugger attached the
+ * breakpoint would fault, so it is compiled in only with FW_SEMIHOSTING. */
+static void fw_exit(int status)
+{
+#if defined(FW_SEMIHOSTING)
+    register uint32_t op __asm__("r0") = 0x18; /* SYS_EXIT */
+    register uint32_t reason __asm__("r1") =
+        status == 0 ? 0x20026u  /* ADP_Stopped_ApplicationExit */
+                    : 0x20023u; /* ADP_Stopped_RunTimeErrorUnknown */
+    __asm__ volatile("bkpt 0xab" : : "r"(op), "r"(reason) : "memory");
+#else
+    (void)status;
+#endif
+}
+
 void Reset_Handler(void)
 {
     uint32_t *src = &__data_load, *dst = &__data_start;
@@ -35,6 +51,7 @@ void Reset_Handler(void)
     __asm__ volatile("dsb\n\tisb");
 #endif
     fw_exit_status = main();
+    fw_exit(fw_exit_status);
     for (;;)
         ;
 }

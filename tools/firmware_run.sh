@@ -1,0 +1,45 @@
+#!/bin/sh
+# firmware_run.sh DIR TARGET...: run each target's firmware program in QEMU
+# (Cortex-M7 on MPS2 AN500, Cortex-M4 on MPS2 AN386, RISC-V on virt), one
+# instruction per translation block with execution traced, so that the
+# trace's length is the number of instructions executed. The program exits
+# through semihosting with 0 only when the camera it computed is the one its
+# points were made with; anything else fails.
+set -eu
+dir=$1
+shift
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failed=0
+echo "firmware programs under QEMU (estimate, decompose and calibrate on 27 points):"
+for t in "$@"; do
+    case $t in
+        cortex-m7) qemu="qemu-system-arm -M mps2-an500" ;;
+        cortex-m4) qemu="qemu-system-arm -M mps2-an386" ;;
+        riscv64) qemu="qemu-system-riscv64 -M virt -bios none" ;;
+        *) echo "  $t: no emulator known"; continue ;;
+    esac
+    if ! command -v "${qemu%% *}" >/dev/null 2>&1; then
+        echo "  $t: SKIPPED (${qemu%% *} not installed)"
+        continue
+    fi
+    rm -f "$tmp/trace"
+    mkfifo "$tmp/trace"
+    wc -l < "$tmp/trace" > "$tmp/count" &
+    counter=$!
+    status=0
+    # shellcheck disable=SC2086
+    timeout 600 $qemu -nographic -semihosting -singlestep -d exec,nochain \
+        -D "$tmp/trace" -kernel "$dir/$t/dltcal-app-qemu.elf" \
+        > "$tmp/out" 2>&1 || status=$?
+    wait "$counter" || true
+    count=$(cat "$tmp/count")
+    if [ "$status" -eq 0 ]; then
+        printf "  %-10s right camera, %10d instructions\n" "$t" "$count"
+    else
+        printf "  %-10s FAILED (exit %d): wrong camera, a fault or a hang\n" "$t" "$status"
+        cat "$tmp/out"
+        failed=1
+    fi
+done
+exit $failed
