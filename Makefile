@@ -52,9 +52,24 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_A  = $(BUILD)/libdltcal.a
 LIB_SO = $(BUILD)/libdltcal.so.$(VERSION)
 
+# The workflow library: files, models, AprilTags. Its own library and
+# header, on top of the core.
+WF_SRC = src/wf_util.c src/wf_vnlog.c src/wf_model.c src/wf_projection.c \
+         src/wf_points.c src/wf_imagesize.c src/wf_layout.c src/wf_detections.c \
+         src/wf_detect.c
+WF_OBJ = $(WF_SRC:src/%.c=$(BUILD)/obj/%.o)
+WF_LIBS = -lmrcal -lapriltag -lapriltag-utils -lm
+WF_A  = $(BUILD)/libdltcal_workflow.a
+WF_SO = $(BUILD)/libdltcal_workflow.so.$(VERSION)
+
+# The command line.
+CLI_SRC = tools/dltcal.c tools/cli.c tools/cmd_decompose.c tools/cmd_project.c \
+          tools/cmd_calibrate.c tools/cmd_points.c tools/cmd_detect.c
+DLTCAL = $(BUILD)/dltcal
+
 .PHONY: all deps check check-run bench install clean lint-man
 
-all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc
+all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL)
 
 deps:
 	@tools/deps.sh
@@ -79,6 +94,26 @@ PC_SED = sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCDIR@|$(INCD
              -e 's|@VERSION@|$(VERSION)|; s|@LIBS_PRIVATE@|$(CORE_LIBS) -lm|'
 
 .PHONY: FORCE
+# mrcal-image.h needs C11 (anonymous unions), so this one file is not C99.
+$(BUILD)/obj/wf_detect.o: src/wf_detect.c $(wildcard include/*.h src/*.h) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(subst -std=c99,-std=gnu11,$(subst -pedantic,,$(LIB_CFLAGS))) -c $< -o $@
+
+$(WF_A): $(WF_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(WF_SO): $(WF_OBJ) $(LIB_SO) src/libdltcal.map
+	$(CC) -shared -Wl,-soname,libdltcal_workflow.so.$(MAJOR) \
+	    -Wl,--version-script,src/libdltcal.map $(SAN_FLAGS) $(LDFLAGS) \
+	    -o $@ $(WF_OBJ) -L$(BUILD) -ldltcal $(WF_LIBS)
+	ln -sf libdltcal_workflow.so.$(VERSION) $(BUILD)/libdltcal_workflow.so.$(MAJOR)
+	ln -sf libdltcal_workflow.so.$(MAJOR) $(BUILD)/libdltcal_workflow.so
+
+$(DLTCAL): $(CLI_SRC) tools/cli.h tools/session.h $(WF_A) $(LIB_A)
+	$(CC) -std=c99 -Wall -Wextra -pedantic -Wvla -Iinclude $(SAN_FLAGS) $(CFLAGS) \
+	    $(CLI_SRC) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
+
 $(BUILD)/dltcal.pc: dltcal.pc.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp

@@ -97,7 +97,9 @@ extern "C" {
 
 /* ---------------------------------------------------------------------------
  * Status codes. DLTCAL_STATUS_LIST is the single list from which both the
- * enum and dltcal_strerror()'s messages are generated.
+ * enum and dltcal_strerror()'s messages are generated. The core returns
+ * DLTCAL_OK to DLTCAL_ELAPACK; the workflow library (dltcal_workflow.h)
+ * adds the file and parsing codes from DLTCAL_EIO on.
  */
 #define DLTCAL_STATUS_LIST(X)                                                   \
     X(DLTCAL_OK, 0, "success")                                                  \
@@ -120,7 +122,12 @@ extern "C" {
       "the solution that reproduces P puts points behind the camera: the "      \
       "world frame is left-handed or the image is mirrored")                    \
     X(DLTCAL_ELAPACK, -8,                                                       \
-      "LAPACK reported a failure (an illegal argument or no convergence)")
+      "LAPACK reported a failure (an illegal argument or no convergence)")     \
+    X(DLTCAL_EIO, -9, "a file could not be read or written")                    \
+    X(DLTCAL_EPARSE, -10, "malformed input (the message says where)")           \
+    X(DLTCAL_ENOMEM, -11, "out of memory")                                      \
+    X(DLTCAL_EUNSUPPORTED, -12,                                                 \
+      "not supported (a lens model, image format or option this build lacks)")
 
 #define DLTCAL_ENUM_ENTRY_(name, value, message) name = value,
 enum dltcal_status { DLTCAL_STATUS_LIST(DLTCAL_ENUM_ENTRY_) };

@@ -373,10 +373,9 @@ END_TEST
 
 START_TEST(test_strerror)
 {
-    static const int codes[] = {DLTCAL_OK, DLTCAL_EINVAL, DLTCAL_ETOOFEW,
-                                DLTCAL_ENONFINITE, DLTCAL_ECOPLANAR,
-                                DLTCAL_EDEGENERATE, DLTCAL_ESINGULAR,
-                                DLTCAL_EMIRRORED, DLTCAL_ELAPACK};
+#define CODE_(name, value, message) name,
+    static const int codes[] = {DLTCAL_STATUS_LIST(CODE_)};
+#undef CODE_
     const char *unknown = dltcal_strerror(12345);
     ck_assert_ptr_nonnull(unknown);
     ck_assert_ptr_nonnull(dltcal_strerror(-999));

@@ -1,0 +1,334 @@
+/*
+ * dltcal_workflow.h: the workflow library (libdltcal_workflow): files in and
+ * out of an mrcal-style calibration workflow.
+ *
+ * It reads vnlog text (target layouts, AprilTag detections as the
+ * `apriltag --vnlog` command prints them, 3D-2D correspondences, a 3x4 P),
+ * reads and writes mrcal .cameramodel files, and detects AprilTags in images
+ * with libapriltag. It is built on the core (dltcal.h) and uses the heap and
+ * stdio; it never prints: every function that can fail returns a status
+ * (DLTCAL_OK or a negative DLTCAL_E* code from dltcal.h) and fills the
+ * caller's dltcal_error with a message that names the file and line.
+ *
+ * Pixels everywhere in this API are in mrcal's convention: (0,0) is the
+ * centre of the top-left pixel. Detections from AprilTag are converted once,
+ * when they are read or detected (see dltcal_detections_read()).
+ *
+ * Objects this library allocates are freed by the matching _free function;
+ * each is owned by the caller from the call that returns it.
+ */
+#ifndef DLTCAL_WORKFLOW_H
+#define DLTCAL_WORKFLOW_H
+
+#include <stddef.h>
+#include "dltcal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------
+ * Errors
+ */
+
+/* What went wrong and where. The caller owns it; a zeroed one is ready. */
+typedef struct {
+    char message[512]; /* "file:line: what is wrong" */
+    long line;         /* 0 if not about a line */
+} dltcal_error;
+
+/* ---------------------------------------------------------------------------
+ * vnlog: whitespace-separated ASCII; the first line that starts with a
+ * single '#' is the legend; '##' lines are comments; '-' is an empty field.
+ */
+
+typedef struct dltcal_vnlog dltcal_vnlog;
+
+/* Open path ("-" is standard input) and read its legend.
+ * out (out): the reader, owned by the caller (dltcal_vnlog_close).
+ * Returns DLTCAL_OK, DLTCAL_EIO (cannot open), DLTCAL_EPARSE (no legend, or a
+ * data row before it), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_vnlog_open(dltcal_vnlog **out, const char *path,
+                                 dltcal_error *err);
+
+/* The same, reading from a string of len bytes (not copied: it must outlive
+ * the reader); name is used in messages. */
+DLTCAL_API int dltcal_vnlog_open_string(dltcal_vnlog **out, const char *text,
+                                        size_t len, const char *name,
+                                        dltcal_error *err);
+
+/* Close the reader (NULL is accepted). */
+DLTCAL_API void dltcal_vnlog_close(dltcal_vnlog *v);
+
+/* The index of the legend's column called name, or -1. */
+DLTCAL_API int dltcal_vnlog_column(const dltcal_vnlog *v, const char *name);
+
+/* The number of columns of the legend. */
+DLTCAL_API int dltcal_vnlog_columns(const dltcal_vnlog *v);
+
+/* Read the next data row. Returns 1 (a row), 0 (end of input) or a negative
+ * status: DLTCAL_EPARSE when the row has more or fewer fields than the
+ * legend, DLTCAL_EIO on a read error, DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_vnlog_next(dltcal_vnlog *v, dltcal_error *err);
+
+/* Field col of the current row as text; NULL for '-' (empty). Valid until
+ * the next dltcal_vnlog_next(). */
+DLTCAL_API const char *dltcal_vnlog_field(const dltcal_vnlog *v, int col);
+
+/* Field col as a finite number. Returns DLTCAL_OK, or DLTCAL_EPARSE naming
+ * file, line and column (empty, not a number, trailing characters,
+ * non-finite). */
+DLTCAL_API int dltcal_vnlog_number(const dltcal_vnlog *v, int col, double *x,
+                                   dltcal_error *err);
+
+/* The line number of the current row, and the input's name. */
+DLTCAL_API long dltcal_vnlog_line(const dltcal_vnlog *v);
+DLTCAL_API const char *dltcal_vnlog_name(const dltcal_vnlog *v);
+
+/* ---------------------------------------------------------------------------
+ * Camera models: mrcal's .cameramodel files (a Python dict literal).
+ */
+
+/* A camera model as mrcal stores it. */
+typedef struct {
+    char lensmodel[160];   /* e.g. "LENSMODEL_PINHOLE" */
+    int nintrinsics;
+    double *intrinsics;    /* [nintrinsics]: fx fy cx cy, then distortion */
+    double extrinsics[6];  /* rt_cam_ref: Rodrigues r, then t */
+    unsigned imagersize[2];/* width, height */
+} dltcal_model;
+
+/* Read a .cameramodel file ("-": standard input). Strict: comments and
+ * unknown keys are skipped (valid_intrinsics_region, icam_intrinsics,
+ * optimization_inputs, ...), but a duplicate key, a missing lensmodel /
+ * intrinsics / extrinsics / imagersize, a number of intrinsics that does
+ * not match the lens model (mrcal's counts), a non-finite number, or
+ * anything after the closing brace is an error naming file and line.
+ * m (out): filled on success; free its intrinsics with dltcal_model_free.
+ * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE, DLTCAL_EUNSUPPORTED (a lens
+ * model mrcal does not know), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_model_read(dltcal_model *m, const char *path,
+                                 dltcal_error *err);
+
+/* The same, from a string of len bytes. */
+DLTCAL_API int dltcal_model_read_string(dltcal_model *m, const char *text,
+                                        size_t len, const char *name,
+                                        dltcal_error *err);
+
+/* Free the intrinsics of m (m itself is the caller's). */
+DLTCAL_API void dltcal_model_free(dltcal_model *m);
+
+/* Write m to path, every number with 17 significant digits, so that mrcal's
+ * readers get back exactly these doubles. The file is written whole or not
+ * at all: to a temporary name in the same directory, then renamed. comment
+ * (may be NULL) is written as '#' lines at the top. path "-" writes to
+ * standard output. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EINVAL (a
+ * non-finite number, or nintrinsics < 4). */
+DLTCAL_API int dltcal_model_write(const dltcal_model *m, const char *path,
+                                  const char *comment, dltcal_error *err);
+
+/* A LENSMODEL_PINHOLE model of cam (fx fy cx cy; R as a Rodrigues vector).
+ * The skew of cam has no place in mrcal's models and is dropped; *skew_lost
+ * (may be NULL) receives it. m->intrinsics is allocated (dltcal_model_free).
+ * Returns DLTCAL_OK or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_model_from_camera(dltcal_model *m,
+                                        const dltcal_camera *cam,
+                                        unsigned width, unsigned height,
+                                        double *skew_lost);
+
+/* The pinhole camera of m (skew 0). Returns DLTCAL_OK, or
+ * DLTCAL_EUNSUPPORTED if m is not LENSMODEL_PINHOLE. */
+DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
+                                      dltcal_camera *cam);
+
+/* Rotation matrix <-> Rodrigues vector (radians; |r| = the angle). */
+DLTCAL_API void dltcal_rodrigues_to_matrix(const double r[3],
+                                           double R[3][3]);
+DLTCAL_API void dltcal_matrix_to_rodrigues(const double R[3][3],
+                                           double r[3]);
+
+/* ---------------------------------------------------------------------------
+ * A 3x4 projection matrix as text: 12 numbers, row-major, separated by
+ * white space (any line breaks; '#' starts a comment to the end of line).
+ * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE (not 12 numbers, a
+ * non-number, a non-finite number: the message says which and where).
+ */
+DLTCAL_API int dltcal_projection_read(dltcal_projection *P, const char *path,
+                                      dltcal_error *err);
+DLTCAL_API int dltcal_projection_read_string(dltcal_projection *P,
+                                             const char *text, size_t len,
+                                             const char *name,
+                                             dltcal_error *err);
+
+/* ---------------------------------------------------------------------------
+ * Correspondences, grouped by image.
+ */
+
+/* Where a correspondence came from, for messages and reports. */
+typedef struct {
+    long line;    /* line of the input row (points file or detections) */
+    int tag_id;   /* AprilTag id, or -1 */
+    int corner;   /* AprilTag corner 0..3, or -1 */
+} dltcal_origin;
+
+/* The correspondences of one image. */
+typedef struct {
+    char *name;             /* the image ("" for a file without an image
+                             * column) */
+    size_t n;
+    dltcal_point3 *world;   /* [n] */
+    dltcal_point2 *image;   /* [n], mrcal's pixel convention */
+    dltcal_origin *origin;  /* [n] */
+} dltcal_view;
+
+/* A set of views, in the order their images first appear. */
+typedef struct {
+    size_t nviews;
+    dltcal_view *views;
+} dltcal_views;
+
+DLTCAL_API void dltcal_views_free(dltcal_views *v);
+
+/* Read correspondences: vnlog with the columns X Y Z u v, and optionally
+ * image (one view per distinct image; without it, one view). Pixels are in
+ * mrcal's convention. Every number must be finite.
+ * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad
+ * number: file:line), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_points_read(dltcal_views *out, const char *path,
+                                  dltcal_error *err);
+
+/* ---------------------------------------------------------------------------
+ * Target layouts: where each tag corner is on the target.
+ * vnlog '# tag_id corner X Y Z'; corner is AprilTag's p[] index (0
+ * bottom-left, 1 bottom-right, 2 top-right, 3 top-left of the tag as
+ * printed); any length unit.
+ */
+
+typedef struct {
+    int tag_id, corner;
+    dltcal_point3 X;
+    long line;
+} dltcal_layout_point;
+
+typedef struct {
+    size_t n;
+    dltcal_layout_point *points; /* sorted by tag_id, then corner */
+} dltcal_layout;
+
+/* Read a layout. A (tag_id, corner) given twice, a corner outside 0..3, a
+ * negative or fractional id, or a bad number is an error naming file and
+ * line. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE, DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_layout_read(dltcal_layout *out, const char *path,
+                                  dltcal_error *err);
+DLTCAL_API void dltcal_layout_free(dltcal_layout *l);
+
+/* The layout point of (tag_id, corner), or NULL. */
+DLTCAL_API const dltcal_layout_point *
+dltcal_layout_find(const dltcal_layout *l, int tag_id, int corner);
+
+/* ---------------------------------------------------------------------------
+ * AprilTag detections.
+ */
+
+/* One detected tag. Pixels in mrcal's convention. */
+typedef struct {
+    int id, hamming;
+    double margin;
+    dltcal_point2 centre;
+    dltcal_point2 p[4];  /* AprilTag's p[0..3]: the tag's own bottom-left,
+                          * bottom-right, top-right, top-left outer corners */
+    long line;           /* in the detections file (0 if detected here) */
+} dltcal_tag;
+
+/* The tags of one image. */
+typedef struct {
+    char *path;
+    size_t ntags;
+    dltcal_tag *tags;
+} dltcal_tag_image;
+
+typedef struct {
+    size_t nimages;
+    dltcal_tag_image *images;
+} dltcal_detections;
+
+/* AprilTag's coordinates are mrcal's plus this, in both axes (measured on
+ * rendered images with known truth; see DESIGN.md). */
+#define DLTCAL_APRILTAG_OFFSET 0.5
+
+/* Read what `apriltag --vnlog` (or `dltcal detect`) prints: the legend
+ * '# path Ndetections hamming margin id xc yc xlb ylb xrb yrb xrt yrt xlt
+ * ylt', one summary row per image ('path N - - ...'), one row per tag.
+ * Unless mrcal_pixels is set, the coordinates are in AprilTag's convention
+ * and are moved to mrcal's here, once (minus DLTCAL_APRILTAG_OFFSET).
+ * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad
+ * number, a row that is neither a summary nor a tag: file:line),
+ * DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_detections_read(dltcal_detections *out,
+                                      const char *path, int mrcal_pixels,
+                                      dltcal_error *err);
+DLTCAL_API void dltcal_detections_free(dltcal_detections *d);
+
+/* Detector settings; a zeroed struct means the `apriltag` command's
+ * defaults (tag36h11, no decimation, 1 thread, edges refined, no blur, at
+ * most 1 corrected bit) and images read by mrcal's loader. */
+typedef struct {
+    const char *family;   /* NULL: "tag36h11" */
+    double decimate;      /* 0: 1 (none) */
+    int threads;          /* 0: 1 */
+    int no_refine_edges;  /* nonzero: AprilTag's refine_edges off */
+    double blur;          /* quad_sigma; 0: none, negative sharpens */
+    int max_hamming;      /* 0: 1 */
+    int apriltag_jpeg;    /* nonzero: decode JPEG with AprilTag's own
+                           * baseline decoder (pjpeg) instead of mrcal's */
+} dltcal_detect_options;
+
+/* A libapriltag detector, made once for many images. */
+typedef struct dltcal_detector dltcal_detector;
+
+/* Make a detector. opt may be NULL (defaults). out (out): owned by the
+ * caller (dltcal_detector_free). Returns DLTCAL_OK, DLTCAL_EUNSUPPORTED (an
+ * unknown family; the message lists the known ones), DLTCAL_EINVAL (a
+ * decimation below 1, threads below 0), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_detector_create(dltcal_detector **out,
+                                      const dltcal_detect_options *opt,
+                                      dltcal_error *err);
+DLTCAL_API void dltcal_detector_free(dltcal_detector *d);
+
+/* Detect the tags in the image at path (PNG, JPEG or PGM, any bit depth or
+ * colour: converted to 8-bit grey). out (out): the path and the tags, in
+ * mrcal's pixel convention, owned by the caller (dltcal_tag_image_free).
+ * Returns DLTCAL_OK, DLTCAL_EIO (cannot read or decode the image),
+ * DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_detector_detect(dltcal_detector *d, const char *path,
+                                      dltcal_tag_image *out,
+                                      dltcal_error *err);
+DLTCAL_API void dltcal_tag_image_free(dltcal_tag_image *t);
+
+/* Join detections and a layout into one view per image: every corner of
+ * every tag the layout knows becomes a correspondence, its origin naming
+ * the tag, corner and line. Tags the layout lacks, and tags seen twice in
+ * one image (both are dropped: which is which cannot be known), are not
+ * errors: they are described in *notes (malloc'ed, one line each; NULL if
+ * none), which the caller frees. Returns DLTCAL_OK or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_views_from_detections(dltcal_views *out,
+                                            const dltcal_detections *d,
+                                            const dltcal_layout *l,
+                                            char **notes);
+
+/* ---------------------------------------------------------------------------
+ * Images
+ */
+
+/* The width and height of a PNG, JPEG or PGM/PPM file, from its header
+ * (nothing is decoded). Returns DLTCAL_OK, DLTCAL_EIO (cannot open),
+ * DLTCAL_EUNSUPPORTED (not one of those formats), DLTCAL_EPARSE (a broken
+ * header). */
+DLTCAL_API int dltcal_image_size(const char *path, unsigned *width,
+                                 unsigned *height, dltcal_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DLTCAL_WORKFLOW_H */

@@ -1,0 +1,68 @@
+/* wf_internal.h: what the workflow library's files share: error messages
+ * that name the place, a growable array, reading a whole file.
+ * Internal header; never installed. */
+#ifndef DLTCAL_WF_INTERNAL_H
+#define DLTCAL_WF_INTERNAL_H
+
+#include <stddef.h>
+#include "dltcal_workflow.h"
+
+#if defined(__GNUC__)
+#define DLTCAL__PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define DLTCAL__PRINTF(f, a)
+/* Building a dltcal_views: begin() returns the bookkeeping of its
+ * capacities (NULL when out of memory); view() finds the view of image,
+ * making it when new, and leaves its index in *last (which also speeds up
+ * grouped input); add() appends a correspondence to the view of image;
+ * end() frees the bookkeeping. view() and add() return DLTCAL_OK or
+ * DLTCAL_ENOMEM. */
+void *wf_views_begin(void);
+int wf_views_view(dltcal_views *v, void *capacity, const char *image,
+                  size_t *last);
+int wf_views_add(dltcal_views *v, void *capacity, const char *image,
+                 const dltcal_point3 *X, const dltcal_point2 *q,
+                 const dltcal_origin *o, size_t *last);
+void wf_views_end(void *capacity);
+
+#endif
+
+/* Set err (may be NULL) to "where:line: message" (line 0: "where: ...")
+ * and return status, so that callers can write `return wf_fail(...)`. */
+int wf_fail(dltcal_error *err, int status, const char *where, long line,
+            const char *fmt, ...) DLTCAL__PRINTF(5, 6);
+
+/* Read all of path ("-": standard input) into a NUL-terminated buffer.
+ * *text (out): malloc'ed, owned by the caller; *len its length.
+ * Returns DLTCAL_OK, DLTCAL_EIO (with the system's reason) or
+ * DLTCAL_ENOMEM. */
+int wf_slurp(const char *path, char **text, size_t *len, dltcal_error *err);
+
+/* Grow *p (of *cap elements of size elem) to hold at least need elements.
+ * Returns 0, or -1 when out of memory (then *p is unchanged). */
+int wf_reserve(void **p, size_t *cap, size_t need, size_t elem);
+
+/* A copy of s (malloc'ed), or NULL. */
+char *wf_strdup(const char *s);
+
+/* Write the size bytes of data to path whole or not at all: a temporary
+ * file in the same directory, then rename(2). "-" writes to stdout.
+ * Returns DLTCAL_OK or DLTCAL_EIO. */
+int wf_write_atomic(const char *path, const char *data, size_t size,
+                    dltcal_error *err);
+
+/* Building a dltcal_views: begin() returns the bookkeeping of its
+ * capacities (NULL when out of memory); view() finds the view of image,
+ * making it when new, and leaves its index in *last (which also speeds up
+ * grouped input); add() appends a correspondence to the view of image;
+ * end() frees the bookkeeping. view() and add() return DLTCAL_OK or
+ * DLTCAL_ENOMEM. */
+void *wf_views_begin(void);
+int wf_views_view(dltcal_views *v, void *capacity, const char *image,
+                  size_t *last);
+int wf_views_add(dltcal_views *v, void *capacity, const char *image,
+                 const dltcal_point3 *X, const dltcal_point2 *q,
+                 const dltcal_origin *o, size_t *last);
+void wf_views_end(void *capacity);
+
+#endif

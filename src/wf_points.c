@@ -1,0 +1,151 @@
+/* wf_points.c: correspondences grouped by image. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "wf_internal.h"
+
+void dltcal_views_free(dltcal_views *v)
+{
+    if (!v)
+        return;
+    for (size_t i = 0; i < v->nviews; i++) {
+        free(v->views[i].name);
+        free(v->views[i].world);
+        free(v->views[i].image);
+        free(v->views[i].origin);
+    }
+    free(v->views);
+    v->views = NULL;
+    v->nviews = 0;
+}
+
+/* Growth bookkeeping beside a view (capacities are not part of the API). */
+typedef struct {
+    size_t cap_views;
+    size_t *cap; /* per view */
+} views_cap;
+
+int wf_views_view(dltcal_views *v, void *capacity, const char *image,
+                  size_t *last)
+{
+    views_cap *vc = capacity;
+    size_t k = *last;
+    /* Rows come grouped by image as a rule: try the last view first. */
+    if (!(k < v->nviews && strcmp(v->views[k].name, image) == 0)) {
+        for (k = 0; k < v->nviews; k++)
+            if (strcmp(v->views[k].name, image) == 0)
+                break;
+        if (k == v->nviews) {
+            size_t old = vc->cap_views;
+            if (wf_reserve((void **)&v->views, &vc->cap_views, k + 1, sizeof *v->views) != 0)
+                return DLTCAL_ENOMEM;
+            if (vc->cap_views != old) {
+                size_t *c = realloc(vc->cap, vc->cap_views * sizeof *c);
+                if (!c)
+                    return DLTCAL_ENOMEM;
+                vc->cap = c;
+            }
+            memset(&v->views[k], 0, sizeof v->views[k]);
+            vc->cap[k] = 0;
+            v->views[k].name = wf_strdup(image);
+            if (!v->views[k].name)
+                return DLTCAL_ENOMEM;
+            v->nviews++;
+        }
+    }
+    *last = k;
+    return DLTCAL_OK;
+}
+
+int wf_views_add(dltcal_views *v, void *capacity, const char *image,
+                 const dltcal_point3 *X, const dltcal_point2 *q,
+                 const dltcal_origin *o, size_t *last)
+{
+    views_cap *vc = capacity;
+    int st = wf_views_view(v, capacity, image, last);
+    if (st != DLTCAL_OK)
+        return st;
+    size_t k = *last;
+    dltcal_view *w = &v->views[k];
+    if (w->n == vc->cap[k]) { /* the three arrays grow together */
+        size_t nc = vc->cap[k] ? 2 * vc->cap[k] : 64;
+        void *a = realloc(w->world, nc * sizeof *w->world);
+        if (a)
+            w->world = a;
+        void *b = a ? realloc(w->image, nc * sizeof *w->image) : NULL;
+        if (b)
+            w->image = b;
+        void *c = b ? realloc(w->origin, nc * sizeof *w->origin) : NULL;
+        if (!c)
+            return DLTCAL_ENOMEM;
+        w->origin = c;
+        vc->cap[k] = nc;
+    }
+    w->world[w->n] = *X;
+    w->image[w->n] = *q;
+    w->origin[w->n] = *o;
+    w->n++;
+    return DLTCAL_OK;
+}
+
+void *wf_views_begin(void) { return calloc(1, sizeof(views_cap)); }
+
+void wf_views_end(void *capacity)
+{
+    views_cap *vc = capacity;
+    if (vc)
+        free(vc->cap);
+    free(vc);
+}
+
+int dltcal_points_read(dltcal_views *out, const char *path, dltcal_error *err)
+{
+    memset(out, 0, sizeof *out);
+    dltcal_vnlog *v;
+    int st = dltcal_vnlog_open(&v, path, err);
+    if (st != DLTCAL_OK)
+        return st;
+    static const char *const need[5] = {"X", "Y", "Z", "u", "v"};
+    int col[5];
+    for (int k = 0; k < 5; k++)
+        if ((col[k] = dltcal_vnlog_column(v, need[k])) < 0) {
+            st = wf_fail(err, DLTCAL_EPARSE, dltcal_vnlog_name(v), 0,
+                         "no column '%s' (correspondences: # image X Y Z u v)", need[k]);
+            dltcal_vnlog_close(v);
+            return st;
+        }
+    int cimage = dltcal_vnlog_column(v, "image");
+    void *cap = wf_views_begin();
+    size_t last = 0;
+    if (!cap)
+        st = DLTCAL_ENOMEM;
+    while (st == DLTCAL_OK && (st = dltcal_vnlog_next(v, err)) == 1) {
+        double x[5];
+        st = DLTCAL_OK;
+        for (int k = 0; k < 5 && st == DLTCAL_OK; k++)
+            st = dltcal_vnlog_number(v, col[k], &x[k], err);
+        if (st != DLTCAL_OK)
+            break;
+        const char *name = cimage >= 0 ? dltcal_vnlog_field(v, cimage) : "";
+        if (!name) {
+            st = wf_fail(err, DLTCAL_EPARSE, dltcal_vnlog_name(v), dltcal_vnlog_line(v),
+                         "the image column is empty");
+            break;
+        }
+        dltcal_point3 X = {x[0], x[1], x[2]};
+        dltcal_point2 q = {x[3], x[4]};
+        dltcal_origin o = {dltcal_vnlog_line(v), -1, -1};
+        st = wf_views_add(out, cap, name, &X, &q, &o, &last);
+        if (st == DLTCAL_ENOMEM)
+            wf_fail(err, st, dltcal_vnlog_name(v), 0, "out of memory");
+    }
+    if (st == 0)
+        st = DLTCAL_OK;
+    if (st == DLTCAL_ENOMEM && !cap)
+        wf_fail(err, st, path, 0, "out of memory");
+    wf_views_end(cap);
+    dltcal_vnlog_close(v);
+    if (st != DLTCAL_OK)
+        dltcal_views_free(out);
+    return st;
+}
