@@ -193,8 +193,19 @@ clean:
 
 .PHONY: demo
 demo: deps
-	@$(MAKE) --no-print-directory $(BUILD)/demo_core
-	@$(BUILD)/demo_core
+	@$(MAKE) --no-print-directory $(DLTCAL) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
+	@rm -rf $(BUILD)/demo
+	@$(BUILD)/dltcal-demo $(DLTCAL) $(BUILD)/demo
+
+# The renderer and the demo share the drawing and the scene.
+RENDER_SRC = tools/render_core.c tools/scene.c
+$(BUILD)/dltcal-render: tools/render.c $(RENDER_SRC) tools/render.h tools/scene.h $(WF_A) $(LIB_A)
+	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) tools/render.c $(RENDER_SRC) -o $@ \
+	    $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
+
+$(BUILD)/dltcal-demo: tools/demo.c $(RENDER_SRC) tools/render.h tools/scene.h $(WF_A) $(LIB_A)
+	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) tools/demo.c $(RENDER_SRC) -o $@ \
+	    $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
 
 $(BUILD)/demo_core: tools/demo_core.c $(LIB_A)
 	@mkdir -p $(@D)

@@ -222,6 +222,11 @@ DLTCAL_API int dltcal_layout_read(dltcal_layout *out, const char *path,
                                   dltcal_error *err);
 DLTCAL_API void dltcal_layout_free(dltcal_layout *l);
 
+/* Write a layout as vnlog, whole or not at all. Returns DLTCAL_OK,
+ * DLTCAL_EIO or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_layout_write(const dltcal_layout *l, const char *path,
+                                   const char *comment, dltcal_error *err);
+
 /* The layout point of (tag_id, corner), or NULL. */
 DLTCAL_API const dltcal_layout_point *
 dltcal_layout_find(const dltcal_layout *l, int tag_id, int corner);
@@ -315,6 +320,16 @@ DLTCAL_API int dltcal_views_from_detections(dltcal_views *out,
                                             const dltcal_detections *d,
                                             const dltcal_layout *l,
                                             char **notes);
+
+/* ---------------------------------------------------------------------------
+ * Files
+ */
+
+/* Write size bytes to path whole or not at all: to a temporary file in the
+ * same directory, then renamed over path. "-" writes to standard output.
+ * Returns DLTCAL_OK or DLTCAL_EIO (the message says why). */
+DLTCAL_API int dltcal_file_write(const char *path, const void *data,
+                                 size_t size, dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * Images

@@ -72,6 +72,7 @@ int dltcal_detections_read(dltcal_detections *out, const char *path,
     size_t cap_images = 0;
     size_t *cap_tags = NULL, cap_caps = 0;
     while ((st = dltcal_vnlog_next(v, err)) == 1) {
+        st = DLTCAL_OK;
         const char *file = dltcal_vnlog_field(v, col[0]);
         long line = dltcal_vnlog_line(v);
         if (!file) {

@@ -45,11 +45,6 @@ int wf_reserve(void **p, size_t *cap, size_t need, size_t elem);
 /* A copy of s (malloc'ed), or NULL. */
 char *wf_strdup(const char *s);
 
-/* Write the size bytes of data to path whole or not at all: a temporary
- * file in the same directory, then rename(2). "-" writes to stdout.
- * Returns DLTCAL_OK or DLTCAL_EIO. */
-int wf_write_atomic(const char *path, const char *data, size_t size,
-                    dltcal_error *err);
 
 /* Building a dltcal_views: begin() returns the bookkeeping of its
  * capacities (NULL when out of memory); view() finds the view of image,

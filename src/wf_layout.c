@@ -1,5 +1,7 @@
 /* wf_layout.c: target layouts, '# tag_id corner X Y Z'. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -101,4 +103,26 @@ const dltcal_layout_point *dltcal_layout_find(const dltcal_layout *l, int tag_id
     key.tag_id = tag_id;
     key.corner = corner;
     return bsearch(&key, l->points, l->n, sizeof *l->points, by_tag);
+}
+
+int dltcal_layout_write(const dltcal_layout *l, const char *path,
+                        const char *comment, dltcal_error *err)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f)
+        return wf_fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
+    if (comment)
+        fprintf(f, "## %s\n", comment);
+    fprintf(f, "# tag_id corner X Y Z\n");
+    for (size_t i = 0; i < l->n; i++)
+        fprintf(f, "%d %d %.17g %.17g %.17g\n", l->points[i].tag_id, l->points[i].corner,
+                l->points[i].X.x, l->points[i].X.y, l->points[i].X.z);
+    int bad = ferror(f);
+    fclose(f);
+    int st = bad ? wf_fail(err, DLTCAL_ENOMEM, path, 0, "out of memory")
+                 : dltcal_file_write(path, text, len, err);
+    free(text);
+    return st;
 }

@@ -411,7 +411,7 @@ int dltcal_model_write(const dltcal_model *m, const char *path,
         free(t.s);
         return wf_fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
     }
-    int st = wf_write_atomic(path, t.s, t.n, err);
+    int st = dltcal_file_write(path, t.s, t.n, err);
     free(t.s);
     return st;
 }

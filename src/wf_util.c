@@ -89,9 +89,10 @@ char *wf_strdup(const char *s)
     return d;
 }
 
-int wf_write_atomic(const char *path, const char *data, size_t size,
-                    dltcal_error *err)
+int dltcal_file_write(const char *path, const void *bytes, size_t size,
+                      dltcal_error *err)
 {
+    const char *data = bytes;
     if (strcmp(path, "-") == 0) {
         if (fwrite(data, 1, size, stdout) != size || fflush(stdout) != 0)
             return wf_fail(err, DLTCAL_EIO, "stdout", 0, "cannot write: %s",

@@ -64,6 +64,14 @@ const char *cli_status_word(int status)
     return "failed";
 }
 
+void cli_short(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.10g", x);
+    else
+        fputc('-', f);
+}
+
 void cli_number(FILE *f, double x)
 {
     if (isfinite(x))

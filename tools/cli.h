@@ -47,7 +47,9 @@ int cli_read_target(const char *sub, const char *layout, const char *detections,
 /* A short name for status codes, for the status column of summaries. */
 const char *cli_status_word(int status);
 
-/* Print a number for a vnlog column: %.17g, or "-" if not finite. */
+/* Print a number for a vnlog column: %.17g (data that must round-trip),
+ * or "-" if not finite. cli_short: %.10g, for summaries people read. */
 void cli_number(FILE *f, double x);
+void cli_short(FILE *f, double x);
 
 #endif

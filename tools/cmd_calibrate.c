@@ -233,7 +233,7 @@ int cmd_calibrate(int argc, char **argv)
                                   rep.sigma_cy};
             for (int k = 0; k < 11; k++) {
                 putchar(' ');
-                cli_number(stdout, x[k]);
+                cli_short(stdout, x[k]);
             }
         } else {
             if (word != cli_status_word(DLTCAL_EIO) && strcmp(word, "no-imagersize"))
