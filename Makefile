@@ -125,8 +125,8 @@ $(BUILD)/dltcal.pc: dltcal.pc.in FORCE
 
 TEST_CFLAGS = $(WARN) -Iinclude -Isrc -Itests -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
               $(SAN_FLAGS) $(CFLAGS) -DDLTCAL_DATA='"$(DATA)"' \
-              -DDLTCAL_TESTDATA='"tests/data"'
-TEST_LIBS   = $(LIB_A) -lmrcal $(LAPACK_LIBS) $(shell pkg-config --libs check 2>/dev/null || echo -lcheck) -lm
+              -DDLTCAL_TESTDATA='"tests/data"' -DDLTCAL_BIN='"$(DLTCAL)"' -Itools
+TEST_LIBS   = $(WF_A) $(LIB_A) -lmrcal -lapriltag -lapriltag-utils $(LAPACK_LIBS) $(shell pkg-config --libs check 2>/dev/null || echo -lcheck) -lm
 DATA       ?= ../shared/data
 TESTS      = $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/check_*.c))
 TEST_UTIL  = $(BUILD)/tests/testutil.o
@@ -135,9 +135,15 @@ $(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h include/dltcal.h
 	@mkdir -p $(@D)
 	$(CC) $(TEST_CFLAGS) -c $< -o $@
 
-$(BUILD)/tests/check_%: tests/check_%.c $(TEST_UTIL) $(LIB_A) tests/testutil.h
+$(BUILD)/tests/check_%: tests/check_%.c $(TEST_UTIL) $(LIB_A) $(WF_A) tests/testutil.h
 	@mkdir -p $(@D)
 	$(CC) $(TEST_CFLAGS) $< $(TEST_UTIL) -o $@ $(TEST_LIBS)
+
+# The end-to-end suite draws its images with the renderer and runs dltcal.
+$(BUILD)/tests/check_endtoend: tests/check_endtoend.c $(RENDER_SRC) $(TEST_UTIL) $(WF_A) \
+        $(LIB_A) $(DLTCAL)
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) $< $(RENDER_SRC) $(TEST_UTIL) -o $@ $(TEST_LIBS)
 
 # make check runs the suites twice: with LAPACK, and with the built-in
 # solver that firmware uses (in $(BUILD)/nolapack).
@@ -146,7 +152,7 @@ check: deps
 	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
 	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack
 
-check-run: all $(TESTS) $(BUILD)/demo_core
+check-run: all $(TESTS) $(BUILD)/demo_core $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" tests/run_examples.sh $(BUILD)
 	@tests/check_exports.sh $(BUILD)

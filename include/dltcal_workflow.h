@@ -141,11 +141,12 @@ DLTCAL_API int dltcal_model_from_camera(dltcal_model *m,
 DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
                                       dltcal_camera *cam);
 
-/* Rotation matrix <-> Rodrigues vector (radians; |r| = the angle). */
+/* Rotation matrix <-> Rodrigues vector (radians; |r| = the angle). R is
+ * read only (it is not const-qualified because C99 does not convert
+ * double[3][3] to const double[3][3] without a warning). */
 DLTCAL_API void dltcal_rodrigues_to_matrix(const double r[3],
                                            double R[3][3]);
-DLTCAL_API void dltcal_matrix_to_rodrigues(const double R[3][3],
-                                           double r[3]);
+DLTCAL_API void dltcal_matrix_to_rodrigues(double R[3][3], double r[3]);
 
 /* ---------------------------------------------------------------------------
  * A 3x4 projection matrix as text: 12 numbers, row-major, separated by

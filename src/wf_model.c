@@ -441,7 +441,7 @@ void dltcal_rodrigues_to_matrix(const double r[3], double R[3][3])
     R[2][2] = 1 - b * (x * x + y * y);
 }
 
-void dltcal_matrix_to_rodrigues(const double R[3][3], double r[3])
+void dltcal_matrix_to_rodrigues(double R[3][3], double r[3])
 {
     double v[3] = {(R[2][1] - R[1][2]) / 2, (R[0][2] - R[2][0]) / 2,
                    (R[1][0] - R[0][1]) / 2}; /* sin(th) axis */
@@ -484,7 +484,9 @@ int dltcal_model_from_camera(dltcal_model *m, const dltcal_camera *cam,
     m->intrinsics[1] = cam->fy;
     m->intrinsics[2] = cam->cx;
     m->intrinsics[3] = cam->cy;
-    dltcal_matrix_to_rodrigues(cam->R, m->extrinsics);
+    double R[3][3];
+    memcpy(R, cam->R, sizeof R);
+    dltcal_matrix_to_rodrigues(R, m->extrinsics);
     for (int i = 0; i < 3; i++)
         m->extrinsics[3 + i] = cam->t[i];
     m->imagersize[0] = width;

@@ -19,11 +19,50 @@ void dltcal_views_free(dltcal_views *v)
     v->nviews = 0;
 }
 
-/* Growth bookkeeping beside a view (capacities are not part of the API). */
+/* Bookkeeping beside the views while they are built: capacities (not part
+ * of the API), and a hash table from image names to views, so that inputs
+ * with many images stay linear. */
 typedef struct {
     size_t cap_views;
-    size_t *cap; /* per view */
+    size_t *cap;     /* per view */
+    size_t *slots;   /* view index + 1; 0 empty */
+    size_t nslots;   /* a power of two, at least twice the views */
 } views_cap;
+
+static size_t hash(const char *s)
+{
+    size_t h = 1469598103934665603u;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211u;
+    return h;
+}
+
+/* The slot of image: its view's, or the empty one where it would go. */
+static size_t *slot_of(const dltcal_views *v, views_cap *vc, const char *image)
+{
+    size_t mask = vc->nslots - 1;
+    for (size_t i = hash(image) & mask;; i = (i + 1) & mask)
+        if (!vc->slots[i] || strcmp(v->views[vc->slots[i] - 1].name, image) == 0)
+            return &vc->slots[i];
+}
+
+static int rehash(const dltcal_views *v, views_cap *vc, size_t need)
+{
+    size_t n = 64;
+    while (n < 2 * need)
+        n *= 2;
+    if (n <= vc->nslots)
+        return 0;
+    size_t *slots = calloc(n, sizeof *slots);
+    if (!slots)
+        return -1;
+    free(vc->slots);
+    vc->slots = slots;
+    vc->nslots = n;
+    for (size_t k = 0; k < v->nviews; k++)
+        *slot_of(v, vc, v->views[k].name) = k + 1;
+    return 0;
+}
 
 int wf_views_view(dltcal_views *v, void *capacity, const char *image,
                   size_t *last)
@@ -31,28 +70,32 @@ int wf_views_view(dltcal_views *v, void *capacity, const char *image,
     views_cap *vc = capacity;
     size_t k = *last;
     /* Rows come grouped by image as a rule: try the last view first. */
-    if (!(k < v->nviews && strcmp(v->views[k].name, image) == 0)) {
-        for (k = 0; k < v->nviews; k++)
-            if (strcmp(v->views[k].name, image) == 0)
-                break;
-        if (k == v->nviews) {
-            size_t old = vc->cap_views;
-            if (wf_reserve((void **)&v->views, &vc->cap_views, k + 1, sizeof *v->views) != 0)
-                return DLTCAL_ENOMEM;
-            if (vc->cap_views != old) {
-                size_t *c = realloc(vc->cap, vc->cap_views * sizeof *c);
-                if (!c)
-                    return DLTCAL_ENOMEM;
-                vc->cap = c;
-            }
-            memset(&v->views[k], 0, sizeof v->views[k]);
-            vc->cap[k] = 0;
-            v->views[k].name = wf_strdup(image);
-            if (!v->views[k].name)
-                return DLTCAL_ENOMEM;
-            v->nviews++;
-        }
+    if (k < v->nviews && strcmp(v->views[k].name, image) == 0)
+        return DLTCAL_OK;
+    if (rehash(v, vc, v->nviews + 1) != 0)
+        return DLTCAL_ENOMEM;
+    size_t *slot = slot_of(v, vc, image);
+    if (*slot) {
+        *last = *slot - 1;
+        return DLTCAL_OK;
     }
+    k = v->nviews;
+    size_t old = vc->cap_views;
+    if (wf_reserve((void **)&v->views, &vc->cap_views, k + 1, sizeof *v->views) != 0)
+        return DLTCAL_ENOMEM;
+    if (vc->cap_views != old) {
+        size_t *c = realloc(vc->cap, vc->cap_views * sizeof *c);
+        if (!c)
+            return DLTCAL_ENOMEM;
+        vc->cap = c;
+    }
+    memset(&v->views[k], 0, sizeof v->views[k]);
+    vc->cap[k] = 0;
+    v->views[k].name = wf_strdup(image);
+    if (!v->views[k].name)
+        return DLTCAL_ENOMEM;
+    v->nviews++;
+    *slot = k + 1;
     *last = k;
     return DLTCAL_OK;
 }
@@ -68,7 +111,7 @@ int wf_views_add(dltcal_views *v, void *capacity, const char *image,
     size_t k = *last;
     dltcal_view *w = &v->views[k];
     if (w->n == vc->cap[k]) { /* the three arrays grow together */
-        size_t nc = vc->cap[k] ? 2 * vc->cap[k] : 64;
+        size_t nc = vc->cap[k] ? 2 * vc->cap[k] : 8;
         void *a = realloc(w->world, nc * sizeof *w->world);
         if (a)
             w->world = a;
@@ -93,8 +136,10 @@ void *wf_views_begin(void) { return calloc(1, sizeof(views_cap)); }
 void wf_views_end(void *capacity)
 {
     views_cap *vc = capacity;
-    if (vc)
+    if (vc) {
         free(vc->cap);
+        free(vc->slots);
+    }
     free(vc);
 }
 

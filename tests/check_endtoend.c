@@ -1,0 +1,170 @@
+/* check_endtoend.c: rendered images through dltcal detect and through the
+ * apriltag command, then dltcal calibrate (command-line issue, test 1: the
+ * test that catches a pixel-convention slip), and AprilTag's own
+ * regression images (test 3). */
+#define _POSIX_C_SOURCE 200809L
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dltcal_workflow.h"
+#include "render.h"
+#include "scene.h"
+#include "testutil.h"
+
+static double angle_deg(const dltcal_camera *a, const dltcal_camera *b)
+{
+    double tr = 0;
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++)
+            tr += a->R[k][i] * b->R[k][i];
+    double c = (tr - 1) / 2;
+    return acos(c > 1 ? 1 : c < -1 ? -1 : c) * 180 / 3.141592653589793;
+}
+
+/* Render camera `seed`, detect with `detector` (a command line that takes
+ * the image and prints detections), calibrate with dltcal, compare. */
+static void through(const char *dir, const char *detector, uint64_t seed)
+{
+    char path[512], cmd[2048];
+    dltcal_error err = {0};
+    dltcal_layout rig;
+    ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
+    snprintf(path, sizeof path, "%s/rig.vnl", dir);
+    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    dltcal_model truth;
+    ck_assert_int_eq(scene_camera(seed, &rig, &truth), DLTCAL_OK);
+    render_options opt = {0};
+    opt.noise = 2;
+    opt.seed = seed + 100;
+    render_image im;
+    ck_assert_int_eq(render_tags(&truth, &rig, &opt, &im, &err), DLTCAL_OK);
+    snprintf(path, sizeof path, "%s/cam%llu.pgm", dir, (unsigned long long)seed);
+    ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
+    free(im.pixels);
+    dltcal_layout_free(&rig);
+
+    snprintf(cmd, sizeof cmd,
+             "%s %s > %s/det.vnl && %s calibrate --target %s/rig.vnl %s/det.vnl "
+             "-o %s/est.cameramodel > %s/summary.vnl",
+             detector, path, dir, DLTCAL_BIN, dir, dir, dir, dir);
+    ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
+    snprintf(path, sizeof path, "%s/est.cameramodel", dir);
+    dltcal_model est;
+    ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+    dltcal_camera a, b;
+    ck_assert_int_eq(dltcal_model_to_camera(&truth, &a), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_to_camera(&est, &b), DLTCAL_OK);
+    double efx = fabs(b.fx - a.fx) / a.fx, efy = fabs(b.fy - a.fy) / a.fy;
+    double ecx = fabs(b.cx - a.cx), ecy = fabs(b.cy - a.cy), erot = angle_deg(&a, &b);
+    printf("  camera %llu via %-22.22s fx %.1e fy %.1e cx %.3f cy %.3f px, R %.4f deg\n",
+           (unsigned long long)seed, detector, efx, efy, ecx, ecy, erot);
+    ck_assert_msg(efx <= 5e-4 && efy <= 5e-4, "focal lengths %g %g off", efx, efy);
+    ck_assert_msg(ecx <= 0.35 && ecy <= 0.35, "principal point %g %g px off", ecx, ecy);
+    ck_assert_msg(erot <= 0.05, "rotation %g deg off", erot);
+    dltcal_model_free(&truth);
+    dltcal_model_free(&est);
+}
+
+static char tmp[256];
+
+START_TEST(test_rendered_dltcal_detect)
+{
+    snprintf(tmp, sizeof tmp, "/tmp/dltcal-e2e-XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmp));
+    char detector[512];
+    snprintf(detector, sizeof detector, "%s detect", DLTCAL_BIN);
+    for (uint64_t seed = 10; seed < 16; seed++)
+        through(tmp, detector, seed);
+}
+END_TEST
+
+START_TEST(test_rendered_apriltag_command)
+{
+    if (access("/usr/bin/apriltag", X_OK) != 0) {
+        printf("  SKIPPED: the apriltag command is not installed\n");
+        return;
+    }
+    snprintf(tmp, sizeof tmp, "/tmp/dltcal-e2e-XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmp));
+    for (uint64_t seed = 20; seed < 26; seed++)
+        through(tmp, "/usr/bin/apriltag --vnlog", seed);
+}
+END_TEST
+
+/* AprilTag's regression images with the upstream test's settings (no
+ * decimation, no edge refinement, AprilTag's own JPEG decoder): every
+ * reference detection found, its corners within 0.2 px. */
+START_TEST(test_apriltag_regression_images)
+{
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: %s not found (apriltag-test)\n", DLTCAL_DATA);
+        return;
+    }
+    static const char *const names[3] = {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c",
+                                         "34139872896_defdb2f8d9_c"};
+    dltcal_detect_options opt = {0};
+    opt.no_refine_edges = 1;
+    opt.apriltag_jpeg = 1;
+    dltcal_detector *det;
+    dltcal_error err = {0};
+    ck_assert_int_eq(dltcal_detector_create(&det, &opt, &err), DLTCAL_OK);
+    double worst = 0;
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/apriltag-test/%s.txt", dir, names[i]);
+        FILE *f = fopen(path, "r");
+        ck_assert_ptr_nonnull(f);
+        snprintf(path, sizeof path, "%s/apriltag-test/%s.jpg", dir, names[i]);
+        dltcal_tag_image img;
+        ck_assert_msg(dltcal_detector_detect(det, path, &img, &err) == DLTCAL_OK, "%s",
+                      err.message);
+        int nref = 0, id;
+        double p[8];
+        while (fscanf(f, "%d, (%lf %lf), (%lf %lf), (%lf %lf), (%lf %lf)", &id, &p[0], &p[1],
+                      &p[2], &p[3], &p[4], &p[5], &p[6], &p[7]) == 9) {
+            nref++;
+            /* The detection of this id whose corners are nearest. */
+            double best = 1e30;
+            for (size_t k = 0; k < img.ntags; k++) {
+                if (img.tags[k].id != id)
+                    continue;
+                double e = 0;
+                for (int c = 0; c < 4; c++) {
+                    double du = img.tags[k].p[c].u + DLTCAL_APRILTAG_OFFSET - p[2 * c];
+                    double dv = img.tags[k].p[c].v + DLTCAL_APRILTAG_OFFSET - p[2 * c + 1];
+                    e = fmax(e, fmax(fabs(du), fabs(dv)));
+                }
+                best = fmin(best, e);
+            }
+            ck_assert_msg(best <= 0.2, "%s: tag %d near (%.1f, %.1f): corners %g px off",
+                          names[i], id, p[0], p[1], best);
+            worst = fmax(worst, best);
+        }
+        fclose(f);
+        ck_assert_msg((size_t)nref == img.ntags, "%s: %zu detections, %d in the reference",
+                      names[i], img.ntags, nref);
+        dltcal_tag_image_free(&img);
+    }
+    dltcal_detector_free(det);
+    printf("  AprilTag regression images: every reference tag, corners within %.3f px\n", worst);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("endtoend");
+    TCase *tc = tcase_create("rendered");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_rendered_dltcal_detect);
+    tcase_add_test(tc, test_rendered_apriltag_command);
+    tcase_add_test(tc, test_apriltag_regression_images);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void) { return tu_run(suite()); }
