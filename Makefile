@@ -156,6 +156,7 @@ check-run: all $(TESTS) $(BUILD)/demo_core $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" tests/run_examples.sh $(BUILD)
 	@tests/check_exports.sh $(BUILD)
+	@tests/check_cli.sh $(BUILD)
 	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
 	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
 	@$(MAKE) --no-print-directory lint-man
