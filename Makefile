@@ -5,6 +5,7 @@
 #   make check SANITIZE=1   the same under ASan + UBSan, in build/asan
 #   make bench      the benchmark (and the firmware sizes)
 #   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
+#   make demo       the rendered-rig demo; make fuzz: each parser fuzzed
 #   make install    PREFIX (default /usr/local) and DESTDIR honoured
 #   make clean
 
@@ -69,7 +70,8 @@ DLTCAL = $(BUILD)/dltcal
 
 .PHONY: all deps check check-run bench install clean lint-man
 
-all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL)
+all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL) \
+     $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render
 
 deps:
 	@tools/deps.sh
@@ -114,7 +116,7 @@ $(DLTCAL): $(CLI_SRC) tools/cli.h tools/session.h $(WF_A) $(LIB_A)
 	$(CC) -std=c99 -Wall -Wextra -pedantic -Wvla -Iinclude $(SAN_FLAGS) $(CFLAGS) \
 	    $(CLI_SRC) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
 
-$(BUILD)/dltcal.pc: dltcal.pc.in FORCE
+$(BUILD)/%.pc: %.pc.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
@@ -151,10 +153,13 @@ check: deps
 	@$(MAKE) --no-print-directory check-run
 	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
 	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack
+	@echo "== the fuzz targets' corpora, once each"
+	@$(MAKE) --no-print-directory fuzz-replay
 
-check-run: all $(TESTS) $(BUILD)/demo_core $(BUILD)/dltcal-render
+check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
-	@SAN_FLAGS="$(SAN_FLAGS)" tests/run_examples.sh $(BUILD)
+	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
+	    tests/run_examples.sh $(BUILD)
 	@tests/check_exports.sh $(BUILD)
 	@tests/check_cli.sh $(BUILD)
 	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
@@ -182,15 +187,19 @@ $(BUILD)/bench: tools/bench.c $(LIB_A)
 # ---------------------------------------------------------------------------
 
 install: all
-	install -d $(DESTDIR)$(INCDIR) $(DESTDIR)$(LIBDIR)/pkgconfig \
+	install -d $(DESTDIR)$(INCDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(PREFIX)/bin \
 	    $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man1
-	install -m 644 include/dltcal.h $(DESTDIR)$(INCDIR)/
-	install -m 644 $(LIB_A) $(DESTDIR)$(LIBDIR)/
-	install -m 755 $(LIB_SO) $(DESTDIR)$(LIBDIR)/
+	install -m 644 include/dltcal.h include/dltcal_workflow.h $(DESTDIR)$(INCDIR)/
+	install -m 644 $(LIB_A) $(WF_A) $(DESTDIR)$(LIBDIR)/
+	install -m 755 $(LIB_SO) $(WF_SO) $(DESTDIR)$(LIBDIR)/
 	ln -sf libdltcal.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libdltcal.so.$(MAJOR)
 	ln -sf libdltcal.so.$(MAJOR) $(DESTDIR)$(LIBDIR)/libdltcal.so
-	install -m 644 $(BUILD)/dltcal.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
+	ln -sf libdltcal_workflow.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libdltcal_workflow.so.$(MAJOR)
+	ln -sf libdltcal_workflow.so.$(MAJOR) $(DESTDIR)$(LIBDIR)/libdltcal_workflow.so
+	install -m 644 $(BUILD)/dltcal.pc $(BUILD)/dltcal_workflow.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
+	install -m 755 $(DLTCAL) $(BUILD)/dltcal-render $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 man/man3/*.3 $(DESTDIR)$(MANDIR)/man3/
+	install -m 644 man/man1/*.1 $(DESTDIR)$(MANDIR)/man1/
 
 clean:
 	rm -rf build
@@ -214,9 +223,6 @@ $(BUILD)/dltcal-demo: tools/demo.c $(RENDER_SRC) tools/render.h tools/scene.h $(
 	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) tools/demo.c $(RENDER_SRC) -o $@ \
 	    $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
 
-$(BUILD)/demo_core: tools/demo_core.c $(LIB_A)
-	@mkdir -p $(@D)
-	$(CC) $(WARN) -Iinclude $(SAN_FLAGS) $(CFLAGS) $< -o $@ $(LIB_A) $(CORE_LIBS) -lm
 
 # ---------------------------------------------------------------------------
 # Firmware: the core cross-compiled without LAPACK (the built-in solver),
@@ -282,3 +288,41 @@ firmware-build: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf \
                      build/firmware/$(t)/dltcal-app-qemu.elf)
 	@/usr/bin/python3 tools/firmware_budget.py build/firmware $(FW_TARGETS)
 	@tools/firmware_run.sh build/firmware $(FW_TARGETS)
+
+# ---------------------------------------------------------------------------
+# Fuzzing (libFuzzer, Debian's clang): one target per parser, the library
+# built with coverage and ASan + UBSan.
+
+FUZZ_TARGETS = vnlog layout detections cameramodel projection
+FUZZ_SECONDS ?= 60
+FUZZ_CC    = clang
+FUZZ_FLAGS = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
+             -DDLTCAL_NO_CLONES -DDLTCAL_WITH_LAPACK=1 -Iinclude
+FUZZ_OBJ   = $(patsubst src/%.c,build/fuzz/obj/%.o,$(CORE_SRC) $(WF_SRC))
+FUZZERS    = $(FUZZ_TARGETS:%=build/fuzz/fuzz_%)
+
+build/fuzz/obj/%.o: src/%.c $(wildcard include/*.h src/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=gnu11 $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -DDLTCAL_BUILD -c $< -o $@
+
+build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_OBJ)
+	$(FUZZ_CC) -std=gnu11 $(FUZZ_FLAGS) -fsanitize=fuzzer $< $(FUZZ_OBJ) -o $@ \
+	    $(WF_LIBS) $(LAPACK_LIBS)
+
+.PHONY: fuzz fuzz-replay
+fuzz-replay: $(FUZZERS)
+	@for t in $(FUZZ_TARGETS); do \
+	    build/fuzz/fuzz_$$t -runs=0 tests/fuzz/corpus/$$t > build/fuzz/$$t.log 2>&1 || \
+	        { cat build/fuzz/$$t.log; echo "FAIL fuzz corpus replay: $$t"; exit 1; }; \
+	    echo "ok   fuzz corpus replay: $$t ($$(ls tests/fuzz/corpus/$$t | wc -l) inputs)"; \
+	done
+
+fuzz: $(FUZZERS)
+	@for t in $(FUZZ_TARGETS); do \
+	    rm -rf build/fuzz/work/$$t; mkdir -p build/fuzz/work/$$t; \
+	    cp tests/fuzz/corpus/$$t/* build/fuzz/work/$$t/; \
+	    build/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	        -artifact_prefix=build/fuzz/$$t- build/fuzz/work/$$t > build/fuzz/$$t.log 2>&1 || \
+	        { tail -40 build/fuzz/$$t.log; echo "FAIL fuzz: $$t"; exit 1; }; \
+	    echo "ok   fuzz: $$t, $(FUZZ_SECONDS) s: $$(grep -o 'DONE.*' build/fuzz/$$t.log)"; \
+	done

@@ -79,7 +79,8 @@ int dltcal_layout_read(dltcal_layout *out, const char *path, dltcal_error *err)
     }
     if (st == 0) {
         st = DLTCAL_OK;
-        qsort(out->points, out->n, sizeof *out->points, by_tag);
+        if (out->n) /* qsort's base must not be NULL, even for 0 elements */
+            qsort(out->points, out->n, sizeof *out->points, by_tag);
         for (size_t i = 1; i < out->n; i++)
             if (by_tag(&out->points[i - 1], &out->points[i]) == 0) {
                 const dltcal_layout_point *a = &out->points[i - 1], *b = &out->points[i];
@@ -102,7 +103,7 @@ const dltcal_layout_point *dltcal_layout_find(const dltcal_layout *l, int tag_id
     dltcal_layout_point key;
     key.tag_id = tag_id;
     key.corner = corner;
-    return bsearch(&key, l->points, l->n, sizeof *l->points, by_tag);
+    return l->n ? bsearch(&key, l->points, l->n, sizeof *l->points, by_tag) : NULL;
 }
 
 int dltcal_layout_write(const dltcal_layout *l, const char *path,

@@ -1,10 +1,11 @@
 /* session.h: the short session that opens `dltcal --help`, dltcal(1) and the
- * README (tests/run_examples.sh checks that the three agree). */
+ * README (tests/run_examples.sh runs the README's and checks that the
+ * three agree). */
 #ifndef DLTCAL_SESSION_H
 #define DLTCAL_SESSION_H
-#define DLTCAL_SESSION \
-    "A session (make demo renders these files into build/demo):\n" \
-    "  $ dltcal detect build/demo/cam*.pgm > detections.vnl\n" \
-    "  $ dltcal calibrate --target build/demo/rig.vnl detections.vnl --outdir models\n" \
-    "  $ dltcal project models/cam0.cameramodel build/demo/rig.vnl\n"
+#define DLTCAL_SESSION                                                         \
+    "A session, in the source tree after `make demo`:\n"                        \
+    "  $ build/dltcal detect build/demo/cam*.pgm > build/detections.vnl\n"      \
+    "  $ build/dltcal calibrate --target build/demo/rig.vnl build/detections.vnl --outdir build/models | vnl-filter -p image,fx,fy,cx,cy,status\n" \
+    "  $ build/dltcal project build/models/cam0.cameramodel build/demo/rig.vnl | head -3\n"
 #endif
