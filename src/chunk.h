@@ -56,31 +56,20 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
     const double cu = nm->ic[0], cv = nm->ic[1];
     const dltcal_point3 *restrict w = world + start;
     const dltcal_point2 *restrict q = image + start;
-    if (m == DLTCAL__CHUNK) {
-        /* A full chunk: no test inside, so that the compiler vectorizes
-         * it. Callers pass the constant DLTCAL__CHUNK for full chunks. */
-        for (size_t i = 0; i < DLTCAL__CHUNK; i++) {
-            c->x[i] = ws * (w[i].x - cx);
-            c->y[i] = ws * (w[i].y - cy);
-            c->z[i] = ws * (w[i].z - cz);
-            c->u[i] = is * (q[i].u - cu);
-            c->v[i] = is * (q[i].v - cv);
-            c->f[i] = 1;
-        }
-        return;
+    /* Callers pass the constant DLTCAL__CHUNK for full chunks: then the
+     * padding loop vanishes and the first loop, of a known length,
+     * vectorizes. */
+    size_t i = 0;
+    for (; i < m; i++) {
+        c->x[i] = ws * (w[i].x - cx);
+        c->y[i] = ws * (w[i].y - cy);
+        c->z[i] = ws * (w[i].z - cz);
+        c->u[i] = is * (q[i].u - cu);
+        c->v[i] = is * (q[i].v - cv);
+        c->f[i] = 1;
     }
-    for (size_t i = 0; i < DLTCAL__CHUNK; i++) {
-        if (i < m) {
-            c->x[i] = ws * (w[i].x - cx);
-            c->y[i] = ws * (w[i].y - cy);
-            c->z[i] = ws * (w[i].z - cz);
-            c->u[i] = is * (q[i].u - cu);
-            c->v[i] = is * (q[i].v - cv);
-            c->f[i] = 1;
-        } else {
-            c->x[i] = c->y[i] = c->z[i] = c->u[i] = c->v[i] = c->f[i] = 0;
-        }
-    }
+    for (; i < DLTCAL__CHUNK; i++)
+        c->x[i] = c->y[i] = c->z[i] = c->u[i] = c->v[i] = c->f[i] = 0;
 }
 
 /* Add the chunk's moments for one weight (0: f, 1: f u, 2: f v,

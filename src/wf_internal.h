@@ -11,20 +11,6 @@
 #define DLTCAL__PRINTF(f, a) __attribute__((format(printf, f, a)))
 #else
 #define DLTCAL__PRINTF(f, a)
-/* Building a dltcal_views: begin() returns the bookkeeping of its
- * capacities (NULL when out of memory); view() finds the view of image,
- * making it when new, and leaves its index in *last (which also speeds up
- * grouped input); add() appends a correspondence to the view of image;
- * end() frees the bookkeeping. view() and add() return DLTCAL_OK or
- * DLTCAL_ENOMEM. */
-void *wf_views_begin(void);
-int wf_views_view(dltcal_views *v, void *capacity, const char *image,
-                  size_t *last);
-int wf_views_add(dltcal_views *v, void *capacity, const char *image,
-                 const dltcal_point3 *X, const dltcal_point2 *q,
-                 const dltcal_origin *o, size_t *last);
-void wf_views_end(void *capacity);
-
 #endif
 
 /* Set err (may be NULL) to "where:line: message" (line 0: "where: ...")
@@ -44,7 +30,6 @@ int wf_reserve(void **p, size_t *cap, size_t need, size_t elem);
 
 /* A copy of s (malloc'ed), or NULL. */
 char *wf_strdup(const char *s);
-
 
 /* Building a dltcal_views: begin() returns the bookkeeping of its
  * capacities (NULL when out of memory); view() finds the view of image,

@@ -38,12 +38,20 @@ static int next_line(dltcal_vnlog *v, const char **start, size_t *n)
     return 1;
 }
 
-static int blank(const char *s, size_t n)
+/* The next line with something on it: its text and length, and the index
+ * of its first non-blank character in *first. 0 at the end. */
+static int next_content(dltcal_vnlog *v, const char **s, size_t *n, size_t *first)
 {
-    for (size_t i = 0; i < n; i++)
-        if (!isspace((unsigned char)s[i]))
-            return 0;
-    return 1;
+    while (next_line(v, s, n)) {
+        size_t i = 0;
+        while (i < *n && isspace((unsigned char)(*s)[i]))
+            i++;
+        if (i < *n) {
+            *first = i;
+            return 1;
+        }
+    }
+    return 0;
 }
 
 /* Split s[0..n) at white space into v->rowbuf / out[]; returns the count
@@ -77,13 +85,8 @@ static int split(dltcal_vnlog *v, const char *s, size_t n, char **out, int max,
 static int read_legend(dltcal_vnlog *v, dltcal_error *err)
 {
     const char *s;
-    size_t n;
-    while (next_line(v, &s, &n)) {
-        if (blank(s, n))
-            continue;
-        size_t i = 0;
-        while (i < n && isspace((unsigned char)s[i]))
-            i++;
+    size_t n, i;
+    while (next_content(v, &s, &n, &i)) {
         if (s[i] != '#')
             return wf_fail(err, DLTCAL_EPARSE, v->name, v->line,
                            "data before the legend (a vnlog starts with a '# col1 col2 ...' line)");
@@ -182,13 +185,8 @@ int dltcal_vnlog_columns(const dltcal_vnlog *v) { return v->ncols; }
 int dltcal_vnlog_next(dltcal_vnlog *v, dltcal_error *err)
 {
     const char *s;
-    size_t n;
-    while (next_line(v, &s, &n)) {
-        if (blank(s, n))
-            continue;
-        size_t i = 0;
-        while (i < n && isspace((unsigned char)s[i]))
-            i++;
+    size_t n, i;
+    while (next_content(v, &s, &n, &i)) {
         if (s[i] == '#')
             continue; /* comments, and repeated legends of concatenated logs */
         int count;
