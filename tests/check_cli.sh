@@ -3,7 +3,7 @@
 # line, point), exits non-zero, and leaves no half-written output.
 set -u
 build=${1:-build}
-dltcal="$build/dltcal"
+dltcal=$(cd "$build" && pwd)/dltcal
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
@@ -41,32 +41,32 @@ for t in 0 1 2 3; do
 done
 
 expect "missing points file" 2 "nonexistent.vnl: cannot open" -- \
-    "$OLDPWD/$dltcal" calibrate --points nonexistent.vnl
+    "$dltcal" calibrate --points nonexistent.vnl
 expect "missing layout" 2 "nolayout.vnl: cannot open" -- \
-    "$OLDPWD/$dltcal" points --target nolayout.vnl det.vnl
+    "$dltcal" points --target nolayout.vnl det.vnl
 mkdir adir
 expect "a directory for a file" 2 "adir: cannot read" -- \
-    "$OLDPWD/$dltcal" calibrate --points adir
+    "$dltcal" calibrate --points adir
 expect "missing image" 1 "nonexistent.png: cannot open" -- \
-    "$OLDPWD/$dltcal" detect nonexistent.png
+    "$dltcal" detect nonexistent.png
 
 printf '%s\nimg.png - 0 100 0 1 1 1 1 2 1 2 2 1 2\nimg.png - 0 100 7 1 1 1 1 2 1 2 2 1 2\n' "$D" > unknown.vnl
 expect "tag ids the layout lacks (reported, not fatal)" 0 "tag 7 \(line 3\) is not in the layout" -- \
-    "$OLDPWD/$dltcal" points --target layout.vnl unknown.vnl
+    "$dltcal" points --target layout.vnl unknown.vnl
 printf '%s\nimg.png - 0 100 1 1 1 1 1 2 1 2 2 1 2\nimg.png - 0 100 1 5 1 1 1 2 1 2 2 1 2\n' "$D" > twice.vnl
 expect "the same tag twice in one image" 0 "tag 1 is detected twice \(lines 2 and 3\)" -- \
-    "$OLDPWD/$dltcal" points --target layout.vnl twice.vnl
+    "$dltcal" points --target layout.vnl twice.vnl
 printf '%s\nimg.png - 0 100 1 1 1 1 1 2 1 2 2 1\n' "$D" > short.vnl
 expect "a malformed vnlog row" 2 "short.vnl:2: 14 fields, but the legend has 15" -- \
-    "$OLDPWD/$dltcal" points --target layout.vnl short.vnl
+    "$dltcal" points --target layout.vnl short.vnl
 printf '# tag_id corner X Y Z\n0 0 0 0 0\n0 0 1 1 1\n' > duplayout.vnl
 expect "a layout corner given twice" 2 "duplayout.vnl:3: tag 0 corner 0 is given twice" -- \
-    "$OLDPWD/$dltcal" points --target duplayout.vnl unknown.vnl
+    "$dltcal" points --target duplayout.vnl unknown.vnl
 printf '1 0 0 0\n0 1 0 0\n0 0 1\n' > p11.txt
 expect "a P with 11 numbers" 2 "p11.txt: 11 numbers: a 3x4 P has 12" -- \
-    "$OLDPWD/$dltcal" decompose p11.txt
+    "$dltcal" decompose p11.txt
 printf '1 0 0 0\n0 1 0 0\n1 1 0 5\n' > singular.txt
-expect "a singular P" 2 "singular" -- "$OLDPWD/$dltcal" decompose singular.txt
+expect "a singular P" 2 "singular" -- "$dltcal" decompose singular.txt
 
 # Correspondences of a cube seen by a camera, one image with no file.
 awk 'BEGIN { print "# image X Y Z u v";
@@ -74,35 +74,35 @@ awk 'BEGIN { print "# image X Y Z u v";
     zc = z + 4; printf "cam.png %d %d %d %.12f %.12f\n", x, y, z,
       800 * (x - 1) / zc + 320, 800 * (y - 1) / zc + 240 } }' > cube.vnl
 expect "no image size" 1 "cam.png: no image size.*--imagersize" -- \
-    "$OLDPWD/$dltcal" calibrate --points cube.vnl -o model.cameramodel
+    "$dltcal" calibrate --points cube.vnl -o model.cameramodel
 [ -e model.cameramodel ] && { echo "FAIL cli: a model was written without a size"; failed=1; }
 # The library refuses NaN while reading: points give a parse error with the line.
 sed '6s/^cam.png 1 1 0/cam.png 1 nan 0/' cube.vnl > nan2.vnl
 expect "NaN in a points file" 2 "nan2.vnl:6: column 'Y': 'nan' is not finite" -- \
-    "$OLDPWD/$dltcal" calibrate --points nan2.vnl
+    "$dltcal" calibrate --points nan2.vnl
 head -5 cube.vnl > few.vnl
 expect "too few points" 1 "4 points: too few points" -- \
-    "$OLDPWD/$dltcal" calibrate --points few.vnl
+    "$dltcal" calibrate --points few.vnl
 expect "a good calibration" 0 EMPTY -- \
-    "$OLDPWD/$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o model.cameramodel
+    "$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o model.cameramodel
 ls -a | grep -q 'tmp' && { echo "FAIL cli: a temporary file was left"; ls -a; failed=1; }
 grep -q "'imagersize': \[ 640, 480, \]" model.cameramodel ||
     { echo "FAIL cli: the model lacks its image size"; failed=1; }
 cp model.cameramodel before.cameramodel
 mkdir blocked
 expect "an output that cannot be written" 1 "cannot" -- \
-    "$OLDPWD/$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o blocked/sub/m.cameramodel
+    "$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o blocked/sub/m.cameramodel
 cmp -s model.cameramodel before.cameramodel || { echo "FAIL cli: a model changed"; failed=1; }
 
 # project: a bad row later on leaves nothing on stdout.
 printf '# X Y Z\n0 0 0\n1 1 oops\n' > badpts.vnl
 expect "project: a bad row" 2 "badpts.vnl:3: column 'Z'" -- \
-    "$OLDPWD/$dltcal" project model.cameramodel badpts.vnl
+    "$dltcal" project model.cameramodel badpts.vnl
 [ -s out ] && { echo "FAIL cli: project printed part of its output"; failed=1; }
-expect "an unknown option" 2 "unknown" -- "$OLDPWD/$dltcal" calibrate --frobnicate
-expect "an unknown command" 2 "unknown command" -- "$OLDPWD/$dltcal" frobnicate
+expect "an unknown option" 2 "unknown" -- "$dltcal" calibrate --frobnicate
+expect "an unknown command" 2 "unknown command" -- "$dltcal" frobnicate
 for sub in detect points calibrate decompose project; do
-    expect "$sub --help" 0 EMPTY -- "$OLDPWD/$dltcal" "$sub" --help
+    expect "$sub --help" 0 EMPTY -- "$dltcal" "$sub" --help
     grep -q "^usage: dltcal $sub" out || { echo "FAIL cli: $sub --help"; failed=1; }
 done
 exit $failed
