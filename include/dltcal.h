@@ -199,6 +199,23 @@ typedef struct {
     int max_iterations; /* cap on refinement iterations; 0: DLTCAL_MAX_ITER */
 } dltcal_options;
 
+/* Lens models: mrcal's, with mrcal's parameter order and formulas (no mrcal
+ * lens model has skew). With x = X/Z, y = Y/Z, r2 = x^2 + y^2:
+ *   radial = (1 + k1 r2 + k2 r2^2 + k3 r2^3) / (1 + k4 r2 + k5 r2^2 + k6 r2^3)
+ *   xd = x radial + 2 p1 x y + p2 (r2 + 2 x^2)
+ *   yd = y radial + p1 (r2 + 2 y^2) + 2 p2 x y
+ *   u = fx xd + cx,  v = fy yd + cy
+ * with the coefficients a model lacks taken as 0. */
+typedef enum {
+    DLTCAL_LENS_PINHOLE = 0, /* fx fy cx cy */
+    DLTCAL_LENS_OPENCV4 = 1, /* fx fy cx cy k1 k2 p1 p2 */
+    DLTCAL_LENS_OPENCV5 = 2, /* ... k3 */
+    DLTCAL_LENS_OPENCV8 = 3  /* ... k3 k4 k5 k6 */
+} dltcal_lensmodel;
+
+/* The most intrinsics any supported lens model has. */
+#define DLTCAL_MAX_INTRINSICS 12
+
 /* ---------------------------------------------------------------------------
  * Functions
  */
@@ -300,6 +317,34 @@ DLTCAL_API int dltcal_calibrate(size_t n, const dltcal_point3 *world,
 DLTCAL_API void dltcal_project(const dltcal_camera *cam, size_t n,
                                const dltcal_point3 *world,
                                dltcal_point2 *image /* out */);
+
+/* The number of intrinsics of a lens model (4, 8, 9 or 12), or -1 for a
+ * value that is not a dltcal_lensmodel. */
+DLTCAL_API int dltcal_lensmodel_nparams(int model);
+
+/* mrcal's name of a lens model ("LENSMODEL_OPENCV8"), static; NULL for a
+ * value that is not a dltcal_lensmodel. */
+DLTCAL_API const char *dltcal_lensmodel_name(int model);
+
+/* The lens model called name (mrcal's names). Returns DLTCAL_OK, or
+ * DLTCAL_EUNSUPPORTED for a model dltcal does not support (NULL: EINVAL). */
+DLTCAL_API int dltcal_lensmodel_from_name(const char *name,
+                                          dltcal_lensmodel *model /* out */);
+
+/* Project n points given in the camera frame (x right, y down, z forward)
+ * through a lens model, as mrcal_project does.
+ * intrinsics[dltcal_lensmodel_nparams(model)]: fx fy cx cy, then the
+ *   distortion in mrcal's order.
+ * q[n] (out): pixels.
+ * dq_dp (out, may be NULL): [n][2][3], d(u, v) / d(X, Y, Z).
+ * dq_dintrinsics (out, may be NULL): [n][2][nparams], d(u, v) / d(intr).
+ * All derivatives are analytic. A point with Z = 0 gives non-finite values.
+ * Returns DLTCAL_OK, or DLTCAL_EINVAL (a NULL pointer, an unknown model). */
+DLTCAL_API int dltcal_lens_project(int model, const double *intrinsics,
+                                   size_t n, const dltcal_point3 *p,
+                                   dltcal_point2 *q /* out */,
+                                   double *dq_dp /* out, may be NULL */,
+                                   double *dq_dintrinsics /* out, NULL ok */);
 
 #ifdef __cplusplus
 }

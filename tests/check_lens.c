@@ -1,0 +1,181 @@
+/* check_lens.c: mrcal's lens models in the core (distortion issue, test 1:
+ * dltcal equals mrcal_project to 1e-9 px), and their analytic Jacobians
+ * against central differences and against mrcal's. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mrcal/mrcal.h>
+
+#include "dltcal.h"
+#include "testutil.h"
+
+#define N 200
+
+/* Random intrinsics of a lens model, coefficients in a plausible range. */
+static void random_intrinsics(tu_rng *r, int model, double *in)
+{
+    in[0] = tu_uniform(r, 300, 3000);
+    in[1] = in[0] * tu_uniform(r, 0.9, 1.1);
+    in[2] = tu_uniform(r, 300, 2000);
+    in[3] = tu_uniform(r, 200, 1500);
+    int np = dltcal_lensmodel_nparams(model);
+    static const double scale[8] = {0.3, 0.1, 0.01, 0.01, 0.05, 0.2, 0.05, 0.02};
+    for (int i = 4; i < np; i++)
+        in[i] = scale[i - 4] * tu_uniform(r, -1, 1);
+}
+
+static void random_points(tu_rng *r, dltcal_point3 *p)
+{
+    for (int i = 0; i < N; i++) {
+        double z = tu_uniform(r, 0.5, 20);
+        p[i].x = z * tu_uniform(r, -0.8, 0.8);
+        p[i].y = z * tu_uniform(r, -0.6, 0.6);
+        p[i].z = z;
+    }
+}
+
+START_TEST(test_equals_mrcal)
+{
+    static const mrcal_lensmodel_type_t mtype[4] = {
+        MRCAL_LENSMODEL_PINHOLE, MRCAL_LENSMODEL_OPENCV4, MRCAL_LENSMODEL_OPENCV5,
+        MRCAL_LENSMODEL_OPENCV8};
+    tu_rng r;
+    tu_seed(&r, 110);
+    for (int model = 0; model < 4; model++) {
+        int np = dltcal_lensmodel_nparams(model);
+        mrcal_lensmodel_t lm = {.type = mtype[model]};
+        ck_assert_int_eq(mrcal_lensmodel_num_params(&lm), np);
+        double worst_q = 0, worst_j = 0;
+        for (int trial = 0; trial < 50; trial++) {
+            double in[DLTCAL_MAX_INTRINSICS];
+            dltcal_point3 p[N];
+            random_intrinsics(&r, model, in);
+            random_points(&r, p);
+            static dltcal_point2 q[N];
+            static double dqdp[N * 6], dqdi[N * 2 * DLTCAL_MAX_INTRINSICS];
+            ck_assert_int_eq(dltcal_lens_project(model, in, N, p, q, dqdp, dqdi), DLTCAL_OK);
+            static mrcal_point3_t mp[N], mdqdp[N * 2];
+            static mrcal_point2_t mq[N];
+            static double mdqdi[N * 2 * DLTCAL_MAX_INTRINSICS];
+            for (int i = 0; i < N; i++) {
+                mp[i].x = p[i].x;
+                mp[i].y = p[i].y;
+                mp[i].z = p[i].z;
+            }
+            ck_assert(mrcal_project(mq, mdqdp, mdqdi, mp, N, &lm, in));
+            for (int i = 0; i < N; i++) {
+                double e = hypot(q[i].u - mq[i].x, q[i].v - mq[i].y);
+                ck_assert_msg(e <= 1e-9, "%s trial %d point %d: %g px from mrcal",
+                              dltcal_lensmodel_name(model), trial, i, e);
+                worst_q = fmax(worst_q, e);
+                for (int c = 0; c < 2; c++) {
+                    const double *m3 = &mdqdp[2 * i + c].x;
+                    for (int k = 0; k < 3; k++) {
+                        double d = fabs(dqdp[6 * i + 3 * c + k] - m3[k]);
+                        ck_assert_msg(d <= 1e-7 * (1 + fabs(m3[k])), "dq/dp %d %d", c, k);
+                        worst_j = fmax(worst_j, d / (1 + fabs(m3[k])));
+                    }
+                    for (int k = 0; k < np; k++) {
+                        double a = dqdi[(2 * i + c) * np + k], b = mdqdi[(2 * i + c) * np + k];
+                        ck_assert_msg(fabs(a - b) <= 1e-7 * (1 + fabs(b)), "%s dq/dintr %d %d: %g vs %g",
+                                      dltcal_lensmodel_name(model), c, k, a, b);
+                        worst_j = fmax(worst_j, fabs(a - b) / (1 + fabs(b)));
+                    }
+                }
+            }
+        }
+        printf("  %-18s pixels within %.1e of mrcal_project, Jacobians within %.1e\n",
+               dltcal_lensmodel_name(model), worst_q, worst_j);
+    }
+}
+END_TEST
+
+/* The analytic Jacobians against central differences of the projection. */
+START_TEST(test_jacobians_central_differences)
+{
+    tu_rng r;
+    tu_seed(&r, 111);
+    for (int model = 0; model < 4; model++) {
+        int np = dltcal_lensmodel_nparams(model);
+        for (int trial = 0; trial < 200; trial++) {
+            double in[DLTCAL_MAX_INTRINSICS], dqdi[2 * DLTCAL_MAX_INTRINSICS], dqdp[6];
+            dltcal_point3 p[N];
+            random_intrinsics(&r, model, in);
+            random_points(&r, p);
+            dltcal_point2 q, qa, qb;
+            ck_assert_int_eq(dltcal_lens_project(model, in, 1, p, &q, dqdp, dqdi), DLTCAL_OK);
+            for (int k = 0; k < np; k++) {
+                double h = 1e-6 * (k < 4 ? in[k] : 1), save = in[k];
+                in[k] = save + h;
+                dltcal_lens_project(model, in, 1, p, &qa, NULL, NULL);
+                in[k] = save - h;
+                dltcal_lens_project(model, in, 1, p, &qb, NULL, NULL);
+                in[k] = save;
+                double du = (qa.u - qb.u) / (2 * h), dv = (qa.v - qb.v) / (2 * h);
+                double tol = 1e-5 * (1 + fabs(du) + fabs(dv));
+                ck_assert_msg(fabs(du - dqdi[k]) <= tol && fabs(dv - dqdi[np + k]) <= tol,
+                              "%s intrinsic %d: analytic %g %g, differences %g %g",
+                              dltcal_lensmodel_name(model), k, dqdi[k], dqdi[np + k], du, dv);
+            }
+            double *c = &p[0].x;
+            for (int k = 0; k < 3; k++) {
+                double h = 1e-6 * (1 + fabs(c[k])), save = c[k];
+                c[k] = save + h;
+                dltcal_lens_project(model, in, 1, p, &qa, NULL, NULL);
+                c[k] = save - h;
+                dltcal_lens_project(model, in, 1, p, &qb, NULL, NULL);
+                c[k] = save;
+                double du = (qa.u - qb.u) / (2 * h), dv = (qa.v - qb.v) / (2 * h);
+                double tol = 1e-5 * (1 + fabs(du) + fabs(dv));
+                ck_assert_msg(fabs(du - dqdp[k]) <= tol && fabs(dv - dqdp[3 + k]) <= tol,
+                              "%s point coordinate %d", dltcal_lensmodel_name(model), k);
+            }
+        }
+    }
+}
+END_TEST
+
+START_TEST(test_names)
+{
+    for (int model = 0; model < 4; model++) {
+        dltcal_lensmodel m;
+        ck_assert_int_eq(dltcal_lensmodel_from_name(dltcal_lensmodel_name(model), &m), DLTCAL_OK);
+        ck_assert_int_eq(m, model);
+    }
+    dltcal_lensmodel m;
+    ck_assert_int_eq(dltcal_lensmodel_from_name("LENSMODEL_CAHVOR", &m), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_lensmodel_from_name(NULL, &m), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_lensmodel_nparams(7), -1);
+    ck_assert_ptr_null(dltcal_lensmodel_name(-1));
+    double in[4] = {1, 1, 0, 0};
+    dltcal_point3 p = {0, 0, 1};
+    dltcal_point2 q;
+    ck_assert_int_eq(dltcal_lens_project(9, in, 1, &p, &q, NULL, NULL), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_lens_project(0, NULL, 1, &p, &q, NULL, NULL), DLTCAL_EINVAL);
+    /* Pinhole agrees with dltcal_project. */
+    dltcal_camera cam = {1000, 990, 0, 320, 240, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 0}};
+    dltcal_point3 X = {0.3, -0.2, 2};
+    dltcal_point2 a, b;
+    double intr[4] = {1000, 990, 320, 240};
+    dltcal_project(&cam, 1, &X, &a);
+    dltcal_lens_project(DLTCAL_LENS_PINHOLE, intr, 1, &X, &b, NULL, NULL);
+    ck_assert(fabs(a.u - b.u) <= 1e-12 && fabs(a.v - b.v) <= 1e-12);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("lens");
+    TCase *tc = tcase_create("models");
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, test_equals_mrcal);
+    tcase_add_test(tc, test_jacobians_central_differences);
+    tcase_add_test(tc, test_names);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void) { return tu_run(suite()); }
