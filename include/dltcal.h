@@ -216,6 +216,121 @@ typedef enum {
 /* The most intrinsics any supported lens model has. */
 #define DLTCAL_MAX_INTRINSICS 12
 
+/* The parameters of the lens refinement, as indices (and as bits,
+ * 1u << index, of dltcal_lens_options.fixed): the intrinsics in mrcal's
+ * order, then the skew. A lens model uses the first
+ * dltcal_lensmodel_nparams() of the first twelve. */
+enum {
+    DLTCAL_PARAM_FX = 0, DLTCAL_PARAM_FY, DLTCAL_PARAM_CX, DLTCAL_PARAM_CY,
+    DLTCAL_PARAM_K1, DLTCAL_PARAM_K2, DLTCAL_PARAM_P1, DLTCAL_PARAM_P2,
+    DLTCAL_PARAM_K3, DLTCAL_PARAM_K4, DLTCAL_PARAM_K5, DLTCAL_PARAM_K6,
+    DLTCAL_PARAM_SKEW,
+    DLTCAL_NPARAMS /* 13 */
+};
+
+/* A camera's intrinsics under a lens model: the companion of
+ * dltcal_camera for lenses that distort.
+ *   u = fx xd + skew yd + cx,  v = fy yd + cy
+ * with (xd, yd) the distorted normalized point of the lens model above
+ * (the skew enters as in Zhang's and Bouguet's models; every mrcal model
+ * has skew 0). */
+typedef struct {
+    int lensmodel;                /* a dltcal_lensmodel */
+    double p[DLTCAL_NPARAMS];     /* indexed by DLTCAL_PARAM_*; the entries
+                                   * the model lacks are 0 */
+} dltcal_lens;
+
+/* A world-to-camera pose: x_cam = R X + t. */
+typedef struct {
+    double R[3][3];
+    double t[3];
+} dltcal_pose;
+
+/* What the lens refinement keeps per view, inside dltcal_lens_view (the
+ * caller owns all memory; nothing is kept between calls). Private: the
+ * layout may change in any release. */
+typedef struct {
+    double c[3];                  /* centre of the view's world points */
+    double R[3][3], tc[3];        /* pose: x_cam = R (X - c) + tc */
+    double Rtry[3][3], tctry[3];  /* the pose being tried */
+    double V[21];                 /* pose block of J^T J, packed */
+    double W[DLTCAL_NPARAMS * 6]; /* intrinsics x pose block */
+    double g[6];                  /* pose part of J^T r */
+    double cost, max_sq;
+    size_t max_index, n_behind, n_used;
+} dltcal_lens_work_;
+
+/* One image of one camera: its correspondences (input) and what the lens
+ * calibration made of it (output). Zero it, then fill the inputs. */
+typedef struct {
+    /* in */
+    size_t n;                    /* correspondences */
+    const dltcal_point3 *world;  /* [n] */
+    const dltcal_point2 *image;  /* [n] */
+    unsigned char *outlier;      /* [n] (out): 1 for each point rejected as
+                                  * an outlier, else 0. Required when
+                                  * outliers are rejected; may be NULL
+                                  * otherwise (then it is not written). */
+    int fix_pose;                /* nonzero: pose is an input, held fixed */
+    /* in (fix_pose) / out */
+    dltcal_pose pose;
+    /* out */
+    int status;                  /* DLTCAL_OK, or why this view could not
+                                  * be used (its DLT's status) */
+    size_t n_used;               /* points used: n minus the outliers */
+    double rms_px, max_px;       /* over the points used */
+    size_t max_index;            /* point with the largest error (of those
+                                  * used) */
+    double sigma_r[3];           /* 1-sigma of the rotation, as a rotation
+                                  * vector about the camera axes (rad) */
+    double sigma_t[3];           /* 1-sigma of t (world unit) */
+    dltcal_lens_work_ work_;     /* the solver's; do not touch */
+} dltcal_lens_view;
+
+/* Options of dltcal_calibrate_lens(). A zeroed struct (or NULL) means
+ * defaults: pinhole, zero skew, every view's DLT for the start, no outlier
+ * rejection. */
+typedef struct {
+    int lensmodel;          /* a dltcal_lensmodel; 0 is LENSMODEL_PINHOLE */
+    int free_skew;          /* nonzero: estimate the skew too */
+    unsigned fixed;         /* bits 1u << DLTCAL_PARAM_*: held at the start */
+    const dltcal_lens *start; /* NULL: fx fy cx cy from the views' DLTs,
+                             * distortion and skew 0. Else the start (its
+                             * lensmodel is ignored; the poses still come
+                             * from the DLTs). */
+    int max_iterations;     /* per refinement; 0: DLTCAL_MAX_ITER */
+    int reject_outliers;    /* nonzero: RANSAC, then the k-sigma cut */
+    double ransac_px;       /* RANSAC's inlier threshold (px); 0: 8 */
+    double confidence;      /* RANSAC's stopping confidence; 0: 0.999 */
+    int ransac_max_iterations; /* per view; 0: 2000 */
+    double k_sigma;         /* the cut, in sigmas of the pixel noise; 0: 5 */
+    unsigned long seed;     /* RANSAC's generator (any value, 0 included) */
+    int skip_bad_views;     /* nonzero: a view whose DLT fails is left out
+                             * (its status says why) instead of failing the
+                             * call */
+} dltcal_lens_options;
+
+/* What dltcal_calibrate_lens() measured, over all views used. */
+typedef struct {
+    size_t views_used;      /* views that took part */
+    size_t bad_view;        /* on a view's failure: which one */
+    size_t n;               /* points used */
+    size_t n_outliers;      /* points rejected (in the views used) */
+    int n_params;           /* parameters estimated: free intrinsics + 6
+                             * per free pose */
+    double rms_px;          /* RMS reprojection error of the points used */
+    double max_px;          /* largest error of the points used */
+    size_t max_view, max_index;
+    double rms_start_px;    /* RMS of the start (shared DLT intrinsics) */
+    double sigma_px;        /* the pixel noise the residuals show, per
+                             * coordinate: sqrt(cost / (2 n - n_params)) */
+    double sigma[DLTCAL_NPARAMS]; /* 1-sigma of each intrinsic (0: held
+                             * fixed, or not in the model) */
+    int iterations;         /* Levenberg-Marquardt iterations, all rounds */
+    int ransac_iterations;  /* RANSAC samples drawn, all views */
+    int rounds;             /* refinements run (1 without the cut) */
+} dltcal_lens_report;
+
 /* ---------------------------------------------------------------------------
  * Functions
  */
@@ -345,6 +460,64 @@ DLTCAL_API int dltcal_lens_project(int model, const double *intrinsics,
                                    dltcal_point2 *q /* out */,
                                    double *dq_dp /* out, may be NULL */,
                                    double *dq_dintrinsics /* out, NULL ok */);
+
+/* mrcal's name of a parameter ("fx", "k1", "skew"), static; NULL for an
+ * index out of range. */
+DLTCAL_API const char *dltcal_param_name(int param);
+
+/* The parameter called name; -1 if there is none. */
+DLTCAL_API int dltcal_param_from_name(const char *name);
+
+/* Project n world points through a lens and a pose, skew included:
+ * image[i] = pixel of world[i]. Returns DLTCAL_OK, or DLTCAL_EINVAL (a NULL
+ * pointer, an unknown lens model). */
+DLTCAL_API int dltcal_project_lens(const dltcal_lens *lens,
+                                   const dltcal_pose *pose, size_t n,
+                                   const dltcal_point3 *world,
+                                   dltcal_point2 *image /* out */);
+
+/* Calibrate one camera from several views of a 3D target (the world
+ * points of each view are not coplanar), with a lens model.
+ *
+ * Each view's normalized DLT, decomposed, gives its pose and a pinhole
+ * start; the start's fx fy cx cy are the point-weighted means over the
+ * views (or opt->start). One Levenberg-Marquardt refinement then minimizes
+ * the reprojection error of all views over the shared intrinsics and the
+ * poses, by the Schur complement of the poses: its memory is the views'
+ * own (dltcal_lens_view.work_) and a few KiB of stack, whatever n and nviews.
+ * Any intrinsic (opt->fixed) and any pose (view.fix_pose) can be held.
+ * The world of each view is centred on its own centroid for the
+ * arithmetic, so far (UTM) coordinates lose nothing.
+ *
+ * With opt->reject_outliers: in each view, RANSAC over minimal 6-point
+ * DLTs (seeded by opt->seed; the number of samples follows the inlier
+ * ratio: enough for opt->confidence of drawing one clean sample), inliers
+ * within opt->ransac_px of the pinhole. Then the lens refinement on the
+ * inliers, repeated while the set changes: first readmitting every point
+ * within max(ransac_px, k sigma) of the lens model (the pinhole's
+ * threshold cannot see a distorted corner as good), then cutting every
+ * point beyond k sigma, sigma being the pixel noise of the points kept.
+ * A good point is cut with probability exp(-k^2/2) (3.7e-6 for k = 5).
+ * view.outlier says which points were rejected.
+ *
+ * views[nviews]: in and out, see dltcal_lens_view.
+ * lens (out): the intrinsics; lens->lensmodel = opt->lensmodel.
+ * report (out, may be NULL): zeroed, then filled.
+ *
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, nviews 0, a bad option (lens model,
+ *                       negative counts, confidence outside (0,1)), an
+ *                       outlier array missing with reject_outliers;
+ *   DLTCAL_ETOOFEW ...  a view's DLT status (report->bad_view says which;
+ *                       with skip_bad_views only when no view is left);
+ *   DLTCAL_ETOOFEW      more parameters than residuals, or fewer than 6
+ *                       inliers left in a view;
+ *   DLTCAL_ENONFINITE   the refinement met a non-finite value;
+ *   DLTCAL_EMIRRORED    the result puts points behind a camera. */
+DLTCAL_API int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
+                                      const dltcal_lens_options *opt,
+                                      dltcal_lens *lens /* out */,
+                                      dltcal_lens_report *report /* out */);
 
 #ifdef __cplusplus
 }

@@ -120,3 +120,44 @@ int dltcal_lens_project(int model, const double *in, size_t n,
     }
     return DLTCAL_OK;
 }
+
+static const char *const param_names[DLTCAL_NPARAMS] = {
+    "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2",
+    "k3", "k4", "k5", "k6", "skew"};
+
+const char *dltcal_param_name(int param)
+{
+    return param >= 0 && param < DLTCAL_NPARAMS ? param_names[param] : NULL;
+}
+
+int dltcal_param_from_name(const char *name)
+{
+    if (name)
+        for (int i = 0; i < DLTCAL_NPARAMS; i++)
+            if (same(name, param_names[i]))
+                return i;
+    return -1;
+}
+
+int dltcal_project_lens(const dltcal_lens *lens, const dltcal_pose *pose,
+                        size_t n, const dltcal_point3 *world,
+                        dltcal_point2 *image)
+{
+    if (!lens || !pose || !world || !image ||
+        dltcal_lensmodel_nparams(lens->lensmodel) < 0)
+        return DLTCAL_EINVAL;
+    const double fy = lens->p[DLTCAL_PARAM_FY], cy = lens->p[DLTCAL_PARAM_CY];
+    const double s = fy != 0 ? lens->p[DLTCAL_PARAM_SKEW] / fy : 0;
+    for (size_t i = 0; i < n; i++) {
+        const double X[3] = {world[i].x, world[i].y, world[i].z};
+        double x[3];
+        for (int r = 0; r < 3; r++)
+            x[r] = pose->R[r][0] * X[0] + pose->R[r][1] * X[1] +
+                   pose->R[r][2] * X[2] + pose->t[r];
+        const dltcal_point3 pc = {x[0], x[1], x[2]};
+        dltcal_lens_project(lens->lensmodel, lens->p, 1, &pc, &image[i], NULL,
+                            NULL);
+        image[i].u += s * (image[i].v - cy); /* skew times the distorted y */
+    }
+    return DLTCAL_OK;
+}
