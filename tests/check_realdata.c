@@ -1,5 +1,6 @@
 /* check_realdata.c: published data with published answers (core issue,
- * test 7). Skipped, and says so, when ../shared/data is absent. */
+ * test 7; distortion issue, test 4). Skipped, and says so, when
+ * ../shared/data is absent. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -112,12 +113,67 @@ START_TEST(test_gatech_pixels)
 }
 END_TEST
 
+/* Heikkila's 3D rig (491 points, 768 x 576) with LENSMODEL_OPENCV5 against
+ * OpenCV's calibrateCamera on the same points (computed once and stored,
+ * with its script, in tests/data/heikkila). */
+START_TEST(test_heikkila_distortion)
+{
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: no ../shared/data\n");
+        return;
+    }
+    enum { N = 491 };
+    static double rows[5 * N];
+    static dltcal_point3 world[N];
+    static dltcal_point2 image[N];
+    char path[512];
+    snprintf(path, sizeof path, "%s/heikkila-oulu/data3d.txt", dir);
+    ck_assert_uint_eq(tu_read_table(path, 5, rows, N), N);
+    for (int i = 0; i < N; i++) {
+        world[i].x = rows[5 * i];
+        world[i].y = rows[5 * i + 1];
+        world[i].z = rows[5 * i + 2];
+        image[i].u = rows[5 * i + 3];
+        image[i].v = rows[5 * i + 4];
+    }
+    double ref[10];
+    ck_assert_uint_eq(tu_read_table(DLTCAL_TESTDATA "/heikkila/opencv_calibrateCamera.txt",
+                                    10, ref, 1), 1);
+    dltcal_lens_view v = {0};
+    v.n = N;
+    v.world = world;
+    v.image = image;
+    dltcal_lens_options opt = {0};
+    dltcal_lens lens;
+    dltcal_lens_report rep;
+    ck_assert_int_eq(dltcal_calibrate_lens(1, &v, &opt, &lens, &rep), DLTCAL_OK);
+    const double rms_pinhole = rep.rms_px;
+    opt.lensmodel = DLTCAL_LENS_OPENCV5;
+    ck_assert_int_eq(dltcal_calibrate_lens(1, &v, &opt, &lens, &rep), DLTCAL_OK);
+    printf("  Heikkila 3D rig: RMS %.4f px pinhole, %.4f px OPENCV5 (OpenCV %.4f)\n",
+           rms_pinhole, rep.rms_px, ref[9]);
+    ck_assert_msg(rep.rms_px < 0.1, "RMS %g", rep.rms_px);
+    static const char *name[4] = {"fx", "fy", "cx", "cy"};
+    for (int k = 0; k < 4; k++) {
+        const double rel = fabs(lens.p[k] - ref[k]) / ref[k];
+        printf("    %s %.4f vs OpenCV %.4f (%.2e relative, sigma %.3f)\n", name[k],
+               lens.p[k], ref[k], rel, rep.sigma[k]);
+        ck_assert_msg(rel <= 0.005, "%s %g vs %g", name[k], lens.p[k], ref[k]);
+    }
+    for (int k = 4; k < 9; k++)
+        ck_assert_msg(fabs(lens.p[k] - ref[k]) <= 3 * rep.sigma[k] + 1e-4,
+                      "distortion %d: %g vs OpenCV %g", k, lens.p[k], ref[k]);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("realdata");
     TCase *tc = tcase_create("gatech");
     tcase_add_test(tc, test_gatech_normalized);
     tcase_add_test(tc, test_gatech_pixels);
+    tcase_add_test(tc, test_heikkila_distortion);
     suite_add_tcase(s, tc);
     return s;
 }
