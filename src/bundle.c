@@ -147,19 +147,22 @@ static double total_cost(const layout *L, size_t nviews,
 }
 
 /* Accumulate view v's part of the normal equations at the current state:
- * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set. */
+ * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set.
+ * The sums go straight to their blocks: no frame holds a (nf + 6)^2
+ * matrix. */
 static DLTCAL__NOINLINE void linearize_view(const layout *L,
                                             dltcal_lens_view *v,
                                             const double *p, double *U,
                                             double *ga)
 {
     dltcal_lens_work_ *w = &v->work_;
-    const int nf = L->nf, m = nf + (v->fix_pose ? 0 : 6);
-    double H[NPACK(NA + 6)], g[NA + 6];
-    for (int k = 0; k < NPACK(m); k++)
-        H[k] = 0;
-    for (int k = 0; k < m; k++)
-        g[k] = 0;
+    const int nf = L->nf, posed = !v->fix_pose;
+    for (int k = 0; k < 21; k++)
+        w->V[k] = 0;
+    for (int k = 0; k < NA * 6; k++)
+        w->W[k] = 0;
+    for (int k = 0; k < 6; k++)
+        w->g[k] = 0;
     for (size_t i = 0; i < v->n; i++) {
         if (!point_used(v, i))
             continue;
@@ -170,40 +173,33 @@ static DLTCAL__NOINLINE void linearize_view(const layout *L,
             continue;
         const double r[2] = {e.q[0] - v->image[i].u, e.q[1] - v->image[i].v};
         for (int row = 0; row < 2; row++) {
-            double j[NA + 6];
+            double ja[NA], jp[6];
             for (int k = 0; k < nf; k++)
-                j[k] = e.di[row][L->fi[k]];
-            if (m > nf) {
-                /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
-                dltcal__cross3(e.y, e.dp[row], j + nf);
-                j[nf + 3] = e.dp[row][0];
-                j[nf + 4] = e.dp[row][1];
-                j[nf + 5] = e.dp[row][2];
-            }
+                ja[k] = e.di[row][L->fi[k]];
+            /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
+            dltcal__cross3(e.y, e.dp[row], jp);
+            jp[3] = e.dp[row][0];
+            jp[4] = e.dp[row][1];
+            jp[5] = e.dp[row][2];
             int k = 0;
-            for (int a = 0; a < m; a++) {
-                const double ja = j[a];
-                for (int b = a; b < m; b++)
-                    H[k++] += ja * j[b];
-                g[a] += ja * r[row];
+            for (int a = 0; a < nf; a++) {
+                for (int b = a; b < nf; b++)
+                    U[k++] += ja[a] * ja[b];
+                ga[a] += ja[a] * r[row];
+            }
+            if (!posed)
+                continue;
+            for (int a = 0; a < nf; a++)
+                for (int b = 0; b < 6; b++)
+                    w->W[a * 6 + b] += ja[a] * jp[b];
+            k = 0;
+            for (int a = 0; a < 6; a++) {
+                for (int b = a; b < 6; b++)
+                    w->V[k++] += jp[a] * jp[b];
+                w->g[a] += jp[a] * r[row];
             }
         }
     }
-    /* Split H into U (nf x nf), W (nf x 6) and V (6 x 6). */
-    int k = 0, ku = 0, kv = 0;
-    for (int a = 0; a < m; a++)
-        for (int b = a; b < m; b++, k++) {
-            if (b < nf)
-                U[ku++] += H[k];
-            else if (a < nf)
-                w->W[a * 6 + (b - nf)] = H[k];
-            else
-                w->V[kv++] = H[k];
-        }
-    for (int a = 0; a < nf; a++)
-        ga[a] += g[a];
-    for (int a = nf; a < m; a++)
-        w->g[a - nf] = g[a];
 }
 
 /* The normal equations of the whole problem. */
@@ -281,7 +277,7 @@ static int reduced(const layout *L, size_t nviews,
 }
 
 /* The trial pose of view w from the intrinsics step da. */
-static int pose_step(dltcal_lens_work_ *w, int nf, double mu,
+static DLTCAL__NOINLINE int pose_step(dltcal_lens_work_ *w, int nf, double mu,
                      const double *da)
 {
     double l[36], rhs[6], dp[6];

@@ -11,7 +11,7 @@ shift
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
-echo "firmware programs under QEMU (estimate, decompose and calibrate on 27 points):"
+echo "firmware programs under QEMU (estimate, decompose, calibrate, and calibrate_lens with OPENCV4 and RANSAC, on 27 points):"
 for t in "$@"; do
     case $t in
         cortex-m7) qemu="qemu-system-arm -M mps2-an500" ;;

@@ -1,5 +1,6 @@
 /* app.c: the firmware program. It links the core with a static set of
- * points and calls estimate, decompose and calibrate: that it links at all
+ * points and calls estimate, decompose, calibrate and the lens calibration
+ * (LENSMODEL_OPENCV4, with RANSAC and the outlier cut): that it links at all
  * proves the core needs no heap, no stdio and no symbol the target lacks.
  * The results go to `fw_result` for a debugger (or an emulator) to read;
  * main returns 0 when they match the camera the points were made with. */
@@ -7,8 +8,9 @@
 #include "points.h"
 
 typedef struct {
-    int status[3];          /* estimate, decompose, calibrate */
+    int status[4];          /* estimate, decompose, calibrate, lens */
     dltcal_camera dlt, refined;
+    double lens[DLTCAL_NPARAMS];
     double rms_px;
 } fw_result_t;
 
@@ -21,11 +23,25 @@ int main(void)
     dltcal_projection P;
     dltcal_camera dlt, cam;
     dltcal_report rep;
-    int st[3];
+    int st[4];
     st[0] = dltcal_estimate(FW_N, fw_world, fw_image, &P, &rep);
     st[1] = dltcal_decompose(&P, &dlt, 0);
     st[2] = dltcal_calibrate(FW_N, fw_world, fw_image, 0, &cam, &rep);
-    for (int i = 0; i < 3; i++)
+
+    static unsigned char outlier[FW_N];
+    static dltcal_lens_view view;
+    view.n = FW_N;
+    view.world = fw_world;
+    view.image = fw_image;
+    view.outlier = outlier;
+    dltcal_lens_options lo = {0};
+    lo.lensmodel = DLTCAL_LENS_OPENCV4;
+    lo.reject_outliers = 1;
+    dltcal_lens lens;
+    st[3] = dltcal_calibrate_lens(1, &view, &lo, &lens, 0);
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        fw_result.lens[k] = lens.p[k];
+    for (int i = 0; i < 4; i++)
         fw_result.status[i] = st[i];
     fw_result.dlt.fx = dlt.fx;
     fw_result.refined.fx = cam.fx;
@@ -33,8 +49,13 @@ int main(void)
     fw_result.refined.cx = cam.cx;
     fw_result.refined.cy = cam.cy;
     fw_result.rms_px = rep.rms_px;
-    if (st[0] || st[1] || st[2])
+    if (st[0] || st[1] || st[2] || st[3])
         return 1;
-    return !(absd(cam.fx - 800) < 1e-6 && absd(cam.fy - 805) < 1e-6 &&
-             absd(cam.cx - 320) < 1e-6 && absd(cam.cy - 240) < 1e-6);
+    if (!(absd(cam.fx - 800) < 1e-6 && absd(cam.fy - 805) < 1e-6 &&
+          absd(cam.cx - 320) < 1e-6 && absd(cam.cy - 240) < 1e-6))
+        return 2;
+    return !(absd(lens.p[DLTCAL_PARAM_FX] - 800) < 1e-6 &&
+             absd(lens.p[DLTCAL_PARAM_CY] - 240) < 1e-6 &&
+             absd(lens.p[DLTCAL_PARAM_K1]) < 1e-9 &&
+             absd(lens.p[DLTCAL_PARAM_P2]) < 1e-9 && view.n_used == FW_N);
 }
