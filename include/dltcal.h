@@ -496,7 +496,8 @@ DLTCAL_API int dltcal_project_lens(const dltcal_lens *lens,
  * inliers, repeated while the set changes: first readmitting every point
  * within max(ransac_px, k sigma) of the lens model (the pinhole's
  * threshold cannot see a distorted corner as good), then cutting every
- * point beyond k sigma, sigma being the pixel noise of the points kept.
+ * point beyond k sigma (never less than 1e-6 px, so that noise-free data
+ * keep every point), sigma being the pixel noise of the points kept.
  * A good point is cut with probability exp(-k^2/2) (3.7e-6 for k = 5).
  * view.outlier says which points were rejected.
  *

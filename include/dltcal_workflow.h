@@ -141,6 +141,21 @@ DLTCAL_API int dltcal_model_from_camera(dltcal_model *m,
 DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
                                       dltcal_camera *cam);
 
+/* A model of lens and pose: lens->lensmodel's name and intrinsics, the
+ * pose as rt_cam_ref. The skew has no place in mrcal's models and is
+ * dropped; *skew_lost (may be NULL) receives it. m->intrinsics is
+ * allocated (dltcal_model_free). Returns DLTCAL_OK, DLTCAL_EINVAL (an
+ * unknown lens model) or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_model_from_lens(dltcal_model *m, const dltcal_lens *lens,
+                                      const dltcal_pose *pose, unsigned width,
+                                      unsigned height, double *skew_lost);
+
+/* The lens (skew 0) and pose of m. Returns DLTCAL_OK, or
+ * DLTCAL_EUNSUPPORTED for a lens model the core lacks (the splined and
+ * CAHVOR families, ...). */
+DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
+                                    dltcal_pose *pose /* out */);
+
 /* Rotation matrix <-> Rodrigues vector (radians; |r| = the angle). R is
  * read only (it is not const-qualified because C99 does not convert
  * double[3][3] to const double[3][3] without a warning). */

@@ -12,6 +12,8 @@
      1u << DLTCAL_PARAM_CY)
 #define SKEW_BIT (1u << DLTCAL_PARAM_SKEW)
 #define MAX_CUT_ROUNDS 10
+/* The cut never goes below this: noise-free data keep all their points. */
+#define CUT_FLOOR_PX 1e-6
 
 /* The options with their defaults filled in, or -1 if one is invalid. */
 static int resolve(const dltcal_lens_options *opt, dltcal_lens_options *o)
@@ -146,6 +148,8 @@ static int cut(size_t nviews, dltcal_lens_view *views,
     for (int grow = 1; grow >= 0; grow--) {
         for (int round = 0; round < MAX_CUT_ROUNDS; round++) {
             double limit = o->k_sigma * info->sigma_px;
+            if (!(limit > CUT_FLOOR_PX))
+                limit = CUT_FLOOR_PX;
             if (grow && limit < o->ransac_px)
                 limit = o->ransac_px;
             size_t changed = 0;

@@ -471,42 +471,88 @@ void dltcal_matrix_to_rodrigues(double R[3][3], double r[3])
         r[i] = sign * th * a[i] / na;
 }
 
-int dltcal_model_from_camera(dltcal_model *m, const dltcal_camera *cam,
-                             unsigned width, unsigned height, double *skew_lost)
+int dltcal_model_from_lens(dltcal_model *m, const dltcal_lens *lens,
+                           const dltcal_pose *pose, unsigned width,
+                           unsigned height, double *skew_lost)
 {
     memset(m, 0, sizeof *m);
-    m->intrinsics = malloc(4 * sizeof *m->intrinsics);
+    const char *name = dltcal_lensmodel_name(lens->lensmodel);
+    if (!name)
+        return DLTCAL_EINVAL;
+    const int np = dltcal_lensmodel_nparams(lens->lensmodel);
+    m->intrinsics = malloc((size_t)np * sizeof *m->intrinsics);
     if (!m->intrinsics)
         return DLTCAL_ENOMEM;
-    snprintf(m->lensmodel, sizeof m->lensmodel, "LENSMODEL_PINHOLE");
-    m->nintrinsics = 4;
-    m->intrinsics[0] = cam->fx;
-    m->intrinsics[1] = cam->fy;
-    m->intrinsics[2] = cam->cx;
-    m->intrinsics[3] = cam->cy;
+    snprintf(m->lensmodel, sizeof m->lensmodel, "%s", name);
+    m->nintrinsics = np;
+    for (int k = 0; k < np; k++)
+        m->intrinsics[k] = lens->p[k];
     double R[3][3];
-    memcpy(R, cam->R, sizeof R);
+    memcpy(R, pose->R, sizeof R);
     dltcal_matrix_to_rodrigues(R, m->extrinsics);
     for (int i = 0; i < 3; i++)
-        m->extrinsics[3 + i] = cam->t[i];
+        m->extrinsics[3 + i] = pose->t[i];
     m->imagersize[0] = width;
     m->imagersize[1] = height;
     if (skew_lost)
-        *skew_lost = cam->skew;
+        *skew_lost = lens->p[DLTCAL_PARAM_SKEW];
     return DLTCAL_OK;
+}
+
+int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
+                         dltcal_pose *pose)
+{
+    dltcal_lensmodel model;
+    if (dltcal_lensmodel_from_name(m->lensmodel, &model) != DLTCAL_OK ||
+        m->nintrinsics != dltcal_lensmodel_nparams(model))
+        return DLTCAL_EUNSUPPORTED;
+    memset(lens, 0, sizeof *lens);
+    lens->lensmodel = model;
+    for (int k = 0; k < m->nintrinsics; k++)
+        lens->p[k] = m->intrinsics[k];
+    dltcal_rodrigues_to_matrix(m->extrinsics, pose->R);
+    for (int i = 0; i < 3; i++)
+        pose->t[i] = m->extrinsics[3 + i];
+    return DLTCAL_OK;
+}
+
+/* The pinhole camera as a lens and a pose, and back. */
+static void camera_split(const dltcal_camera *cam, dltcal_lens *lens,
+                         dltcal_pose *pose)
+{
+    memset(lens, 0, sizeof *lens);
+    lens->lensmodel = DLTCAL_LENS_PINHOLE;
+    lens->p[DLTCAL_PARAM_FX] = cam->fx;
+    lens->p[DLTCAL_PARAM_FY] = cam->fy;
+    lens->p[DLTCAL_PARAM_CX] = cam->cx;
+    lens->p[DLTCAL_PARAM_CY] = cam->cy;
+    lens->p[DLTCAL_PARAM_SKEW] = cam->skew;
+    memcpy(pose->R, cam->R, sizeof pose->R);
+    memcpy(pose->t, cam->t, sizeof pose->t);
+}
+
+int dltcal_model_from_camera(dltcal_model *m, const dltcal_camera *cam,
+                             unsigned width, unsigned height, double *skew_lost)
+{
+    dltcal_lens lens;
+    dltcal_pose pose;
+    camera_split(cam, &lens, &pose);
+    return dltcal_model_from_lens(m, &lens, &pose, width, height, skew_lost);
 }
 
 int dltcal_model_to_camera(const dltcal_model *m, dltcal_camera *cam)
 {
-    if (strcmp(m->lensmodel, "LENSMODEL_PINHOLE") != 0 || m->nintrinsics != 4)
+    dltcal_lens lens;
+    dltcal_pose pose;
+    if (strcmp(m->lensmodel, "LENSMODEL_PINHOLE") != 0 ||
+        dltcal_model_to_lens(m, &lens, &pose) != DLTCAL_OK)
         return DLTCAL_EUNSUPPORTED;
     memset(cam, 0, sizeof *cam);
-    cam->fx = m->intrinsics[0];
-    cam->fy = m->intrinsics[1];
-    cam->cx = m->intrinsics[2];
-    cam->cy = m->intrinsics[3];
-    dltcal_rodrigues_to_matrix(m->extrinsics, cam->R);
-    for (int i = 0; i < 3; i++)
-        cam->t[i] = m->extrinsics[3 + i];
+    cam->fx = lens.p[DLTCAL_PARAM_FX];
+    cam->fy = lens.p[DLTCAL_PARAM_FY];
+    cam->cx = lens.p[DLTCAL_PARAM_CX];
+    cam->cy = lens.p[DLTCAL_PARAM_CY];
+    memcpy(cam->R, pose.R, sizeof cam->R);
+    memcpy(cam->t, pose.t, sizeof cam->t);
     return DLTCAL_OK;
 }

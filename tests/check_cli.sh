@@ -94,6 +94,47 @@ expect "an output that cannot be written" 1 "cannot" -- \
     "$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o blocked/sub/m.cameramodel
 cmp -s model.cameramodel before.cameramodel || { echo "FAIL cli: a model changed"; failed=1; }
 
+# The lens options.
+expect "an unknown lens model" 2 "--lensmodel LENSMODEL_FOO: not one of" -- \
+    "$dltcal" calibrate --points cube.vnl --lensmodel LENSMODEL_FOO
+expect "--fix names a parameter the model lacks" 2 "'k3' is not a parameter of LENSMODEL_OPENCV4" -- \
+    "$dltcal" calibrate --points cube.vnl --lensmodel LENSMODEL_OPENCV4 --fix fx,k3
+expect "--fix with an empty name" 2 "--fix: bad list" -- \
+    "$dltcal" calibrate --points cube.vnl --fix fx,,fy
+expect "--no-refine with a lens model" 2 "--no-refine keeps" -- \
+    "$dltcal" calibrate --points cube.vnl --no-refine --lensmodel LENSMODEL_OPENCV5
+expect "a negative seed" 2 "--seed needs a non-negative integer" -- \
+    "$dltcal" calibrate --points cube.vnl --seed -3
+expect "a zero k-sigma" 2 "--k-sigma needs a positive number" -- \
+    "$dltcal" calibrate --points cube.vnl --k-sigma 0
+
+# A 4x4x4 lattice seen by a distorting camera (k1 = -0.1 by hand), one
+# point (line 11) moved 40 px: rejected, listed in the summary and in
+# --outliers; the others all kept.
+awk 'BEGIN { print "# image X Y Z u v";
+  for (i = 0; i < 64; i++) { x = i % 4; y = int(i / 4) % 4; z = int(i / 16);
+    xn = (x - 1.5) / (z + 4); yn = (y - 1.5) / (z + 4); r2 = xn * xn + yn * yn;
+    d = 1 - 0.1 * r2; u = 800 * xn * d + 320; v = 800 * yn * d + 240;
+    if (i == 9) u += 40;
+    printf "cam.png %d %d %d %.12f %.12f\n", x, y, z, u, v } }' > lattice.vnl
+expect "an outlier rejected" 0 EMPTY -- \
+    "$dltcal" calibrate --points lattice.vnl --lensmodel LENSMODEL_OPENCV4 \
+    --outliers outliers.vnl
+row=$(grep -v '^#' out)
+case "$row" in
+    "cam.png 64 1 "*" line11 ok") echo "ok   cli: the outlier is listed in the summary" ;;
+    *) echo "FAIL cli: summary row: $row"; failed=1 ;;
+esac
+[ "$(grep -vc '^#' outliers.vnl)" = 1 ] && grep -q '^cam.png -1 -1 11 ' outliers.vnl &&
+    echo "ok   cli: --outliers lists it" ||
+    { echo "FAIL cli: --outliers:"; cat outliers.vnl; failed=1; }
+k1=$(vnl-filter -p k1 < out | grep -v '^#')
+awk -v k="$k1" 'BEGIN { exit !(k > -0.1000001 && k < -0.0999999) }' &&
+    echo "ok   cli: k1 recovered ($k1)" || { echo "FAIL cli: k1 $k1"; failed=1; }
+expect "--keep-outliers keeps it" 0 EMPTY -- \
+    "$dltcal" calibrate --points lattice.vnl --lensmodel LENSMODEL_OPENCV4 --keep-outliers
+grep -q "^cam.png 64 0 .* - ok$" out || { echo "FAIL cli: --keep-outliers row"; failed=1; }
+
 # project: a bad row later on leaves nothing on stdout.
 printf '# X Y Z\n0 0 0\n1 1 oops\n' > badpts.vnl
 expect "project: a bad row" 2 "badpts.vnl:3: column 'Z'" -- \

@@ -95,6 +95,96 @@ START_TEST(test_rendered_apriltag_command)
 }
 END_TEST
 
+/* One distorting camera (LENSMODEL_OPENCV5) rendered from 5 poses, detected
+ * by dltcal detect, calibrated by dltcal calibrate --shared-intrinsics
+ * --lensmodel LENSMODEL_OPENCV5 (distortion issue): every view's model has
+ * the true intrinsics, within the detector's noise. */
+START_TEST(test_rendered_shared_opencv5)
+{
+    enum { NV = 5 };
+    static const double dist[5] = {-0.12, 0.05, 2e-4, -1e-4, 0};
+    snprintf(tmp, sizeof tmp, "/tmp/dltcal-e2e-XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmp));
+    char path[512], cmd[4096];
+    dltcal_error err = {0};
+    dltcal_layout rig;
+    ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
+    snprintf(path, sizeof path, "%s/rig.vnl", tmp);
+    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    dltcal_model truth;
+    ck_assert_int_eq(scene_camera(30, &rig, &truth), DLTCAL_OK);
+    double in[9];
+    memcpy(in, truth.intrinsics, 4 * sizeof in[0]);
+    memcpy(in + 4, dist, sizeof dist);
+    size_t len = (size_t)snprintf(cmd, sizeof cmd, "%s detect", DLTCAL_BIN);
+    for (int j = 0; j < NV; j++) {
+        dltcal_model m;
+        ck_assert_int_eq(scene_camera(30 + (uint64_t)j, &rig, &m), DLTCAL_OK);
+        free(m.intrinsics);
+        m.intrinsics = in;
+        m.nintrinsics = 9;
+        snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_OPENCV5");
+        render_options opt = {0};
+        opt.noise = 2;
+        opt.seed = 300 + (uint64_t)j;
+        render_image im;
+        ck_assert_int_eq(render_tags(&m, &rig, &opt, &im, &err), DLTCAL_OK);
+        snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
+        ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
+        free(im.pixels);
+        len += (size_t)snprintf(cmd + len, sizeof cmd - len, " %s", path);
+    }
+    snprintf(cmd + len, sizeof cmd - len,
+             " > %s/det.vnl && %s calibrate --target %s/rig.vnl %s/det.vnl --shared-intrinsics "
+             "--lensmodel LENSMODEL_OPENCV5 --outdir %s/models > %s/summary.vnl",
+             tmp, DLTCAL_BIN, tmp, tmp, tmp, tmp);
+    ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
+
+    snprintf(path, sizeof path, "%s/summary.vnl", tmp);
+    dltcal_vnlog *v;
+    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    static const char *const col[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+    int rows = 0;
+    while (dltcal_vnlog_next(v, &err) == 1) {
+        ck_assert_str_eq(dltcal_vnlog_field(v, dltcal_vnlog_column(v, "status")), "ok");
+        for (int k = 0; k < 9; k++) {
+            char sname[16];
+            double x, s;
+            snprintf(sname, sizeof sname, "sigma_%s", col[k]);
+            ck_assert_int_eq(dltcal_vnlog_number(v, dltcal_vnlog_column(v, col[k]), &x, &err),
+                             DLTCAL_OK);
+            ck_assert_int_eq(dltcal_vnlog_number(v, dltcal_vnlog_column(v, sname), &s, &err),
+                             DLTCAL_OK);
+            if (rows == 0)
+                printf("  shared OPENCV5, %d views: %-2s %12.6f truth %12.6f (%5.2f sigma)\n",
+                       NV, col[k], x, in[k], (x - in[k]) / s);
+            ck_assert_msg(s > 0 && fabs(x - in[k]) <= 4 * s, "%s %g vs %g, sigma %g", col[k],
+                          x, in[k], s);
+        }
+        rows++;
+    }
+    dltcal_vnlog_close(v);
+    ck_assert_int_eq(rows, NV);
+    /* The models: the shared intrinsics, each with its own pose. */
+    for (int j = 0; j < NV; j++) {
+        dltcal_model est, m;
+        snprintf(path, sizeof path, "%s/models/view%d.cameramodel", tmp, j);
+        ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+        ck_assert_str_eq(est.lensmodel, "LENSMODEL_OPENCV5");
+        ck_assert_int_eq(scene_camera(30 + (uint64_t)j, &rig, &m), DLTCAL_OK);
+        for (int k = 0; k < 3; k++)
+            ck_assert_msg(fabs(est.extrinsics[k] - m.extrinsics[k]) < 1e-3, "view %d r", j);
+        for (int k = 3; k < 6; k++)
+            ck_assert_msg(fabs(est.extrinsics[k] - m.extrinsics[k]) < 2e-3, "view %d t", j);
+        dltcal_model_free(&est);
+        dltcal_model_free(&m);
+    }
+    truth.nintrinsics = 4;
+    dltcal_model_free(&truth);
+    dltcal_layout_free(&rig);
+}
+END_TEST
+
 /* AprilTag's regression images with the upstream test's settings (no
  * decimation, no edge refinement, AprilTag's own JPEG decoder): every
  * reference detection found, its corners within 0.2 px. */
@@ -162,6 +252,7 @@ static Suite *suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_rendered_dltcal_detect);
     tcase_add_test(tc, test_rendered_apriltag_command);
+    tcase_add_test(tc, test_rendered_shared_opencv5);
     tcase_add_test(tc, test_apriltag_regression_images);
     suite_add_tcase(s, tc);
     return s;
