@@ -174,11 +174,18 @@ lint-man:
 # Benchmark
 
 bench:
-	@tools/deps.sh firmware
-	@$(MAKE) --no-print-directory $(BUILD)/bench
+	@tools/deps.sh bench
+	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens
 	$(BUILD)/bench
 	@echo
+	/usr/bin/python3 tools/bench_lens.py $(BUILD)
+	@echo
 	@$(MAKE) --no-print-directory firmware
+
+$(BUILD)/bench-lens: tools/bench_lens.c $(LIB_A)
+	@mkdir -p $(@D)
+	$(CC) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(SAN_FLAGS) $(CFLAGS) $< -o $@ \
+	    $(LIB_A) $(LAPACK_LIBS) -lm
 
 $(BUILD)/bench: tools/bench.c $(LIB_A)
 	@mkdir -p $(@D)

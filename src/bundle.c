@@ -15,6 +15,7 @@
  * and then each dp_j = V_j^-1 (-g_j - W_j' da): the memory is O(views),
  * never O(points), and no frame holds more than one 13 x 13 matrix. */
 #include "bundle.h"
+#include "lens.h"
 #include "linalg.h"
 #include "portable.h"
 
@@ -30,25 +31,23 @@ typedef struct {
     double di[2][NA];         /* d(u, v) / d(intrinsics), all 13 */
 } pt_eval;
 
-DLTCAL__INLINE void eval_point(int model, int np, const double *p,
+DLTCAL__INLINE void eval_point(int np, const double *p,
                                const double R[3][3], const double tc[3],
                                const double c[3], const dltcal_point3 *X,
                                int jac, pt_eval *e)
 {
     const double d[3] = {X->x - c[0], X->y - c[1], X->z - c[2]};
     dltcal__mat3_vec(R, d, e->y);
-    const dltcal_point3 pc = {e->y[0] + tc[0], e->y[1] + tc[1],
-                              e->y[2] + tc[2]};
-    dltcal_point2 q;
-    double dqdp[6], dqdi[2 * 12];
-    e->z = pc.z;
-    dltcal_lens_project(model, p, 1, &pc, &q, jac ? dqdp : 0, jac ? dqdi : 0);
+    double q[2], dqdp[6], dqdi[2 * 12];
+    e->z = e->y[2] + tc[2];
+    dltcal__lens_point(np, p, e->y[0] + tc[0], e->y[1] + tc[1], e->z, q,
+                       jac ? dqdp : 0, jac ? dqdi : 0);
     /* The skew acts on the distorted normalized y. */
     const double s = p[DLTCAL_PARAM_SKEW];
     const double fy = p[DLTCAL_PARAM_FY];
-    const double yd = fy != 0 ? (q.v - p[DLTCAL_PARAM_CY]) / fy : 0;
-    e->q[0] = q.u + s * yd;
-    e->q[1] = q.v;
+    const double yd = fy != 0 ? (q[1] - p[DLTCAL_PARAM_CY]) / fy : 0;
+    e->q[0] = q[0] + s * yd;
+    e->q[1] = q[1];
     if (!jac)
         return;
     const double sf = fy != 0 ? s / fy : 0;
@@ -94,10 +93,11 @@ typedef struct {
     size_t max_index, behind, n;
 } view_stats;
 
-/* The residuals of view v under intrinsics p and pose (R, tc). */
-static void view_residuals(const layout *L, const dltcal_lens_view *v,
-                           const double *p, const double R[3][3],
-                           const double tc[3], view_stats *st)
+/* The residuals of view v under intrinsics p and pose (R, tc), for a lens
+ * model of np intrinsics (a constant where it is called). */
+DLTCAL__INLINE void residuals_np(int np, const dltcal_lens_view *v,
+                                 const double *p, const double R[3][3],
+                                 const double tc[3], view_stats *st)
 {
     const dltcal_lens_work_ *w = &v->work_;
     view_stats s = {0, -1, 0, 0, 0};
@@ -105,7 +105,7 @@ static void view_residuals(const layout *L, const dltcal_lens_view *v,
         if (!point_used(v, i))
             continue;
         pt_eval e;
-        eval_point(L->model, L->np, p, R, tc, w->c, &v->world[i], 0, &e);
+        eval_point(np, p, R, tc, w->c, &v->world[i], 0, &e);
         s.n++;
         if (!(e.z > 0)) {
             s.behind++;
@@ -122,6 +122,18 @@ static void view_residuals(const layout *L, const dltcal_lens_view *v,
     if (s.max_sq < 0)
         s.max_sq = 0;
     *st = s;
+}
+
+static void view_residuals(const layout *L, const dltcal_lens_view *v,
+                           const double *p, const double R[3][3],
+                           const double tc[3], view_stats *st)
+{
+    switch (L->np) {
+    case 4: residuals_np(4, v, p, R, tc, st); break;
+    case 8: residuals_np(8, v, p, R, tc, st); break;
+    case 9: residuals_np(9, v, p, R, tc, st); break;
+    default: residuals_np(12, v, p, R, tc, st); break;
+    }
 }
 
 /* Total cost of the trial (try != 0: the views' Rtry/tctry) or current
@@ -146,59 +158,142 @@ static double total_cost(const layout *L, size_t nviews,
     return cost;
 }
 
-/* Accumulate view v's part of the normal equations at the current state:
- * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set.
- * The sums go straight to their blocks: no frame holds a (nf + 6)^2
- * matrix. */
-static DLTCAL__NOINLINE void linearize_view(const layout *L,
-                                            dltcal_lens_view *v,
-                                            const double *p, double *U,
-                                            double *ga)
+/* Jacobian rows are staged BCHUNK points (2 BCHUNK rows) at a time, one
+ * array per column, so that each entry of J^T J is a dot product over the
+ * rows that the compiler vectorizes (DLTCAL_LANES independent partial
+ * sums, no reassociation). Missing points are rows of zeros. */
+#if defined(__x86_64__)
+#define BCHUNK 32
+#else
+#define BCHUNK 4 /* firmware: the chunk is 1.2 KiB of stack */
+#endif
+#define BROWS (2 * BCHUNK)
+
+typedef struct {
+    double j[NA + 6][BROWS]; /* the free intrinsics, then w and tc */
+    double r[BROWS];
+} jchunk;
+
+DLTCAL__INLINE double dot_rows(const double *restrict x,
+                               const double *restrict y)
+{
+    double s[DLTCAL_LANES];
+    for (int l = 0; l < DLTCAL_LANES; l++)
+        s[l] = 0;
+    for (int r = 0; r < BROWS; r += DLTCAL_LANES)
+        for (int l = 0; l < DLTCAL_LANES; l++)
+            s[l] += x[r + l] * y[r + l];
+    double t = 0;
+    for (int l = 0; l < DLTCAL_LANES; l++)
+        t += s[l];
+    return t;
+}
+
+/* Add a chunk to U, ga (nf free intrinsics) and, with posed, to the view's
+ * W, V and g. (Not static: target_clones wants an external name; the
+ * version script keeps it out of the shared library's exports.) */
+void dltcal__bundle_accumulate(const jchunk *restrict c, int nf, int posed,
+                               double *restrict U, double *restrict ga,
+                               dltcal_lens_work_ *restrict w);
+DLTCAL__HOT void dltcal__bundle_accumulate(const jchunk *restrict c, int nf,
+                                           int posed, double *restrict U,
+                                           double *restrict ga,
+                                           dltcal_lens_work_ *restrict w)
+{
+    int k = 0;
+    for (int a = 0; a < nf; a++) {
+        for (int b = a; b < nf; b++)
+            U[k++] += dot_rows(c->j[a], c->j[b]);
+        ga[a] += dot_rows(c->j[a], c->r);
+    }
+    if (!posed)
+        return;
+    for (int a = 0; a < nf; a++)
+        for (int b = 0; b < 6; b++)
+            w->W[a * 6 + b] += dot_rows(c->j[a], c->j[nf + b]);
+    k = 0;
+    for (int a = 0; a < 6; a++) {
+        for (int b = a; b < 6; b++)
+            w->V[k++] += dot_rows(c->j[nf + a], c->j[nf + b]);
+        w->g[a] += dot_rows(c->j[nf + a], c->r);
+    }
+}
+
+/* Point i of view v as rows 2 slot and 2 slot + 1 of the chunk (zeros if
+ * the point is not used or is behind the camera). */
+DLTCAL__INLINE void stage_point(const layout *L, int np,
+                                const dltcal_lens_view *v, const double *p,
+                                size_t i, int slot, jchunk *c)
+{
+    const dltcal_lens_work_ *w = &v->work_;
+    const int nf = L->nf;
+    pt_eval e;
+    int ok = point_used(v, i);
+    if (ok) {
+        eval_point(np, p, (const double(*)[3])w->R, w->tc, w->c, &v->world[i],
+                   1, &e);
+        ok = e.z > 0;
+    }
+    for (int row = 0; row < 2; row++) {
+        const int r = 2 * slot + row;
+        if (!ok) {
+            for (int k = 0; k < nf + 6; k++)
+                c->j[k][r] = 0;
+            c->r[r] = 0;
+            continue;
+        }
+        for (int k = 0; k < nf; k++)
+            c->j[k][r] = e.di[row][L->fi[k]];
+        /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
+        double jw[3];
+        dltcal__cross3(e.y, e.dp[row], jw);
+        for (int k = 0; k < 3; k++) {
+            c->j[nf + k][r] = jw[k];
+            c->j[nf + 3 + k][r] = e.dp[row][k];
+        }
+        c->r[r] = e.q[row] - (row ? v->image[i].v : v->image[i].u);
+    }
+}
+
+/* linearize_view for a lens model of np intrinsics, np a constant where it
+ * is called, so that each model gets its own loops. */
+DLTCAL__INLINE void linearize_np(const layout *L, int np, dltcal_lens_view *v,
+                                 const double *p, double *U, double *ga)
 {
     dltcal_lens_work_ *w = &v->work_;
-    const int nf = L->nf, posed = !v->fix_pose;
     for (int k = 0; k < 21; k++)
         w->V[k] = 0;
     for (int k = 0; k < NA * 6; k++)
         w->W[k] = 0;
     for (int k = 0; k < 6; k++)
         w->g[k] = 0;
-    for (size_t i = 0; i < v->n; i++) {
-        if (!point_used(v, i))
-            continue;
-        pt_eval e;
-        eval_point(L->model, L->np, p, (const double(*)[3])w->R, w->tc, w->c,
-                   &v->world[i], 1, &e);
-        if (!(e.z > 0))
-            continue;
-        const double r[2] = {e.q[0] - v->image[i].u, e.q[1] - v->image[i].v};
-        for (int row = 0; row < 2; row++) {
-            double ja[NA], jp[6];
-            for (int k = 0; k < nf; k++)
-                ja[k] = e.di[row][L->fi[k]];
-            /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
-            dltcal__cross3(e.y, e.dp[row], jp);
-            jp[3] = e.dp[row][0];
-            jp[4] = e.dp[row][1];
-            jp[5] = e.dp[row][2];
-            int k = 0;
-            for (int a = 0; a < nf; a++) {
-                for (int b = a; b < nf; b++)
-                    U[k++] += ja[a] * ja[b];
-                ga[a] += ja[a] * r[row];
-            }
-            if (!posed)
-                continue;
-            for (int a = 0; a < nf; a++)
-                for (int b = 0; b < 6; b++)
-                    w->W[a * 6 + b] += ja[a] * jp[b];
-            k = 0;
-            for (int a = 0; a < 6; a++) {
-                for (int b = a; b < 6; b++)
-                    w->V[k++] += jp[a] * jp[b];
-                w->g[a] += jp[a] * r[row];
+    jchunk c;
+    for (size_t start = 0; start < v->n; start += BCHUNK) {
+        for (int s = 0; s < BCHUNK; s++) {
+            if (start + (size_t)s < v->n) {
+                stage_point(L, np, v, p, start + (size_t)s, s, &c);
+            } else {
+                for (int k = 0; k < L->nf + 6; k++)
+                    c.j[k][2 * s] = c.j[k][2 * s + 1] = 0;
+                c.r[2 * s] = c.r[2 * s + 1] = 0;
             }
         }
+        dltcal__bundle_accumulate(&c, L->nf, !v->fix_pose, U, ga, w);
+    }
+}
+
+/* Accumulate view v's part of the normal equations at the current state:
+ * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set. */
+static DLTCAL__NOINLINE void linearize_view(const layout *L,
+                                            dltcal_lens_view *v,
+                                            const double *p, double *U,
+                                            double *ga)
+{
+    switch (L->np) {
+    case 4: linearize_np(L, 4, v, p, U, ga); break;
+    case 8: linearize_np(L, 8, v, p, U, ga); break;
+    case 9: linearize_np(L, 9, v, p, U, ga); break;
+    default: linearize_np(L, 12, v, p, U, ga); break;
     }
 }
 
@@ -592,7 +687,7 @@ size_t dltcal__bundle_classify(dltcal_lens_view *v, int model,
     size_t changed = 0, k = 0;
     for (size_t i = 0; i < v->n; i++) {
         pt_eval e;
-        eval_point(model, np, p, w->R, w->tc, w->c, &v->world[i], 0, &e);
+        eval_point(np, p, w->R, w->tc, w->c, &v->world[i], 0, &e);
         const double du = e.q[0] - v->image[i].u, dv = e.q[1] - v->image[i].v;
         const unsigned char out = !(e.z > 0 && du * du + dv * dv <= lim2);
         changed += v->outlier[i] != out;

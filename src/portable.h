@@ -30,4 +30,19 @@
 #define DLTCAL__INLINE static inline
 #endif
 
+/* On x86-64 Linux hosts (GCC or Clang, ifunc) the functions that hold the
+ * loops are compiled for the baseline and for AVX2 and AVX-512, and the
+ * best is picked when the library loads; their helpers must therefore be
+ * DLTCAL__INLINE (chunk.h, bundle.c). Elsewhere, or with DLTCAL_NO_CLONES,
+ * they are plain. */
+#if defined(__x86_64__) && defined(__ELF__) && defined(__linux__) &&          \
+    (defined(__GNUC__) || defined(__clang__)) && !defined(DLTCAL_NO_CLONES)
+#define DLTCAL__HOT                                                            \
+    __attribute__((visibility("hidden"),                                      \
+                   target_clones("default", "arch=x86-64-v3",                 \
+                                 "arch=x86-64-v4")))
+#else
+#define DLTCAL__HOT
+#endif
+
 #endif

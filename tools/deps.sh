@@ -2,10 +2,11 @@
 # deps.sh: the one step that installs the Debian packages dltcal's build,
 # tests, demo and benchmark need. As root it installs what is missing with
 # apt-get; as another user it prints the exact command and fails.
-#   tools/deps.sh [firmware]          check, install if root
-#   tools/deps.sh --list [firmware]   print the package list
+#   tools/deps.sh [firmware|bench]          check, install if root
+#   tools/deps.sh --list [firmware|bench]   print the package list
 # "firmware" adds the cross compilers and the emulators that make firmware
-# (and make bench) need.
+# needs; "bench" adds those and OpenCV's Python module, which make bench
+# runs beside dltcal and mrcal.
 set -eu
 
 PACKAGES="make gcc pkg-config liblapack-dev check libmrcal-dev mrcal \
@@ -16,7 +17,9 @@ qemu-system-arm qemu-system-misc"
 
 list=false
 [ "${1:-}" = "--list" ] && { list=true; shift; }
+BENCH="python3-opencv"
 [ "${1:-}" = "firmware" ] && PACKAGES="$PACKAGES $FIRMWARE"
+[ "${1:-}" = "bench" ] && PACKAGES="$PACKAGES $FIRMWARE $BENCH"
 if $list; then
     echo $PACKAGES
     exit 0
