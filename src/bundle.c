@@ -20,6 +20,15 @@
 #include "portable.h"
 
 #define NA DLTCAL_NPARAMS       /* most intrinsics */
+
+/* On 64-bit hosts the passes over the points are compiled once per lens
+ * model (the number of intrinsics a constant: loops unrolled, absent
+ * coefficients gone); firmware keeps one copy, for its code budget. */
+#if defined(__x86_64__) || defined(__aarch64__)
+#define SPECIALIZE 1
+#else
+#define SPECIALIZE 0
+#endif
 #define NPACK(m) ((m) * ((m) + 1) / 2)
 
 /* One point evaluated: pixel, depth, and optionally the Jacobians. */
@@ -128,12 +137,16 @@ static void view_residuals(const layout *L, const dltcal_lens_view *v,
                            const double *p, const double R[3][3],
                            const double tc[3], view_stats *st)
 {
+#if SPECIALIZE
     switch (L->np) {
     case 4: residuals_np(4, v, p, R, tc, st); break;
     case 8: residuals_np(8, v, p, R, tc, st); break;
     case 9: residuals_np(9, v, p, R, tc, st); break;
     default: residuals_np(12, v, p, R, tc, st); break;
     }
+#else
+    residuals_np(L->np, v, p, R, tc, st);
+#endif
 }
 
 /* Total cost of the trial (try != 0: the views' Rtry/tctry) or current
@@ -165,7 +178,7 @@ static double total_cost(const layout *L, size_t nviews,
 #if defined(__x86_64__)
 #define BCHUNK 32
 #else
-#define BCHUNK 4 /* firmware: the chunk is 1.2 KiB of stack */
+#define BCHUNK 2 /* firmware: the chunk is 0.6 KiB of stack */
 #endif
 #define BROWS (2 * BCHUNK)
 
@@ -289,12 +302,16 @@ static DLTCAL__NOINLINE void linearize_view(const layout *L,
                                             const double *p, double *U,
                                             double *ga)
 {
+#if SPECIALIZE
     switch (L->np) {
     case 4: linearize_np(L, 4, v, p, U, ga); break;
     case 8: linearize_np(L, 8, v, p, U, ga); break;
     case 9: linearize_np(L, 9, v, p, U, ga); break;
     default: linearize_np(L, 12, v, p, U, ga); break;
     }
+#else
+    linearize_np(L, L->np, v, p, U, ga);
+#endif
 }
 
 /* The normal equations of the whole problem. */
