@@ -308,6 +308,12 @@ typedef struct {
     int skip_bad_views;     /* nonzero: a view whose DLT fails is left out
                              * (its status says why) instead of failing the
                              * call */
+    /* May be NULL. Called after every accepted refinement step with the
+     * round (1: the first refinement, then one per change of the outlier
+     * sets), the step and the RMS error so far (px): for progress
+     * displays. It must not touch the views. */
+    void (*progress)(void *ctx, int round, int iteration, double rms_px);
+    void *progress_ctx;
 } dltcal_lens_options;
 
 /* What dltcal_calibrate_lens() measured, over all views used. */

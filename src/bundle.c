@@ -662,6 +662,9 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         if (!accepted)
             break;
         info->iterations = it + 1;
+        if (setup->progress)
+            setup->progress(setup->progress_ctx, setup->round, it + 1,
+                            dltcal__sqrt(trial / (double)n));
         for (int k = 0; k < NA; k++)
             p[k] = pt[k];
         for (size_t j = 0; j < nviews; j++) {

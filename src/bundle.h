@@ -13,6 +13,9 @@ typedef struct {
     unsigned free;      /* bits 1u << DLTCAL_PARAM_*: the intrinsics to
                          * estimate (others held) */
     int max_iter;
+    void (*progress)(void *ctx, int round, int iteration, double rms_px);
+    void *progress_ctx;
+    int round;          /* passed to progress */
 } dltcal__bundle_setup;
 
 typedef struct {

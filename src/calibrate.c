@@ -34,7 +34,7 @@ static DLTCAL__NOINLINE int refine(size_t n, const dltcal_point3 *world,
         DLTCAL_LENS_PINHOLE,
         1u << DLTCAL_PARAM_FX | 1u << DLTCAL_PARAM_FY | 1u << DLTCAL_PARAM_CX |
             1u << DLTCAL_PARAM_CY | (free_skew ? 1u << DLTCAL_PARAM_SKEW : 0u),
-        max_iter};
+        max_iter, 0, 0, 0};
     dltcal__bundle_info info;
     int st = dltcal__bundle_load(&v);
     if (st == DLTCAL_OK)

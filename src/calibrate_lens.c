@@ -89,7 +89,7 @@ static int robust_start(dltcal_lens_view *v, const dltcal_lens_options *o,
     p[DLTCAL_PARAM_SKEW] = o->free_skew ? cam->skew : 0;
     const dltcal__bundle_setup setup = {
         DLTCAL_LENS_PINHOLE, FREE_PINHOLE | (o->free_skew ? SKEW_BIT : 0u),
-        o->max_iterations};
+        o->max_iterations, 0, 0, 0};
     dltcal__bundle_info info;
     for (int round = 0; round < 2; round++) {
         if ((st = dltcal__bundle_load(v)) != DLTCAL_OK ||
@@ -142,7 +142,7 @@ static int view_start(dltcal_lens_view *v, const dltcal_lens_options *o,
 /* The cut: readmit (grow) or reject points by their error under the lens
  * model, and refine again, until the sets stop changing. */
 static int cut(size_t nviews, dltcal_lens_view *views,
-               const dltcal_lens_options *o, const dltcal__bundle_setup *setup,
+               const dltcal_lens_options *o, dltcal__bundle_setup *setup,
                double *p, dltcal__bundle_info *info, dltcal_lens_report *rep)
 {
     for (int grow = 1; grow >= 0; grow--) {
@@ -166,6 +166,7 @@ static int cut(size_t nviews, dltcal_lens_view *views,
             }
             if (!changed)
                 break;
+            setup->round = rep->rounds + 1;
             int st = dltcal__bundle(nviews, views, setup, p, info);
             if (st != DLTCAL_OK)
                 return st;
@@ -249,7 +250,8 @@ int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
     for (int k = 0; k < DLTCAL_NPARAMS; k++)
         p[k] = o.start ? o.start->p[k] : p[k] / weight;
 
-    const dltcal__bundle_setup setup = {o.lensmodel, free, o.max_iterations};
+    dltcal__bundle_setup setup = {o.lensmodel, free, o.max_iterations,
+                                  o.progress, o.progress_ctx, 1};
     dltcal__bundle_info info;
     int st = dltcal__bundle(nviews, views, &setup, p, &info);
     const double cost_start = info.cost_start;

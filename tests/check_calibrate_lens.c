@@ -496,6 +496,54 @@ START_TEST(test_errors)
 }
 END_TEST
 
+/* The progress callback: every accepted step, rounds counted, the RMS
+ * falling within a round. */
+typedef struct {
+    int calls, last_round, last_iteration;
+    double last_rms;
+    int bad;
+} progress_log;
+
+static void on_progress(void *ctx, int round, int iteration, double rms)
+{
+    progress_log *l = ctx;
+    if (!isfinite(rms) || round < l->last_round ||
+        (round == l->last_round && (iteration != l->last_iteration + 1 || rms > l->last_rms)))
+        l->bad++;
+    if (round != l->last_round && iteration != 1)
+        l->bad++;
+    l->calls++;
+    l->last_round = round;
+    l->last_iteration = iteration;
+    l->last_rms = rms;
+}
+
+START_TEST(test_progress)
+{
+    static view_data data[2];
+    dltcal_lens_view views[2];
+    tu_rng r;
+    tu_seed(&r, 21);
+    dltcal_lens truth, got;
+    random_lens(&r, &truth);
+    for (int j = 0; j < 2; j++)
+        make_view(&r, &truth, 0.05, &data[j]);
+    load_views(2, data, views);
+    progress_log log = {0, 0, 0, 0, 0};
+    dltcal_lens_options opt = {0};
+    opt.lensmodel = DLTCAL_LENS_OPENCV5;
+    opt.reject_outliers = 1;
+    opt.progress = on_progress;
+    opt.progress_ctx = &log;
+    dltcal_lens_report rep;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, &rep), DLTCAL_OK);
+    ck_assert_int_gt(log.calls, 2);
+    ck_assert_int_eq(log.bad, 0);
+    ck_assert_int_eq(log.last_round, rep.rounds);
+    ck_assert(fabs(log.last_rms - rep.rms_px) < 1e-9);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("calibrate_lens");
@@ -508,6 +556,7 @@ int main(void)
     tcase_add_test(tc, test_fixed);
     tcase_add_test(tc, test_skew);
     tcase_add_test(tc, test_names);
+    tcase_add_test(tc, test_progress);
     tcase_add_test(tc, test_errors);
     suite_add_tcase(s, tc);
     return tu_run(s);

@@ -27,13 +27,22 @@ int cli_fail(const char *sub, const dltcal_error *err)
 
 static int progress_shown;
 
-void cli_progress(const char *sub, size_t done, size_t total, const char *what)
+void cli_progress_text(const char *sub, const char *fmt, ...)
 {
     if (!isatty(STDERR_FILENO))
         return;
-    fprintf(stderr, "\rdltcal %s: %zu/%zu %s", sub, done, total, what);
+    va_list ap;
+    fprintf(stderr, "\r\033[Kdltcal %s: ", sub);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
     fflush(stderr);
     progress_shown = 1;
+}
+
+void cli_progress(const char *sub, size_t done, size_t total, const char *what)
+{
+    cli_progress_text(sub, "%zu/%zu %s", done, total, what);
 }
 
 void cli_progress_end(void)

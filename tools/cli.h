@@ -38,6 +38,13 @@ int cli_fail(const char *sub, const dltcal_error *err);
 void cli_progress(const char *sub, size_t done, size_t total, const char *what);
 void cli_progress_end(void);
 
+/* The same with any text (printf format). */
+void cli_progress_text(const char *sub, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Read a layout and detections and join them (dltcal points, dltcal
  * calibrate --target); the notes go to stderr. Returns CLI_OK or
  * CLI_USAGE (the error printed). */

@@ -410,6 +410,14 @@ static void print_outliers(FILE *f, const dltcal_view *v, const result *r,
     }
 }
 
+/* Progress of a shared refinement, on a terminal. */
+static void show_progress(void *ctx, int round, int iteration, double rms)
+{
+    const size_t *nv = ctx;
+    cli_progress_text("calibrate", "%zu images: refinement %d, step %d, RMS %.4f px", *nv,
+                      round, iteration, rms);
+}
+
 /* The DLT of one image, kept as it is (--no-refine). */
 static void dlt_only(const dltcal_view *v, const options *o, result *r)
 {
@@ -508,7 +516,10 @@ int cmd_calibrate(int argc, char **argv)
         dltcal_lens lens;
         dltcal_lens_report rep;
         opt.skip_bad_views = 1;
+        opt.progress = show_progress;
+        opt.progress_ctx = (void *)&nv;
         int st = dltcal_calibrate_lens(nv, lv, &opt, &lens, &rep);
+        cli_progress_end();
         for (size_t i = 0; i < nv; i++) {
             res[i].status = st == DLTCAL_OK ? lv[i].status : st;
             res[i].lens = lens;
