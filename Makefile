@@ -47,7 +47,7 @@ endif
 
 CORE_SRC = src/status.c src/linalg.c src/normalize.c src/moments.c \
            src/nullspace.c src/residuals.c src/estimate.c src/dlt_quality.c \
-           src/decompose.c src/project.c src/bundle.c src/ransac.c src/calibrate.c src/calibrate_lens.c src/lens.c
+           src/decompose.c src/project.c src/bundle.c src/ransac.c src/calibrate.c src/calibrate_lens.c src/planar.c src/calibrate_planar.c src/lens.c
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
 
 LIB_A  = $(BUILD)/libdltcal.a

@@ -98,8 +98,9 @@ extern "C" {
 /* ---------------------------------------------------------------------------
  * Status codes. DLTCAL_STATUS_LIST is the single list from which both the
  * enum and dltcal_strerror()'s messages are generated. The core returns
- * DLTCAL_OK to DLTCAL_ELAPACK; the workflow library (dltcal_workflow.h)
- * adds the file and parsing codes from DLTCAL_EIO on.
+ * DLTCAL_OK to DLTCAL_ELAPACK and the planar method's DLTCAL_EVIEWS to
+ * DLTCAL_EEDGEON; the workflow library (dltcal_workflow.h) adds the file
+ * and parsing codes DLTCAL_EIO to DLTCAL_EUNSUPPORTED.
  */
 #define DLTCAL_STATUS_LIST(X)                                                   \
     X(DLTCAL_OK, 0, "success")                                                  \
@@ -127,7 +128,15 @@ extern "C" {
     X(DLTCAL_EPARSE, -10, "malformed input (the message says where)")           \
     X(DLTCAL_ENOMEM, -11, "out of memory")                                      \
     X(DLTCAL_EUNSUPPORTED, -12,                                                 \
-      "not supported (a lens model, image format or option this build lacks)")
+      "not supported (a lens model, image format or option this build lacks)") \
+    X(DLTCAL_EVIEWS, -13,                                                       \
+      "too few views for the planar method: it needs 3 views of the board, "   \
+      "or 2 with the skew held at 0")                                           \
+    X(DLTCAL_EPARALLEL, -14,                                                    \
+      "the boards of the views are parallel, or nearly: their views do not "   \
+      "determine the intrinsics (tilt the board differently in each view)")    \
+    X(DLTCAL_EEDGEON, -15,                                                      \
+      "a board is seen edge-on: its points fall on a line in the image")
 
 #define DLTCAL_ENUM_ENTRY_(name, value, message) name = value,
 enum dltcal_status { DLTCAL_STATUS_LIST(DLTCAL_ENUM_ENTRY_) };
@@ -256,6 +265,7 @@ typedef struct {
     double V[21];                 /* pose block of J^T J, packed */
     double W[DLTCAL_NPARAMS * 6]; /* intrinsics x pose block */
     double g[6];                  /* pose part of J^T r */
+    double H[9];                  /* the planar method: the homography */
     double cost, max_sq;
     size_t max_index, n_behind, n_used;
 } dltcal_lens_work_;
@@ -525,6 +535,31 @@ DLTCAL_API int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
                                       const dltcal_lens_options *opt,
                                       dltcal_lens *lens /* out */,
                                       dltcal_lens_report *report /* out */);
+
+/* Calibrate one camera from views of a flat board (Zhang's method): the
+ * world points of each view lie on the board's plane z = 0 (its frame:
+ * each view's pose is the board's pose in it).
+ *
+ * Each view's homography by the normalized DLT (RANSAC over 4-point
+ * samples with opt->reject_outliers); K by Zhang's closed form from them
+ * (3 views or more, or 2 with the skew held at 0; or opt->start); each
+ * board's pose from its homography and K; k1 and k2 by Zhang's linear fit
+ * when the lens model has them; then the refinement, the outlier cut and
+ * the uncertainty of dltcal_calibrate_lens(), with the same views, options
+ * and report.
+ *
+ * Returns what dltcal_calibrate_lens() returns, with DLTCAL_ETOOFEW for a
+ * view of fewer than 4 points, DLTCAL_EINVAL also for a point off z = 0,
+ * and
+ *   DLTCAL_EVIEWS       fewer than 3 usable views (2 with zero skew);
+ *   DLTCAL_EPARALLEL    the boards are parallel or nearly so: their
+ *                       homographies do not determine K;
+ *   DLTCAL_EEDGEON      a board seen edge-on (its pixels on a line);
+ *   DLTCAL_EDEGENERATE  a view whose board points are on a line. */
+DLTCAL_API int dltcal_calibrate_planar(size_t nviews, dltcal_lens_view *views,
+                                       const dltcal_lens_options *opt,
+                                       dltcal_lens *lens /* out */,
+                                       dltcal_lens_report *report /* out */);
 
 #ifdef __cplusplus
 }

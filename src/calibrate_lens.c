@@ -5,6 +5,7 @@
 #include "dlt.h"
 #include "linalg.h"
 #include "ransac.h"
+#include "lens_calibration.h"
 #include "portable.h"
 
 #define FREE_PINHOLE                                                           \
@@ -71,12 +72,15 @@ static int robust_start(dltcal_lens_view *v, const dltcal_lens_options *o,
                         int *iterations)
 {
     const dltcal__ransac_setup rs = {o->ransac_px, o->confidence,
-                                     o->ransac_max_iterations};
+                                     o->ransac_max_iterations, 6,
+                                     dltcal__minimal_dlt};
     size_t inliers;
+    dltcal_projection P;
     int st = dltcal__bundle_load(v); /* the centre */
-    if (st != DLTCAL_OK)
-        return st;
-    st = dltcal__ransac(v, v->work_.c, &rs, rng, cam, &inliers, samples);
+    if (st == DLTCAL_OK)
+        st = dltcal__ransac(v, v->work_.c, &rs, rng, &P, &inliers, samples);
+    if (st == DLTCAL_OK)
+        st = dltcal_decompose(&P, cam, 0);
     if (st != DLTCAL_OK)
         return st;
     /* RANSAC's translation is about the centre. */
@@ -115,13 +119,9 @@ static int view_start(dltcal_lens_view *v, const dltcal_lens_options *o,
                       uint64_t *rng, dltcal_camera *cam,
                       dltcal_lens_report *rep)
 {
-    if (!v->world || !v->image || (o->reject_outliers && !v->outlier))
-        return DLTCAL_EINVAL;
-    if (v->n < 6)
-        return DLTCAL_ETOOFEW;
-    if (dltcal__find_nonfinite(v->n, v->world, v->image) < v->n)
-        return DLTCAL_ENONFINITE;
-    int st;
+    int st = dltcal__lens_check_view(v, o, 6);
+    if (st != DLTCAL_OK)
+        return st;
     if (o->reject_outliers) {
         int samples = 0;
         st = robust_start(v, o, rng, cam, &samples, &rep->iterations);
@@ -202,37 +202,92 @@ static void fill_report(size_t nviews, const dltcal_lens_view *views,
     }
 }
 
+int dltcal__lens_check_view(const dltcal_lens_view *v,
+                            const dltcal_lens_options *o, size_t least)
+{
+    if (!v->world || !v->image || (o->reject_outliers && !v->outlier))
+        return DLTCAL_EINVAL;
+    if (v->n < least)
+        return DLTCAL_ETOOFEW;
+    if (dltcal__find_nonfinite(v->n, v->world, v->image) < v->n)
+        return DLTCAL_ENONFINITE;
+    return DLTCAL_OK;
+}
+
+int dltcal__lens_begin(size_t nviews, dltcal_lens_view *views,
+                       const dltcal_lens_options *opt, dltcal_lens *lens,
+                       dltcal_lens_options *o)
+{
+    if (!views || !lens || nviews == 0 || resolve(opt, o) != 0)
+        return DLTCAL_EINVAL;
+    for (size_t j = 0; j < nviews; j++)
+        clear_outputs(&views[j]);
+    return DLTCAL_OK;
+}
+
+int dltcal__lens_failed(dltcal_lens_view *v, size_t j, int st,
+                        const dltcal_lens_options *o, int *first_bad,
+                        dltcal_lens_report *rep)
+{
+    v->status = st;
+    if (*first_bad == DLTCAL_OK) {
+        *first_bad = st;
+        rep->bad_view = j;
+    }
+    return !o->skip_bad_views || st == DLTCAL_EINVAL;
+}
+
+int dltcal__lens_solve(size_t nviews, dltcal_lens_view *views,
+                       const dltcal_lens_options *o, double *p,
+                       dltcal_lens *lens, dltcal_lens_report *rep)
+{
+    const int np = dltcal_lensmodel_nparams(o->lensmodel);
+    unsigned free = ((1u << np) - 1u) | (o->free_skew ? SKEW_BIT : 0u);
+    free &= ~o->fixed;
+    dltcal__bundle_setup setup = {o->lensmodel, free, o->max_iterations,
+                                  o->progress, o->progress_ctx, 1};
+    dltcal__bundle_info info;
+    int st = dltcal__bundle(nviews, views, &setup, p, &info);
+    const double cost_start = info.cost_start;
+    rep->rounds = 1;
+    rep->iterations += info.iterations;
+    if (st == DLTCAL_OK && o->reject_outliers)
+        st = cut(nviews, views, o, &setup, p, &info, rep);
+    if (st != DLTCAL_OK)
+        return st;
+    fill_report(nviews, views, &info, cost_start, rep);
+    double s = 0;
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        s += p[k];
+    if (!dltcal__isfinite(s))
+        return DLTCAL_ENONFINITE;
+    if (info.n_behind > 0)
+        return DLTCAL_EMIRRORED;
+    lens->lensmodel = o->lensmodel;
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        lens->p[k] = p[k];
+    return DLTCAL_OK;
+}
+
 int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
                           const dltcal_lens_options *opt, dltcal_lens *lens,
                           dltcal_lens_report *report)
 {
     dltcal_lens_report rep = {0};
-    if (report)
-        *report = rep;
     dltcal_lens_options o;
-    if (!views || !lens || nviews == 0 || resolve(opt, &o) != 0)
-        return DLTCAL_EINVAL;
-    const int np = dltcal_lensmodel_nparams(o.lensmodel);
-    unsigned free = ((1u << np) - 1u) | (o.free_skew ? SKEW_BIT : 0u);
-    free &= ~o.fixed;
+    int st = dltcal__lens_begin(nviews, views, opt, lens, &o);
     uint64_t rng = o.seed;
 
     /* Each view's start; the intrinsics' start is their weighted mean. */
     double p[DLTCAL_NPARAMS] = {0}, weight = 0;
     int first_bad = DLTCAL_OK;
-    for (size_t j = 0; j < nviews; j++) {
+    for (size_t j = 0; st == DLTCAL_OK && j < nviews; j++) {
         dltcal_lens_view *v = &views[j];
         dltcal_camera cam;
-        clear_outputs(v);
-        int st = view_start(v, &o, &rng, &cam, &rep);
-        if (st != DLTCAL_OK) {
-            v->status = st;
-            if (first_bad == DLTCAL_OK) {
-                first_bad = st;
-                rep.bad_view = j;
-            }
-            if (!o.skip_bad_views || st == DLTCAL_EINVAL)
-                goto out;
+        const int vs = view_start(v, &o, &rng, &cam, &rep);
+        if (vs != DLTCAL_OK) {
+            if (dltcal__lens_failed(v, j, vs, &o, &first_bad, &rep))
+                st = vs;
             continue;
         }
         const double w = (double)v->n;
@@ -243,40 +298,14 @@ int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
         p[DLTCAL_PARAM_SKEW] += o.free_skew ? w * cam.skew : 0;
         weight += w;
     }
-    if (weight == 0) {
-        first_bad = first_bad != DLTCAL_OK ? first_bad : DLTCAL_ETOOFEW;
-        goto out;
-    }
-    for (int k = 0; k < DLTCAL_NPARAMS; k++)
-        p[k] = o.start ? o.start->p[k] : p[k] / weight;
-
-    dltcal__bundle_setup setup = {o.lensmodel, free, o.max_iterations,
-                                  o.progress, o.progress_ctx, 1};
-    dltcal__bundle_info info;
-    int st = dltcal__bundle(nviews, views, &setup, p, &info);
-    const double cost_start = info.cost_start;
-    rep.rounds = 1;
-    rep.iterations += info.iterations;
-    if (st == DLTCAL_OK && o.reject_outliers)
-        st = cut(nviews, views, &o, &setup, p, &info, &rep);
+    if (st == DLTCAL_OK && weight == 0)
+        st = first_bad != DLTCAL_OK ? first_bad : DLTCAL_ETOOFEW;
     if (st == DLTCAL_OK) {
-        fill_report(nviews, views, &info, cost_start, &rep);
-        double s = 0;
         for (int k = 0; k < DLTCAL_NPARAMS; k++)
-            s += p[k];
-        if (!dltcal__isfinite(s))
-            st = DLTCAL_ENONFINITE;
-        else if (info.n_behind > 0)
-            st = DLTCAL_EMIRRORED;
+            p[k] = o.start ? o.start->p[k] : p[k] / weight;
+        st = dltcal__lens_solve(nviews, views, &o, p, lens, &rep);
     }
-    if (st == DLTCAL_OK) {
-        lens->lensmodel = o.lensmodel;
-        for (int k = 0; k < DLTCAL_NPARAMS; k++)
-            lens->p[k] = p[k];
-    }
-    first_bad = st;
-out:
     if (report)
         *report = rep;
-    return first_bad;
+    return st;
 }

@@ -1,5 +1,6 @@
 /* ransac.c: RANSAC over minimal 6-point DLT samples (see ransac.h). */
 #include "ransac.h"
+#include "planar.h"
 #include "portable.h"
 
 /* splitmix64: a small, fast generator with a 64-bit state; any seed. */
@@ -19,10 +20,10 @@ static size_t below(uint64_t *s, size_t n)
     return i < n ? i : n - 1;
 }
 
-/* Six distinct indices below n (n >= 6). */
-static void draw(uint64_t *s, size_t n, size_t idx[6])
+/* k distinct indices below n (n >= k). */
+static void draw(uint64_t *s, size_t n, int k_all, size_t idx[6])
 {
-    for (int k = 0; k < 6; k++) {
+    for (int k = 0; k < k_all; k++) {
         int again;
         do {
             idx[k] = below(s, n);
@@ -66,12 +67,14 @@ static double score(const dltcal_lens_view *v, const double c[3],
     return cost;
 }
 
-/* Samples needed for confidence conf at inlier ratio w: the least N with
- * (1 - w^6)^N <= 1 - conf, found without a logarithm (the core has no
- * libm), capped at cap. */
-static int needed(double w, double conf, int cap)
+/* Samples of k points needed for confidence conf at inlier ratio w: the
+ * least N with (1 - w^k)^N <= 1 - conf, found without a logarithm (the
+ * core has no libm), capped at cap. */
+static int needed(double w, int k, double conf, int cap)
 {
-    const double w6 = w * w * w * w * w * w;
+    double w6 = 1;
+    for (int i = 0; i < k; i++)
+        w6 *= w;
     if (w6 >= 1)
         return 1;
     double miss = 1;
@@ -83,49 +86,77 @@ static int needed(double w, double conf, int cap)
     return n;
 }
 
+int dltcal__minimal_dlt(const dltcal_point3 *world, const dltcal_point2 *image,
+                        dltcal_projection *P)
+{
+    return dltcal_estimate(6, world, image, P, 0);
+}
+
+int dltcal__minimal_homography(const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P)
+{
+    double H[9];
+    const int st = dltcal__homography(4, world, image, H);
+    if (st != DLTCAL_OK)
+        return st;
+    /* Depth is the third row: make it positive at the first point. */
+    const double d = H[6] * world[0].x + H[7] * world[0].y + H[8];
+    const double s = d < 0 ? -1 : 1;
+    for (int i = 0; i < 3; i++) {
+        P->m[i][0] = s * H[3 * i];
+        P->m[i][1] = s * H[3 * i + 1];
+        P->m[i][2] = 0;
+        P->m[i][3] = s * H[3 * i + 2];
+    }
+    return DLTCAL_OK;
+}
+
 int dltcal__ransac(dltcal_lens_view *v, const double c[3],
                    const dltcal__ransac_setup *setup, uint64_t *rng,
-                   dltcal_camera *cam, size_t *inliers, int *iterations)
+                   dltcal_projection *P, size_t *inliers, int *iterations)
 {
     const double lim2 = setup->limit_px * setup->limit_px;
+    const int k = setup->k;
     dltcal_projection best;
     double best_cost = dltcal__inf();
     size_t best_in = 0;
     int it = 0, goal = setup->max_iter;
     *iterations = 0;
     *inliers = 0;
-    if (v->n < 6)
+    if (v->n < (size_t)k)
         return DLTCAL_ETOOFEW;
     for (; it < goal; it++) {
         size_t idx[6], in;
         dltcal_point3 w[6];
         dltcal_point2 q[6];
-        dltcal_projection P;
-        draw(rng, v->n, idx);
-        for (int k = 0; k < 6; k++) {
-            const dltcal_point3 *X = &v->world[idx[k]];
-            w[k].x = X->x - c[0];
-            w[k].y = X->y - c[1];
-            w[k].z = X->z - c[2];
-            q[k] = v->image[idx[k]];
+        dltcal_projection S;
+        draw(rng, v->n, k, idx);
+        for (int j = 0; j < k; j++) {
+            const dltcal_point3 *X = &v->world[idx[j]];
+            w[j].x = X->x - c[0];
+            w[j].y = X->y - c[1];
+            w[j].z = X->z - c[2];
+            q[j] = v->image[idx[j]];
         }
-        if (dltcal_estimate(6, w, q, &P, 0) != DLTCAL_OK)
+        if (setup->solve(w, q, &S) != DLTCAL_OK)
             continue; /* a degenerate sample */
-        const double cost = score(v, c, &P, lim2, &in);
-        if (in >= 6 && cost < best_cost) {
+        const double cost = score(v, c, &S, lim2, &in);
+        if (in >= (size_t)k && cost < best_cost) {
             best_cost = cost;
             best_in = in;
-            best = P;
-            const int n = needed((double)in / (double)v->n, setup->confidence,
-                                 setup->max_iter);
+            best = S;
+            const int n = needed((double)in / (double)v->n, k,
+                                 setup->confidence, setup->max_iter);
             goal = n < setup->max_iter ? n : setup->max_iter;
         }
     }
     *iterations = it;
-    if (best_in < 6)
+    if (best_in < (size_t)k)
         return DLTCAL_ETOOFEW;
     for (size_t i = 0; i < v->n; i++)
         v->outlier[i] = (unsigned char)!(sq_error(v, c, &best, i) < lim2);
     *inliers = best_in;
-    return dltcal_decompose(&best, cam, 0);
+    *P = best;
+    return DLTCAL_OK;
 }

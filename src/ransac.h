@@ -6,21 +6,35 @@
 #include <stdint.h>
 #include "dltcal.h"
 
+/* A minimal solver: the camera (or, for a board, the homography as
+ * [h1 h2 0 h3]) of k points. Returns DLTCAL_OK or why not. */
+typedef int (*dltcal__minimal)(const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P);
+
 typedef struct {
     double limit_px;    /* inlier threshold */
     double confidence;  /* of having drawn one all-inlier sample */
     int max_iter;       /* samples at most */
+    int k;              /* points per sample (at most 6) */
+    dltcal__minimal solve;
 } dltcal__ransac_setup;
 
-/* Find the pinhole camera with the most support among the points of view v
- * (MSAC: each point costs min(e^2, limit^2)), drawing samples with the
- * generator state *rng. The world is taken about centre c, so cam's
- * translation is that of x_cam = R (X - c) + t. Writes v->outlier (1 for
- * the points beyond the limit of the best camera), *inliers, *iterations
- * (samples drawn). Returns DLTCAL_OK, or DLTCAL_ETOOFEW if no sample gave
- * a camera with 6 or more inliers. */
+/* The 3D DLT of 6 points, and the homography of 4 (world on z = 0). */
+int dltcal__minimal_dlt(const dltcal_point3 *world, const dltcal_point2 *image,
+                        dltcal_projection *P);
+int dltcal__minimal_homography(const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P);
+
+/* Find the P with the most support among the points of view v (MSAC: each
+ * point costs min(e^2, limit^2)), drawing samples with the generator state
+ * *rng. The world is taken about centre c: P acts on X - c. Writes
+ * v->outlier (1 for the points beyond the limit of the best P), *inliers,
+ * *iterations (samples drawn). Returns DLTCAL_OK, or DLTCAL_ETOOFEW if no
+ * sample gave a P with k or more inliers. */
 int dltcal__ransac(dltcal_lens_view *v, const double c[3],
                    const dltcal__ransac_setup *setup, uint64_t *rng,
-                   dltcal_camera *cam, size_t *inliers, int *iterations);
+                   dltcal_projection *P, size_t *inliers, int *iterations);
 
 #endif

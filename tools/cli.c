@@ -69,6 +69,9 @@ const char *cli_status_word(int status)
     case DLTCAL_EPARSE: return "bad-input";
     case DLTCAL_ENOMEM: return "out-of-memory";
     case DLTCAL_EUNSUPPORTED: return "unsupported";
+    case DLTCAL_EVIEWS: return "too-few-views";
+    case DLTCAL_EPARALLEL: return "parallel-boards";
+    case DLTCAL_EEDGEON: return "edge-on";
     }
     return "failed";
 }
