@@ -25,6 +25,29 @@ static double eig_ratio(double a, double b, double c)
  * second smallest: below this, H is not determined. */
 #define H_FLOOR 1e-7
 
+/* The spectrum of the planar system summarized by m: the normal matrix,
+ * its empty Z rows and columns given the largest weight so that the null
+ * vector lies among the other nine, factored (R = L^T, as well conditioned
+ * as the system) and decomposed. (Its own frame: firmware stacks.) */
+static DLTCAL__NOINLINE int spectrum(const dltcal__moments *m, double sv[12],
+                                     double V[144])
+{
+    double N[144];
+    dltcal__moments_matrix(m, N);
+    double tr = 0;
+    for (int k = 0; k < 12; k++)
+        tr += N[k * 13];
+    for (int k = 0; k < 3; k++)
+        N[zcol[k] * 13] = tr;
+    dltcal__cholesky(12, N, 1);
+    for (int i = 0; i < 12; i++) /* R = L^T, in place */
+        for (int j = 0; j < i; j++) {
+            N[j * 12 + i] = N[i * 12 + j];
+            N[i * 12 + j] = 0;
+        }
+    return dltcal__svd12(N, sv, V);
+}
+
 int dltcal__homography(size_t n, const dltcal_point3 *world,
                        const dltcal_point2 *image, double H[9])
 {
@@ -57,20 +80,8 @@ int dltcal__homography(size_t n, const dltcal_point3 *world,
     if (eig_ratio(suu, suv, svv) < LINE_RATIO)
         return DLTCAL_EEDGEON;
 
-    /* The normal matrix, its empty Z rows and columns given the largest
-     * weight so that the null vector lies among the other nine. */
-    double N[144], sv[12], V[144], r[144];
-    dltcal__moments_matrix(&m, N);
-    double tr = 0;
-    for (int k = 0; k < 12; k++)
-        tr += N[k * 13];
-    for (int k = 0; k < 3; k++)
-        N[zcol[k] * 13] = tr;
-    dltcal__cholesky(12, N, 1);
-    for (int i = 0; i < 12; i++)
-        for (int j = 0; j < 12; j++)
-            r[i * 12 + j] = j >= i ? N[j * 12 + i] : 0; /* R = L^T */
-    st = dltcal__svd12(r, sv, V);
+    double sv[12], V[144];
+    st = spectrum(&m, sv, V);
     if (st != DLTCAL_OK)
         return st;
     /* sv[0..2] are the Z columns' weight; sv[3..11] the homography's. */

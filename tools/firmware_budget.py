@@ -21,7 +21,8 @@ FRAME_BUDGET = 2048
 FORBIDDEN = ["malloc", "free", "calloc", "realloc", "printf", "fprintf",
              "puts", "fopen", "_sbrk", "sbrk"]
 API = ["dltcal_estimate", "dltcal_decompose", "dltcal_compose",
-       "dltcal_calibrate", "dltcal_calibrate_lens", "dltcal_project",
+       "dltcal_calibrate", "dltcal_calibrate_lens", "dltcal_calibrate_planar",
+       "dltcal_project",
        "dltcal_project_lens", "dltcal_strerror"]
 
 
