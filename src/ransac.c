@@ -121,7 +121,7 @@ int dltcal__ransac(dltcal_lens_view *v, const double c[3],
     dltcal_projection best;
     double best_cost = dltcal__inf();
     size_t best_in = 0;
-    int it = 0, goal = setup->max_iter;
+    int it = 0, goal = setup->max_iter, solved = 0, why = DLTCAL_ETOOFEW;
     *iterations = 0;
     *inliers = 0;
     if (v->n < (size_t)k)
@@ -139,8 +139,12 @@ int dltcal__ransac(dltcal_lens_view *v, const double c[3],
             w[j].z = X->z - c[2];
             q[j] = v->image[idx[j]];
         }
-        if (setup->solve(w, q, &S) != DLTCAL_OK)
-            continue; /* a degenerate sample */
+        const int st = setup->solve(w, q, &S);
+        if (st != DLTCAL_OK) {
+            why = st; /* a degenerate sample */
+            continue;
+        }
+        solved++;
         const double cost = score(v, c, &S, lim2, &in);
         if (in >= (size_t)k && cost < best_cost) {
             best_cost = cost;
@@ -152,6 +156,8 @@ int dltcal__ransac(dltcal_lens_view *v, const double c[3],
         }
     }
     *iterations = it;
+    if (!solved)
+        return why; /* every sample degenerate: say why (coplanar, ...) */
     if (best_in < (size_t)k)
         return DLTCAL_ETOOFEW;
     for (size_t i = 0; i < v->n; i++)

@@ -31,8 +31,9 @@ int dltcal__minimal_homography(const dltcal_point3 *world,
  * point costs min(e^2, limit^2)), drawing samples with the generator state
  * *rng. The world is taken about centre c: P acts on X - c. Writes
  * v->outlier (1 for the points beyond the limit of the best P), *inliers,
- * *iterations (samples drawn). Returns DLTCAL_OK, or DLTCAL_ETOOFEW if no
- * sample gave a P with k or more inliers. */
+ * *iterations (samples drawn). Returns DLTCAL_OK; the solver's status
+ * if no sample at all could be solved (all points coplanar, say); or
+ * DLTCAL_ETOOFEW if none gave a P with k or more inliers. */
 int dltcal__ransac(dltcal_lens_view *v, const double c[3],
                    const dltcal__ransac_setup *setup, uint64_t *rng,
                    dltcal_projection *P, size_t *inliers, int *iterations);

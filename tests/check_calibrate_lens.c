@@ -473,6 +473,10 @@ START_TEST(test_errors)
         flat[i].z = 0;
     views[0].world = flat;
     ck_assert_int_eq(dltcal_calibrate_lens(2, views, NULL, &got, &rep), DLTCAL_ECOPLANAR);
+    /* RANSAC says so too (every sample is coplanar), not "too few". */
+    opt.reject_outliers = 1;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, &rep), DLTCAL_ECOPLANAR);
+    opt.reject_outliers = 0;
     views[0].world = data[0].world;
 
     /* A held pose that puts the rig behind the camera. */

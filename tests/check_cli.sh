@@ -4,6 +4,7 @@
 set -u
 build=${1:-build}
 dltcal=$(cd "$build" && pwd)/dltcal
+src=$(pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
@@ -122,7 +123,7 @@ expect "an outlier rejected" 0 EMPTY -- \
     --outliers outliers.vnl
 row=$(grep -v '^#' out)
 case "$row" in
-    "cam.png 64 1 "*" line11 ok") echo "ok   cli: the outlier is listed in the summary" ;;
+    "cam.png 64 1 "*" line11 dlt ok") echo "ok   cli: the outlier is listed in the summary" ;;
     *) echo "FAIL cli: summary row: $row"; failed=1 ;;
 esac
 [ "$(grep -vc '^#' outliers.vnl)" = 1 ] && grep -q '^cam.png -1 -1 11 ' outliers.vnl &&
@@ -133,7 +134,40 @@ awk -v k="$k1" 'BEGIN { exit !(k > -0.1000001 && k < -0.0999999) }' &&
     echo "ok   cli: k1 recovered ($k1)" || { echo "FAIL cli: k1 $k1"; failed=1; }
 expect "--keep-outliers keeps it" 0 EMPTY -- \
     "$dltcal" calibrate --points lattice.vnl --lensmodel LENSMODEL_OPENCV4 --keep-outliers
-grep -q "^cam.png 64 0 .* - ok$" out || { echo "FAIL cli: --keep-outliers row"; failed=1; }
+grep -q "^cam.png 64 0 .* - dlt ok$" out || { echo "FAIL cli: --keep-outliers row"; failed=1; }
+
+# Zhang's flat board (../shared/data), as a points file: the planar method
+# runs by itself and reproduces his published result.
+zhang=$src/../shared/data/zhang-msr
+if [ -f "$zhang/Model.txt" ]; then
+    tr -d '\r' < "$zhang/Model.txt" > model.txt
+    for j in 1 2 3 4 5; do
+        awk -v img="img$j.png" 'NR == FNR { for (k = 1; k <= 8; k++) m[NR, k] = $k; next }
+            { for (k = 0; k < 4; k++) printf "%s %s %s 0 %s %s\n", img,
+                  m[FNR, 2 * k + 1], m[FNR, 2 * k + 2], $(2 * k + 1), $(2 * k + 2) }' \
+            model.txt "$zhang/data$j.txt"
+    done | { echo "# image X Y Z u v"; cat; } > zhang.vnl
+    expect "Zhang's board: the planar method" 0 EMPTY -- \
+        "$dltcal" calibrate --points zhang.vnl --lensmodel LENSMODEL_OPENCV4 --fix p1,p2 --skew
+    vnl-filter -p fx,fy,skew,cx,cy,k1,k2,method < out | grep -v '^#' | sort -u > zhang.got
+    if [ "$(wc -l < zhang.got)" = 1 ] && awk '{ exit !($8 == "planar" &&
+            ($1 - 832.5)^2 < 0.25 && ($2 - 832.53)^2 < 0.25 && ($3 - 0.204494)^2 < 0.01 &&
+            ($4 - 303.959)^2 < 0.25 && ($5 - 206.585)^2 < 0.25 &&
+            ($6 + 0.228601)^2 < 4e-6 && ($7 - 0.190353)^2 < 2.5e-5) }' zhang.got; then
+        echo "ok   cli: Zhang's published result ($(cat zhang.got))"
+    else
+        echo "FAIL cli: Zhang's board: $(cat zhang.got)"; failed=1
+    fi
+    grep -v '^img[123]\.png' zhang.vnl > zhang2.vnl
+    expect "a flat board in too few images" 1 "too few views for the planar method" -- \
+        "$dltcal" calibrate --points zhang2.vnl --skew
+    grep -q ' too-few-views$' out || { echo "FAIL cli: too-few-views row"; failed=1; }
+    grep -v '^img[2345]\.png' zhang.vnl > zhang1.vnl
+    expect "a flat board in one image: the DLT refuses it, naming the planar path" 1 \
+        "coplanar.*give 2 or more images" -- "$dltcal" calibrate --points zhang1.vnl
+else
+    echo "ok   cli: (Zhang's board skipped: no ../shared/data)"
+fi
 
 # project: a bad row later on leaves nothing on stdout.
 printf '# X Y Z\n0 0 0\n1 1 oops\n' > badpts.vnl

@@ -27,6 +27,9 @@ static const char help[] =
     "By default each image is its own camera (the classic DLT use: every\n"
     "camera of a rig sees the target once). --shared-intrinsics pools the\n"
     "images as views of one camera: one set of intrinsics, a pose per image.\n"
+    "A flat board (every point on z = 0) seen in 2 or more images is\n"
+    "calibrated by the planar method (Zhang's), the images pooled; the\n"
+    "summary's method column says which ran (dlt or planar).\n"
     "Each image's normalized DLT gives the start; Levenberg-Marquardt then\n"
     "refines the intrinsics of --lensmodel NAME (mrcal's LENSMODEL_PINHOLE,\n"
     "the default, or LENSMODEL_OPENCV4, _OPENCV5, _OPENCV8) and the poses.\n"
@@ -50,7 +53,8 @@ static const char help[] =
     "Standard output gets a vnlog summary, one row per image:\n"
     "  image n outliers fx fy skew cx cy [k1 k2 p1 p2 k3 k4 k5 k6] rms_px\n"
     "  max_px sigma_fx sigma_fy sigma_skew sigma_cx sigma_cy [sigma_k1 ...]\n"
-    "  sigma_rx sigma_ry sigma_rz sigma_tx sigma_ty sigma_tz rejected status\n"
+    "  sigma_rx sigma_ry sigma_rz sigma_tx sigma_ty sigma_tz rejected method\n"
+    "  status\n"
     "with the distortion columns of the lens model only. The sigmas are the\n"
     "1-sigma of each parameter (0: held); r is the rotation about the camera\n"
     "axes (rad), t the translation (world unit). rejected lists the outliers\n"
@@ -248,8 +252,9 @@ static void explain(const dltcal_view *v, int st)
             cli_error("calibrate", "%s: %s", name, dltcal_strerror(st));
         break;
     case DLTCAL_ECOPLANAR:
-        cli_error("calibrate", "%s: %s (planarity %.2g)", name, dltcal_strerror(st),
-                  rep.planarity);
+        cli_error("calibrate", "%s: %s (planarity %.2g); for a flat board, put it on "
+                  "the plane z = 0 and give 2 or more images of it: the planar method then "
+                  "runs", name, dltcal_strerror(st), rep.planarity);
         break;
     case DLTCAL_EMIRRORED:
         cli_error("calibrate", "%s: %zu of %zu points behind the camera: %s", name,
@@ -264,6 +269,7 @@ static void explain(const dltcal_view *v, int st)
 typedef struct {
     int status;
     const char *word;
+    const char *method;  /* "dlt" or "planar" */
     dltcal_lens lens;
     dltcal_lens_view lv;
     double sigma[DLTCAL_NPARAMS];
@@ -375,7 +381,7 @@ static void print_row(const options *o, const dltcal_view *v, const result *r,
             print_origin(stdout, v, i);
             first = 0;
         }
-    printf(" %s\n", r->word);
+    printf(" %s %s\n", r->method, r->word);
 }
 
 static void print_legend(const options *o)
@@ -387,7 +393,7 @@ static void print_legend(const options *o)
     printf(" rms_px max_px sigma_fx sigma_fy sigma_skew sigma_cx sigma_cy");
     for (int j = 4; j < np; j++)
         printf(" sigma_%s", dltcal_param_name(j));
-    printf(" sigma_rx sigma_ry sigma_rz sigma_tx sigma_ty sigma_tz rejected status\n");
+    printf(" sigma_rx sigma_ry sigma_rz sigma_tx sigma_ty sigma_tz rejected method status\n");
 }
 
 /* The outliers of one image with their errors under the result. */
@@ -408,6 +414,18 @@ static void print_outliers(FILE *f, const dltcal_view *v, const result *r,
         cli_short(f, hypot(q.u - v->image[i].u, q.v - v->image[i].v));
         fputc('\n', f);
     }
+}
+
+/* The planar method applies: 2 or more images, every point on z = 0. */
+static int on_board(const dltcal_views *views)
+{
+    if (views->nviews < 2)
+        return 0;
+    for (size_t j = 0; j < views->nviews; j++)
+        for (size_t i = 0; i < views->views[j].n; i++)
+            if (views->views[j].world[i].z != 0)
+                return 0;
+    return 1;
 }
 
 /* Progress of a shared refinement, on a terminal. */
@@ -512,26 +530,33 @@ int cmd_calibrate(int argc, char **argv)
     opt.ransac_px = o.ransac_px;
     opt.k_sigma = o.k_sigma;
     opt.seed = o.seed;
-    if (o.shared) {
+    const int planar = !o.no_refine && on_board(&views);
+    int whole_failed = 0;
+    if (o.shared || planar) {
         dltcal_lens lens;
         dltcal_lens_report rep;
         opt.skip_bad_views = 1;
         opt.progress = show_progress;
         opt.progress_ctx = (void *)&nv;
-        int st = dltcal_calibrate_lens(nv, lv, &opt, &lens, &rep);
+        int st = planar ? dltcal_calibrate_planar(nv, lv, &opt, &lens, &rep)
+                        : dltcal_calibrate_lens(nv, lv, &opt, &lens, &rep);
         cli_progress_end();
         for (size_t i = 0; i < nv; i++) {
             res[i].status = st == DLTCAL_OK ? lv[i].status : st;
             res[i].lens = lens;
             res[i].lv = lv[i];
+            res[i].method = planar ? "planar" : "dlt";
             memcpy(res[i].sigma, rep.sigma, sizeof rep.sigma);
         }
-        if (st != DLTCAL_OK && st != DLTCAL_EINVAL)
-            cli_error("calibrate", "the shared calibration of %zu images failed: %s",
-                      nv, dltcal_strerror(st));
+        if (st != DLTCAL_OK) {
+            cli_error("calibrate", "the %s calibration of %zu images failed: %s",
+                      planar ? "planar" : "shared", nv, dltcal_strerror(st));
+            whole_failed = 1;
+        }
     } else {
         for (size_t i = 0; i < nv; i++) {
             cli_progress("calibrate", i, nv, "images");
+            res[i].method = "dlt";
             if (o.no_refine) {
                 dlt_only(&views.views[i], &o, &res[i]);
                 continue;
@@ -554,7 +579,7 @@ int cmd_calibrate(int argc, char **argv)
         ri->word = cli_status_word(ri->status);
         if (ri->status == DLTCAL_OK && (o.model || o.outdir))
             ri->status = write_model(&o, v, ri, &ri->word);
-        else if (ri->status != DLTCAL_OK)
+        else if (ri->status != DLTCAL_OK && !whole_failed)
             explain(v, ri->status);
         if (ri->status == DLTCAL_OK && outf)
             print_outliers(outf, v, ri, mask[i]);
