@@ -57,7 +57,7 @@ LIB_SO = $(BUILD)/libdltcal.so.$(VERSION)
 # header, on top of the core.
 WF_SRC = src/wf_util.c src/wf_vnlog.c src/wf_model.c src/wf_projection.c \
          src/wf_points.c src/wf_imagesize.c src/wf_layout.c src/wf_detections.c \
-         src/wf_detect.c
+         src/wf_detect.c src/wf_corners.c
 WF_OBJ = $(WF_SRC:src/%.c=$(BUILD)/obj/%.o)
 WF_LIBS = -lmrcal -lapriltag -lapriltag-utils -lm
 WF_A  = $(BUILD)/libdltcal_workflow.a
@@ -300,7 +300,7 @@ firmware-build: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf \
 # Fuzzing (libFuzzer, Debian's clang): one target per parser, the library
 # built with coverage and ASan + UBSan.
 
-FUZZ_TARGETS = vnlog layout detections cameramodel projection
+FUZZ_TARGETS = vnlog layout detections cameramodel projection corners
 FUZZ_SECONDS ?= 60
 FUZZ_CC    = clang
 FUZZ_FLAGS = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \

@@ -281,6 +281,12 @@ typedef struct {
                                   * an outlier, else 0. Required when
                                   * outliers are rejected; may be NULL
                                   * otherwise (then it is not written). */
+    const double *weight;        /* [n] or NULL (all 1): each point's
+                                  * residual is multiplied by its weight
+                                  * (1 / its pixel sigma, relative; mrcal's
+                                  * 2^-level for mrgingham's corners). The
+                                  * costs, RMS and the cut are then of the
+                                  * weighted errors. */
     int fix_pose;                /* nonzero: pose is an input, held fixed */
     /* in (fix_pose) / out */
     dltcal_pose pose;

@@ -195,6 +195,8 @@ typedef struct {
     dltcal_point3 *world;   /* [n] */
     dltcal_point2 *image;   /* [n], mrcal's pixel convention */
     dltcal_origin *origin;  /* [n] */
+    double *weight;         /* [n], or NULL (every weight 1): mrcal's
+                             * corner weights, 2^-level */
 } dltcal_view;
 
 /* A set of views, in the order their images first appear. */
@@ -204,6 +206,23 @@ typedef struct {
 } dltcal_views;
 
 DLTCAL_API void dltcal_views_free(dltcal_views *v);
+
+/* Read mrcal's chessboard corners (what mrgingham writes, and
+ * mrcal-calibrate-cameras --corners-cache reads): vnlog '# filename x y
+ * [level]', one row per corner of a width_n x height_n grid, row-major,
+ * each image's rows together. An image has width_n * height_n rows, or a
+ * single row when no board was found (it is left out). A corner whose x,
+ * y or level is '-', or negative, is missing; the others weigh 2^-level
+ * (1 without the level column). The board is mrcal's: corner (row, col)
+ * at X = col * spacing, Y = row * spacing, Z = 0. origin[i].line is the
+ * corner's line, origin[i].corner its index in the grid.
+ * Returns DLTCAL_OK, DLTCAL_EINVAL (spacing, width_n or height_n not
+ * positive), DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad number, an
+ * image with another number of rows, an image given twice: file:line),
+ * DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_corners_read(dltcal_views *out, const char *path,
+                                   double spacing, int width_n, int height_n,
+                                   dltcal_error *err);
 
 /* Read correspondences: vnlog with the columns X Y Z u v, and optionally
  * image (one view per distinct image; without it, one view). Pixels are in

@@ -96,6 +96,11 @@ static int point_used(const dltcal_lens_view *v, size_t i)
     return !v->outlier || !v->outlier[i];
 }
 
+static double weight(const dltcal_lens_view *v, size_t i)
+{
+    return v->weight ? v->weight[i] : 1.0;
+}
+
 /* Statistics of one view's residuals. */
 typedef struct {
     double cost, max_sq;
@@ -120,8 +125,9 @@ DLTCAL__INLINE void residuals_np(int np, const dltcal_lens_view *v,
             s.behind++;
             continue;
         }
+        const double wi = weight(v, i);
         const double du = e.q[0] - v->image[i].u, dv = e.q[1] - v->image[i].v;
-        const double r2 = du * du + dv * dv;
+        const double r2 = wi * wi * (du * du + dv * dv);
         s.cost += r2;
         if (r2 > s.max_sq) {
             s.max_sq = r2;
@@ -247,6 +253,7 @@ DLTCAL__INLINE void stage_point(const layout *L, int np,
                    1, &e);
         ok = e.z > 0;
     }
+    const double wi = ok ? weight(v, i) : 0;
     for (int row = 0; row < 2; row++) {
         const int r = 2 * slot + row;
         if (!ok) {
@@ -256,15 +263,15 @@ DLTCAL__INLINE void stage_point(const layout *L, int np,
             continue;
         }
         for (int k = 0; k < nf; k++)
-            c->j[k][r] = e.di[row][L->fi[k]];
+            c->j[k][r] = wi * e.di[row][L->fi[k]];
         /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
         double jw[3];
         dltcal__cross3(e.y, e.dp[row], jw);
         for (int k = 0; k < 3; k++) {
-            c->j[nf + k][r] = jw[k];
-            c->j[nf + 3 + k][r] = e.dp[row][k];
+            c->j[nf + k][r] = wi * jw[k];
+            c->j[nf + 3 + k][r] = wi * e.dp[row][k];
         }
-        c->r[r] = e.q[row] - (row ? v->image[i].v : v->image[i].u);
+        c->r[r] = wi * (e.q[row] - (row ? v->image[i].v : v->image[i].u));
     }
 }
 
@@ -708,8 +715,10 @@ size_t dltcal__bundle_classify(dltcal_lens_view *v, int model,
     for (size_t i = 0; i < v->n; i++) {
         pt_eval e;
         eval_point(np, p, w->R, w->tc, w->c, &v->world[i], 0, &e);
+        const double wi = weight(v, i);
         const double du = e.q[0] - v->image[i].u, dv = e.q[1] - v->image[i].v;
-        const unsigned char out = !(e.z > 0 && du * du + dv * dv <= lim2);
+        const unsigned char out =
+            !(e.z > 0 && wi * wi * (du * du + dv * dv) <= lim2);
         changed += v->outlier[i] != out;
         v->outlier[i] = out;
         k += !out;

@@ -211,6 +211,9 @@ int dltcal__lens_check_view(const dltcal_lens_view *v,
         return DLTCAL_ETOOFEW;
     if (dltcal__find_nonfinite(v->n, v->world, v->image) < v->n)
         return DLTCAL_ENONFINITE;
+    for (size_t i = 0; v->weight && i < v->n; i++)
+        if (!(v->weight[i] >= 0 && v->weight[i] < dltcal__inf()))
+            return DLTCAL_EINVAL;
     return DLTCAL_OK;
 }
 

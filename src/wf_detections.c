@@ -109,9 +109,9 @@ int dltcal_detections_read(dltcal_detections *out, const char *path,
         if (st != DLTCAL_OK)
             break;
         if (x[3] != floor(x[3]) || x[3] < 0 || x[3] > 1e9 || x[1] != floor(x[1]) ||
-            x[1] < 0) {
+            x[1] < 0 || x[1] > 1e9) {
             st = wf_fail(err, DLTCAL_EPARSE, dltcal_vnlog_name(v), line,
-                         "id and hamming must be whole numbers >= 0");
+                         "id and hamming must be whole numbers from 0 to 1e9");
             break;
         }
         if (wf_reserve((void **)&img->tags, &cap_tags[which], img->ntags + 1,

@@ -13,6 +13,7 @@ void dltcal_views_free(dltcal_views *v)
         free(v->views[i].world);
         free(v->views[i].image);
         free(v->views[i].origin);
+        free(v->views[i].weight);
     }
     free(v->views);
     v->views = NULL;

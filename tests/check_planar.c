@@ -346,6 +346,68 @@ START_TEST(test_degenerate)
 }
 END_TEST
 
+/* Weights: scaling them all changes nothing but the noise level; a weight
+ * of 0 removes a point; a negative weight is refused. */
+START_TEST(test_weights)
+{
+    static board_view b[4];
+    dltcal_lens_view v[4];
+    static double w2[4][NB], w0[4][NB];
+    tu_rng r;
+    tu_seed(&r, 52);
+    for (int j = 0; j < 4; j++) {
+        make_board_view(&r, TRUE_LENS, 0.6, 0.3, 0, &b[j]);
+        for (int i = 0; i < NB; i++) {
+            w2[j][i] = 2;
+            w0[j][i] = 1;
+        }
+    }
+    b[1].image[7].u += 50; /* one gross error, weighted out below */
+    w0[1][7] = 0;
+    dltcal_lens_options opt = {0};
+    opt.lensmodel = DLTCAL_LENS_OPENCV4;
+    dltcal_lens a, c, d;
+    dltcal_lens_report ra, rc, rd;
+    load(4, b, v);
+    for (int j = 0; j < 4; j++)
+        v[j].weight = w2[j];
+    ck_assert_int_eq(dltcal_calibrate_planar(4, v, &opt, &a, &ra), DLTCAL_OK);
+    load(4, b, v);
+    ck_assert_int_eq(dltcal_calibrate_planar(4, v, &opt, &c, &rc), DLTCAL_OK);
+    for (int k = 0; k < 8; k++)
+        ck_assert_msg(fabs(a.p[k] - c.p[k]) <= 1e-9 * fmax(1, fabs(c.p[k])), "param %d", k);
+    ck_assert(fabs(ra.sigma_px - 2 * rc.sigma_px) < 1e-9 * rc.sigma_px);
+    ck_assert(fabs(ra.sigma[0] - rc.sigma[0]) < 1e-9 * rc.sigma[0]);
+    /* Weight 0 on the gross error: as if it were an outlier. */
+    load(4, b, v);
+    for (int j = 0; j < 4; j++)
+        v[j].weight = w0[j];
+    ck_assert_int_eq(dltcal_calibrate_planar(4, v, &opt, &d, &rd), DLTCAL_OK);
+    load(4, b, v);
+    b[1].outlier[7] = 1;
+    v[1].outlier = NULL;
+    static dltcal_point3 w_wo[NB];
+    static dltcal_point2 q_wo[NB];
+    size_t m = 0;
+    for (size_t i = 0; i < b[1].n; i++)
+        if (i != 7) {
+            w_wo[m] = b[1].world[i];
+            q_wo[m++] = b[1].image[i];
+        }
+    v[1].n = m;
+    v[1].world = w_wo;
+    v[1].image = q_wo;
+    ck_assert_int_eq(dltcal_calibrate_planar(4, v, &opt, &c, &rc), DLTCAL_OK);
+    for (int k = 0; k < 8; k++)
+        ck_assert_msg(fabs(d.p[k] - c.p[k]) <= 1e-6 * fmax(1, fabs(c.p[k])),
+                      "param %d: %.12g vs %.12g", k, d.p[k], c.p[k]);
+    load(4, b, v);
+    w0[2][3] = -1;
+    v[2].weight = w0[2];
+    ck_assert_int_eq(dltcal_calibrate_planar(4, v, &opt, &d, &rd), DLTCAL_EINVAL);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("planar");
@@ -355,6 +417,7 @@ int main(void)
     tcase_add_test(tc, test_exact);
     tcase_add_test(tc, test_outliers);
     tcase_add_test(tc, test_degenerate);
+    tcase_add_test(tc, test_weights);
     suite_add_tcase(s, tc);
     return tu_run(s);
 }
