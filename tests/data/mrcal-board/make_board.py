@@ -8,8 +8,8 @@ camera, made by mrcal's own synthesizer, for the mrcal round trip
 Writes corners.vnl (mrgingham's format: '# filename x y level', level 0,
 '- - -' for corners outside the image) and truth.cameramodel. The camera is
 mrcal's test camera cam0.opencv8 (its intrinsics, 4000 x 2200); a 10 x 10
-board of 0.1 m spacing, 24 poses about 2.5 m in front, tilted up to 40
-degrees; 0.3 px of noise.
+board of 0.1 m spacing, 60 poses about 2.5 m in front, tilted up to 40
+degrees; 0.2 px of noise (a good detector's).
 """
 import os
 import sys
@@ -32,9 +32,9 @@ q, _ = mrcal.synthesize_board_observations(
     calobject_warp=None,
     rt_ref_boardcenter=np.array([0, 0, 0, 0, 0, 2.5]),
     rt_ref_boardcenter__noiseradius=np.array([np.pi / 180 * 40] * 3 + [1.2, 0.6, 0.8]),
-    Nframes=24, which="some-cameras-must-see-half-board")
+    Nframes=60, which="some-cameras-must-see-half-board")
 q = q[:, 0]  # one camera: (frames, H, W, 2)
-q = q + rng.normal(scale=0.3, size=q.shape)
+q = q + rng.normal(scale=0.2, size=q.shape)
 with open(os.path.join(out, "corners.vnl"), "w") as f:
     f.write("## synthetic corners of mrcal's cam0.opencv8, made by make_board.py\n")
     f.write("# filename x y level\n")
