@@ -169,6 +169,51 @@ else
     echo "ok   cli: (Zhang's board skipped: no ../shared/data)"
 fi
 
+# Real chessboards (planar issue, test 2): OpenCV's left01..14 from their
+# stored corners (tests/data/opencv-left, mrcal's format) against OpenCV's
+# yml, and Bouguet's 20 views from the dataset's corners against his
+# published fc, cc: within 1 % and 2 px.
+near() { # summary FX FY CX CY: the first row's fx fy within 1 %, cx cy within 2 px
+    vnl-filter -p fx,fy,cx,cy,method,status < "$1" | grep -v '^#' | head -1 |
+        awk -v fx="$2" -v fy="$3" -v cx="$4" -v cy="$5" '{ print;
+            exit !($5 == "planar" && $6 == "ok" && ($1 / fx - 1)^2 < 1e-4 &&
+                   ($2 / fy - 1)^2 < 1e-4 && ($3 - cx)^2 < 4 && ($4 - cy)^2 < 4) }'
+}
+for keep in "" --keep-outliers; do
+    "$dltcal" calibrate --corners-cache "$src/tests/data/opencv-left/corners.vnl" \
+        --object-spacing 0.025 --object-width-n 9 --object-height-n 6 \
+        --lensmodel LENSMODEL_OPENCV5 --imagersize 640 480 $keep > left.vnl 2> left.err
+    if got=$(near left.vnl 535.9157 535.9157 342.2832 235.5708); then
+        echo "ok   cli: OpenCV's left images $keep: $got"
+    else
+        echo "FAIL cli: OpenCV's left images $keep: $got"; cat left.err; failed=1
+    fi
+done
+bouguet=$src/../shared/data/bouguet-calib-example/corners_opencv_sb.txt
+if [ -f "$bouguet" ]; then
+    awk 'BEGIN { print "# image X Y Z u v" }
+         !/^#/ { print "Image" $1 ".png", $5, $6, 0, $3, $4 }' "$bouguet" > bouguet.vnl
+    "$dltcal" calibrate --points bouguet.vnl --lensmodel LENSMODEL_OPENCV5 \
+        --imagersize 640 480 > bouguet.out 2> bouguet.err
+    if got=$(near bouguet.out 657.46290 657.94673 303.13665 242.56935); then
+        echo "ok   cli: Bouguet's 20 views: $got"
+    else
+        echo "FAIL cli: Bouguet's 20 views: $got"; cat bouguet.err; failed=1
+    fi
+else
+    echo "ok   cli: (Bouguet's views skipped: no ../shared/data)"
+fi
+
+# mrcal's corners: the board's size is required; a wrong row count is named.
+printf '# filename x y level\na.png 1 1 0\na.png 2 1 0\na.png 3 1 0\n' > corners3.vnl
+expect "--corners-cache without the board" 2 "needs --object-spacing and --object-width-n" -- \
+    "$dltcal" calibrate --corners-cache corners3.vnl
+expect "a corners file with the wrong grid" 2 "corners3.vnl:2: image 'a.png' has 3 corner rows, but the board has 4" -- \
+    "$dltcal" calibrate --corners-cache corners3.vnl --object-spacing 0.1 --object-width-n 2
+printf '# filename x y level\na.png 1 1 0\na.png 2 1 x\n' > cornersbad.vnl
+expect "a corners file with a bad level" 2 "cornersbad.vnl:3: column 'level'" -- \
+    "$dltcal" calibrate --corners-cache cornersbad.vnl --object-spacing 0.1 --object-width-n 2
+
 # project: a bad row later on leaves nothing on stdout.
 printf '# X Y Z\n0 0 0\n1 1 oops\n' > badpts.vnl
 expect "project: a bad row" 2 "badpts.vnl:3: column 'Z'" -- \

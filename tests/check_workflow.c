@@ -458,6 +458,57 @@ START_TEST(test_out_of_memory)
 }
 END_TEST
 
+/* mrcal's corners: the grid, the weights 2^-level, the missing corners,
+ * the images without a board, and the errors. */
+START_TEST(test_corners)
+{
+    make_tmpdir();
+    dltcal_views v;
+    dltcal_error err = {0};
+    const char *p = write_tmp("corners.vnl",
+                              "## mrgingham\n# filename x y level\n"
+                              "a.png 10 20 0\na.png 30 21 1\na.png 50 22 -\n"
+                              "a.png 11 40 0\na.png - - -\na.png 52 43 2\n"
+                              "b.png - - -\n"
+                              "c.png 12 20 0\nc.png 35 25 0\nc.png 55 30 0\n"
+                              "c.png 12 45 -1\nc.png 36 50 0\nc.png -1 55 0\n");
+    ck_assert_int_eq(dltcal_corners_read(&v, p, 0.5, 3, 2, &err), DLTCAL_OK);
+    ck_assert_uint_eq(v.nviews, 2); /* b.png has no board */
+    ck_assert_str_eq(v.views[0].name, "a.png");
+    ck_assert_uint_eq(v.views[0].n, 4);
+    ck_assert_uint_eq(v.views[1].n, 4);
+    ck_assert(v.views[0].weight[0] == 1 && v.views[0].weight[1] == 0.5 &&
+              v.views[0].weight[3] == 0.25);
+    /* Corner 5 of a.png: row 1, column 2. */
+    ck_assert(v.views[0].world[3].x == 1.0 && v.views[0].world[3].y == 0.5 &&
+              v.views[0].world[3].z == 0);
+    ck_assert(v.views[0].image[3].u == 52 && v.views[0].image[3].v == 43);
+    ck_assert_int_eq(v.views[0].origin[3].corner, 5);
+    ck_assert_int_eq(v.views[0].origin[3].line, 8);
+    dltcal_views_free(&v);
+    /* Without the level column every weight is 1. */
+    p = write_tmp("nolevel.vnl", "# filename x y\na.png 1 2\na.png 3 4\n");
+    ck_assert_int_eq(dltcal_corners_read(&v, p, 1, 2, 1, &err), DLTCAL_OK);
+    ck_assert(v.views[0].n == 2 && v.views[0].weight[1] == 1);
+    dltcal_views_free(&v);
+
+    p = write_tmp("short.vnl", "# filename x y level\na.png 1 2 0\na.png 3 4 0\n");
+    expect_error(dltcal_corners_read(&v, p, 1, 3, 1, &err), DLTCAL_EPARSE, &err, "short.vnl:2:",
+                 "has 2 corner rows, but the board has 3");
+    p = write_tmp("twice.vnl", "# filename x y\na.png 1 2\nb.png 3 4\na.png 5 6\n");
+    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "twice.vnl:4:",
+                 "appears twice");
+    p = write_tmp("long.vnl", "# filename x y\na.png 1 2\na.png 3 4\n");
+    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "long.vnl:3:",
+                 "more than the board's 1");
+    p = write_tmp("legend.vnl", "# image u v\na.png 1 2\n");
+    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "legend.vnl",
+                 "filename x y");
+    expect_error(dltcal_corners_read(&v, p, 0, 1, 1, &err), DLTCAL_EINVAL, &err, "legend.vnl",
+                 "positive spacing");
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("workflow");
@@ -473,6 +524,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_image_size);
     tcase_add_test(tc, test_detector);
     tcase_add_test(tc, test_out_of_memory);
+    tcase_add_test(tc, test_corners);
     suite_add_tcase(s, tc);
     return s;
 }
