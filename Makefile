@@ -65,7 +65,7 @@ WF_SO = $(BUILD)/libdltcal_workflow.so.$(VERSION)
 
 # The command line.
 CLI_SRC = tools/dltcal.c tools/cli.c tools/cmd_decompose.c tools/cmd_project.c \
-          tools/cmd_calibrate.c tools/cmd_points.c tools/cmd_detect.c
+          tools/cmd_calibrate.c tools/cmd_points.c tools/cmd_detect.c tools/cmd_corners.c
 DLTCAL = $(BUILD)/dltcal
 
 .PHONY: all deps check check-run bench install clean lint-man

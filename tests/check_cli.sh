@@ -214,6 +214,13 @@ printf '# filename x y level\na.png 1 1 0\na.png 2 1 x\n' > cornersbad.vnl
 expect "a corners file with a bad level" 2 "cornersbad.vnl:3: column 'level'" -- \
     "$dltcal" calibrate --corners-cache cornersbad.vnl --object-spacing 0.1 --object-width-n 2
 
+# dltcal corners: a layout that is not a flat grid is refused.
+expect "corners: a board off z = 0" 2 "the board must be flat, on z = 0" -- \
+    "$dltcal" corners --board layout.vnl unknown.vnl
+printf '# tag_id corner X Y Z\n0 0 0 0 0\n1 0 1 0 0\n2 0 0 1 0\n3 0 1 2 0\n' > skewgrid.vnl
+expect "corners: tags not on a regular grid" 2 "not a regular grid" -- \
+    "$dltcal" corners --board skewgrid.vnl unknown.vnl
+
 # project: a bad row later on leaves nothing on stdout.
 printf '# X Y Z\n0 0 0\n1 1 oops\n' > badpts.vnl
 expect "project: a bad row" 2 "badpts.vnl:3: column 'Z'" -- \
@@ -221,7 +228,7 @@ expect "project: a bad row" 2 "badpts.vnl:3: column 'Z'" -- \
 [ -s out ] && { echo "FAIL cli: project printed part of its output"; failed=1; }
 expect "an unknown option" 2 "unknown" -- "$dltcal" calibrate --frobnicate
 expect "an unknown command" 2 "unknown command" -- "$dltcal" frobnicate
-for sub in detect points calibrate decompose project; do
+for sub in detect points corners calibrate decompose project; do
     expect "$sub --help" 0 EMPTY -- "$dltcal" "$sub" --help
     grep -q "^usage: dltcal $sub" out || { echo "FAIL cli: $sub --help"; failed=1; }
 done

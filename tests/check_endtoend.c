@@ -127,6 +127,7 @@ START_TEST(test_rendered_shared_opencv5)
         render_options opt = {0};
         opt.noise = 2;
         opt.seed = 300 + (uint64_t)j;
+        opt.supersample = 2; /* through the lens, each sample is an unprojection */
         render_image im;
         ck_assert_int_eq(render_tags(&m, &rig, &opt, &im, &err), DLTCAL_OK);
         snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
@@ -181,6 +182,120 @@ START_TEST(test_rendered_shared_opencv5)
     }
     truth.nintrinsics = 4;
     dltcal_model_free(&truth);
+    dltcal_layout_free(&rig);
+}
+END_TEST
+
+/* A flat AprilTag board (the rig's floor: 6 x 6 tags) seen by one OPENCV4
+ * camera from 6 poses (planar issue, test 4): dltcal detect, then dltcal
+ * calibrate --target runs the planar method and finds the truth; dltcal
+ * corners then feeds mrcal-calibrate-cameras, which finds it too. */
+START_TEST(test_rendered_flat_board)
+{
+    enum { NV = 6 };
+    static const double dist[4] = {-0.1, 0.02, 0, 0};
+    snprintf(tmp, sizeof tmp, "/tmp/dltcal-e2e-XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmp));
+    char path[512], cmd[4096];
+    dltcal_error err = {0};
+    dltcal_layout rig, floor_;
+    ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
+    floor_.points = malloc(rig.n * sizeof *floor_.points);
+    floor_.n = 0;
+    for (size_t i = 0; i < rig.n; i++)
+        if (rig.points[i].X.z == 0 && rig.points[i].X.x > 0 && rig.points[i].X.y > 0)
+            floor_.points[floor_.n++] = rig.points[i];
+    ck_assert_uint_eq(floor_.n, 36 * 4);
+    snprintf(path, sizeof path, "%s/floor.vnl", tmp);
+    ck_assert_int_eq(dltcal_layout_write(&floor_, path, NULL, &err), DLTCAL_OK);
+    dltcal_model truth;
+    ck_assert_int_eq(scene_camera(60, &rig, &truth), DLTCAL_OK);
+    double in[8];
+    memcpy(in, truth.intrinsics, 4 * sizeof in[0]);
+    memcpy(in + 4, dist, sizeof dist);
+    size_t len = (size_t)snprintf(cmd, sizeof cmd, "%s detect", DLTCAL_BIN);
+    for (int j = 0; j < NV; j++) {
+        dltcal_model m;
+        ck_assert_int_eq(scene_camera(60 + (uint64_t)j, &rig, &m), DLTCAL_OK);
+        free(m.intrinsics);
+        m.intrinsics = in;
+        m.nintrinsics = 8;
+        snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_OPENCV4");
+        render_options opt = {0};
+        opt.noise = 2;
+        opt.seed = 600 + (uint64_t)j;
+        opt.supersample = 2;
+        render_image im;
+        ck_assert_int_eq(render_tags(&m, &rig, &opt, &im, &err), DLTCAL_OK);
+        snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
+        ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
+        free(im.pixels);
+        len += (size_t)snprintf(cmd + len, sizeof cmd - len, " %s", path);
+    }
+    snprintf(cmd + len, sizeof cmd - len,
+             " > %s/det.vnl && %s calibrate --target %s/floor.vnl %s/det.vnl "
+             "--lensmodel LENSMODEL_OPENCV4 > %s/summary.vnl 2> %s/notes.txt",
+             tmp, DLTCAL_BIN, tmp, tmp, tmp, tmp);
+    ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
+    snprintf(path, sizeof path, "%s/summary.vnl", tmp);
+    dltcal_vnlog *v;
+    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    static const char *const col[6] = {"fx", "fy", "cx", "cy", "k1", "k2"};
+    double sigma[6] = {0};
+    int rows = 0;
+    while (dltcal_vnlog_next(v, &err) == 1) {
+        ck_assert_str_eq(dltcal_vnlog_field(v, dltcal_vnlog_column(v, "status")), "ok");
+        ck_assert_str_eq(dltcal_vnlog_field(v, dltcal_vnlog_column(v, "method")), "planar");
+        for (int k = 0; k < 6 && rows == 0; k++) {
+            char sname[16];
+            double x, sg;
+            snprintf(sname, sizeof sname, "sigma_%s", col[k]);
+            ck_assert_int_eq(dltcal_vnlog_number(v, dltcal_vnlog_column(v, col[k]), &x, &err),
+                             DLTCAL_OK);
+            ck_assert_int_eq(dltcal_vnlog_number(v, dltcal_vnlog_column(v, sname), &sg, &err),
+                             DLTCAL_OK);
+            printf("  flat board, %d views, planar method: %-2s %12.6f truth %12.6f (%5.2f "
+                   "sigma)\n", NV, col[k], x, in[k], (x - in[k]) / sg);
+            fflush(stdout);
+            sigma[k] = sg;
+            ck_assert_msg(sg > 0 && fabs(x - in[k]) <= 4 * sg, "%s %g vs %g, sigma %g", col[k],
+                          x, in[k], sg);
+        }
+        rows++;
+    }
+    dltcal_vnlog_close(v);
+    ck_assert_int_eq(rows, NV);
+
+    /* dltcal corners, then mrcal-calibrate-cameras on them. */
+    if (access("/usr/bin/mrcal-calibrate-cameras", X_OK) != 0) {
+        printf("  SKIPPED: mrcal-calibrate-cameras is not installed\n");
+    } else {
+        snprintf(cmd, sizeof cmd,
+                 "%s corners --board %s/floor.vnl %s/det.vnl > %s/corners.vnl 2> %s/board.txt && "
+                 "grep -q -- '--object-width-n 6 --object-height-n 6 --object-spacing 0.1' "
+                 "%s/board.txt && cd %s && mrcal-calibrate-cameras --corners-cache corners.vnl "
+                 "--lensmodel LENSMODEL_OPENCV4 --focal %.1f --object-spacing 0.1 "
+                 "--object-width-n 6 --imagersize 1280 960 --outdir %s '*view*.pgm' "
+                 "> mrcal.log 2>&1",
+                 DLTCAL_BIN, tmp, tmp, tmp, tmp, tmp, tmp, in[0], tmp);
+        ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
+        dltcal_model m;
+        snprintf(path, sizeof path, "%s/camera-0.cameramodel", tmp);
+        ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+        printf("  mrcal-calibrate-cameras on dltcal corners: fx %.3f fy %.3f cx %.3f cy %.3f "
+               "k1 %.5f (truth %.3f %.3f %.3f %.3f %.5f)\n", m.intrinsics[0], m.intrinsics[1],
+               m.intrinsics[2], m.intrinsics[3], m.intrinsics[4], in[0], in[1], in[2], in[3],
+               in[4]);
+        /* mrcal sees one corner per tag, a quarter of dltcal's points:
+         * twice dltcal's sigmas, and 4 of those. */
+        for (int k = 0; k < 5; k++)
+            ck_assert_msg(fabs(m.intrinsics[k] - in[k]) < 8 * sigma[k], "mrcal's %s: %g vs %g",
+                          col[k], m.intrinsics[k], in[k]);
+        dltcal_model_free(&m);
+    }
+    truth.nintrinsics = 4;
+    dltcal_model_free(&truth);
+    free(floor_.points);
     dltcal_layout_free(&rig);
 }
 END_TEST
@@ -253,6 +368,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_rendered_dltcal_detect);
     tcase_add_test(tc, test_rendered_apriltag_command);
     tcase_add_test(tc, test_rendered_shared_opencv5);
+    tcase_add_test(tc, test_rendered_flat_board);
     tcase_add_test(tc, test_apriltag_regression_images);
     suite_add_tcase(s, tc);
     return s;

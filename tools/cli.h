@@ -18,6 +18,7 @@ typedef int (*cli_command)(int argc, char **argv);
 
 int cmd_detect(int argc, char **argv);
 int cmd_points(int argc, char **argv);
+int cmd_corners(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
 int cmd_decompose(int argc, char **argv);
 int cmd_project(int argc, char **argv);

@@ -12,6 +12,7 @@ static const struct {
 } commands[] = {
     {"detect", cmd_detect, "find AprilTags in images; print apriltag --vnlog detections"},
     {"points", cmd_points, "join detections and a target layout into correspondences"},
+    {"corners", cmd_corners, "a flat AprilTag grid's detections as mrcal's corners.vnl"},
     {"calibrate", cmd_calibrate, "calibrate cameras (lens models, shared intrinsics, outliers); write .cameramodel files"},
     {"decompose", cmd_decompose, "split a 3x4 P into K, R, t, the centre, and the twin"},
     {"project", cmd_project, "project world points with a .cameramodel"},
