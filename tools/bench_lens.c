@@ -2,8 +2,10 @@
  * (tools/bench_lens.py runs it beside mrcal's optimizer and OpenCV's
  * calibrateCamera on the same data).
  *
- *   bench-lens POINTS NVIEWS MODEL REPEATS
+ *   bench-lens POINTS NVIEWS MODEL REPEATS [planar]
  *
+ * With "planar" the points are on boards (z = 0) and the calibration is
+ * dltcal_calibrate_planar; the start lines are then not printed.
  * POINTS: binary doubles, per point: view X Y Z u v (view as a double).
  * Prints, one per line:
  *   start fx fy cx cy                the start dltcal derives (DLT means)
@@ -28,8 +30,8 @@ static double now(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 5) {
-        fprintf(stderr, "usage: bench-lens POINTS NVIEWS MODEL REPEATS\n");
+    if (argc != 5 && !(argc == 6 && strcmp(argv[5], "planar") == 0)) {
+        fprintf(stderr, "usage: bench-lens POINTS NVIEWS MODEL REPEATS [planar]\n");
         return 2;
     }
     FILE *f = fopen(argv[1], "rb");
@@ -77,8 +79,9 @@ int main(int argc, char **argv)
     }
 
     /* The start, as dltcal makes it: each view's DLT, the mean K. */
+    const int planar = argc == 6;
     double k[4] = {0, 0, 0, 0};
-    for (size_t j = 0; j < nv; j++) {
+    for (size_t j = 0; j < nv && !planar; j++) {
         dltcal_camera cam;
         dltcal_options o = {0};
         o.no_refine = 1;
@@ -98,7 +101,8 @@ int main(int argc, char **argv)
                 printf(" %.17g", cam.R[a][b]);
         printf(" %.17g %.17g %.17g\n", cam.t[0], cam.t[1], cam.t[2]);
     }
-    printf("start %.17g %.17g %.17g %.17g\n", k[0], k[1], k[2], k[3]);
+    if (!planar)
+        printf("start %.17g %.17g %.17g %.17g\n", k[0], k[1], k[2], k[3]);
 
     dltcal_lens_options opt = {0};
     opt.lensmodel = model;
@@ -107,7 +111,8 @@ int main(int argc, char **argv)
     double best = 1e30;
     for (int r = 0; r < repeats; r++) {
         const double t0 = now();
-        const int st = dltcal_calibrate_lens(nv, views, &opt, &lens, &rep);
+        const int st = planar ? dltcal_calibrate_planar(nv, views, &opt, &lens, &rep)
+                              : dltcal_calibrate_lens(nv, views, &opt, &lens, &rep);
         const double dt = now() - t0;
         if (st != DLTCAL_OK) {
             fprintf(stderr, "bench-lens: %s\n", dltcal_strerror(st));

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""bench_lens.py: the lens refinement benchmark (make bench).
+"""bench_lens.py: the lens refinement benchmarks (make bench): 3D targets,
+then flat boards.
 
   tools/bench_lens.py BUILD
 
@@ -136,6 +137,88 @@ def diff(a, b):
     return core, dist
 
 
+def planar_data(rng):
+    """20 views of a 10 x 10 board (spacing 0.1), mrcal's synthesizer, the
+    OPENCV5 camera above, 0.3 px noise, every corner in view."""
+    model = mrcal.cameramodel(intrinsics=("LENSMODEL_OPENCV5", TRUTH),
+                              extrinsics_rt_fromref=np.zeros(6), imagersize=(W, H))
+    np.random.seed(20261213)
+    q, _ = mrcal.synthesize_board_observations(
+        [model], object_width_n=10, object_height_n=10, object_spacing=0.1,
+        calobject_warp=None, rt_ref_boardcenter=np.array([0, 0, 0, 0, 0, 1.6]),
+        rt_ref_boardcenter__noiseradius=np.array([np.pi / 180 * 35] * 3 + [0.4, 0.3, 0.3]),
+        Nframes=20, which="all-cameras-must-see-full-board")
+    q = q[:, 0].reshape(20, 100, 2) + rng.normal(scale=0.3, size=(20, 100, 2))
+    board = np.array([[0.1 * (i % 10), 0.1 * (i // 10), 0] for i in range(100)])
+    return q, board
+
+
+def planar_bench(build, tmp, rng):
+    """dltcal calibrate --corners-cache against mrcal-calibrate-cameras
+    (--skip-regularization, and without the board warp and the outlier
+    rejection, so that both solve the same problem) and OpenCV's
+    calibrateCamera, on the same corners; and the library call against
+    calibrateCamera, both in-process."""
+    q, board = planar_data(rng)
+    corners = os.path.join(tmp, "corners.vnl")
+    with open(corners, "w") as f:
+        f.write("# filename x y level\n")
+        for i in range(q.shape[0]):
+            for p in q[i]:
+                f.write("frame%03d.png %.9f %.9f 0\n" % (i, p[0], p[1]))
+    board_args = ["--object-spacing", "0.1", "--object-width-n", "10",
+                  "--imagersize", str(W), str(H)]
+
+    def dltcal_cmd():
+        out = subprocess.run([os.path.join(build, "dltcal"), "calibrate", "--corners-cache",
+                              corners, "--lensmodel", "LENSMODEL_OPENCV5", "--keep-outliers",
+                              "-o", os.path.join(tmp, "dltcal.cameramodel")] + board_args,
+                             check=True, capture_output=True, text=True).stdout
+        return mrcal.cameramodel(os.path.join(tmp, "dltcal.cameramodel")).intrinsics()[1]
+    t_cmd, p_cmd = best_of(5, dltcal_cmd)
+
+    def mrcal_cmd():
+        out = os.path.join(tmp, "mrcal")
+        os.makedirs(out, exist_ok=True)
+        subprocess.run(["mrcal-calibrate-cameras", "--corners-cache", corners, "--lensmodel",
+                        "LENSMODEL_OPENCV5", "--focal", "%.1f" % p_cmd[0],
+                        "--skip-regularization", "--skip-calobject-warp-solve",
+                        "--skip-outlier-rejection", "--outdir", out] + board_args +
+                       ["frame*.png"], check=True, capture_output=True, text=True)
+        return mrcal.cameramodel(os.path.join(out, "camera-0.cameramodel")).intrinsics()[1]
+    t_mrcal, p_mrcal = best_of(3, mrcal_cmd)
+
+    obj = [board.astype(np.float32).reshape(-1, 1, 3)] * q.shape[0]
+    img = [v.astype(np.float32).reshape(-1, 1, 2) for v in q]
+    crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 100, 1e-15)
+
+    def opencv():
+        _, K, dist, _, _ = cv2.calibrateCamera(obj, img, (W, H), None, None, criteria=crit)
+        return np.r_[K[0, 0], K[1, 1], K[0, 2], K[1, 2], dist.ravel()[:5]]
+    t_cv, p_cv = best_of(3, opencv)
+
+    pts = os.path.join(tmp, "board.bin")
+    rows = np.vstack([np.hstack([np.full((100, 1), i), board, q[i]]) for i in range(q.shape[0])])
+    rows.astype(np.float64).tofile(pts)
+    out = subprocess.run([os.path.join(build, "bench-lens"), pts, str(q.shape[0]),
+                          "LENSMODEL_OPENCV5", "20", "planar"],
+                         check=True, capture_output=True, text=True).stdout
+    t_lib = float([l for l in out.splitlines() if l.startswith("time")][0].split()[1])
+    p_lib = np.array([float(x) for x in
+                      [l for l in out.splitlines() if l.startswith("result")][0].split()[1:]])
+
+    print("planar calibration, 20 views x 100 corners, LENSMODEL_OPENCV5 (best of several):")
+    dm = diff(p_cmd, p_mrcal)
+    dc = diff(p_lib, p_cv)
+    print("  dltcal calibrate --corners-cache %8.2f ms   mrcal-calibrate-cameras %8.2f ms  "
+          "%6.1fx   diff %.1e, %.1e" % (1e3 * t_cmd, 1e3 * t_mrcal, t_mrcal / t_cmd, *dm))
+    print("  dltcal_calibrate_planar          %8.2f ms   cv2.calibrateCamera     %8.2f ms  "
+          "%6.1fx   diff %.1e, %.1e" % (1e3 * t_lib, 1e3 * t_cv, t_cv / t_lib, *dc))
+    print("  (the commands timed whole, start-up and file reading included; diff: the largest "
+          "relative\n   difference of fx fy cx cy, and the largest of the distortion "
+          "coefficients)")
+
+
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build"
     rng = np.random.default_rng(20261213)
@@ -162,6 +245,9 @@ def main():
     print("  (dltcal's time is the whole calibration; mrcal's and OpenCV's their "
           "refinement from dltcal's start.")
     print("   OpenCV reads float32 points, so it agrees to about 1e-7 at best.)")
+    print()
+    with tempfile.TemporaryDirectory() as tmp:
+        planar_bench(build, tmp, rng)
 
 
 if __name__ == "__main__":
