@@ -181,7 +181,8 @@ bench:
 	@echo
 	/usr/bin/python3 tools/bench_lens.py $(BUILD)
 	@echo
-	@$(MAKE) --no-print-directory firmware
+	@$(MAKE) --no-print-directory firmware-sizes
+	@tools/firmware_run.sh --count build/firmware $(FW_TARGETS)
 
 $(BUILD)/bench-lens: tools/bench_lens.c $(LIB_A)
 	@mkdir -p $(@D)
@@ -287,15 +288,19 @@ build/firmware/$(1)/dltcal-app-qemu.elf: build/firmware/$(1)/dltcal-app.elf
 endef
 $(foreach t,$(FW_TARGETS),$(eval $(call FW_RULES,$(t))))
 
-.PHONY: firmware firmware-build
+.PHONY: firmware firmware-build firmware-sizes
 firmware:
 	@tools/deps.sh firmware
 	@$(MAKE) --no-print-directory firmware-build
 
-firmware-build: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf \
+# The budgets, then each program run in QEMU; make bench runs them again
+# traced, to count their instructions.
+firmware-build: firmware-sizes
+	@tools/firmware_run.sh build/firmware $(FW_TARGETS)
+
+firmware-sizes: $(foreach t,$(FW_TARGETS),build/firmware/$(t)/dltcal-app.elf \
                      build/firmware/$(t)/dltcal-app-qemu.elf)
 	@/usr/bin/python3 tools/firmware_budget.py build/firmware $(FW_TARGETS)
-	@tools/firmware_run.sh build/firmware $(FW_TARGETS)
 
 # ---------------------------------------------------------------------------
 # Fuzzing (libFuzzer, Debian's clang): one target per parser, the library

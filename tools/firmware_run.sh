@@ -1,11 +1,16 @@
 #!/bin/sh
-# firmware_run.sh DIR TARGET...: run each target's firmware program in QEMU
-# (Cortex-M7 on MPS2 AN500, Cortex-M4 on MPS2 AN386, RISC-V on virt), one
-# instruction per translation block with execution traced, so that the
-# trace's length is the number of instructions executed. The program exits
-# through semihosting with 0 only when the camera it computed is the one its
-# points were made with; anything else fails.
+# firmware_run.sh [--count] DIR TARGET...: run each target's firmware
+# program in QEMU (Cortex-M7 on MPS2 AN500, Cortex-M4 on MPS2 AN386, RISC-V
+# on virt). The program exits through semihosting with 0 only when the
+# camera and lens it computed are the ones its points were made with;
+# anything else fails. With --count (make bench) QEMU runs one instruction
+# per translation block with execution traced, so that the trace's length is
+# the number of instructions executed; the Cortex-M4 (software doubles, 60
+# million instructions, minutes when traced) is counted only with
+# FW_COUNT_M4=1. Without --count every run is plain.
 set -eu
+count_them=false
+[ "${1:-}" = "--count" ] && { count_them=true; shift; }
 dir=$1
 shift
 tmp=$(mktemp -d)
@@ -23,21 +28,32 @@ for t in "$@"; do
         echo "  $t: SKIPPED (${qemu%% *} not installed)"
         continue
     fi
-    rm -f "$tmp/trace"
-    mkfifo "$tmp/trace"
-    wc -l < "$tmp/trace" > "$tmp/count" &
-    counter=$!
     status=0
-    # shellcheck disable=SC2086
-    timeout 600 $qemu -nographic -semihosting -singlestep -d exec,nochain \
-        -D "$tmp/trace" -kernel "$dir/$t/dltcal-app-qemu.elf" \
-        > "$tmp/out" 2>&1 || status=$?
-    wait "$counter" || true
-    count=$(cat "$tmp/count")
-    if [ "$status" -eq 0 ]; then
-        printf "  %-10s right camera, %10d instructions\n" "$t" "$count"
+    if $count_them && { [ "$t" != cortex-m4 ] || [ "${FW_COUNT_M4:-0}" = 1 ]; }; then
+        rm -f "$tmp/trace"
+        mkfifo "$tmp/trace"
+        wc -l < "$tmp/trace" > "$tmp/count" &
+        counter=$!
+        # shellcheck disable=SC2086
+        timeout 900 $qemu -nographic -semihosting -singlestep -d exec,nochain \
+            -D "$tmp/trace" -kernel "$dir/$t/dltcal-app-qemu.elf" \
+            > "$tmp/out" 2>&1 || status=$?
+        wait "$counter" || true
+        count="$(cat "$tmp/count") instructions"
     else
-        printf "  %-10s FAILED (exit %d): wrong camera, a fault or a hang\n" "$t" "$status"
+        # shellcheck disable=SC2086
+        timeout 300 $qemu -nographic -semihosting -kernel "$dir/$t/dltcal-app-qemu.elf" \
+            > "$tmp/out" 2>&1 || status=$?
+        if $count_them; then
+            count="(not counted: FW_COUNT_M4=1 make bench; 59.8 million when last measured)"
+        else
+            count="(make bench counts the instructions)"
+        fi
+    fi
+    if [ "$status" -eq 0 ]; then
+        printf "  %-10s right camera and lens, %s\n" "$t" "$count"
+    else
+        printf "  %-10s FAILED (exit %d): wrong camera or lens, a fault or a hang\n" "$t" "$status"
         cat "$tmp/out"
         failed=1
     fi
