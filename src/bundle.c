@@ -139,9 +139,13 @@ DLTCAL__INLINE void residuals_np(int np, const dltcal_lens_view *v,
     *st = s;
 }
 
-static void view_residuals(const layout *L, const dltcal_lens_view *v,
-                           const double *p, const double R[3][3],
-                           const double tc[3], view_stats *st)
+void dltcal__bundle_residuals(const layout *L, const dltcal_lens_view *v,
+                              const double *p, const double R[3][3],
+                              const double tc[3], view_stats *st);
+DLTCAL__HOT void dltcal__bundle_residuals(const layout *L,
+                                          const dltcal_lens_view *v,
+                                          const double *p, const double R[3][3],
+                                          const double tc[3], view_stats *st)
 {
 #if SPECIALIZE
     switch (L->np) {
@@ -169,7 +173,7 @@ static double total_cost(const layout *L, size_t nviews,
             continue;
         const dltcal_lens_work_ *w = &v->work_;
         view_stats s;
-        view_residuals(L, v, p, try ? w->Rtry : w->R, try ? w->tctry : w->tc,
+        dltcal__bundle_residuals(L, v, p, try ? w->Rtry : w->R, try ? w->tctry : w->tc,
                        &s);
         cost += s.cost;
         *behind += s.behind;
@@ -303,11 +307,14 @@ DLTCAL__INLINE void linearize_np(const layout *L, int np, dltcal_lens_view *v,
 }
 
 /* Accumulate view v's part of the normal equations at the current state:
- * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set. */
-static DLTCAL__NOINLINE void linearize_view(const layout *L,
-                                            dltcal_lens_view *v,
-                                            const double *p, double *U,
-                                            double *ga)
+ * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set.
+ * (External and cloned for AVX2 and AVX-512 like the accumulation: FMA
+ * shortens the per-point projection and its derivatives.) */
+void dltcal__bundle_linearize_view(const layout *L, dltcal_lens_view *v,
+                                   const double *p, double *U, double *ga);
+DLTCAL__HOT DLTCAL__NOINLINE void
+dltcal__bundle_linearize_view(const layout *L, dltcal_lens_view *v,
+                              const double *p, double *U, double *ga)
 {
 #if SPECIALIZE
     switch (L->np) {
@@ -337,7 +344,7 @@ static void linearize(const layout *L, size_t nviews, dltcal_lens_view *views,
         ne->ga[k] = 0;
     for (size_t j = 0; j < nviews; j++)
         if (used(&views[j]))
-            linearize_view(L, &views[j], p, ne->U, ne->ga);
+            dltcal__bundle_linearize_view(L, &views[j], p, ne->U, ne->ga);
 }
 
 /* Unpack the n x n packed upper triangle pk into the full a, with the
@@ -600,7 +607,7 @@ static void finish_views(const layout *L, size_t nviews,
             continue;
         dltcal_lens_work_ *w = &v->work_;
         view_stats s;
-        view_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
+        dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
         w->cost = s.cost;
         w->max_sq = s.max_sq;
         w->max_index = s.max_index;
