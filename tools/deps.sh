@@ -22,7 +22,7 @@ qemu-system-arm qemu-system-misc"
 list=false
 [ "${1:-}" = "--list" ] && { list=true; shift; }
 BENCH="python3-opencv"
-DEB="debhelper dpkg-dev lintian"
+DEB="debhelper dh-python dpkg-dev lintian"
 [ "${1:-}" = "firmware" ] && PACKAGES="$PACKAGES $FIRMWARE"
 [ "${1:-}" = "bench" ] && PACKAGES="$PACKAGES $FIRMWARE $BENCH"
 [ "${1:-}" = "deb" ] && PACKAGES="$PACKAGES $DEB"
