@@ -115,26 +115,49 @@ def test_opencv(tmp, models):
         check(text.startswith("%YAML 1.1\n---\n") and
               np.array_equal(y["camera_matrix"], K) and y["image_width"] == W,
               "opencv %s: '%%YAML 1.1' and '---'; PyYAML reads the same K" % lens)
-    # OpenCV's own file ("%YAML:1.0", which libyaml refuses) is imported too.
-    own = os.path.join(tmp, "own.yml")
+    # OpenCV's own files, YAML ("%YAML:1.0", which libyaml refuses) and XML,
+    # with numbers that need all 17 digits, import exactly (--format opencv
+    # reads both; opencv-xml is the same reader).
+    Kown = np.array([[900.5 + 1 / 3, 0, 600.25], [0, 901.5, 450.75 + 1 / 7], [0, 0, 1]])
+    down = np.array([-0.1, 0.02, 0.001, 0.002, 1 / 3, 1e-5 / 3, -2 / 3, 0.1 / 7])
+    for ext, fmt, nd, lm in (("yml", "opencv", 5, "LENSMODEL_OPENCV5"),
+                             ("xml", "opencv", 5, "LENSMODEL_OPENCV5"),
+                             ("xml", "opencv-xml", 8, "LENSMODEL_OPENCV8")):
+        own = os.path.join(tmp, "own_%s_%d.%s" % (fmt, nd, ext))
+        fs = cv2.FileStorage(own, cv2.FILE_STORAGE_WRITE)
+        fs.write("calibration_time", "today")
+        fs.write("image_width", 1200)
+        fs.write("image_height", 900)
+        fs.write("camera_matrix", Kown)
+        fs.write("distortion_coefficients", down[:nd].reshape(nd, 1))
+        fs.write("per_view_reprojection_errors", np.array([[0.25], [0.5]]))
+        fs.release()
+        outdir = own + ".d"
+        os.mkdir(outdir)
+        r = run("import", "--format", fmt, own, "--outdir", outdir)
+        head = "%YAML:1.0" if ext == "yml" else '<?xml version="1.0"?>\n<opencv_storage>'
+        ok = r.returncode == 0 and open(own).read().startswith(head)
+        if ok:
+            import mrcal
+            m = mrcal.cameramodel(os.path.join(outdir, os.path.basename(own)[:-4]
+                                               + ".cameramodel"))
+            got_lm, intr = m.intrinsics()
+            want = [Kown[0, 0], Kown[1, 1], Kown[0, 2], Kown[1, 2], *down[:nd]]
+            ok = got_lm == lm and np.array_equal(intr, want) and \
+                tuple(m.imagersize()) == (1200, 900)
+        check(ok, "%s: a file cv2.FileStorage wrote (%s, %d coefficients) imports exactly %s"
+              % (fmt, ext, nd, r.stderr))
+    # OpenCV's 14 coefficients have no dltcal lens model: refused by name.
+    own = os.path.join(tmp, "own14.xml")
     fs = cv2.FileStorage(own, cv2.FILE_STORAGE_WRITE)
-    Kown = np.array([[900.5, 0, 600.25], [0, 901.5, 450.75], [0, 0, 1]])
     fs.write("image_width", 1200)
     fs.write("image_height", 900)
     fs.write("camera_matrix", Kown)
-    fs.write("distortion_coefficients", np.array([[-0.1, 0.02, 0.001, 0.002, 0.003]]).T)
+    fs.write("distortion_coefficients", np.r_[down, np.zeros(5), 1e-3].reshape(14, 1))
     fs.release()
-    outdir = os.path.join(tmp, "own")
-    os.mkdir(outdir)
-    r = run("import", "--format", "opencv", own, "--outdir", outdir)
-    ok = r.returncode == 0 and open(own).read().startswith("%YAML:1.0")
-    if ok:
-        import mrcal
-        m = mrcal.cameramodel(os.path.join(outdir, "own.cameramodel"))
-        lm, intr = m.intrinsics()
-        ok = lm == "LENSMODEL_OPENCV5" and np.array_equal(
-            intr, [900.5, 901.5, 600.25, 450.75, -0.1, 0.02, 0.001, 0.002, 0.003])
-    check(ok, "opencv: a file cv2.FileStorage wrote (%%YAML:1.0) imports exactly %s" % r.stderr)
+    r = run("import", "--format", "opencv", own, "--outdir", tmp)
+    check(r.returncode == 2 and "14 of them" in r.stderr and own + ":" in r.stderr,
+          "opencv: cv2.FileStorage's 14 coefficients refused by name: " + r.stderr.strip())
 
 
 def test_ros(tmp, models):
@@ -332,7 +355,7 @@ def roundtrip(tmp, models, fmt, lenses, poses):
     poses: 'exact', 'close' (through a quaternion) or 'none' (not held)."""
     d = os.path.join(tmp, "rt_" + fmt)
     os.mkdir(d)
-    single = fmt in ("opencv", "ros")
+    single = fmt in ("opencv", "opencv-xml", "ros")
     groups = [[l] for l in lenses] if single else [lenses]
     for g in groups:
         out = os.path.join(d, ("cameras.txt" if fmt == "colmap" else g[0] + ".file"))
@@ -358,6 +381,7 @@ def roundtrip(tmp, models, fmt, lenses, poses):
 
 def test_hostile(tmp, models):
     src = {"opencv": os.path.join(tmp, "cv_LENSMODEL_OPENCV5.yml"),
+           "opencv-xml": os.path.join(tmp, "cv_LENSMODEL_OPENCV5.xml"),
            "ros": os.path.join(tmp, "ros_LENSMODEL_OPENCV5.yaml"),
            "kalibr": os.path.join(tmp, "camchain.yaml"),
            "anipose": os.path.join(tmp, "calibration.toml"),
@@ -392,6 +416,7 @@ def main():
         test_refusals(tmp, models)
         every = list(LENSES)
         roundtrip(tmp, models, "opencv", every, "none")
+        roundtrip(tmp, models, "opencv-xml", every, "none")
         roundtrip(tmp, models, "ros", every, "none")
         roundtrip(tmp, models, "colmap", every, "close")
         roundtrip(tmp, models, "kalibr", ["LENSMODEL_OPENCV4", "LENSMODEL_PINHOLE"], "none")

@@ -88,11 +88,13 @@ START_TEST(test_round_trips)
                                camera(&r, (dltcal_lensmodel)m, "b")}, *back;
         dltcal_error e = {0};
         size_t n;
-        ck_assert_int_eq(dltcal_export_opencv(path, c, 0.5, 0, &e), DLTCAL_OK);
-        ck_assert_int_eq(dltcal_import_opencv(path, &back, &n, &e), DLTCAL_OK);
-        ck_assert_uint_eq(n, 1);
-        same_lens(&c[0], back);
-        free(back);
+        for (int xml = 0; xml <= 1; xml++) {
+            ck_assert_int_eq(dltcal_export_opencv(path, c, 0.5, xml, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_import_opencv(path, &back, &n, &e), DLTCAL_OK);
+            ck_assert_uint_eq(n, 1);
+            same_lens(&c[0], back);
+            free(back);
+        }
         ck_assert_int_eq(dltcal_export_ros(path, c, &e), DLTCAL_OK);
         ck_assert_int_eq(dltcal_import_ros(path, &back, &n, &e), DLTCAL_OK);
         same_lens(&c[0], back);
@@ -188,6 +190,15 @@ END_TEST
              "  data: [500.0, 0, 320, 0, 500, 240, 0, 0, 1]\n"
 #define CV_D "distortion_coefficients: !!opencv-matrix\n  rows: 5\n  cols: 1\n  dt: d\n" \
              "  data: [0.1, 0, 0, 0, 0]\n"
+#define XML_HEAD "<?xml version=\"1.0\"?>\n<opencv_storage>\n"
+#define XML_SIZE "<image_width>640</image_width>\n<image_height>480</image_height>\n"
+#define XML_MAT(name, rows, cols, dt, data) \
+    "<" name " type_id=\"opencv-matrix\">\n  <rows>" rows "</rows>\n  <cols>" cols \
+    "</cols>\n  <dt>" dt "</dt>\n  <data>\n    " data "</data></" name ">\n"
+#define XML_K XML_MAT("camera_matrix", "3", "3", "d", "500. 0. 320. 0. 500. 240. 0. 0. 1.")
+#define XML_D XML_MAT("distortion_coefficients", "5", "1", "d", "1.0e-01 0. 0. 0. 0.")
+#define XML_END "</opencv_storage>\n"
+#define XML_GOOD XML_HEAD XML_SIZE XML_K XML_D XML_END
 #define ROS_D "distortion_model: plumb_bob\n" \
               "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0.1, 0, 0, 0, 0]\n"
 #define KALIBR_CAM "  camera_model: pinhole\n  intrinsics: [500.0, 500.0, 320.0, 240.0]\n" \
@@ -227,6 +238,65 @@ static const struct {
     {dltcal_import_opencv, CV_HEAD "camera_matrix: [1, 2", DLTCAL_EPARSE, "not YAML"},
     {dltcal_import_opencv, "", DLTCAL_EPARSE, "expected a mapping"},
     {dltcal_import_opencv, "- 1\n- 2\n", DLTCAL_EPARSE, "expected a mapping"},
+    {dltcal_import_opencv, CV_HEAD CV_K "distortion_coefficients: !!opencv-matrix\n  rows: 14\n"
+     "  cols: 1\n  dt: d\n  data: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1]\n",
+     DLTCAL_EUNSUPPORTED, "14 of them (dltcal reads 0, 4, 5 or 8; no dltcal lens model"},
+    {dltcal_import_opencv, XML_GOOD, DLTCAL_OK, ""},
+    {dltcal_import_opencv, "<opencv_storage>" XML_K XML_SIZE XML_D "</opencv_storage>", DLTCAL_OK,
+     ""},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K "<!-- k3 -->" XML_D XML_END, DLTCAL_EPARSE,
+     ":11: not OpenCV's XML: a comment"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+     "d", "<![CDATA[0.1 0 0 0 0]]>") XML_END, DLTCAL_EPARSE, ":16: not OpenCV's XML: a CDATA"},
+    {dltcal_import_opencv, "<?xml version=\"1.0\"?>\n<!DOCTYPE a [<!ENTITY k \"0.1\">]>\n"
+     "<opencv_storage>" XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE, ":2: not OpenCV's XML: a DOCTYPE"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+     "d", "&#49; 0 0 0 0") XML_END, DLTCAL_EPARSE, ":16: not OpenCV's XML: an entity"},
+    {dltcal_import_opencv, XML_HEAD "<?php x ?>" XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE,
+     ":3: not OpenCV's XML: a processing instruction"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+     "d", "1e999 0 0 0 0") XML_END, DLTCAL_EPARSE, ":16: distortion_coefficients: not a finite number (number 1)"},
+    {dltcal_import_opencv, XML_HEAD "<image_width>99999999999999999999</image_width>\n"
+     "<image_height>480</image_height>\n" XML_K XML_D XML_END, DLTCAL_EPARSE,
+     ":3: image_width: not a positive whole number"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D XML_D XML_END, DLTCAL_EPARSE,
+     ":17: 'distortion_coefficients' twice"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE "<image_width>640</image_width>\n" XML_K XML_D XML_END,
+     DLTCAL_EPARSE, ":5: 'image_width' twice"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "f",
+     "500. 0. 320. 0. 500. 240. 0. 0. 1.") XML_D XML_END, DLTCAL_EPARSE,
+     ":8: camera_matrix: dt is not d"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "2", "d",
+     "500. 0. 320. 0. 500. 240. 0. 0. 1.") XML_D XML_END, DLTCAL_EPARSE,
+     ":9: camera_matrix: 3 x 2, but 9 numbers"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "d",
+     "500. 0. 320. 0. 500. 240. 0. 0. 1. 7") XML_D XML_END, DLTCAL_EPARSE,
+     ":10: camera_matrix: more than 9 numbers"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "12", "1",
+     "d", "0 0 0 0 0 0 0 0 0 0 0 1") XML_END, DLTCAL_EUNSUPPORTED,
+     ":11: distortion_coefficients: 12 of them (dltcal reads 0, 4, 5 or 8; no dltcal lens model"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "1", "6",
+     "d", "0 0 0 0 0 1") XML_END, DLTCAL_EUNSUPPORTED, "6 of them"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_END, DLTCAL_EPARSE,
+     ":2: opencv_storage: no 'distortion_coefficients'"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE "<camera_matrix>\n  <rows>3</rows></camera_matrix>\n"
+     XML_D XML_END, DLTCAL_EPARSE, ":5: camera_matrix: not type_id=\"opencv-matrix\""},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x a=\"1\">2</x>" XML_END, DLTCAL_EPARSE,
+     ":17: not OpenCV's XML: an attribute other than one type_id"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x>1<y>2</y></x>" XML_END, DLTCAL_EPARSE,
+     ":17: not OpenCV's XML: text and elements mixed"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x><y>2</y></z>" XML_END, DLTCAL_EPARSE,
+     ":17: not OpenCV's XML: an end tag that does not match"},
+    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D
+     "<a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a>1</a></a></a></a></a></a></a></a></a></a>"
+     "</a></a></a></a></a></a>" XML_END, DLTCAL_EPARSE, "nested too deep"},
+    {dltcal_import_opencv, XML_GOOD "<opencv_storage></opencv_storage>\n", DLTCAL_EPARSE,
+     ":18: not OpenCV's XML: more after </opencv_storage>"},
+    {dltcal_import_opencv, "<?xml version=\"1.1\"?>\n<opencv_storage>" XML_SIZE XML_K XML_D XML_END,
+     DLTCAL_EPARSE, ":1: not OpenCV's XML: <?xml ...?> without version=\"1.0\""},
+    {dltcal_import_opencv, "<opencv_storage_x>" XML_SIZE XML_K XML_D "</opencv_storage_x>",
+     DLTCAL_EPARSE, ":1: not OpenCV's XML: expected <opencv_storage>"},
+    {dltcal_import_opencv, "<camera_matrix/>", DLTCAL_EPARSE, ":1: not OpenCV's XML: expected <opencv_storage>"},
     {dltcal_import_ros, "image_width: 640\nimage_height: 480\n" CV_K ROS_D, DLTCAL_OK, ""},
     {dltcal_import_ros, "image_width: 640\nimage_height: 480\n" CV_K
      "distortion_model: equidistant\n" CV_D, DLTCAL_EUNSUPPORTED, "'equidistant'"},
@@ -294,6 +364,43 @@ START_TEST(test_broken)
         ck_assert_int_eq(broken[i].read(path, &c, &n, &e), DLTCAL_EPARSE);
         ck_assert_ptr_nonnull(strstr(e.message, "NUL byte"));
     }
+}
+END_TEST
+
+/* Every truncation of a good XML file (but the trailing newline) and a NUL
+ * byte at every place are refused, with the file and a line (but the empty
+ * file, which is no line of anything). */
+START_TEST(test_xml_cuts)
+{
+    static const char good[] = XML_GOOD;
+    const size_t len = sizeof good - 1;
+    char prefix[300], *t = malloc(len);
+    snprintf(prefix, sizeof prefix, "%s:", path);
+    for (size_t cut = 0; cut <= 2 * len; cut++) {
+        dltcal_error e = {0};
+        dltcal_xcamera *c = NULL;
+        size_t n = 7;
+        memcpy(t, good, len);
+        if (cut <= len) {
+            put(path, good, cut);
+        } else {
+            t[cut - len - 1] = '\0';
+            put(path, t, len);
+        }
+        int st = dltcal_import_opencv(path, &c, &n, &e);
+        if (cut == len - 1 || cut == len) {
+            ck_assert_msg(st == DLTCAL_OK, "cut %zu: %s", cut, e.message);
+            free(c);
+            continue;
+        }
+        ck_assert_msg(st == DLTCAL_EPARSE, "cut %zu: %d (%s)", cut, st, e.message);
+        ck_assert_ptr_null(c);
+        ck_assert_uint_eq(n, 0);
+        const char *at = strstr(e.message, prefix); /* the empty file has no line */
+        ck_assert_msg(at && (cut == 0 || (at[strlen(prefix)] >= '1' && at[strlen(prefix)] <= '9')),
+                      "cut %zu: no line in '%s'", cut, e.message);
+    }
+    free(t);
 }
 END_TEST
 
@@ -396,6 +503,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_kalibr_chain);
     tcase_add_test(tc, test_refused);
     tcase_add_test(tc, test_models);
+    tcase_add_test(tc, test_xml_cuts);
     if (comma_locale())
         tcase_add_test(tc, test_locale);
     else

@@ -72,6 +72,11 @@ void dltcal__yaml_free(dltcal__yaml *y);
  * what dltcal__fmt_slurp() and dltcal__yaml_load() return. */
 int dltcal__yaml_read(const char *path, dltcal__yaml *y, dltcal_error *err);
 
+/* dltcal__yaml_load() of text[len] (writable: a "%YAML:1.0" header is
+ * rewritten as "%YAML 1.1"), as dltcal__yaml_read() does after reading. */
+int dltcal__yaml_load_cv(dltcal__yaml *y, char *text, size_t len, const char *name,
+                         dltcal_error *err);
+
 /* An importer of one camera: read it from the loaded y. */
 typedef int (*dltcal__yaml_camera)(dltcal__yaml *y, dltcal_xcamera *cam,
                                    dltcal_error *err);
@@ -112,6 +117,29 @@ int dltcal__fmt_slurp(const char *path, char **text, size_t *len, const char **n
                       dltcal_error *err);
 
 /* ---- shared by the OpenCV and ROS files (fmt_opencv.c) --------------- */
+
+/* The most distortion coefficients OpenCV writes (k1 k2 p1 p2 k3 k4 k5 k6
+ * s1 s2 s3 s4 tx ty); the readers read that many, to refuse 12 and 14 by
+ * name rather than as a parse error. */
+#define DLTCAL__CV_MAXDIST 14
+
+/* The camera of OpenCV's K (nk numbers, read at line lk) and distortion
+ * coefficients d[nd] (line ld) into c's lens (dltcal__fmt_lens; the skew
+ * K[1] kept). Returns DLTCAL_OK; DLTCAL_EPARSE when K is not 3x3 [fx s cx;
+ * 0 fy cy; 0 0 1]; DLTCAL_EUNSUPPORTED for a number of coefficients no
+ * dltcal lens model holds. */
+int dltcal__cv_camera(const char *name, long lk, const double K[9], size_t nk, long ld,
+                      const double *d, size_t nd, dltcal_xcamera *c, dltcal_error *err);
+
+/* Nonzero when text (an OpenCV file) is XML: its first non-blank is '<'. */
+int dltcal__cvxml_is(const char *text);
+
+/* OpenCV's FileStorage XML text (NUL-terminated; fmt_opencv_xml.c):
+ * image_width, image_height, camera_matrix and distortion_coefficients
+ * into c as dltcal__cv_camera(). Returns DLTCAL_OK, DLTCAL_EPARSE ("name:
+ * LINE: ..."), DLTCAL_EUNSUPPORTED or DLTCAL_ENOMEM. */
+int dltcal__cvxml_read(const char *text, const char *name, dltcal_xcamera *c,
+                       dltcal_error *err);
 
 /* image_width, image_height, camera_matrix and distortion_coefficients
  * (each matrix a mapping with rows, cols and data) of the root mapping

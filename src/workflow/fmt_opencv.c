@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
 /* fmt_opencv.c: OpenCV's FileStorage camera files (the fields its
- * samples/cpp/calibration.cpp writes), YAML and XML out, YAML in. */
+ * samples/cpp/calibration.cpp writes), YAML and XML out, YAML in (the XML
+ * reader is fmt_opencv_xml.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,11 +114,27 @@ static int read_matrix(dltcal__yaml *y, yaml_node_t *root, const char *key, doub
     return st;
 }
 
+int dltcal__cv_camera(const char *name, long lk, const double K[9], size_t nk, long ld,
+                      const double *d, size_t nd, dltcal_xcamera *c, dltcal_error *err)
+{
+    if (nk != 9 || K[3] != 0 || K[6] != 0 || K[7] != 0 || K[8] != 1)
+        return dltcal__fail(err, DLTCAL_EPARSE, name, lk,
+                            "camera_matrix: not [fx s cx; 0 fy cy; 0 0 1]");
+    const double k[4] = {K[0], K[4], K[2], K[5]};
+    if (dltcal__fmt_lens(&c->lens, k, d, nd) != DLTCAL_OK)
+        return dltcal__fail(err, DLTCAL_EUNSUPPORTED, name, ld,
+                            "distortion_coefficients: %zu of them (dltcal reads 0, 4, 5 "
+                            "or 8%s)", nd, nd == 12 || nd == 14 ? "; no dltcal lens model "
+                            "has OpenCV's thin-prism or tilt terms" : "");
+    c->lens.p[DLTCAL_PARAM_SKEW] = K[1];
+    return DLTCAL_OK;
+}
+
 int dltcal__cv_read(dltcal__yaml *y, yaml_node_t *root, dltcal_xcamera *c,
                     dltcal_error *err)
 {
     yaml_node_t *w, *h;
-    double K[9], d[8];
+    double K[9], d[DLTCAL__CV_MAXDIST];
     size_t nk, nd;
     int st = dltcal__yaml_get(y, root, "image_width", 1, &w, err);
     if (st == DLTCAL_OK)
@@ -128,20 +145,13 @@ int dltcal__cv_read(dltcal__yaml *y, yaml_node_t *root, dltcal_xcamera *c,
         st = dltcal__yaml_size(y, h, "image_height", &c->imagersize[1], err);
     if (st == DLTCAL_OK)
         st = read_matrix(y, root, "camera_matrix", K, 9, &nk, err);
-    if (st == DLTCAL_OK && (nk != 9 || K[3] != 0 || K[6] != 0 || K[7] != 0 || K[8] != 1))
-        st = dltcal__fail(err, DLTCAL_EPARSE, y->name, dltcal__yaml_line(root),
-                          "camera_matrix: not [fx s cx; 0 fy cy; 0 0 1]");
     if (st == DLTCAL_OK)
-        st = read_matrix(y, root, "distortion_coefficients", d, 8, &nd, err);
+        st = read_matrix(y, root, "distortion_coefficients", d, DLTCAL__CV_MAXDIST, &nd,
+                         err);
     if (st != DLTCAL_OK)
         return st;
-    const double k[4] = {K[0], K[4], K[2], K[5]};
-    if (dltcal__fmt_lens(&c->lens, k, d, nd) != DLTCAL_OK)
-        return dltcal__fail(err, DLTCAL_EUNSUPPORTED, y->name, dltcal__yaml_line(root),
-                            "distortion_coefficients: %zu of them (dltcal reads 0, 4, 5 "
-                            "or 8)", nd);
-    c->lens.p[DLTCAL_PARAM_SKEW] = K[1];
-    return DLTCAL_OK;
+    const long line = dltcal__yaml_line(root);
+    return dltcal__cv_camera(y->name, line, K, nk, line, d, nd, c, err);
 }
 
 static int read_cv(dltcal__yaml *y, dltcal_xcamera *cam, dltcal_error *err)
@@ -149,8 +159,41 @@ static int read_cv(dltcal__yaml *y, dltcal_xcamera *cam, dltcal_error *err)
     return dltcal__cv_read(y, dltcal__yaml_root(y), cam, err);
 }
 
+/* The camera of an OpenCV file's text, XML or YAML by its content. */
+static int read_text(char *text, size_t len, const char *name, dltcal_xcamera *cam,
+                     dltcal_error *err)
+{
+    if (dltcal__cvxml_is(text))
+        return dltcal__cvxml_read(text, name, cam, err);
+    dltcal__yaml y;
+    int st = dltcal__yaml_load_cv(&y, text, len, name, err);
+    if (st != DLTCAL_OK)
+        return st;
+    st = read_cv(&y, cam, err);
+    dltcal__yaml_free(&y);
+    return st;
+}
+
 int dltcal_import_opencv(const char *path, dltcal_xcamera **c, size_t *n,
                          dltcal_error *err)
 {
-    return dltcal__yaml_import_one(path, read_cv, c, n, err);
+    char *text;
+    size_t len;
+    const char *name;
+    *c = NULL;
+    *n = 0;
+    int st = dltcal__fmt_slurp(path, &text, &len, &name, err);
+    if (st != DLTCAL_OK)
+        return st;
+    dltcal_xcamera *cam = calloc(1, sizeof *cam);
+    st = cam ? read_text(text, len, name, cam, err)
+             : dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+    free(text);
+    if (st != DLTCAL_OK) {
+        free(cam);
+        return st;
+    }
+    *c = cam;
+    *n = 1;
+    return DLTCAL_OK;
 }

@@ -122,11 +122,17 @@ int dltcal__yaml_read(const char *path, dltcal__yaml *y, dltcal_error *err)
     int st = dltcal__fmt_slurp(path, &text, &len, &name, err);
     if (st != DLTCAL_OK)
         return st;
-    if (len >= 9 && memcmp(text, "%YAML:1.0", 9) == 0)
-        memcpy(text, "%YAML 1.1", 9);
-    st = dltcal__yaml_load(y, text, len, name, err);
+    st = dltcal__yaml_load_cv(y, text, len, name, err);
     free(text);
     return st;
+}
+
+int dltcal__yaml_load_cv(dltcal__yaml *y, char *text, size_t len, const char *name,
+                         dltcal_error *err)
+{
+    if (len >= 9 && memcmp(text, "%YAML:1.0", 9) == 0)
+        memcpy(text, "%YAML 1.1", 9);
+    return dltcal__yaml_load(y, text, len, name, err);
 }
 
 int dltcal__yaml_import_one(const char *path, dltcal__yaml_camera read,

@@ -64,11 +64,6 @@ static int parse_args(int argc, char **argv, import_args *a)
         cli_error("import", "give --format FORMAT and FILE (see --help)");
         return CLI_USAGE;
     }
-    if (a->format == CLI_FMT_OPENCV_XML) {
-        cli_error("import", "opencv-xml is written only; import reads OpenCV's YAML "
-                            "(--format opencv)");
-        return CLI_USAGE;
-    }
     return 0;
 }
 
@@ -96,7 +91,8 @@ static int read_format(const import_args *a, dltcal_xcamera **c, size_t *n)
     int st;
     char *images;
     switch (a->format) {
-    case CLI_FMT_OPENCV: st = dltcal_import_opencv(a->file, c, n, &err); break;
+    case CLI_FMT_OPENCV: /* YAML or XML: the content decides */
+    case CLI_FMT_OPENCV_XML: st = dltcal_import_opencv(a->file, c, n, &err); break;
     case CLI_FMT_ROS: st = dltcal_import_ros(a->file, c, n, &err); break;
     case CLI_FMT_COLMAP:
         images = images_beside(a->file);
