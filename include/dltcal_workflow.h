@@ -628,9 +628,11 @@ DLTCAL_API int dltcal_export_anipose(const char *path, const dltcal_xcamera *c,
  * DLTCAL_EPARSE (naming file, line and field: a missing or duplicate
  * field, a wrong shape, a non-number, a non-finite number, a NUL byte),
  * DLTCAL_EUNSUPPORTED (a model or a distortion the reader does not know),
- * DLTCAL_ENOMEM. The OpenCV reader takes YAML only (OpenCV's own
- * "%YAML:1.0" header is accepted); the COLMAP reader takes images_path
- * (may be NULL: no poses) beside cameras_path. */
+ * DLTCAL_ENOMEM. The OpenCV reader takes YAML (OpenCV's own "%YAML:1.0"
+ * header is accepted) and OpenCV's XML, told apart by the first non-blank
+ * character ('<': XML; CDATA, DOCTYPE, entities and comments inside text
+ * refused; 12 and 14 coefficients DLTCAL_EUNSUPPORTED); the COLMAP reader
+ * takes images_path (may be NULL: no poses) beside cameras_path. */
 DLTCAL_API int dltcal_import_opencv(const char *path, dltcal_xcamera **c,
                                     size_t *n, dltcal_error *err);
 DLTCAL_API int dltcal_import_ros(const char *path, dltcal_xcamera **c,

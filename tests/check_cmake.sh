@@ -5,10 +5,14 @@
 # a multiarch LIBDIR), then the C++ program in cmake/example is configured
 # with find_package(dltcal MAJOR.MINOR REQUIRED COMPONENTS workflow) against the
 # staged tree, built with the shared and with the static libraries, and
-# run. The version file's policy (SameMinorVersion) is checked (for 0.2.0:
-# 0.2, 0.2.0 and the range 0.2...<0.3 are accepted; 0.2.1, 0.1, 0.3, 1.0
-# and the range 0.1...0.3 refused); and a tree without the
-# workflow library fails the workflow component by name.
+# run. The version policy is the SONAME's (cmake/dltcalConfigVersion.cmake.in):
+# a request for MAJOR.y is met by any later release of the same major, not
+# below the ABI's first release (0.2). Checked on the installed file (for
+# 0.2.0: 0.2, 0.2.0 and the ranges 0.2...<0.3, 0.1...0.3 accepted; 0.2.1,
+# 0.1, 0.3, 1.0 and the range 0.3...0.5 refused) and on a copy that says
+# 0.5.3 (0.2, 0.5 accepted; 0.1, 0.6, 1.0 refused); the baseline and the
+# SONAME agree with debian/*.symbols; and a tree without the workflow
+# library fails the workflow component by name.
 set -u
 build=${1:-build}
 src=$(pwd)
@@ -86,29 +90,59 @@ echo "$needed" | grep -q 'libdltcal' &&
     bad "static: the program needs a shared dltcal: $needed" ||
     ok "static: the libraries are linked in, their dependencies come from the package file"
 
-# The version policy: SameMinorVersion.
-# A refusal counts only when it is the version's (not a broken configure).
-same="$maj.$min $ver $maj.$min...<$maj.$((min + 1))"
-older=""
-[ "$min" -gt 0 ] && older="$maj.$((min - 1)) $maj.$((min - 1))...$maj.$((min + 1))"
-for want in $same $maj.$min.$((pat + 1)) $older $maj.$((min + 1)) $((maj + 1)).0; do
-    case " $same " in *" $want "*) expect=accepted ;; *) expect=refused ;; esac
-    if configure "v$want" -DDLTCAL_WANT="$want"; then
+# The version policy. A refusal counts only when it is the version's (not
+# a broken configure).
+# expect_version DIR WANT EXPECT: find_package(dltcal WANT) in a project
+# that only finds the package at DIR, accepted or refused as EXPECT says.
+expect_version() {
+    d=$tmp/v$(echo "$1$2" | tr -c 'A-Za-z0-9.\n' _)
+    mkdir -p "$d/src"
+    printf 'cmake_minimum_required(VERSION 3.19)\nproject(v NONE)\nfind_package(dltcal %s REQUIRED)\n' \
+        "$2" > "$d/src/CMakeLists.txt"
+    if cmake -S "$d/src" -B "$d/b" -Ddltcal_DIR="$1" > "$d.log" 2>&1; then
         got=accepted
-    elif grep -q 'requested version' "$tmp/v$want.log"; then
+    elif grep -q 'requested version' "$d.log"; then
         got=refused
     else
         got="broken (not a version refusal)"
     fi
-    if [ "$got" = $expect ]; then
-        ok "find_package(dltcal $want) $got by $ver"
+    if [ "$got" = "$3" ]; then
+        ok "find_package(dltcal $2) $got by $(sed -n 's/^set(PACKAGE_VERSION "\(.*\)")/\1/p' "$1/dltcalConfigVersion.cmake")"
     else
-        cat "$tmp/v$want.log"; bad "find_package(dltcal $want) $got, expected $expect"
+        cat "$d.log"; bad "find_package(dltcal $2) $got, expected $3"
     fi
+}
+cfg=$stage$libdir/cmake/dltcal
+since=$(sed -n 's/^set(_dltcal_abi_since \(.*\))$/\1/p' "$cfg/dltcalConfigVersion.cmake")
+if [ "$ver" = 0.2.0 ]; then
+    for want in 0.2 0.2.0 0.2...\<0.3 0.1...0.3; do expect_version "$cfg" "$want" accepted; done
+    for want in 0.2.1 0.1 0.1.9 0 0.3 1.0 0.3...0.5 1...2; do expect_version "$cfg" "$want" refused; done
+else
+    echo "SKIP cmake: the cases of the installed version file are written for 0.2.0, not $ver"
+fi
+# A later release of the same ABI, 0.5.3, as a copy of the installed file.
+later=$tmp/later
+mkdir -p "$later"
+: > "$later/dltcalConfig.cmake"
+sed 's/^set(PACKAGE_VERSION "[^"]*")$/set(PACKAGE_VERSION "0.5.3")/' \
+    "$cfg/dltcalConfigVersion.cmake" > "$later/dltcalConfigVersion.cmake"
+for want in 0.2 0.2.7 0.5 0.5.3 0.4...0.6; do expect_version "$later" "$want" accepted; done
+for want in 0.1 0.5.4 0.6 1.0; do expect_version "$later" "$want" refused; done
+expect_version "$cfg" "$maj.$((min + 1))" refused
+grep -qF "dltcalConfig.cmake, version: $ver" "$tmp/v$(echo "$cfg$maj.$((min + 1))" | tr -c 'A-Za-z0-9.\n' _).log" &&
+    ok "the refusal names the version found" || bad "$maj.$((min + 1)): no version in the refusal"
+# One policy: the SONAME is the major version, the symbols files' baseline
+# is the version file's first release of that ABI.
+for f in libdltcal0 libdltcal-workflow0; do
+    sym=$src/debian/$f.symbols
+    first=$(sed -n 's/^ [^ *#][^ ]* \([0-9.]*\)$/\1/p' "$sym" | sort -V | head -1)
+    soname=$(sed -n 's/^\(lib[a-z_]*\.so\.[0-9]*\) .*/\1/p' "$sym")
+    [ "${first%.*}" = "$since" ] && [ "${soname##*.so.}" = "$maj" ] && [ "${f%[0-9]}$maj" = "$f" ] &&
+        ok "$f: $soname, the major version; its first symbols $first, the ABI's first release $since" ||
+        bad "$f: SONAME ${soname:-?}, first symbols ${first:-?}, but major $maj and ABI since ${since:-?}"
 done
-next=$maj.$((min + 1))
-grep -qF "dltcalConfig.cmake, version: $ver" "$tmp/v$next.log" &&
-    ok "the refusal names the version found" || { cat "$tmp/v$next.log"; bad "$next: no version in the message"; }
+readelf -d "$stage$libdir/libdltcal.so.$ver" 2>/dev/null | grep -q "SONAME.*\[libdltcal\.so\.$maj\]" &&
+    ok "libdltcal.so.$ver has the SONAME libdltcal.so.$maj" || bad "libdltcal's SONAME is not libdltcal.so.$maj"
 
 # Without the workflow library, its component is missing by name.
 rm -f "$stage$libdir"/libdltcal_workflow.*

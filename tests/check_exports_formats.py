@@ -125,7 +125,8 @@ def test_opencv(tmp, models):
                              ("xml", "opencv-xml", 8, "LENSMODEL_OPENCV8")):
         own = os.path.join(tmp, "own_%s_%d.%s" % (fmt, nd, ext))
         fs = cv2.FileStorage(own, cv2.FILE_STORAGE_WRITE)
-        fs.write("calibration_time", "today")
+        fs.write("calibration_time", "Tue Dec 15 08:00:00 2026")
+        fs.writeComment("flags: +fix_principal_point")  # as OpenCV's calibration tutorial
         fs.write("image_width", 1200)
         fs.write("image_height", 900)
         fs.write("camera_matrix", Kown)
@@ -136,7 +137,8 @@ def test_opencv(tmp, models):
         os.mkdir(outdir)
         r = run("import", "--format", fmt, own, "--outdir", outdir)
         head = "%YAML:1.0" if ext == "yml" else '<?xml version="1.0"?>\n<opencv_storage>'
-        ok = r.returncode == 0 and open(own).read().startswith(head)
+        text = open(own).read()
+        ok = r.returncode == 0 and text.startswith(head) and "flags: +fix" in text
         if ok:
             import mrcal
             m = mrcal.cameramodel(os.path.join(outdir, os.path.basename(own)[:-4]

@@ -4,10 +4,11 @@
  * of the subset cv::FileStorage writes (persistence_xml.cpp): an optional
  * <?xml version="1.0" ...?> line, one <opencv_storage> element, elements
  * whose only attribute is type_id, either text or child elements (never
- * both). Comments, CDATA, DOCTYPE, processing instructions and entity
- * references (&...;) are refused by name: OpenCV never writes them, and a
- * reader that skips or expands them could be made to read what no one sees
- * in the file. The whole file is first parsed into a flat tree of nodes
+ * both), comments between elements (where cv::FileStorage::writeComment()
+ * puts them). CDATA, DOCTYPE, processing instructions, entity references
+ * (&...;) and comments inside text are refused by name: OpenCV writes
+ * none of them in the fields dltcal reads, and a reader that skips or
+ * expands them could be made to read what no one sees in the file. The whole file is first parsed into a flat tree of nodes
  * (pointers into the text), then the fields are looked up by name. */
 #include <stdlib.h>
 #include <string.h>
@@ -81,7 +82,7 @@ static size_t name_len(const char *s)
 static int refuse_markup(xml *x)
 {
     if (strncmp(x->s, "<!--", 4) == 0)
-        return bad(x, "a comment (dltcal reads OpenCV's files, which have none)");
+        return bad(x, "a comment outside <opencv_storage>");
     if (strncmp(x->s, "<![CDATA[", 9) == 0)
         return bad(x, "a CDATA section (dltcal reads OpenCV's files, which have none)");
     if (x->s[1] == '!')
@@ -132,24 +133,57 @@ static int attributes(xml *x, xnode *nd)
 
 static int element(xml *x, size_t *out, int depth);
 
+/* A comment at the cursor ("<!--"), where OpenCV's writeComment() puts
+ * them: between elements. Without "--" inside, as XML requires. */
+static int comment(xml *x)
+{
+    const char *end = strstr(x->s + 4, "--");
+    if (!end)
+        return bad(x, "an unterminated comment");
+    if (end[2] != '>')
+        return bad(x, "'--' inside a comment");
+    for (; x->s < end + 3; x->s++)
+        x->line += *x->s == '\n';
+    return DLTCAL_OK;
+}
+
+/* The children of node i, and comments between them, up to "</". */
+static int children(xml *x, size_t i, int depth)
+{
+    size_t last = 0;
+    while (x->s[1] != '/') {
+        int st;
+        if (strncmp(x->s, "<!--", 4) == 0) {
+            st = comment(x);
+        } else {
+            size_t c;
+            st = element(x, &c, depth + 1);
+            if (st == DLTCAL_OK)
+                *(last ? &x->v[last].next : &x->v[i].child) = c;
+            last = c;
+        }
+        if (st != DLTCAL_OK)
+            return st;
+        skip_space(x);
+        if (*x->s != '<')
+            return *x->s ? bad(x, "text and elements mixed in one element")
+                         : bad(x, "the file ends inside an element");
+    }
+    return DLTCAL_OK;
+}
+
 /* The content of node i up to its end tag: text or elements, then </tag>. */
 static int content(xml *x, size_t i, int depth)
 {
     const char *t;
-    size_t len = 0, last = 0;
+    size_t len = 0;
     int st = text(x, &t, &len);
+    int blank = st == DLTCAL_OK && strspn(t, " \t\r\n") >= len;
+    if (st == DLTCAL_OK && x->s[1] != '/' && !blank)
+        return bad(x, strncmp(x->s, "<!--", 4) == 0 ? "a comment inside text (not read)"
+                                                    : "text and elements mixed in one element");
     if (st == DLTCAL_OK && x->s[1] != '/') {
-        if (strspn(t, " \t\r\n") < len)
-            return bad(x, "text and elements mixed in one element");
-        for (size_t c; x->s[1] != '/'; last = c) {
-            if ((st = element(x, &c, depth + 1)) != DLTCAL_OK)
-                return st;
-            *(last ? &x->v[last].next : &x->v[i].child) = c;
-            skip_space(x);
-            if (*x->s != '<')
-                return *x->s ? bad(x, "text and elements mixed in one element")
-                             : bad(x, "the file ends inside an element");
-        }
+        st = children(x, i, depth);
     } else if (st == DLTCAL_OK) {
         x->v[i].text = t;
         x->v[i].textlen = len;
