@@ -35,10 +35,11 @@ typedef struct {
     dltcal_error *err;
 } xml;
 
+/* Refuse at the cursor's line; say so when no '>' follows (truncated). */
 static int bad(xml *x, const char *what)
 {
-    return dltcal__fail(x->err, DLTCAL_EPARSE, x->name, x->line, "not OpenCV's XML: %s",
-                        what);
+    return dltcal__fail(x->err, DLTCAL_EPARSE, x->name, x->line, "not OpenCV's XML: %s%s",
+                        what, strchr(x->s, '>') ? "" : " (the file ends before another '>')");
 }
 
 static int is_space(char c)

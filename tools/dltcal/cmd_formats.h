@@ -6,8 +6,8 @@
 
 /* Each format once: its value, its --format name, what it holds. */
 #define CLI_FORMAT_LIST(X)                                                         \
-    X(CLI_FMT_OPENCV, "opencv", "OpenCV FileStorage YAML (one camera; import: or XML)") \
-    X(CLI_FMT_OPENCV_XML, "opencv-xml", "OpenCV FileStorage XML (one camera; import: as opencv)") \
+    X(CLI_FMT_OPENCV, "opencv", "OpenCV FileStorage YAML (one camera; import reads XML too)") \
+    X(CLI_FMT_OPENCV_XML, "opencv-xml", "OpenCV FileStorage XML (one camera; import reads YAML too)") \
     X(CLI_FMT_ROS, "ros", "ROS camera_info YAML (one camera)")                    \
     X(CLI_FMT_COLMAP, "colmap", "COLMAP cameras.txt, and images.txt beside it")   \
     X(CLI_FMT_KALIBR, "kalibr", "Kalibr camchain YAML (cam0, cam1, ...)")         \
