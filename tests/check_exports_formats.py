@@ -160,6 +160,16 @@ def test_opencv(tmp, models):
     r = run("import", "--format", "opencv", own, "--outdir", tmp)
     check(r.returncode == 2 and "14 of them" in r.stderr and own + ":" in r.stderr,
           "opencv: cv2.FileStorage's 14 coefficients refused by name: " + r.stderr.strip())
+    # From standard input the camera has no file name to take: it is
+    # "camera" (once named "c", the first letter of it).
+    d = os.path.join(tmp, "stdin")
+    os.mkdir(d)
+    with open(os.path.join(tmp, "own_opencv_5.yml")) as f:
+        r = subprocess.run([DLTCAL, "import", "--format", "opencv", "-", "--outdir", d],
+                           stdin=f, capture_output=True, text=True)
+    check(r.returncode == 0 and os.listdir(d) == ["camera.cameramodel"],
+          "opencv: from standard input the model is camera.cameramodel: %s %s"
+          % (os.listdir(d), r.stderr.strip()))
 
 
 def test_ros(tmp, models):

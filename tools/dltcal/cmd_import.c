@@ -114,10 +114,13 @@ static int check_names(const char *file, dltcal_xcamera *c, size_t n)
 {
     const char *base = strrchr(file, '/') ? strrchr(file, '/') + 1 : file;
     size_t len = strcspn(base, ".");
+    if (strcmp(file, "-") == 0 || len == 0) { /* no name to take */
+        base = "camera";
+        len = strlen(base);
+    }
     for (size_t i = 0; i < n; i++) {
         if (!c[i].name[0])
-            snprintf(c[i].name, sizeof c[i].name, "%.*s", (int)(len < 63 ? len : 63),
-                     strcmp(file, "-") && len ? base : "camera");
+            snprintf(c[i].name, sizeof c[i].name, "%.*s", (int)(len < 63 ? len : 63), base);
         if (strchr(c[i].name, '/') || c[i].name[0] == '.') {
             cli_error("import", "camera %zu: '%s' cannot be a file name", i + 1, c[i].name);
             return CLI_USAGE;
