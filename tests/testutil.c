@@ -2,8 +2,10 @@
  * Copyright (c) 2026 The dltcal authors */
 /* testutil.c: see testutil.h. */
 #define _GNU_SOURCE /* program_invocation_short_name: the suite's name */
+#define TU_REAL_ESTIMATE
 #include "testutil.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +16,7 @@
 #include <mrcal/mrcal.h>
 
 #include "random.h"
+#include "dlt.h" /* dltcal__estimate_reference */
 
 void tu_seed(tu_rng *r, uint64_t seed)
 {
@@ -287,4 +290,153 @@ int tu_run(struct Suite *s)
     count_line(srunner_ntests_run(sr), 0, "(Check's count)");
     srunner_free(sr);
     return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
+
+static size_t reduction_compared;
+static double reduction_worst;
+
+/* Largest |a - b| over the largest |b|: P is scaled to a unit third row
+ * with a positive determinant, so the two are comparable entry by entry.
+ * NaN gives NaN. */
+static double projection_diff(const dltcal_projection *a,
+                              const dltcal_projection *b)
+{
+    double d = 0, m = 0;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++) {
+            double e = fabs(a->m[r][c] - b->m[r][c]);
+            d = e > d || e != e ? e : d;
+            m = fmax(m, fabs(b->m[r][c]));
+        }
+    return d / m;
+}
+
+/* P moved to the Hartley frame of the points (long double), as a unit
+ * 12-vector p, and that frame's normalized points' h and (u, v). */
+static void hartley_vector(size_t n, const dltcal_point3 *w,
+                           const dltcal_point2 *q, const dltcal_projection *P,
+                           long double c[5], long double *a, long double *b,
+                           long double p[12])
+{
+    long double sw = 0, sq = 0;
+    for (int k = 0; k < 5; k++)
+        c[k] = 0;
+    for (size_t i = 0; i < n; i++) {
+        c[0] += w[i].x, c[1] += w[i].y, c[2] += w[i].z;
+        c[3] += q[i].u, c[4] += q[i].v;
+    }
+    for (int k = 0; k < 5; k++)
+        c[k] /= (long double)n;
+    for (size_t i = 0; i < n; i++) {
+        long double d[5] = {w[i].x - c[0], w[i].y - c[1], w[i].z - c[2],
+                            q[i].u - c[3], q[i].v - c[4]};
+        sw += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        sq += d[3] * d[3] + d[4] * d[4];
+    }
+    *a = sqrtl(3 * (long double)n / sw);
+    *b = sqrtl(2 * (long double)n / sq);
+    long double norm = 0;
+    for (int r = 0; r < 3; r++) { /* U P T^-1 */
+        long double t = P->m[r][3];
+        for (int k = 0; k < 3; k++)
+            t += P->m[r][k] * c[k];
+        for (int k = 0; k < 4; k++)
+            p[r * 4 + k] = k < 3 ? P->m[r][k] / *a : t;
+    }
+    for (int k = 0; k < 4; k++) {
+        p[k] = *b * (p[k] - c[3] * p[8 + k]);
+        p[4 + k] = *b * (p[4 + k] - c[4] * p[8 + k]);
+    }
+    for (int k = 0; k < 12; k++)
+        norm += p[k] * p[k];
+    for (int k = 0; k < 12; k++)
+        p[k] /= sqrtl(norm);
+}
+
+/* The backward error of P as the DLT's solution: |N p - (p'N p) p| / |N|
+ * for the normal matrix N of the normalized system, in long double. */
+static double dlt_backward_error(size_t n, const dltcal_point3 *w,
+                                 const dltcal_point2 *q,
+                                 const dltcal_projection *P)
+{
+    long double c[5], a, b, p[12], N[12][12] = {{0}};
+    hartley_vector(n, w, q, P, c, &a, &b, p);
+    for (size_t i = 0; i < n; i++) {
+        long double h[4] = {a * (w[i].x - c[0]), a * (w[i].y - c[1]),
+                            a * (w[i].z - c[2]), 1};
+        long double u = b * (q[i].u - c[3]), v = b * (q[i].v - c[4]);
+        long double r1[12] = {0}, r2[12] = {0};
+        for (int k = 0; k < 4; k++) {
+            r1[k] = h[k], r1[8 + k] = -u * h[k];
+            r2[4 + k] = h[k], r2[8 + k] = -v * h[k];
+        }
+        for (int x = 0; x < 12; x++)
+            for (int y = 0; y < 12; y++)
+                N[x][y] += r1[x] * r1[y] + r2[x] * r2[y];
+    }
+    long double Np[12], rho = 0, fro = 0, res = 0;
+    for (int x = 0; x < 12; x++) {
+        Np[x] = 0;
+        for (int y = 0; y < 12; y++) {
+            Np[x] += N[x][y] * p[y];
+            fro += N[x][y] * N[x][y];
+        }
+        rho += p[x] * Np[x];
+    }
+    for (int x = 0; x < 12; x++)
+        res += (Np[x] - rho * p[x]) * (Np[x] - rho * p[x]);
+    return (double)(sqrtl(res) / sqrtl(fro));
+}
+
+/* Do P (the reduction's) and ref (the 12x12 path's) agree? To 1e-12; or,
+ * where rounding alone moves the null vector further (eps |N| over the
+ * gap lambda11 - lambda12: eps cond^2 / (1 - 1/gap^2) from the report),
+ * within that, with P's backward error no larger than ref's (plus
+ * rounding): the reduction's answer is then as good as the 12x12's. */
+static void same_solution(size_t n, const dltcal_point3 *world,
+                          const dltcal_point2 *image,
+                          const dltcal_projection *P,
+                          const dltcal_projection *ref)
+{
+    double d = projection_diff(P, ref);
+    reduction_compared++;
+    reduction_worst = fmax(reduction_worst, d);
+    if (d <= 1e-12)
+        return;
+    dltcal_report rep;
+    dltcal_projection full;
+    ck_assert_int_eq(dltcal_estimate(n, world, image, &full, &rep), DLTCAL_OK);
+    double sensitivity = 16 * DBL_EPSILON * rep.cond * rep.cond /
+                         (1 - 1 / (rep.gap * rep.gap));
+    double be = dlt_backward_error(n, world, image, P);
+    double be_ref = dlt_backward_error(n, world, image, ref);
+    ck_assert_msg(d <= sensitivity && be <= 2 * be_ref + 2e-17,
+                  "P differs from the 12x12 path's by %g (rounding allows %g); "
+                  "backward errors %g and %g (12x12)", d, sensitivity, be, be_ref);
+}
+
+int tu_estimate(size_t n, const dltcal_point3 *world,
+                const dltcal_point2 *image, dltcal_projection *P,
+                dltcal_report *report)
+{
+    if (!world || !image || !P)
+        return dltcal_estimate(n, world, image, P, report);
+    dltcal_projection ref, bare;
+    int st_ref = dltcal__estimate_reference(n, world, image, &ref);
+    int st_bare = dltcal_estimate(n, world, image, &bare, NULL);
+    int st = dltcal_estimate(n, world, image, P, report);
+    ck_assert_msg(st_bare == st_ref && st == st_ref,
+                  "status %d (%d without a report) against %d by the 12x12 path",
+                  st, st_bare, st_ref);
+    if (st == DLTCAL_OK) {
+        same_solution(n, world, image, &bare, &ref);
+        same_solution(n, world, image, P, &ref);
+    }
+    return st;
+}
+
+double tu_reduction_worst(size_t *compared)
+{
+    *compared = reduction_compared;
+    return reduction_worst;
 }

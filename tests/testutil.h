@@ -9,6 +9,22 @@
 #include <stdint.h>
 #include "dltcal.h"
 
+/* Every suite's dltcal_estimate is tu_estimate: the call as made, and
+ * besides it the same points without a report (the 4x4 reduction and its
+ * verdict, reduced.c) and by the 12x12 path alone (the reference,
+ * dltcal__estimate_reference). It fails the test unless all three give
+ * the same status and, on success, the same P to 1e-12 of its largest
+ * entry; *P and *report are those of the call as made. tu_reduction_worst
+ * gives the number of comparisons and the worst difference seen so far in
+ * this process. */
+int tu_estimate(size_t n, const dltcal_point3 *world,
+                const dltcal_point2 *image, dltcal_projection *P,
+                dltcal_report *report);
+double tu_reduction_worst(size_t *compared);
+#ifndef TU_REAL_ESTIMATE
+#define dltcal_estimate tu_estimate
+#endif
+
 /* xoshiro256** seeded through splitmix64: the same stream on every host. */
 typedef struct { uint64_t s[4]; } tu_rng;
 void   tu_seed(tu_rng *r, uint64_t seed);

@@ -72,6 +72,25 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
 /* The 12x12 normal matrix N = A^T A of the system (row-major, full). */
 void dltcal__moments_matrix(const dltcal__moments *m, double N[144]);
 
+/* The four 4x4 moment matrices sum w h h^T, w in {1, u, v, u^2 + v^2}:
+ * N = [M0 0 -M1; 0 M0 -M2; -M1 -M2 M3]. */
+void dltcal__moments_blocks(const dltcal__moments *m, double M[4][4][4]);
+
+/* lo <= the largest eigenvalue of N <= hi (its largest diagonal entry and
+ * its largest absolute row sum). */
+void dltcal__normal_bounds(const dltcal__moments *m, double *lo, double *hi);
+
+/* The smallest eigenpair of N by the 4x4 reduction (reduced.c): pn the
+ * unit eigenvector (either sign), *lambda its eigenvalue. Returns 1, or 0
+ * when the reduction is not safe (S - lambda near singular, no
+ * convergence): then take the 12x12 path. */
+int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
+                         double *lambda);
+
+/* How many eigenvalues of N lie below t, by the same reduction; -1 when
+ * it cannot tell (t too close to an eigenvalue of N or of S). */
+int dltcal__reduced_count(const dltcal__moments *m, double t);
+
 /* y = N x without forming N. */
 void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
                            double y[12]);
@@ -81,6 +100,9 @@ void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
  * dgesvd when built with DLTCAL_WITH_LAPACK, else by dltcal__svd_jacobi.
  * Returns DLTCAL_OK or DLTCAL_ESOLVER. */
 int dltcal__svd12(double a[144], double sv[12], double v[144]);
+
+/* The same for a square n x n a, n <= 12. */
+int dltcal__svd_small(int n, double *a, double *sv, double *v);
 
 /* LAPACK's INFO as a status: 0 is DLTCAL_OK; negative (an illegal
  * argument) and positive (no convergence) are DLTCAL_ESOLVER. */
@@ -121,6 +143,11 @@ void dltcal__residuals_sum(size_t n, const dltcal_point3 *world,
                            const double pn[12], dltcal__residuals *res,
                            dltcal__moments *wm /* may be NULL */);
 
+/* The depth pass: how many points have depth <= 0 under pn (as
+ * dltcal__residuals_sum counts them in n_behind). */
+size_t dltcal__count_behind(size_t n, const dltcal_point3 *world,
+                            const dltcal__norm *nm, const double pn[12]);
+
 /* P = U^-1 pn T: the projection in the original coordinates. */
 void dltcal__denormalize(const dltcal__norm *nm, const double pn[12],
                          dltcal_projection *P);
@@ -137,6 +164,12 @@ typedef struct {
 int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
                     const dltcal_point2 *image, dltcal__dlt *out,
                     dltcal_report *report, int sigmas);
+
+/* dltcal_estimate without a report by the 12x12 path alone (no
+ * reduction): the reference the tests hold the reduction against. */
+int dltcal__estimate_reference(size_t n, const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P);
 
 /* Pass 3 and what follows it: residuals, cheirality, and (with sigmas)
  * the first-order sigmas of the DLT from the spectrum sv, v of

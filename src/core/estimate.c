@@ -32,6 +32,10 @@
 #define PLANE_SIGNAL 30.0
 #define PLANARITY_THIN 1e-2
 
+/* What the reduced path returns when the 12x12 path must answer (no
+ * status is positive). */
+#define FALLBACK 1
+
 static int judge_spectrum(const double sv[12], double planarity)
 {
     double floor = SPECTRUM_GAP * sv[11];
@@ -60,12 +64,31 @@ static double planarity_of(const dltcal__moments *m)
     return ev[2] / ev[0];
 }
 
-/* From the moments on: the spectrum judged, the solution taken, the
- * residual pass. Its own frame holds the 12x12 singular vectors. */
-static DLTCAL__NOINLINE int solve(size_t n, const dltcal_point3 *world,
-                                  const dltcal_point2 *image,
-                                  const dltcal__moments *m, dltcal__dlt *out,
-                                  dltcal_report *report, int sigmas)
+/* Turn pn to a positive determinant of its left 3x3; DLTCAL_ESINGULAR when
+ * that 3x3 is singular. */
+static int orient(double pn[12])
+{
+    double det = dltcal__det3(pn, pn + 4, pn + 8);
+    double scale = dltcal__norm3(pn) * dltcal__norm3(pn + 4) *
+                   dltcal__norm3(pn + 8);
+    if (!(dltcal__fabs(det) > 64 * DBL_EPSILON * scale))
+        return DLTCAL_ESINGULAR;
+    if (det < 0)
+        for (int k = 0; k < 12; k++)
+            pn[k] = -pn[k];
+    return DLTCAL_OK;
+}
+
+/* The 12x12 path: the spectrum of dltcal__dlt_spectrum judged, the
+ * solution taken (the reduction's pn when it has one: the same vector, so
+ * that every path gives the same P to the last bit), the residual pass.
+ * Its own frame holds the 12x12 singular vectors. */
+static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
+                                       const dltcal_point2 *image,
+                                       const dltcal__moments *m,
+                                       double planarity, const double *pn,
+                                       dltcal__dlt *out,
+                                       dltcal_report *report, int sigmas)
 {
     double sv[12], v[144];
     int st = dltcal__dlt_spectrum(m, sv, v);
@@ -74,7 +97,6 @@ static DLTCAL__NOINLINE int solve(size_t n, const dltcal_point3 *world,
     for (int i = 0; i < 12; i++)
         if (!dltcal__isfinite(sv[i]))
             return DLTCAL_ENONFINITE;
-    double planarity = planarity_of(m);
     if (report) {
         for (int i = 0; i < 12; i++)
             report->singular[i] = sv[i];
@@ -85,23 +107,83 @@ static DLTCAL__NOINLINE int solve(size_t n, const dltcal_point3 *world,
     st = judge_spectrum(sv, planarity);
     if (st != DLTCAL_OK)
         return st;
-
     for (int k = 0; k < 12; k++)
-        out->pn[k] = v[k * 12 + 11];
-    double det = dltcal__det3(out->pn, out->pn + 4, out->pn + 8);
-    double scale = dltcal__norm3(out->pn) * dltcal__norm3(out->pn + 4) *
-                   dltcal__norm3(out->pn + 8);
-    if (!(dltcal__fabs(det) > 64 * DBL_EPSILON * scale))
-        return DLTCAL_ESINGULAR;
-    if (det < 0)
-        for (int k = 0; k < 12; k++)
-            out->pn[k] = -out->pn[k];
+        out->pn[k] = pn ? pn[k] : v[k * 12 + 11];
+    st = orient(out->pn);
+    if (st != DLTCAL_OK)
+        return st;
     return dltcal__dlt_finish(n, world, image, out, sv, v, report, sigmas);
 }
 
-int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
-                    const dltcal_point2 *image, dltcal__dlt *out,
-                    dltcal_report *report, int sigmas)
+/* judge_spectrum's verdict from the reduction (reduced.c), without the
+ * 12x12 spectrum: its conditions are counts of eigenvalues of the normal
+ * matrix below floor^2 (three or more: s10 <= floor; two: s11 <= floor).
+ * The floor takes s1 from bounds; when the bounds or the counts leave
+ * the verdict open, or for a thin scatter (the test on s9 needs s9),
+ * FALLBACK. */
+static int judge_reduced(const dltcal__moments *m, double lambda,
+                         double planarity)
+{
+    if (!(planarity >= PLANARITY_THIN))
+        return FALLBACK;
+    double lo, hi, s12 = dltcal__sqrt(lambda);
+    dltcal__normal_bounds(m, &lo, &hi);
+    double fl = SPECTRUM_FLOOR * dltcal__sqrt(lo);
+    double fh = SPECTRUM_FLOOR * dltcal__sqrt(hi);
+    fl = fl > SPECTRUM_GAP * s12 ? fl : SPECTRUM_GAP * s12;
+    fh = fh > SPECTRUM_GAP * s12 ? fh : SPECTRUM_GAP * s12;
+    int below = dltcal__reduced_count(m, fl * fl);
+    if (below < 0 || (fh > fl && dltcal__reduced_count(m, fh * fh) != below))
+        return FALLBACK;
+    return below >= 3 ? DLTCAL_ECOPLANAR
+           : below == 2 ? DLTCAL_EDEGENERATE
+                        : DLTCAL_OK;
+}
+
+/* The reduced path, taken when no report is asked, from the reduction's
+ * pn and lambda: the same verdict and the same P as solve_full, and a
+ * depth pass for the cheirality. FALLBACK when it cannot stand in for the
+ * 12x12 path. */
+static int solve_reduced(size_t n, const dltcal_point3 *world,
+                         const dltcal__moments *m, double planarity,
+                         const double pn[12], double lambda, dltcal__dlt *out)
+{
+    int st = judge_reduced(m, lambda, planarity);
+    if (st != DLTCAL_OK)
+        return st;
+    for (int k = 0; k < 12; k++)
+        out->pn[k] = pn[k];
+    st = orient(out->pn);
+    if (st != DLTCAL_OK)
+        return st;
+    return dltcal__count_behind(n, world, &out->nm, out->pn) > 0
+               ? DLTCAL_EMIRRORED
+               : DLTCAL_OK;
+}
+
+/* From the moments on: the reduction's solution, judged without the
+ * 12x12 spectrum when no report is asked and the verdict is clear; else
+ * the 12x12 path, which the report's spectrum and sigmas need. */
+static int solve(size_t n, const dltcal_point3 *world,
+                 const dltcal_point2 *image, const dltcal__moments *m,
+                 dltcal__dlt *out, dltcal_report *report, int sigmas,
+                 int full)
+{
+    double planarity = planarity_of(m), pn[12], lambda;
+    int reduced = !full && dltcal__reduced_null(m, pn, &lambda);
+    if (reduced && !report) {
+        int st = solve_reduced(n, world, m, planarity, pn, lambda, out);
+        if (st != FALLBACK)
+            return st;
+    }
+    return solve_full(n, world, image, m, planarity, reduced ? pn : NULL, out,
+                      report, sigmas);
+}
+
+/* dltcal__dlt_run, or with full set the 12x12 path alone. */
+static int dlt_run(size_t n, const dltcal_point3 *world,
+                   const dltcal_point2 *image, dltcal__dlt *out,
+                   dltcal_report *report, int sigmas, int full)
 {
     if (report) {
         dltcal_report zero = {0};
@@ -144,12 +226,19 @@ int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
             report->bad_index = n; /* finite input, overflowing sums */
         return DLTCAL_ENONFINITE;
     }
-    return solve(n, world, image, &m, out, report, sigmas);
+    return solve(n, world, image, &m, out, report, sigmas, full);
 }
 
-int dltcal_estimate(size_t n, const dltcal_point3 *world,
+int dltcal__dlt_run(size_t n, const dltcal_point3 *world,
+                    const dltcal_point2 *image, dltcal__dlt *out,
+                    dltcal_report *report, int sigmas)
+{
+    return dlt_run(n, world, image, out, report, sigmas, 0);
+}
+
+static int estimate(size_t n, const dltcal_point3 *world,
                     const dltcal_point2 *image, dltcal_projection *P,
-                    dltcal_report *report)
+                    dltcal_report *report, int full)
 {
     if (report) {
         dltcal_report zero = {0};
@@ -158,7 +247,7 @@ int dltcal_estimate(size_t n, const dltcal_point3 *world,
     if (!world || !image || !P)
         return DLTCAL_EINVAL;
     dltcal__dlt dlt;
-    int st = dltcal__dlt_run(n, world, image, &dlt, report, report != NULL);
+    int st = dlt_run(n, world, image, &dlt, report, report != NULL, full);
     if (st != DLTCAL_OK)
         return st;
     dltcal_projection out;
@@ -173,4 +262,18 @@ int dltcal_estimate(size_t n, const dltcal_point3 *world,
         }
     *P = out;
     return DLTCAL_OK;
+}
+
+int dltcal_estimate(size_t n, const dltcal_point3 *world,
+                    const dltcal_point2 *image, dltcal_projection *P,
+                    dltcal_report *report)
+{
+    return estimate(n, world, image, P, report, 0);
+}
+
+int dltcal__estimate_reference(size_t n, const dltcal_point3 *world,
+                               const dltcal_point2 *image,
+                               dltcal_projection *P)
+{
+    return estimate(n, world, image, P, NULL, 1);
 }

@@ -61,6 +61,35 @@ static void moment4(const dltcal__moments *m, int w, double M[4][4])
             M[i][j] = m->s[w][mono_of[i][j]];
 }
 
+void dltcal__moments_blocks(const dltcal__moments *m, double M[4][4][4])
+{
+    for (int w = 0; w < 4; w++)
+        moment4(m, w, M[w]);
+}
+
+void dltcal__normal_bounds(const dltcal__moments *m, double *lo, double *hi)
+{
+    double M[4][4][4];
+    dltcal__moments_blocks(m, M);
+    double l = 0, h = 0;
+    for (int i = 0; i < 4; i++) {
+        double r1 = 0, r2 = 0, r3 = 0; /* rows i, 4 + i, 8 + i of N */
+        for (int j = 0; j < 4; j++) {
+            r1 += dltcal__fabs(M[0][i][j]) + dltcal__fabs(M[1][i][j]);
+            r2 += dltcal__fabs(M[0][i][j]) + dltcal__fabs(M[2][i][j]);
+            r3 += dltcal__fabs(M[1][i][j]) + dltcal__fabs(M[2][i][j]) +
+                  dltcal__fabs(M[3][i][j]);
+        }
+        l = M[0][i][i] > l ? M[0][i][i] : l;
+        l = M[3][i][i] > l ? M[3][i][i] : l;
+        h = r1 > h ? r1 : h;
+        h = r2 > h ? r2 : h;
+        h = r3 > h ? r3 : h;
+    }
+    *lo = l;
+    *hi = h;
+}
+
 /* N = [M1 0 -Mu; 0 M1 -Mv; -Mu -Mv Mr] in 4x4 blocks. */
 void dltcal__moments_matrix(const dltcal__moments *m, double N[144])
 {

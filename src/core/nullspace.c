@@ -16,18 +16,18 @@ int dltcal__lapack_status(int info)
 #if DLTCAL_WITH_LAPACK
 #include "lapack.h"
 
-int dltcal__svd12(double a[144], double sv[12], double v[144])
+int dltcal__svd_small(int n, double *a, double *sv, double *v)
 {
     /* dgesvd is column-major: hand it a^T (a transposed in place), so that
      * it decomposes a itself. */
-    for (int i = 0; i < 12; i++)
-        for (int j = i + 1; j < 12; j++) {
-            double t = a[i * 12 + j];
-            a[i * 12 + j] = a[j * 12 + i];
-            a[j * 12 + i] = t;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            double t = a[i * n + j];
+            a[i * n + j] = a[j * n + i];
+            a[j * n + i] = t;
         }
-    const int m = 12, ld = 12, ldu = 1;
-    const int lwork = 64; /* >= max(3 min(m,n) + max(m,n), 5 min(m,n)) = 60 */
+    const int m = n, ld = n, ldu = 1;
+    const int lwork = 64; /* >= max(3 min(m,n) + max(m,n), 5 min(m,n)) <= 60 */
     double work[64], u_unused[1];
     int info = 0;
     /* VT comes back column-major: read row-major, v holds V itself, the
@@ -37,11 +37,17 @@ int dltcal__svd12(double a[144], double sv[12], double v[144])
     return dltcal__lapack_status(info);
 }
 #else
-int dltcal__svd12(double a[144], double sv[12], double v[144])
+int dltcal__svd_small(int n, double *a, double *sv, double *v)
 {
-    return dltcal__svd12_builtin(a, sv, v);
+    return dltcal__svd_jacobi((size_t)n, a, sv, v) < 0 ? DLTCAL_ESOLVER
+                                                       : DLTCAL_OK;
 }
 #endif
+
+int dltcal__svd12(double a[144], double sv[12], double v[144])
+{
+    return dltcal__svd_small(12, a, sv, v);
+}
 
 int dltcal__svd12_builtin(double a[144], double sv[12], double v[144])
 {

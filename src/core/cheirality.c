@@ -1,0 +1,36 @@
+/* SPDX-License-Identifier: BSD-2-Clause
+ * Copyright (c) 2026 The dltcal authors */
+/* cheirality.c: the depth pass, all the DLT needs after its solve when no
+ * residual is asked for. */
+#include "dlt.h"
+#include "chunk.h"
+
+DLTCAL__HOT size_t dltcal__count_behind(size_t n,
+                                        const dltcal_point3 *restrict world,
+                                        const dltcal__norm *restrict nm,
+                                        const double pn[12])
+{
+    /* The depth as the residual pass computes it (residuals.c), so that
+     * both count the same points. */
+    const double ws = nm->ws, cx = nm->wc[0], cy = nm->wc[1], cz = nm->wc[2];
+    const double a = pn[8], b = pn[9], c = pn[10], d = pn[11];
+    double back[DLTCAL__LANES] = {0};
+    size_t i = 0;
+    for (; i + DLTCAL__LANES <= n; i += DLTCAL__LANES)
+        for (size_t l = 0; l < DLTCAL__LANES; l++) {
+            const dltcal_point3 *w = &world[i + l];
+            double depth = a * (ws * (w->x - cx)) + b * (ws * (w->y - cy)) +
+                           c * (ws * (w->z - cz)) + d;
+            back[l] += depth > 0 ? 0.0 : 1.0;
+        }
+    double behind = 0;
+    for (size_t l = 0; l < DLTCAL__LANES; l++)
+        behind += back[l];
+    for (; i < n; i++) {
+        double depth = a * (ws * (world[i].x - cx)) +
+                       b * (ws * (world[i].y - cy)) +
+                       c * (ws * (world[i].z - cz)) + d;
+        behind += depth > 0 ? 0.0 : 1.0;
+    }
+    return (size_t)behind;
+}

@@ -1,0 +1,212 @@
+/* SPDX-License-Identifier: BSD-2-Clause
+ * Copyright (c) 2026 The dltcal authors */
+/* reduced.c: the DLT's null vector from a 4x4 problem.
+ *
+ * The normal matrix has the blocks N = [S 0 -A; 0 S -B; -A -B C] (4x4
+ * each: S the moments of h, A of u h, B of v h, C of (u^2 + v^2) h; all
+ * symmetric). Its smallest eigenpair N p = lambda p, p = (p1, p2, p3),
+ * gives p1 = (S - lambda)^-1 A p3, p2 = (S - lambda)^-1 B p3, and p3 an
+ * eigenvector of G(lambda) = C - A (S - lambda)^-1 A - B (S - lambda)^-1 B
+ * with the eigenvalue lambda itself. Below the smallest eigenvalue of S,
+ * f(lambda) = mu_min(G(lambda)) - lambda is decreasing and concave, with
+ * f(0) >= 0 and f' = -(1 + |p1|^2 + |p2|^2) for a unit p3: Newton's method
+ * from 0 steps past the root once, then comes back to it from above,
+ * quadratically. (The plain iteration lambda <- mu_min(G(lambda)) has the
+ * slope |p1|^2 + |p2|^2 at the root, which exceeds 1 for normalized data,
+ * and diverges.)
+ *
+ * The same congruence counts eigenvalues: for t below the smallest
+ * eigenvalue of S, N - t I has as many negative eigenvalues as G(t) - t I
+ * (Sylvester's law of inertia on blockdiag(S - t, S - t, G(t) - t)).
+ *
+ * Each 4x4 symmetric eigenproblem goes to the SVD (dgesvd, or the built-in
+ * Jacobi SVD): its singular values are the eigenvalues' magnitudes, and
+ * each sign is that of the Rayleigh quotient of its vector. */
+#include <float.h>
+#include "dlt.h"
+#include "linalg.h"
+
+#ifndef DLTCAL_WITH_LAPACK
+#define DLTCAL_WITH_LAPACK 0
+#endif
+
+/* Newton steps allowed before the 12x12 path takes over. */
+#define NEWTON_STEPS 12
+
+/* L with L L^T = S - lambda, Y = L^-1 A, Z = L^-1 B: all row-major 4x4. */
+typedef struct {
+    double l[16], y[16], z[16];
+} elim;
+
+/* y = L^-1 b for the 4 columns of the 4x4 b. */
+static void forward4(const double l[16], double b[4][4], double y[16])
+{
+    for (int c = 0; c < 4; c++)
+        for (int i = 0; i < 4; i++) {
+            double s = b[i][c];
+            for (int k = 0; k < i; k++)
+                s -= l[i * 4 + k] * y[k * 4 + c];
+            y[i * 4 + c] = s / l[i * 4 + i];
+        }
+}
+
+/* G(lambda) - shift I into g; 0 when S - lambda is not positive definite
+ * to a comfortable margin (then the 12x12 path decides). */
+static int schur(double M[4][4][4], double lambda, double shift,
+                 elim *e, double g[16])
+{
+    double s[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            s[i * 4 + j] = M[0][i][j] - 2 * (i == j) * lambda;
+    /* S - 2 lambda > 0 keeps S - lambda at least as well conditioned as
+     * S: its smallest eigenvalue is at least half of S's. */
+    if (dltcal__cholesky(4, s, 0) < 0)
+        return 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            s[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
+    if (dltcal__cholesky(4, s, 0) < 0)
+        return 0;
+    for (int k = 0; k < 16; k++)
+        e->l[k] = s[k];
+    forward4(e->l, M[1], e->y);
+    forward4(e->l, M[2], e->z);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double t = M[3][i][j] - (i == j) * shift;
+            for (int k = 0; k < 4; k++)
+                t -= e->y[k * 4 + i] * e->y[k * 4 + j] +
+                     e->z[k * 4 + i] * e->z[k * 4 + j];
+            g[i * 4 + j] = t;
+        }
+    return 1;
+}
+
+/* Eigenvalues of the symmetric 4x4 g, ascending with their signs, and
+ * their unit vectors in the columns of q (row-major). By dgesvd when
+ * final is set (and LAPACK is there), else by the built-in Jacobi SVD,
+ * four times cheaper at this size. 0 when the SVD fails or an
+ * eigenvalue's sign is unclear (a pair +-mu). */
+static int eig4(const double g[16], int final, double mu[4], double q[16])
+{
+    double a[16], sv[4];
+    for (int k = 0; k < 16; k++)
+        a[k] = g[k];
+    if (final ? dltcal__svd_small(4, a, sv, q) != DLTCAL_OK
+              : dltcal__svd_jacobi(4, a, sv, q) < 0)
+        return 0;
+    for (int j = 0; j < 4; j++) {
+        double r = 0;
+        for (int i = 0; i < 4; i++) {
+            double gi = 0;
+            for (int k = 0; k < 4; k++)
+                gi += g[i * 4 + k] * q[k * 4 + j];
+            r += q[i * 4 + j] * gi;
+        }
+        if (!(dltcal__fabs(r) >= 0.5 * sv[j]))
+            return 0;
+        mu[j] = r < 0 ? -sv[j] : sv[j];
+    }
+    for (int j = 1; j < 4; j++) /* insertion sort, with the columns */
+        for (int k = j; k > 0 && mu[k] < mu[k - 1]; k--) {
+            double t = mu[k];
+            mu[k] = mu[k - 1];
+            mu[k - 1] = t;
+            for (int i = 0; i < 4; i++) {
+                t = q[i * 4 + k];
+                q[i * 4 + k] = q[i * 4 + k - 1];
+                q[i * 4 + k - 1] = t;
+            }
+        }
+    return 1;
+}
+
+/* x = L^-T (Y q): (S - lambda)^-1 A q for Y = L^-1 A. */
+static void back4(const double l[16], const double y[16], const double q[4],
+                  double x[4])
+{
+    for (int i = 0; i < 4; i++) {
+        double s = 0;
+        for (int k = 0; k < 4; k++)
+            s += y[i * 4 + k] * q[k];
+        x[i] = s;
+    }
+    for (int i = 4; i-- > 0;) {
+        double s = x[i];
+        for (int k = i + 1; k < 4; k++)
+            s -= l[k * 4 + i] * x[k];
+        x[i] = s / l[i * 4 + i];
+    }
+}
+
+/* One Newton step at lambda: p (unnormalized, p3 unit) and the step. */
+static int newton_step(double M[4][4][4], double lambda, int final,
+                       double p[12], double *step)
+{
+    elim e;
+    double g[16], mu[4], q[16];
+    if (!schur(M, lambda, 0, &e, g) || !eig4(g, final, mu, q))
+        return 0;
+    for (int i = 0; i < 4; i++)
+        p[8 + i] = q[i * 4];
+    back4(e.l, e.y, p + 8, p);
+    back4(e.l, e.z, p + 8, p + 4);
+    double d = 1;
+    for (int k = 0; k < 8; k++)
+        d += p[k] * p[k];
+    *step = (mu[0] - lambda) / d;
+    return dltcal__isfinite(*step);
+}
+
+int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
+                         double *lambda)
+{
+    double M[4][4][4], p[12], step = 0, lo = 0, hi = 0;
+    dltcal__moments_blocks(m, M);
+    dltcal__normal_bounds(m, &lo, &hi);
+    double l = 0;
+    for (int it = 0; it < NEWTON_STEPS; it++) {
+        if (!newton_step(M, l, 0, p, &step))
+            return 0;
+        int done = dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi;
+        l += step;
+        if (!(l >= 0))
+            l = 0; /* rounding at a zero eigenvalue */
+        /* Converged when the step is at the rounding level of N's
+         * eigenvalues (eps |N|); the homogeneous solve at the lambda it
+         * gives is then dgesvd's. */
+        if (done) {
+            if (!newton_step(M, l, 1, p, &step))
+                return 0;
+            double s = 0;
+            for (int k = 0; k < 12; k++)
+                s += p[k] * p[k];
+            s = 1.0 / dltcal__sqrt(s);
+            for (int k = 0; k < 12; k++)
+                pn[k] = p[k] * s;
+            *lambda = l;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int dltcal__reduced_count(const dltcal__moments *m, double t)
+{
+    double M[4][4][4], g[16], mu[4], q[16], lo, hi;
+    elim e;
+    dltcal__moments_blocks(m, M);
+    dltcal__normal_bounds(m, &lo, &hi);
+    if (!schur(M, t, t, &e, g) || !eig4(g, 0, mu, q))
+        return -1;
+    /* An eigenvalue within rounding of t: which side it is on is noise. */
+    const double margin = 64 * DBL_EPSILON * hi + 1e-9 * t;
+    int below = 0;
+    for (int j = 0; j < 4; j++) {
+        if (!(dltcal__fabs(mu[j]) > margin))
+            return -1;
+        below += mu[j] < 0;
+    }
+    return below;
+}
