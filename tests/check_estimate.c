@@ -175,6 +175,46 @@ START_TEST(test_point_order)
 }
 END_TEST
 
+/* The reduction's verdicts (no report) against the 12x12 path's on
+ * scenes that reach each of them: 6 to 12 noisy points (some degenerate
+ * within the noise), slabs from 0.1 % to 10 % thick (the thin ones left
+ * to the 12x12 path), and a twisted cubic; tu_estimate compares statuses
+ * and P. */
+START_TEST(test_reduction_verdicts)
+{
+    tu_rng r;
+    tu_seed(&r, 15);
+    int seen[16] = {0};
+    for (int trial = 0; trial < 3000; trial++) {
+        dltcal_camera cam;
+        double w, h;
+        tu_random_camera(&r, 0, &cam, &w, &h);
+        size_t n = 6 + tu_index(&r, 7);
+        tu_points_in_view(&r, &cam, w, h, n, world);
+        double thick = pow(10, tu_uniform(&r, -3, -1));
+        for (size_t i = 0; trial % 3 == 1 && i < n; i++) /* a slab */
+            world[i].z = cam.t[2] + thick * world[i].z;
+        for (size_t i = 0; trial % 3 == 2 && i < n; i++) { /* a cubic */
+            double t = tu_uniform(&r, -1, 1);
+            world[i].x = t, world[i].y = t * t, world[i].z = 3 + t * t * t;
+        }
+        tu_project_mrcal(&cam, n, world, image);
+        tu_add_noise(&r, 0.5, n, image);
+        dltcal_projection P;
+        seen[-dltcal_estimate(n, world, image, &P, NULL) & 15]++;
+    }
+    size_t compared;
+    double worst = tu_reduction_worst(&compared);
+    printf("  3000 hard scenes: %d ok, %d coplanar, %d degenerate, %d mirrored, %d too few; "
+           "P of %zu solutions within %.1e of the 12x12 path's\n",
+           seen[0], seen[-DLTCAL_ECOPLANAR], seen[-DLTCAL_EDEGENERATE],
+           seen[-DLTCAL_EMIRRORED], seen[-DLTCAL_ETOOFEW], compared, worst);
+    ck_assert_int_gt(seen[0], 0);
+    ck_assert_int_gt(seen[-DLTCAL_ECOPLANAR], 0);
+    ck_assert_int_gt(seen[-DLTCAL_EDEGENERATE], 0);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -185,6 +225,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_calibrate_noise_free);
     tcase_add_test(tc, test_far_from_origin);
     tcase_add_test(tc, test_point_order);
+    tcase_add_test(tc, test_reduction_verdicts);
     suite_add_tcase(s, tc);
     return s;
 }

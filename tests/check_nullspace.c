@@ -2,7 +2,8 @@
  * Copyright (c) 2026 The dltcal authors */
 /* check_nullspace.c: the built-in 12x12 solver against LAPACK's dgesvd
  * (firmware issue, test 2): random systems and the normalized DLT systems
- * of the core tests' scenes; the null vectors agree to 1e-12 up to sign. */
+ * of the core tests' scenes; the null vectors agree to 1e-12 up to sign.
+ * Then the 4x4 reduction (reduced.c) against the 12x12 spectrum. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -102,6 +103,112 @@ START_TEST(test_dlt_systems)
 }
 END_TEST
 
+/* The moments of a scene of test_dlt_systems, as dltcal_estimate sums them. */
+static void scene_moments(tu_rng *r, int trial, dltcal__moments *m)
+{
+    static dltcal_point3 world[500];
+    static dltcal_point2 image[500];
+    dltcal_camera cam;
+    double w, h;
+    tu_random_camera(r, trial & 1, &cam, &w, &h);
+    size_t n = 6 + tu_index(r, 495);
+    tu_points_in_view(r, &cam, w, h, n, world);
+    tu_project_mrcal(&cam, n, world, image);
+    if (trial % 2)
+        tu_add_noise(r, 0.5, n, image);
+    dltcal__norm prov, nm;
+    size_t bad;
+    ck_assert_int_eq(dltcal__prepare(n, world, image, &prov, &bad), DLTCAL_OK);
+    dltcal__moments_sum(n, world, image, &prov, m);
+    if (!dltcal__normalize_from_moments(&prov, m, &nm, m)) {
+        ck_assert_int_eq(dltcal__normalize_exact(n, world, image, &nm), DLTCAL_OK);
+        dltcal__moments_sum(n, world, image, &nm, m);
+    }
+}
+
+/* The 4x4 reduction (reduced.c) against the 12x12 spectrum on the same
+ * scenes: the same null vector and eigenvalue, and eigenvalue counts that
+ * match the spectrum just below and above the two smallest eigenvalues
+ * and at the judgement's threshold (above the smallest, G(t) - t is
+ * indefinite: the signs the SVD drops must come back). */
+START_TEST(test_reduction)
+{
+    tu_rng r;
+    tu_seed(&r, 71);
+    double worst = 0, worst_l = 0;
+    int counted = 0, undecided = 0;
+    for (int trial = 0; trial < 1000; trial++) {
+        dltcal__moments m;
+        scene_moments(&r, trial, &m);
+        double sv[12], v[144], pn[12], lambda;
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        ck_assert_msg(dltcal__reduced_null(&m, pn, &lambda), "scene %d: no convergence", trial);
+        double plus = 0, minus = 0;
+        for (int k = 0; k < 12; k++) {
+            plus += (pn[k] - v[k * 12 + 11]) * (pn[k] - v[k * 12 + 11]);
+            minus += (pn[k] + v[k * 12 + 11]) * (pn[k] + v[k * 12 + 11]);
+        }
+        double e = sqrt(plus < minus ? plus : minus);
+        double dl = fabs(lambda - sv[11] * sv[11]) / (sv[0] * sv[0]);
+        ck_assert_msg(e <= 1e-12, "scene %d: null vectors differ by %g", trial, e);
+        ck_assert_msg(dl <= 1e-14, "scene %d: eigenvalue off by %g", trial, dl);
+        worst = e > worst ? e : worst;
+        worst_l = dl > worst_l ? dl : worst_l;
+        /* Just below and above the smallest eigenvalue and the next, and
+         * at the judgement's threshold (4 s12)^2. */
+        const double at[5] = {0.99 * sv[11] * sv[11], 1.01 * sv[11] * sv[11],
+                              16 * sv[11] * sv[11], 0.99 * sv[10] * sv[10],
+                              1.01 * sv[10] * sv[10]};
+        for (int j = 0; j < 5; j++) {
+            int expect = 0;
+            for (int k = 0; k < 12; k++)
+                expect += sv[k] * sv[k] < at[j];
+            int c = dltcal__reduced_count(&m, at[j]);
+            /* Open: at rounding level (no noise, lambda12 = 0), or t near
+             * S's spectrum (lambda11 often is). The noisy scenes' smallest
+             * eigenvalue and judgement threshold must be decided. */
+            if (c < 0) {
+                ck_assert_msg(!(trial % 2 && j < 3), "scene %d: count %d left open", trial, j);
+                undecided++;
+                continue;
+            }
+            ck_assert_msg(c == expect, "scene %d: %d eigenvalues below %g, not %d", trial, c,
+                          at[j], expect);
+            counted++;
+        }
+    }
+    printf("  the 4x4 reduction on 10^3 DLT systems: null vectors within %.2e, "
+           "eigenvalues within %.2e of the largest; %d counts right, %d left open\n",
+           worst, worst_l, counted, undecided);
+}
+END_TEST
+
+/* An exact plane makes S singular: the reduction declines. */
+START_TEST(test_reduction_declines)
+{
+    static dltcal_point3 world[50];
+    static dltcal_point2 image[50];
+    tu_rng r;
+    tu_seed(&r, 73);
+    dltcal_camera cam;
+    double w, h;
+    tu_random_camera(&r, 0, &cam, &w, &h);
+    tu_points_in_view(&r, &cam, w, h, 50, world);
+    for (int i = 0; i < 50; i++)
+        world[i].z = 0.5 * world[i].x - 0.25 * world[i].y + 1;
+    tu_project_mrcal(&cam, 50, world, image);
+    dltcal__norm nm;
+    ck_assert_int_eq(dltcal__normalize_exact(50, world, image, &nm), DLTCAL_OK);
+    dltcal__moments m;
+    dltcal__moments_sum(50, world, image, &nm, &m);
+    double pn[12], lambda;
+    ck_assert(!dltcal__reduced_null(&m, pn, &lambda));
+    ck_assert_int_eq(dltcal__reduced_count(&m, 1e-3), -1);
+    dltcal_projection P;
+    ck_assert_int_eq(dltcal_estimate(50, world, image, &P, NULL), DLTCAL_ECOPLANAR);
+}
+END_TEST
+
 /* The library's own solve is the built-in one in builds without LAPACK. */
 START_TEST(test_configured_solver)
 {
@@ -126,6 +233,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_random_systems);
     tcase_add_test(tc, test_dlt_systems);
     tcase_add_test(tc, test_configured_solver);
+    tcase_add_test(tc, test_reduction);
+    tcase_add_test(tc, test_reduction_declines);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -391,8 +391,9 @@ static double dlt_backward_error(size_t n, const dltcal_point3 *w,
 /* Do P (the reduction's) and ref (the 12x12 path's) agree? To 1e-12; or,
  * where rounding alone moves the null vector further (eps |N| over the
  * gap lambda11 - lambda12: eps cond^2 / (1 - 1/gap^2) from the report),
- * within that, with P's backward error no larger than ref's (plus
- * rounding): the reduction's answer is then as good as the 12x12's. */
+ * within that, with P's backward error at most twice ref's plus eps
+ * (both are backward stable): the reduction's answer is then as good as
+ * the 12x12's. */
 static void same_solution(size_t n, const dltcal_point3 *world,
                           const dltcal_point2 *image,
                           const dltcal_projection *P,
@@ -410,7 +411,7 @@ static void same_solution(size_t n, const dltcal_point3 *world,
                          (1 - 1 / (rep.gap * rep.gap));
     double be = dlt_backward_error(n, world, image, P);
     double be_ref = dlt_backward_error(n, world, image, ref);
-    ck_assert_msg(d <= sensitivity && be <= 2 * be_ref + 2e-17,
+    ck_assert_msg(d <= sensitivity && be <= 2 * be_ref + DBL_EPSILON,
                   "P differs from the 12x12 path's by %g (rounding allows %g); "
                   "backward errors %g and %g (12x12)", d, sensitivity, be, be_ref);
 }

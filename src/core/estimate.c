@@ -32,6 +32,13 @@
 #define PLANE_SIGNAL 30.0
 #define PLANARITY_THIN 1e-2
 
+/* The reduction eliminates through S, the moment matrix of the points,
+ * whose condition the planarity bounds; its rounding grows with it. On thin
+ * scatters (planarity 0.002 to 0.05) its backward error was measured up to
+ * 1.2e-15 |N| where the 12x12 path's stays near 1e-16: below this
+ * planarity the 12x12 path answers. */
+#define REDUCED_PLANARITY 0.1
+
 /* What the reduced path returns when the 12x12 path must answer (no
  * status is positive). */
 #define FALLBACK 1
@@ -170,7 +177,8 @@ static int solve(size_t n, const dltcal_point3 *world,
                  int full)
 {
     double planarity = planarity_of(m), pn[12], lambda;
-    int reduced = !full && dltcal__reduced_null(m, pn, &lambda);
+    int reduced = !full && planarity >= REDUCED_PLANARITY &&
+                  dltcal__reduced_null(m, pn, &lambda);
     if (reduced && !report) {
         int st = solve_reduced(n, world, m, planarity, pn, lambda, out);
         if (st != FALLBACK)

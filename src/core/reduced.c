@@ -104,7 +104,9 @@ static int eig4(const double g[16], int final, double mu[4], double q[16])
                 gi += g[i * 4 + k] * q[k * 4 + j];
             r += q[i * 4 + j] * gi;
         }
-        if (!(dltcal__fabs(r) >= 0.5 * sv[j]))
+        /* A zero eigenvalue to rounding has no sign to lose. */
+        if (!(dltcal__fabs(r) >= 0.5 * sv[j]) &&
+            !(sv[j] <= 64 * DBL_EPSILON * sv[0]))
             return 0;
         mu[j] = r < 0 ? -sv[j] : sv[j];
     }
