@@ -127,16 +127,15 @@ static void scene_moments(tu_rng *r, int trial, dltcal__moments *m)
 }
 
 /* The 4x4 reduction (reduced.c) against the 12x12 spectrum on the same
- * scenes: the same null vector and eigenvalue, and eigenvalue counts that
- * match the spectrum just below and above the two smallest eigenvalues
- * and at the judgement's threshold (above the smallest, G(t) - t is
- * indefinite: the signs the SVD drops must come back). */
+ * scenes: the same null vector and eigenvalue, and its proof of "at most
+ * one eigenvalue below t" never wrong, just below and above the two
+ * smallest eigenvalues and at the judgement's threshold. */
 START_TEST(test_reduction)
 {
     tu_rng r;
     tu_seed(&r, 71);
     double worst = 0, worst_l = 0;
-    int counted = 0, undecided = 0;
+    int proved_n = 0, open_n = 0, refused = 0;
     for (int trial = 0; trial < 1000; trial++) {
         dltcal__moments m;
         scene_moments(&r, trial, &m);
@@ -160,26 +159,28 @@ START_TEST(test_reduction)
                               16 * sv[11] * sv[11], 0.99 * sv[10] * sv[10],
                               1.01 * sv[10] * sv[10]};
         for (int j = 0; j < 5; j++) {
-            int expect = 0;
+            int below = 0;
             for (int k = 0; k < 12; k++)
-                expect += sv[k] * sv[k] < at[j];
-            int c = dltcal__reduced_count(&m, at[j]);
-            /* Open: at rounding level (no noise, lambda12 = 0), or t near
-             * S's spectrum (lambda11 often is). The noisy scenes' smallest
-             * eigenvalue and judgement threshold must be decided. */
-            if (c < 0) {
-                ck_assert_msg(!(trial % 2 && j < 3), "scene %d: count %d left open", trial, j);
-                undecided++;
-                continue;
-            }
-            ck_assert_msg(c == expect, "scene %d: %d eigenvalues below %g, not %d", trial, c,
-                          at[j], expect);
-            counted++;
+                below += sv[k] * sv[k] < at[j];
+            int proved = dltcal__reduced_one_below(&m, at[j], pn);
+            /* Never a wrong proof; and the noisy scenes' judgement
+             * threshold is always proved when it holds (without noise
+             * lambda12 is rounding, and near S's spectrum the 12x12 path
+             * decides). */
+            ck_assert_msg(!(proved && below > 1), "scene %d: %d eigenvalues below %g", trial,
+                          below, at[j]);
+            ck_assert_msg(proved || !(trial % 2 && j < 3 && below <= 1),
+                          "scene %d: at most one eigenvalue below %g not proved", trial, at[j]);
+            proved_n += proved;
+            open_n += !proved && below <= 1;
+            refused += !proved && below > 1;
         }
     }
+    ck_assert_int_gt(refused, 0);
     printf("  the 4x4 reduction on 10^3 DLT systems: null vectors within %.2e, "
-           "eigenvalues within %.2e of the largest; %d counts right, %d left open\n",
-           worst, worst_l, counted, undecided);
+           "eigenvalues within %.2e of the largest; at most one eigenvalue below t "
+           "proved %d times, left open %d times, refused rightly %d times\n",
+           worst, worst_l, proved_n, open_n, refused);
 }
 END_TEST
 
@@ -203,7 +204,7 @@ START_TEST(test_reduction_declines)
     dltcal__moments_sum(50, world, image, &nm, &m);
     double pn[12], lambda;
     ck_assert(!dltcal__reduced_null(&m, pn, &lambda));
-    ck_assert_int_eq(dltcal__reduced_count(&m, 1e-3), -1);
+    ck_assert(!dltcal__reduced_one_below(&m, 1e-3, pn));
     dltcal_projection P;
     ck_assert_int_eq(dltcal_estimate(50, world, image, &P, NULL), DLTCAL_ECOPLANAR);
 }

@@ -87,9 +87,12 @@ void dltcal__normal_bounds(const dltcal__moments *m, double *lo, double *hi);
 int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
                          double *lambda);
 
-/* How many eigenvalues of N lie below t, by the same reduction; -1 when
- * it cannot tell (t too close to an eigenvalue of N or of S). */
-int dltcal__reduced_count(const dltcal__moments *m, double t);
+/* 1 when N has at most one eigenvalue below t, proved by the same
+ * reduction with pn (from dltcal__reduced_null) as the direction of that
+ * eigenvalue; 0 when it cannot be proved (two or more below t, t too
+ * close to S's spectrum, or rounding in the way). */
+int dltcal__reduced_one_below(const dltcal__moments *m, double t,
+                              const double pn[12]);
 
 /* y = N x without forming N. */
 void dltcal__moments_apply(const dltcal__moments *m, const double x[12],

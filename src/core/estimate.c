@@ -123,28 +123,22 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
 }
 
 /* judge_spectrum's verdict from the reduction (reduced.c), without the
- * 12x12 spectrum: its conditions are counts of eigenvalues of the normal
- * matrix below floor^2 (three or more: s10 <= floor; two: s11 <= floor).
- * The floor takes s1 from bounds; when the bounds or the counts leave
- * the verdict open, or for a thin scatter (the test on s9 needs s9),
- * FALLBACK. */
-static int judge_reduced(const dltcal__moments *m, double lambda,
-                         double planarity)
+ * 12x12 spectrum, when it is DLTCAL_OK: s10 and s11 above the floor means
+ * at most one eigenvalue of the normal matrix below floor^2. The floor
+ * takes s1 from its upper bound (a higher floor is the stricter test).
+ * Any other verdict, and thin scatters (the test on s9 needs s9), are the
+ * 12x12 path's: FALLBACK. */
+static int judge_reduced(const dltcal__moments *m, const double pn[12],
+                         double lambda, double planarity)
 {
     if (!(planarity >= PLANARITY_THIN))
         return FALLBACK;
     double lo, hi, s12 = dltcal__sqrt(lambda);
     dltcal__normal_bounds(m, &lo, &hi);
-    double fl = SPECTRUM_FLOOR * dltcal__sqrt(lo);
-    double fh = SPECTRUM_FLOOR * dltcal__sqrt(hi);
-    fl = fl > SPECTRUM_GAP * s12 ? fl : SPECTRUM_GAP * s12;
-    fh = fh > SPECTRUM_GAP * s12 ? fh : SPECTRUM_GAP * s12;
-    int below = dltcal__reduced_count(m, fl * fl);
-    if (below < 0 || (fh > fl && dltcal__reduced_count(m, fh * fh) != below))
-        return FALLBACK;
-    return below >= 3 ? DLTCAL_ECOPLANAR
-           : below == 2 ? DLTCAL_EDEGENERATE
-                        : DLTCAL_OK;
+    double floor = SPECTRUM_FLOOR * dltcal__sqrt(hi);
+    floor = floor > SPECTRUM_GAP * s12 ? floor : SPECTRUM_GAP * s12;
+    return dltcal__reduced_one_below(m, floor * floor, pn) ? DLTCAL_OK
+                                                            : FALLBACK;
 }
 
 /* The reduced path, taken when no report is asked, from the reduction's
@@ -155,7 +149,7 @@ static int solve_reduced(size_t n, const dltcal_point3 *world,
                          const dltcal__moments *m, double planarity,
                          const double pn[12], double lambda, dltcal__dlt *out)
 {
-    int st = judge_reduced(m, lambda, planarity);
+    int st = judge_reduced(m, pn, lambda, planarity);
     if (st != DLTCAL_OK)
         return st;
     for (int k = 0; k < 12; k++)

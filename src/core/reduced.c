@@ -13,22 +13,20 @@
  * from 0 steps past the root once, then comes back to it from above,
  * quadratically. (The plain iteration lambda <- mu_min(G(lambda)) has the
  * slope |p1|^2 + |p2|^2 at the root, which exceeds 1 for normalized data,
- * and diverges.)
+ * and diverges.) The 4x4 homogeneous problem at lambda = 0, where G is the
+ * Schur complement of N and positive semidefinite, goes to the SVD
+ * (dgesvd, or the built-in Jacobi SVD): its singular values are the
+ * eigenvalues' magnitudes, and each sign is that of the Rayleigh quotient
+ * of its vector (rounding can make the smallest negative). Each later
+ * lambda moves p3 by one shifted inverse iteration on the 4x4, a few dozen
+ * operations.
  *
- * The same congruence counts eigenvalues: for t below the smallest
+ * The same congruence bounds eigenvalue counts: for t below the smallest
  * eigenvalue of S, N - t I has as many negative eigenvalues as G(t) - t I
- * (Sylvester's law of inertia on blockdiag(S - t, S - t, G(t) - t)).
- *
- * Each 4x4 symmetric eigenproblem goes to the SVD (dgesvd, or the built-in
- * Jacobi SVD): its singular values are the eigenvalues' magnitudes, and
- * each sign is that of the Rayleigh quotient of its vector. */
+ * (Sylvester's law of inertia on blockdiag(S - t, S - t, G(t) - t)). */
 #include <float.h>
 #include "dlt.h"
 #include "linalg.h"
-
-#ifndef DLTCAL_WITH_LAPACK
-#define DLTCAL_WITH_LAPACK 0
-#endif
 
 /* Newton steps allowed before the 12x12 path takes over. */
 #define NEWTON_STEPS 12
@@ -84,17 +82,15 @@ static int schur(double M[4][4][4], double lambda, double shift,
 }
 
 /* Eigenvalues of the symmetric 4x4 g, ascending with their signs, and
- * their unit vectors in the columns of q (row-major). By dgesvd when
- * final is set (and LAPACK is there), else by the built-in Jacobi SVD,
- * four times cheaper at this size. 0 when the SVD fails or an
+ * their unit vectors in the columns of q (row-major), by dltcal__svd_small
+ * (dgesvd, or the built-in Jacobi SVD). 0 when the SVD fails or an
  * eigenvalue's sign is unclear (a pair +-mu). */
-static int eig4(const double g[16], int final, double mu[4], double q[16])
+static int eig4(const double g[16], double mu[4], double q[16])
 {
     double a[16], sv[4];
     for (int k = 0; k < 16; k++)
         a[k] = g[k];
-    if (final ? dltcal__svd_small(4, a, sv, q) != DLTCAL_OK
-              : dltcal__svd_jacobi(4, a, sv, q) < 0)
+    if (dltcal__svd_small(4, a, sv, q) != DLTCAL_OK)
         return 0;
     for (int j = 0; j < 4; j++) {
         double r = 0;
@@ -142,45 +138,118 @@ static void back4(const double l[16], const double y[16], const double q[4],
     }
 }
 
-/* One Newton step at lambda: p (unnormalized, p3 unit) and the step. */
-static int newton_step(double M[4][4][4], double lambda, int final,
-                       double p[12], double *step)
+/* One step of inverse iteration on the 4x4 g with the shift sigma, by
+ * Gaussian elimination with partial pivoting: q <- (g - sigma)^-1 q
+ * normalized, mu its Rayleigh quotient. 0 if that is not finite. */
+static int inverse4(const double g[16], double sigma, double q[4], double *mu)
 {
-    elim e;
-    double g[16], mu[4], q[16];
-    if (!schur(M, lambda, 0, &e, g) || !eig4(g, final, mu, q))
-        return 0;
+    double a[4][5], scale = dltcal__fabs(sigma);
+    for (int k = 0; k < 16; k++)
+        scale += dltcal__fabs(g[k]);
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 4; j++)
+            a[i][j] = g[i * 4 + j] - (i == j) * sigma;
+        a[i][4] = q[i];
+    }
+    for (int c = 0; c < 4; c++) {
+        int piv = c;
+        for (int i = c + 1; i < 4; i++)
+            piv = dltcal__fabs(a[i][c]) > dltcal__fabs(a[piv][c]) ? i : piv;
+        for (int j = c; j < 5; j++) {
+            double t = a[c][j];
+            a[c][j] = a[piv][j];
+            a[piv][j] = t;
+        }
+        /* sigma an eigenvalue to rounding: a pivot of rounding size
+         * instead of zero gives the same direction (as LAPACK's inverse
+         * iteration does). */
+        if (a[c][c] == 0)
+            a[c][c] = DBL_EPSILON * scale;
+        for (int i = c + 1; i < 4; i++) {
+            double f = a[i][c] / a[c][c];
+            for (int j = c; j < 5; j++)
+                a[i][j] -= f * a[c][j];
+        }
+    }
+    double y[4], norm = 0;
+    for (int i = 4; i-- > 0;) {
+        double t = a[i][4];
+        for (int j = i + 1; j < 4; j++)
+            t -= a[i][j] * y[j];
+        y[i] = t / a[i][i];
+    }
+    /* Scale first: y may be near overflow when sigma is an eigenvalue. */
+    double big = 0;
     for (int i = 0; i < 4; i++)
-        p[8 + i] = q[i * 4];
-    back4(e.l, e.y, p + 8, p);
-    back4(e.l, e.z, p + 8, p + 4);
+        big = dltcal__fabs(y[i]) > big ? dltcal__fabs(y[i]) : big;
+    if (!(big > 0) || !dltcal__isfinite(big))
+        return 0;
+    for (int i = 0; i < 4; i++) {
+        y[i] /= big;
+        norm += y[i] * y[i];
+    }
+    norm = 1.0 / dltcal__sqrt(norm);
+    double r = 0;
+    for (int i = 0; i < 4; i++)
+        q[i] = y[i] * norm;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            r += q[i] * g[i * 4 + j] * q[j];
+    *mu = r;
+    return 1;
+}
+
+/* p1 = (S - lambda)^-1 A p3 and p2 likewise, from the elimination e and
+ * p[8..11] = p3; returns 1 + |p1|^2 + |p2|^2 (-f' for a unit p3). */
+static double complete(const elim *e, double p[12])
+{
+    back4(e->l, e->y, p + 8, p);
+    back4(e->l, e->z, p + 8, p + 4);
     double d = 1;
     for (int k = 0; k < 8; k++)
         d += p[k] * p[k];
-    *step = (mu[0] - lambda) / d;
-    return dltcal__isfinite(*step);
+    return d;
+}
+
+/* The start: lambda = 0, where G is the Schur complement of the 12x12
+ * (positive semidefinite), and its null vector is dgesvd's. */
+static int start(double M[4][4][4], elim *e, double p[12], double *mu)
+{
+    double g[16], ev[4], q[16];
+    if (!schur(M, 0, 0, e, g) || !eig4(g, ev, q))
+        return 0;
+    for (int i = 0; i < 4; i++)
+        p[8 + i] = q[i * 4];
+    *mu = ev[0];
+    return 1;
 }
 
 int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
                          double *lambda)
 {
-    double M[4][4][4], p[12], step = 0, lo = 0, hi = 0;
+    double M[4][4][4], p[12], g[16], mu, lo = 0, hi = 0, l = 0;
+    elim e;
     dltcal__moments_blocks(m, M);
     dltcal__normal_bounds(m, &lo, &hi);
-    double l = 0;
+    if (!start(M, &e, p, &mu))
+        return 0;
+    /* Newton on f(lambda) = mu_min(G(lambda)) - lambda; at each new lambda
+     * one shifted inverse iteration moves p3 to G's new smallest
+     * eigenvector (the shift, lambda, is within |f| of its eigenvalue and
+     * far below the next, which is at least lambda11). */
     for (int it = 0; it < NEWTON_STEPS; it++) {
-        if (!newton_step(M, l, 0, p, &step))
+        double step = (mu - l) / complete(&e, p);
+        if (!dltcal__isfinite(step))
             return 0;
-        int done = dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi;
         l += step;
         if (!(l >= 0))
             l = 0; /* rounding at a zero eigenvalue */
+        if (!schur(M, l, 0, &e, g) || !inverse4(g, l, p + 8, &mu))
+            return 0;
         /* Converged when the step is at the rounding level of N's
-         * eigenvalues (eps |N|); the homogeneous solve at the lambda it
-         * gives is then dgesvd's. */
-        if (done) {
-            if (!newton_step(M, l, 1, p, &step))
-                return 0;
+         * eigenvalues (eps |N|): p is then that of the last lambda. */
+        if (dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi) {
+            complete(&e, p);
             double s = 0;
             for (int k = 0; k < 12; k++)
                 s += p[k] * p[k];
@@ -194,21 +263,43 @@ int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
     return 0;
 }
 
-int dltcal__reduced_count(const dltcal__moments *m, double t)
+int dltcal__reduced_one_below(const dltcal__moments *m, double t,
+                              const double pn[12])
 {
-    double M[4][4][4], g[16], mu[4], q[16], lo, hi;
+    double M[4][4][4], g[16], q[4], norm = 0, gamma = t;
     elim e;
     dltcal__moments_blocks(m, M);
-    dltcal__normal_bounds(m, &lo, &hi);
-    if (!schur(M, t, t, &e, g) || !eig4(g, 0, mu, q))
-        return -1;
-    /* An eigenvalue within rounding of t: which side it is on is noise. */
-    const double margin = 64 * DBL_EPSILON * hi + 1e-9 * t;
-    int below = 0;
-    for (int j = 0; j < 4; j++) {
-        if (!(dltcal__fabs(mu[j]) > margin))
-            return -1;
-        below += mu[j] < 0;
+    if (!schur(M, t, t, &e, g))
+        return 0;
+    for (int i = 0; i < 4; i++) {
+        norm += pn[8 + i] * pn[8 + i];
+        gamma += dltcal__fabs(g[i * 4 + i]);
     }
-    return below;
+    if (!(norm > 0))
+        return 0;
+    for (int i = 0; i < 4; i++)
+        q[i] = pn[8 + i] / dltcal__sqrt(norm);
+    /* G(t) - t + gamma q q^T positive definite, with pivots clear of
+     * rounding: then G(t) - t has at most one negative eigenvalue (a
+     * positive semidefinite rank-one term lifts at most one), and so has
+     * N - t. */
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            g[i * 4 + j] += gamma * q[i] * q[j];
+    for (int j = 0; j < 4; j++) {
+        double d = g[j * 4 + j];
+        for (int k = 0; k < j; k++)
+            d -= g[j * 4 + k] * g[j * 4 + k];
+        if (!(d > 64 * DBL_EPSILON * gamma))
+            return 0;
+        d = dltcal__sqrt(d);
+        g[j * 4 + j] = d;
+        for (int i = j + 1; i < 4; i++) {
+            double x = g[i * 4 + j];
+            for (int k = 0; k < j; k++)
+                x -= g[i * 4 + k] * g[j * 4 + k];
+            g[i * 4 + j] = x / d;
+        }
+    }
+    return 1;
 }

@@ -10,7 +10,11 @@
  *     process) and the stack the library's calls use (a painted stack);
  *   - the built-in 12x12 solver (firmware builds) against dgesvd: time per
  *     solve and the largest difference of the null vectors over 10^4
- *     random systems, well and ill conditioned.
+ *     random systems, well and ill conditioned;
+ *   - dltcal_estimate at 10^6 and 10^7 points, and what each of its passes
+ *     costs (the moments, the depth pass; the residual pass a report
+ *     adds), and the fixed cost of the solve: the 4x4 reduction against
+ *     the 12x12 path.
  * Nothing here is a pass/fail test: the machines are shared and noisy. */
 #define _GNU_SOURCE
 #include <math.h>
@@ -428,11 +432,103 @@ static void human(double bytes, char *out, size_t len)
         snprintf(out, len, "%.1f MiB", bytes / (1024 * 1024));
 }
 
+/* Median seconds of a few calls of f (the passes, one at a time). */
+#define MEDIAN_OF(reps, out, stmt)                                           \
+    do {                                                                     \
+        double t_[9];                                                        \
+        for (int r_ = 0; r_ < (reps); r_++) {                                \
+            double a_ = now();                                               \
+            stmt;                                                            \
+            t_[r_] = now() - a_;                                             \
+        }                                                                    \
+        for (int i_ = 1; i_ < (reps); i_++)                                  \
+            for (int j_ = i_; j_ > 0 && t_[j_] < t_[j_ - 1]; j_--) {         \
+                double x_ = t_[j_];                                          \
+                t_[j_] = t_[j_ - 1];                                         \
+                t_[j_ - 1] = x_;                                             \
+            }                                                                \
+        (out) = t_[(reps) / 2];                                              \
+    } while (0)
+
+/* dltcal_estimate at 10^6 and 10^7 points, and its passes one by one.
+ * Returns the worst rate (points per second). */
+static double huge_bench(void)
+{
+    static const size_t sizes[] = {1000000, 10000000};
+    double worst = 1e300;
+    printf("\ndltcal_estimate at huge n (median of 7 calls), and its passes:\n");
+    printf("%9s | %9s %7s | %9s %9s %9s | %9s\n", "n", "estimate", "Gpt/s",
+           "moments", "depth", "rest", "residuals");
+    for (size_t s = 0; s < 2; s++) {
+        size_t n = sizes[s];
+        dltcal_point3 *w = malloc(sizeof *w * n);
+        dltcal_point2 *q = malloc(sizeof *q * n);
+        if (!w || !q) {
+            printf("%9zu | (no memory)\n", n);
+            free(w);
+            free(q);
+            continue;
+        }
+        dltcal_camera cam;
+        make_scene(n, w, q, &cam);
+        dltcal_projection P;
+        dltcal__norm nm;
+        dltcal__moments m;
+        dltcal__residuals res;
+        dltcal__dlt dlt;
+        double te, tm, td, tr;
+        int st = dltcal__dlt_run(n, w, q, &dlt, NULL, 0);
+        nm = dlt.nm;
+        MEDIAN_OF(7, te, dltcal_estimate(n, w, q, &P, NULL));
+        MEDIAN_OF(7, tm, dltcal__moments_sum(n, w, q, &nm, &m));
+        volatile size_t behind = 0;
+        MEDIAN_OF(7, td, behind += dltcal__count_behind(n, w, &nm, dlt.pn));
+        MEDIAN_OF(7, tr, dltcal__residuals_sum(n, w, q, &nm, dlt.pn, &res, NULL));
+        printf("%9zu | %6.2f ms %7.3f | %6.2f ms %6.2f ms %6.2f ms | %6.2f ms%s\n", n,
+               te * 1e3, n / te / 1e9, tm * 1e3, td * 1e3, (te - tm - td) * 1e3, tr * 1e3,
+               st == DLTCAL_OK ? "" : "  (failed)");
+        worst = n / te < worst ? n / te : worst;
+        free(w);
+        free(q);
+    }
+    return worst;
+}
+
+/* The fixed cost of the solve, from the moments: the 4x4 reduction with
+ * its verdict against the 12x12 spectrum (Cholesky root and dgesvd). */
+static void solve_bench(void)
+{
+    dltcal_point3 w[1000];
+    dltcal_point2 q[1000];
+    dltcal_camera cam;
+    make_scene(1000, w, q, &cam);
+    dltcal__norm nm;
+    dltcal__normalize_exact(1000, w, q, &nm);
+    dltcal__moments m;
+    dltcal__moments_sum(1000, w, q, &nm, &m);
+    enum { REPS = 20000 };
+    double pn[12], lambda, sv[12], v[144];
+    volatile int sink = 0;
+    double t0 = now();
+    for (int r = 0; r < REPS; r++) {
+        sink += dltcal__reduced_null(&m, pn, &lambda);
+        sink += dltcal__reduced_one_below(&m, 16 * lambda, pn);
+    }
+    double t1 = now();
+    for (int r = 0; r < REPS; r++)
+        sink += dltcal__dlt_spectrum(&m, sv, v);
+    double t2 = now();
+    printf("\nthe solve from the moments (n = 1000): 4x4 reduction and its verdict %.2f us, "
+           "12x12 root and dgesvd %.2f us (%.1fx)\n", (t1 - t0) / REPS * 1e6,
+           (t2 - t1) / REPS * 1e6, (t2 - t1) / (t1 - t0));
+}
+
 int main(void)
 {
     static const size_t sizes[] = {6, 100, 1000, 10000, 100000, 1000000};
     const size_t nsizes = sizeof sizes / sizeof sizes[0];
-    double est_at_1000 = 0, full_at_1000 = 0, worst_rate = 1e300;
+    double est_at_6 = 0, full_at_6 = 0, est_at_1000 = 0, full_at_1000 = 0;
+    double worst_rate = 1e300;
 
     printf("dltcal %s benchmark: one core, median time per call, 0.5 px noise\n\n",
            dltcal_version());
@@ -455,6 +551,10 @@ int main(void)
         printf("%8zu | %8.1f us %9.1f | %8.1f us | %8.1f us %9.1f | %7.1f | %9.1e%s\n", n,
                te * 1e6, n / te / 1e6, tc * 1e6, tf * 1e6, n / tf / 1e6, tf / te, diff,
                st == DLTCAL_OK ? "" : "  (estimate failed)");
+        if (n == 6) {
+            est_at_6 = te;
+            full_at_6 = tf;
+        }
         if (n == 1000) {
             est_at_1000 = te;
             full_at_1000 = tf;
@@ -487,12 +587,18 @@ int main(void)
     }
 
     solver_bench();
+    solve_bench();
+    double huge_rate = huge_bench();
 
     printf("\ntargets:\n");
-    printf("  dltcal_estimate vs full dgesvd at n = 1000: %.1fx faster (target >= 10x): %s\n",
-           full_at_1000 / est_at_1000, full_at_1000 / est_at_1000 >= 10 ? "met" : "NOT met");
+    printf("  dltcal_estimate vs full dgesvd at n = 6: %.1fx faster (target >= 2x): %s\n",
+           full_at_6 / est_at_6, full_at_6 / est_at_6 >= 2 ? "met" : "NOT met");
+    printf("  dltcal_estimate vs full dgesvd at n = 1000: %.1fx faster (target >= 30x): %s\n",
+           full_at_1000 / est_at_1000, full_at_1000 / est_at_1000 >= 30 ? "met" : "NOT met");
     printf("  dltcal_estimate at n >= 10^5: %.2f billion points/s at worst "
            "(target >= 0.2, memory ceiling about 0.66): %s\n",
            worst_rate / 1e9, worst_rate >= 0.2e9 ? "met" : "NOT met");
+    printf("  dltcal_estimate at n = 10^6 and 10^7: %.2f billion points/s at worst "
+           "(target >= 0.2): %s\n", huge_rate / 1e9, huge_rate >= 0.2e9 ? "met" : "NOT met");
     return 0;
 }
