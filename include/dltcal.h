@@ -274,9 +274,14 @@ typedef struct {
  *
  * Both point sets are normalized (centroid to the origin, RMS distance
  * sqrt(3) and sqrt(2)) before anything is judged; the 2n x 12 system is
- * never built: its 12x12 normal matrix is summed in O(1) memory and its
- * null vector found by an SVD. Every coordinate is checked with isfinite()
- * before the SVD sees it.
+ * never built: its 12x12 normal matrix is summed in O(1) memory, the first
+ * two rows of P are eliminated from it in closed form, and the third row's
+ * 4x4 problem is solved by an SVD and Newton's method (the 12x12 by an SVD
+ * where that elimination would lose accuracy); the answer is the same
+ * null vector either way. Without a report, a passing judgement needs no
+ * 12x12 spectrum and the last pass reads only the world points (their
+ * depths). Every coordinate is checked with isfinite() before the SVD
+ * sees it.
  *
  * Returns DLTCAL_OK, or
  *   DLTCAL_EINVAL       world, image or P is NULL;

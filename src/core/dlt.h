@@ -76,9 +76,8 @@ void dltcal__moments_matrix(const dltcal__moments *m, double N[144]);
  * N = [M0 0 -M1; 0 M0 -M2; -M1 -M2 M3]. */
 void dltcal__moments_blocks(const dltcal__moments *m, double M[4][4][4]);
 
-/* lo <= the largest eigenvalue of N <= hi (its largest diagonal entry and
- * its largest absolute row sum). */
-void dltcal__normal_bounds(const dltcal__moments *m, double *lo, double *hi);
+/* An upper bound of the largest eigenvalue of N: its trace. */
+double dltcal__normal_bound(const dltcal__moments *m);
 
 /* The smallest eigenpair of N by the 4x4 reduction (reduced.c): pn the
  * unit eigenvector (either sign), *lambda its eigenvalue. Returns 1, or 0

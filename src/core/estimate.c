@@ -133,9 +133,8 @@ static int judge_reduced(const dltcal__moments *m, const double pn[12],
 {
     if (!(planarity >= PLANARITY_THIN))
         return FALLBACK;
-    double lo, hi, s12 = dltcal__sqrt(lambda);
-    dltcal__normal_bounds(m, &lo, &hi);
-    double floor = SPECTRUM_FLOOR * dltcal__sqrt(hi);
+    double s12 = dltcal__sqrt(lambda);
+    double floor = SPECTRUM_FLOOR * dltcal__sqrt(dltcal__normal_bound(m));
     floor = floor > SPECTRUM_GAP * s12 ? floor : SPECTRUM_GAP * s12;
     return dltcal__reduced_one_below(m, floor * floor, pn) ? DLTCAL_OK
                                                             : FALLBACK;

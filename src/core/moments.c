@@ -38,15 +38,14 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
         dltcal__lanes lanes;
         dltcal__lanes_zero(&lanes);
-        size_t i = start;
-        for (; i + DLTCAL__CHUNK <= end; i += DLTCAL__CHUNK) {
+        /* One copy of the summing loop for full and partial chunks (the
+         * partial one padded with zeros): half the code. */
+        for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
             dltcal__chunk c;
-            dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
-            dltcal__chunk_moments(&c, 1, &lanes);
-        }
-        if (i < end) {
-            dltcal__chunk c;
-            dltcal__chunk_load(&c, i, end - i, world, image, nm);
+            if (end - i >= DLTCAL__CHUNK) /* the constant lets it vectorize */
+                dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
+            else
+                dltcal__chunk_load(&c, i, end - i, world, image, nm);
             dltcal__chunk_moments(&c, 1, &lanes);
         }
         dltcal__lanes_add_to(&lanes, m);
@@ -67,27 +66,12 @@ void dltcal__moments_blocks(const dltcal__moments *m, double M[4][4][4])
         moment4(m, w, M[w]);
 }
 
-void dltcal__normal_bounds(const dltcal__moments *m, double *lo, double *hi)
+double dltcal__normal_bound(const dltcal__moments *m)
 {
-    double M[4][4][4];
-    dltcal__moments_blocks(m, M);
-    double l = 0, h = 0;
-    for (int i = 0; i < 4; i++) {
-        double r1 = 0, r2 = 0, r3 = 0; /* rows i, 4 + i, 8 + i of N */
-        for (int j = 0; j < 4; j++) {
-            r1 += dltcal__fabs(M[0][i][j]) + dltcal__fabs(M[1][i][j]);
-            r2 += dltcal__fabs(M[0][i][j]) + dltcal__fabs(M[2][i][j]);
-            r3 += dltcal__fabs(M[1][i][j]) + dltcal__fabs(M[2][i][j]) +
-                  dltcal__fabs(M[3][i][j]);
-        }
-        l = M[0][i][i] > l ? M[0][i][i] : l;
-        l = M[3][i][i] > l ? M[3][i][i] : l;
-        h = r1 > h ? r1 : h;
-        h = r2 > h ? r2 : h;
-        h = r3 > h ? r3 : h;
-    }
-    *lo = l;
-    *hi = h;
+    /* N is positive semidefinite: its trace, 2 tr M0 + tr M3, bounds its
+     * largest eigenvalue (from above, within a factor of 12). */
+    const double *a = m->s[0], *r = m->s[3];
+    return 2 * (a[0] + a[4] + a[7] + a[9]) + (r[0] + r[4] + r[7] + r[9]);
 }
 
 /* N = [M1 0 -Mu; 0 M1 -Mv; -Mu -Mv Mr] in 4x4 blocks. */

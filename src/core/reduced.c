@@ -49,25 +49,15 @@ static void forward4(const double l[16], double b[4][4], double y[16])
 }
 
 /* G(lambda) - shift I into g; 0 when S - lambda is not positive definite
- * to a comfortable margin (then the 12x12 path decides). */
-static int schur(double M[4][4][4], double lambda, double shift,
-                 elim *e, double g[16])
+ * (then the 12x12 path decides). */
+static int schur(double M[4][4][4], double lambda, double shift, elim *e,
+                 double g[16])
 {
-    double s[16];
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
-            s[i * 4 + j] = M[0][i][j] - 2 * (i == j) * lambda;
-    /* S - 2 lambda > 0 keeps S - lambda at least as well conditioned as
-     * S: its smallest eigenvalue is at least half of S's. */
-    if (dltcal__cholesky(4, s, 0) < 0)
+            e->l[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
+    if (dltcal__cholesky(4, e->l, 0) < 0)
         return 0;
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            s[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
-    if (dltcal__cholesky(4, s, 0) < 0)
-        return 0;
-    for (int k = 0; k < 16; k++)
-        e->l[k] = s[k];
     forward4(e->l, M[1], e->y);
     forward4(e->l, M[2], e->z);
     for (int i = 0; i < 4; i++)
@@ -81,43 +71,14 @@ static int schur(double M[4][4][4], double lambda, double shift,
     return 1;
 }
 
-/* Eigenvalues of the symmetric 4x4 g, ascending with their signs, and
- * their unit vectors in the columns of q (row-major), by dltcal__svd_small
- * (dgesvd, or the built-in Jacobi SVD). 0 when the SVD fails or an
- * eigenvalue's sign is unclear (a pair +-mu). */
-static int eig4(const double g[16], double mu[4], double q[16])
+/* S - 2 lambda > 0: S - lambda is then at least as well conditioned as S
+ * (its smallest eigenvalue at least half of S's), as the elimination
+ * needs. */
+static int margin_ok(double M[4][4][4], double lambda)
 {
-    double a[16], sv[4];
-    for (int k = 0; k < 16; k++)
-        a[k] = g[k];
-    if (dltcal__svd_small(4, a, sv, q) != DLTCAL_OK)
-        return 0;
-    for (int j = 0; j < 4; j++) {
-        double r = 0;
-        for (int i = 0; i < 4; i++) {
-            double gi = 0;
-            for (int k = 0; k < 4; k++)
-                gi += g[i * 4 + k] * q[k * 4 + j];
-            r += q[i * 4 + j] * gi;
-        }
-        /* A zero eigenvalue to rounding has no sign to lose. */
-        if (!(dltcal__fabs(r) >= 0.5 * sv[j]) &&
-            !(sv[j] <= 64 * DBL_EPSILON * sv[0]))
-            return 0;
-        mu[j] = r < 0 ? -sv[j] : sv[j];
-    }
-    for (int j = 1; j < 4; j++) /* insertion sort, with the columns */
-        for (int k = j; k > 0 && mu[k] < mu[k - 1]; k--) {
-            double t = mu[k];
-            mu[k] = mu[k - 1];
-            mu[k - 1] = t;
-            for (int i = 0; i < 4; i++) {
-                t = q[i * 4 + k];
-                q[i * 4 + k] = q[i * 4 + k - 1];
-                q[i * 4 + k - 1] = t;
-            }
-        }
-    return 1;
+    elim e;
+    double g[16];
+    return schur(M, 2 * lambda, 0, &e, g);
 }
 
 /* x = L^-T (Y q): (S - lambda)^-1 A q for Y = L^-1 A. */
@@ -211,45 +172,48 @@ static double complete(const elim *e, double p[12])
     return d;
 }
 
-/* The start: lambda = 0, where G is the Schur complement of the 12x12
- * (positive semidefinite), and its null vector is dgesvd's. */
+/* The start: lambda = 0, where G is the Schur complement of the 12x12,
+ * positive semidefinite: its smallest singular vector is its smallest
+ * eigenvector (a negative eigenvalue there is rounding, and smallest in
+ * magnitude too), found by dltcal__svd_small; mu its Rayleigh quotient,
+ * with its sign. */
 static int start(double M[4][4][4], elim *e, double p[12], double *mu)
 {
-    double g[16], ev[4], q[16];
-    if (!schur(M, 0, 0, e, g) || !eig4(g, ev, q))
+    double g[16], a[16], sv[4], q[16], r = 0;
+    if (!schur(M, 0, 0, e, g))
+        return 0;
+    for (int k = 0; k < 16; k++)
+        a[k] = g[k];
+    if (dltcal__svd_small(4, a, sv, q) != DLTCAL_OK)
         return 0;
     for (int i = 0; i < 4; i++)
-        p[8 + i] = q[i * 4];
-    *mu = ev[0];
+        p[8 + i] = q[i * 4 + 3];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            r += p[8 + i] * g[i * 4 + j] * p[8 + j];
+    *mu = r;
     return 1;
 }
 
 int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
                          double *lambda)
 {
-    double M[4][4][4], p[12], g[16], mu, lo = 0, hi = 0, l = 0;
+    double M[4][4][4], p[12], g[16], mu, l = 0;
     elim e;
     dltcal__moments_blocks(m, M);
-    dltcal__normal_bounds(m, &lo, &hi);
+    const double hi = dltcal__normal_bound(m);
     if (!start(M, &e, p, &mu))
         return 0;
     /* Newton on f(lambda) = mu_min(G(lambda)) - lambda; at each new lambda
      * one shifted inverse iteration moves p3 to G's new smallest
      * eigenvector (the shift, lambda, is within |f| of its eigenvalue and
-     * far below the next, which is at least lambda11). */
-    for (int it = 0; it < NEWTON_STEPS; it++) {
-        double step = (mu - l) / complete(&e, p);
-        if (!dltcal__isfinite(step))
-            return 0;
-        l += step;
-        if (!(l >= 0))
-            l = 0; /* rounding at a zero eigenvalue */
-        if (!schur(M, l, 0, &e, g) || !inverse4(g, l, p + 8, &mu))
-            return 0;
-        /* Converged when the step is at the rounding level of N's
-         * eigenvalues (eps |N|): p is then that of the last lambda. */
-        if (dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi) {
-            complete(&e, p);
+     * far below the next, which is at least lambda11). Converged when the
+     * step is at the rounding level of N's eigenvalues (eps |N|): p is then
+     * that of the last lambda. */
+    int done = 0;
+    for (int it = 0; it <= NEWTON_STEPS; it++) {
+        double d = complete(&e, p);
+        if (done) {
             double s = 0;
             for (int k = 0; k < 12; k++)
                 s += p[k] * p[k];
@@ -259,6 +223,16 @@ int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
             *lambda = l;
             return 1;
         }
+        double step = (mu - l) / d;
+        if (!dltcal__isfinite(step))
+            return 0;
+        l += step;
+        if (!(l >= 0))
+            l = 0; /* rounding at a zero eigenvalue */
+        if (!schur(M, l, 0, &e, g) || !inverse4(g, l, p + 8, &mu))
+            return 0;
+        done = dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi &&
+               margin_ok(M, l);
     }
     return 0;
 }
@@ -269,7 +243,7 @@ int dltcal__reduced_one_below(const dltcal__moments *m, double t,
     double M[4][4][4], g[16], q[4], norm = 0, gamma = t;
     elim e;
     dltcal__moments_blocks(m, M);
-    if (!schur(M, t, t, &e, g))
+    if (!margin_ok(M, t) || !schur(M, t, t, &e, g))
         return 0;
     for (int i = 0; i < 4; i++) {
         norm += pn[8 + i] * pn[8 + i];
@@ -286,20 +260,10 @@ int dltcal__reduced_one_below(const dltcal__moments *m, double t,
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             g[i * 4 + j] += gamma * q[i] * q[j];
-    for (int j = 0; j < 4; j++) {
-        double d = g[j * 4 + j];
-        for (int k = 0; k < j; k++)
-            d -= g[j * 4 + k] * g[j * 4 + k];
-        if (!(d > 64 * DBL_EPSILON * gamma))
+    if (dltcal__cholesky(4, g, 0) < 0)
+        return 0;
+    for (int j = 0; j < 4; j++)
+        if (!(g[j * 4 + j] * g[j * 4 + j] > 64 * DBL_EPSILON * gamma))
             return 0;
-        d = dltcal__sqrt(d);
-        g[j * 4 + j] = d;
-        for (int i = j + 1; i < 4; i++) {
-            double x = g[i * 4 + j];
-            for (int k = 0; k < j; k++)
-                x -= g[i * 4 + k] * g[j * 4 + k];
-            g[i * 4 + j] = x / d;
-        }
-    }
     return 1;
 }
