@@ -15,15 +15,18 @@
  * slope |p1|^2 + |p2|^2 at the root, which exceeds 1 for normalized data,
  * and diverges.) The 4x4 homogeneous problem at lambda = 0, where G is the
  * Schur complement of N and positive semidefinite, goes to the SVD
- * (dgesvd, or the built-in Jacobi SVD): its singular values are the
- * eigenvalues' magnitudes, and each sign is that of the Rayleigh quotient
- * of its vector (rounding can make the smallest negative). Each later
- * lambda moves p3 by one shifted inverse iteration on the 4x4, a few dozen
- * operations.
+ * (dgesvd, or the built-in Jacobi SVD), whose smallest singular vector is
+ * there the smallest eigenvector. Past the root G(lambda) - lambda is
+ * indefinite and a singular value would drop the sign of its negative
+ * eigenvalue: each later lambda moves p3 by one shifted inverse iteration
+ * on the 4x4 (a few dozen operations), its eigenvalue the Rayleigh
+ * quotient, with its sign.
  *
  * The same congruence bounds eigenvalue counts: for t below the smallest
  * eigenvalue of S, N - t I has as many negative eigenvalues as G(t) - t I
- * (Sylvester's law of inertia on blockdiag(S - t, S - t, G(t) - t)). */
+ * (Sylvester's law of inertia on blockdiag(S - t, S - t, G(t) - t)), and
+ * that at most one is negative is proved by a Cholesky factorization once
+ * p3's direction is lifted. */
 #include <float.h>
 #include "dlt.h"
 #include "linalg.h"
