@@ -405,9 +405,22 @@ static int reduced(const pmap *L, size_t nviews,
     return 0;
 }
 
-/* The trial pose of view w from the intrinsics step da. */
+/* The decrease of the cost that the linear model predicts for the step h
+ * of a damped block: -g'h + mu h' diag(A) h, A packed (m) and g its part
+ * of J^T r (with (A + mu diag A) h = -g; the cost is r'r). */
+static double predicted(int m, const double *A, const double *g, double mu,
+                        const double *h)
+{
+    double s = 0;
+    for (int a = 0, k = 0; a < m; k += m - a, a++)
+        s += -g[a] * h[a] + mu * A[k] * h[a] * h[a];
+    return s;
+}
+
+/* The trial pose of view w from the intrinsics step da; *pred (out) its
+ * part of the predicted decrease. */
 static DLTCAL__NOINLINE int pose_step(dltcal_lens_work_ *w, int nf, double mu,
-                     const double *da)
+                                      const double *da, double *pred)
 {
     double l[36], rhs[6], dp[6];
     if (pose_factor(w, mu, l) != 0)
@@ -424,14 +437,17 @@ static DLTCAL__NOINLINE int pose_step(dltcal_lens_work_ *w, int nf, double mu,
         w->tctry[i] = w->tc[i] + dp[3 + i];
     }
     dltcal__rot_update(w->Rtry, dp);
+    *pred = predicted(6, w->V, w->g, mu, dp);
     return 0;
 }
 
-/* One damped step: trial intrinsics pt and the views' trial poses.
+/* One damped step: trial intrinsics pt and the views' trial poses, and
+ * the decrease of the cost the linear model predicts (*pred, out).
  * Returns 0 or -1 (not positive definite at this damping). */
 static DLTCAL__NOINLINE int lm_step(const pmap *L, size_t nviews,
                                     dltcal_lens_view *views, const normal *ne,
-                                    double mu, const double *p, double *pt)
+                                    double mu, const double *p, double *pt,
+                                    double *pred)
 {
     double S[NA * NA], b[NA], da[NA];
     if (reduced(L, nviews, views, ne, mu, S, b) != 0)
@@ -441,6 +457,7 @@ static DLTCAL__NOINLINE int lm_step(const pmap *L, size_t nviews,
             return -1;
         dltcal__cholesky_solve((size_t)L->nf, S, b, da);
     }
+    *pred = predicted(L->nf, ne->U, ne->ga, mu, da);
     for (int k = 0; k < NA; k++)
         pt[k] = p[k];
     for (int a = 0; a < L->nf; a++)
@@ -456,8 +473,11 @@ static DLTCAL__NOINLINE int lm_step(const pmap *L, size_t nviews,
                     w->Rtry[i][c] = w->R[i][c];
                 w->tctry[i] = w->tc[i];
             }
-        } else if (pose_step(&v->work_, L->nf, mu, da) != 0) {
-            return -1;
+        } else {
+            double pj;
+            if (pose_step(&v->work_, L->nf, mu, da, &pj) != 0)
+                return -1;
+            *pred += pj;
         }
     }
     return 0;
@@ -656,6 +676,64 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
     }
 }
 
+/* The damping for the next step after one accepted with gain ratio rho
+ * (actual over predicted decrease): none (Gauss-Newton) while the linear
+ * model predicts the cost well, Marquardt's diagonal damping when not. */
+static double next_mu(double mu, double rho)
+{
+    if (rho > 0.75)
+        return mu * 0.1 < 1e-7 ? 0 : mu * 0.1;
+    if (rho < 0.25)
+        return mu > 0 ? mu * 10 : 1e-3;
+    return mu;
+}
+
+/* A step from (p, the views' poses) that lowers the cost without pushing
+ * a point behind its camera, at the least damping from *mu up (in/out):
+ * trial intrinsics pt, the views' trial poses, *trial and *trial_behind
+ * (out). Returns 0 if none was found. */
+static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
+                     const normal *ne, size_t behind, double *mu,
+                     const double *p, double *pt, double *trial,
+                     size_t *trial_behind)
+{
+    for (;;) {
+        double pred;
+        if (lm_step(L, nviews, views, ne, *mu, p, pt, &pred) == 0) {
+            *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
+            if (*trial < ne->cost && *trial_behind <= behind) {
+                *mu = next_mu(*mu, (ne->cost - *trial) / pred);
+                return 1;
+            }
+        }
+        *mu = *mu > 0 ? *mu * 10 : 1e-3;
+        if (!(*mu < 1e16))
+            return 0;
+    }
+}
+
+/* A cost so small that what is left is rounding: per coordinate 1e-13 of
+ * the focal lengths (about 1e-10 px at 1000 px), far below any noise. */
+static int negligible(double cost, size_t n, const double *p)
+{
+    const double f = 1e-13 * (dltcal__fabs(p[DLTCAL_PARAM_FX]) +
+                              dltcal__fabs(p[DLTCAL_PARAM_FY]));
+    return cost <= (double)n * f * f;
+}
+
+void dltcal__bundle_sigmas(size_t nviews, dltcal_lens_view *views,
+                           const dltcal__bundle_setup *setup,
+                           const double p[NA], dltcal__bundle_info *info)
+{
+    pmap L;
+    normal ne;
+    make_pmap(setup, &L);
+    linearize(&L, nviews, views, p, &ne);
+    ne.cost = info->cost;
+    const double dof = (double)(2 * info->n) - (double)info->n_params;
+    sigmas(&L, nviews, views, &ne, info->cost / dof, info->sigma);
+}
+
 int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
                    const dltcal__bundle_setup *setup, double p[NA],
                    dltcal__bundle_info *info)
@@ -663,13 +741,14 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     pmap L;
     make_pmap(setup, &L);
     normal ne;
-    double pt[NA], mu = 1e-3;
+    double pt[NA], mu = 0;
     size_t behind = 0, trial_behind;
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;
-    const int n_params = info->n_params;
     info->iterations = 0;
-    if (2 * n <= (size_t)n_params)
+    for (int k = 0; k < NA; k++)
+        info->sigma[k] = 0;
+    if (2 * n <= (size_t)info->n_params)
         return DLTCAL_ETOOFEW;
 
     double cost = total_cost(&L, nviews, views, p, 0, &behind);
@@ -677,25 +756,13 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         return DLTCAL_ENONFINITE;
     info->cost_start = cost;
 
-    for (int it = 0; it < setup->max_iter && cost > 0; it++) {
+    for (int it = 0; it < setup->max_iter && !negligible(cost, n, p); it++) {
         linearize(&L, nviews, views, p, &ne);
         ne.cost = cost;
-        if (flat(&L, nviews, views, &ne))
-            break;
-        int accepted = 0;
-        double trial = cost;
-        while (mu < 1e16) {
-            if (lm_step(&L, nviews, views, &ne, mu, p, pt) == 0) {
-                trial = total_cost(&L, nviews, views, pt, 1, &trial_behind);
-                /* Better, and no point pushed behind its camera. */
-                if (trial < cost && trial_behind <= behind) {
-                    accepted = 1;
-                    break;
-                }
-            }
-            mu *= 10;
-        }
-        if (!accepted)
+        double trial;
+        if (flat(&L, nviews, views, &ne) ||
+            !find_step(&L, nviews, views, &ne, behind, &mu, p, pt, &trial,
+                       &trial_behind))
             break;
         info->iterations = it + 1;
         if (setup->progress)
@@ -707,20 +774,17 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         const double gain = cost - trial;
         cost = trial;
         behind = trial_behind;
-        mu = mu * 0.1 > 1e-12 ? mu * 0.1 : 1e-12;
         /* Near the minimum the cost is quadratic: a relative gain of 1e-12
          * leaves the parameters within about 1e-6 of their sigmas. */
         if (gain <= 1e-12 * cost)
             break;
     }
 
-    linearize(&L, nviews, views, p, &ne);
-    const double dof = (double)(2 * n) - (double)n_params;
-    const double var = cost / dof;
     info->cost = cost;
     info->n_behind = behind;
-    info->sigma_px = dltcal__sqrt(var);
-    sigmas(&L, nviews, views, &ne, var, info->sigma);
+    info->sigma_px = dltcal__sqrt(cost / ((double)(2 * n) - (double)info->n_params));
+    if (setup->sigmas)
+        dltcal__bundle_sigmas(nviews, views, setup, p, info);
     finish_views(&L, nviews, views, p);
     return DLTCAL_OK;
 }

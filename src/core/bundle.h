@@ -18,6 +18,8 @@ typedef struct {
     void (*progress)(void *ctx, int round, int iteration, double rms_px);
     void *progress_ctx;
     int round;          /* passed to progress */
+    int sigmas;         /* nonzero: the sigmas too (0: info->sigma zero, the
+                         * views' sigma_r, sigma_t untouched) */
 } dltcal__bundle_setup;
 
 /* The bits (1u << DLTCAL_PARAM_*) of a lens model's intrinsics, its first
@@ -68,6 +70,16 @@ int dltcal__bundle_load(dltcal_lens_view *v);
 int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
                    const dltcal__bundle_setup *setup, double p[DLTCAL_NPARAMS],
                    dltcal__bundle_info *info);
+
+/* The sigmas of intrinsics p (info->sigma) and of the views' poses
+ * (sigma_r, sigma_t) at the end of dltcal__bundle (which computes them
+ * itself when setup->sigmas): one more linearization and the inverse of
+ * the reduced system, for callers that only know at the end that they
+ * want them. info is dltcal__bundle's. */
+void dltcal__bundle_sigmas(size_t nviews, dltcal_lens_view *views,
+                           const dltcal__bundle_setup *setup,
+                           const double p[DLTCAL_NPARAMS],
+                           dltcal__bundle_info *info);
 
 /* Mark as outliers the points of view v whose error under intrinsics p is
  * above limit px (or that are behind the camera), and clear the others.

@@ -32,7 +32,7 @@ static DLTCAL__NOINLINE int refine(size_t n, const dltcal_point3 *world,
     const dltcal__bundle_setup setup = {
         DLTCAL_LENS_PINHOLE,
         dltcal__param_bits(dltcal_lensmodel_nparams(DLTCAL_LENS_PINHOLE), free_skew),
-        max_iter, 0, 0, 0};
+        max_iter, 0, 0, 0, report != NULL}; /* the sigmas for a report */
     dltcal__bundle_info info;
     int st = dltcal__bundle_load(&v);
     if (st == DLTCAL_OK)

@@ -168,8 +168,9 @@ int dltcal__lens_solve(size_t nviews, dltcal_lens_view *views,
 {
     const int np = dltcal_lensmodel_nparams(o->lensmodel);
     const unsigned free = dltcal__param_bits(np, o->free_skew) & ~o->fixed;
+    /* The sigmas once, at the end: the cut's rounds do not need them. */
     dltcal__bundle_setup setup = {o->lensmodel, free, o->max_iterations,
-                                  o->progress, o->progress_ctx, 1};
+                                  o->progress, o->progress_ctx, 1, 0};
     dltcal__bundle_info info;
     int st = dltcal__bundle(nviews, views, &setup, p, &info);
     const double cost_start = info.cost_start;
@@ -179,6 +180,7 @@ int dltcal__lens_solve(size_t nviews, dltcal_lens_view *views,
         st = cut(nviews, views, o, &setup, p, &info, rep);
     if (st != DLTCAL_OK)
         return st;
+    dltcal__bundle_sigmas(nviews, views, &setup, p, &info);
     fill_report(nviews, views, &info, cost_start, rep);
     double s = 0;
     for (int k = 0; k < DLTCAL_NPARAMS; k++)
