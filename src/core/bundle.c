@@ -676,40 +676,61 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
     }
 }
 
-/* The damping for the next step after one accepted with gain ratio rho
- * (actual over predicted decrease): none (Gauss-Newton) while the linear
- * model predicts the cost well, Marquardt's diagonal damping when not. */
-static double next_mu(double mu, double rho)
+/* The damping: mu, and the least it may fall to after good steps: 0
+ * (Gauss-Newton) until a Gauss-Newton step fails, then MU_SMALL. A failed
+ * Gauss-Newton step restarts Levenberg-Marquardt at 1e-3, as it always
+ * started before: in the near-flat valleys of LENSMODEL_OPENCV8 (its
+ * numerator and denominator trade against each other) full steps overshoot
+ * along the curved valley, and this path keeps the minimum found there. */
+typedef struct {
+    double mu, floor;
+} damping;
+
+#define MU_SMALL 1e-12
+
+/* After a step accepted with gain ratio rho (actual over predicted
+ * decrease): less damping while the linear model predicts the cost well,
+ * more when it does not. */
+static void damp_accepted(damping *d, double rho)
 {
     if (rho > 0.75)
-        return mu * 0.1 < 1e-7 ? 0 : mu * 0.1;
-    if (rho < 0.25)
-        return mu > 0 ? mu * 10 : 1e-3;
-    return mu;
+        d->mu = d->mu * 0.1 < MU_SMALL ? d->floor : d->mu * 0.1;
+    else if (rho < 0.25)
+        d->mu = d->mu > 0 ? d->mu * 10 : MU_SMALL;
+}
+
+/* After a step refused. Returns 0 when the damping is beyond use. */
+static int damp_refused(damping *d)
+{
+    if (d->mu > 0) {
+        d->mu *= 10;
+    } else {
+        d->floor = MU_SMALL;
+        d->mu = 1e-3;
+    }
+    return d->mu < 1e16;
 }
 
 /* A step from (p, the views' poses) that lowers the cost without pushing
- * a point behind its camera, at the least damping from *mu up (in/out):
+ * a point behind its camera, at the least damping from d up (in/out):
  * trial intrinsics pt, the views' trial poses, *trial and *trial_behind
  * (out). Returns 0 if none was found. */
 static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
-                     const normal *ne, size_t behind, double *mu,
+                     const normal *ne, size_t behind, damping *d,
                      const double *p, double *pt, double *trial,
                      size_t *trial_behind)
 {
-    for (;;) {
+    do {
         double pred;
-        if (lm_step(L, nviews, views, ne, *mu, p, pt, &pred) == 0) {
+        if (lm_step(L, nviews, views, ne, d->mu, p, pt, &pred) == 0) {
             *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
             if (*trial < ne->cost && *trial_behind <= behind) {
-                *mu = next_mu(*mu, (ne->cost - *trial) / pred);
+                damp_accepted(d, (ne->cost - *trial) / pred);
                 return 1;
             }
         }
-        *mu = *mu > 0 ? *mu * 10 : 1e-3;
-        if (!(*mu < 1e16))
-            return 0;
-    }
+    } while (damp_refused(d));
+    return 0;
 }
 
 /* A cost so small that what is left is rounding: per coordinate 1e-13 of
@@ -741,7 +762,8 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     pmap L;
     make_pmap(setup, &L);
     normal ne;
-    double pt[NA], mu = 0;
+    double pt[NA];
+    damping d = {0, 0};
     size_t behind = 0, trial_behind;
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;
@@ -761,7 +783,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         ne.cost = cost;
         double trial;
         if (flat(&L, nviews, views, &ne) ||
-            !find_step(&L, nviews, views, &ne, behind, &mu, p, pt, &trial,
+            !find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
                        &trial_behind))
             break;
         info->iterations = it + 1;
