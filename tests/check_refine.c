@@ -6,7 +6,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "dltcal.h"
+#include "bundle.h"
 #include "testutil.h"
 
 #define NMAX 500
@@ -163,6 +165,141 @@ START_TEST(test_options)
 }
 END_TEST
 
+/* From the DLT the refinement takes Gauss-Newton steps: noise-free data
+ * end at the DLT's own answer or one step later (it took 8 steps), noisy
+ * data in at most 3 (it took 4), and both at the same minimum as the
+ * damped steps that the iteration cap of 1 allows step by step. */
+START_TEST(test_few_steps)
+{
+    static dltcal_point3 world[NMAX];
+    static dltcal_point2 image[NMAX];
+    tu_rng r;
+    tu_seed(&r, 62);
+    for (int trial = 0; trial < 20; trial++) {
+        dltcal_camera truth, cam;
+        double w, h;
+        tu_random_camera(&r, 0, &truth, &w, &h);
+        const size_t n = 50 + tu_index(&r, 400);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+        dltcal_report rep;
+        ck_assert_int_eq(dltcal_calibrate(n, world, image, NULL, &cam, &rep), DLTCAL_OK);
+        ck_assert_msg(rep.iterations <= 1, "noise-free: %d steps", rep.iterations);
+        ck_assert(tu_camera_err(&cam, &truth) <= 1e-9);
+        tu_add_noise(&r, 0.5, n, image);
+        ck_assert_int_eq(dltcal_calibrate(n, world, image, NULL, &cam, &rep), DLTCAL_OK);
+        ck_assert_msg(rep.iterations >= 1 && rep.iterations <= 3, "noisy: %d steps",
+                      rep.iterations);
+        /* Step by step (a cap of 1, restarted from each result would
+         * restart from the DLT; so: a cap of 2, 3, ... 10) to the same
+         * minimum. */
+        dltcal_options opt = {0};
+        opt.max_iterations = 10;
+        dltcal_camera again;
+        ck_assert_int_eq(dltcal_calibrate(n, world, image, &opt, &again, NULL), DLTCAL_OK);
+        ck_assert(tu_camera_err(&cam, &again) <= 1e-12);
+    }
+}
+END_TEST
+
+/* The sigmas are computed only for a report, and leaving them out changes
+ * nothing else: the same camera, to the bit. */
+START_TEST(test_sigmas_only_when_asked)
+{
+    static dltcal_point3 world[300];
+    static dltcal_point2 image[300];
+    tu_rng r;
+    tu_seed(&r, 63);
+    dltcal_camera truth, a, b;
+    double w, h;
+    tu_random_camera(&r, 1, &truth, &w, &h);
+    tu_points_in_view(&r, &truth, w, h, 300, world);
+    tu_project_mrcal(&truth, 300, world, image);
+    tu_add_noise(&r, 0.4, 300, image);
+    dltcal_report rep;
+    dltcal_options opt = {0};
+    for (opt.free_skew = 0; opt.free_skew <= 1; opt.free_skew++) {
+        ck_assert_int_eq(dltcal_calibrate(300, world, image, &opt, &a, &rep), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_calibrate(300, world, image, &opt, &b, NULL), DLTCAL_OK);
+        ck_assert(memcmp(&a, &b, sizeof a) == 0);
+        ck_assert(rep.sigma_fx > 0 && rep.sigma_cy > 0 && rep.sigma_fx < 10);
+    }
+    /* In the core: no sigmas unless asked. */
+    dltcal_lens_view v = {0};
+    v.n = 300;
+    v.world = world;
+    v.image = image;
+    dltcal_lens lens;
+    dltcal_lens_from_camera(&b, &lens, &v.pose);
+    dltcal__bundle_setup setup = {DLTCAL_LENS_PINHOLE, dltcal__param_bits(4, 1), 5,
+                                  0, 0, 0, 0};
+    dltcal__bundle_info info;
+    ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
+    ck_assert_int_eq(dltcal__bundle(1, &v, &setup, lens.p, &info), DLTCAL_OK);
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        ck_assert(info.sigma[k] == 0);
+    ck_assert(v.sigma_r[0] == 0 && v.sigma_t[2] == 0);
+    dltcal__bundle_sigmas(1, &v, &setup, lens.p, &info);
+    ck_assert(info.sigma[DLTCAL_PARAM_FX] > 0 && v.sigma_r[0] > 0 && v.sigma_t[2] > 0);
+    ck_assert(fabs(info.sigma[DLTCAL_PARAM_FX] - rep.sigma_fx) <= 1e-9 * rep.sigma_fx);
+}
+END_TEST
+
+/* The passes over the points give the same bytes on every instruction set
+ * the CPU runs (the baseline, AVX2, AVX-512 clones), for every lens model,
+ * with weights, outliers, a point behind the camera and a partial chunk. */
+START_TEST(test_clones_agree)
+{
+    enum { N = 1001 };
+    static dltcal_point3 world[N];
+    static dltcal_point2 image[N];
+    static double weight[N];
+    static unsigned char outlier[N];
+    tu_rng r;
+    tu_seed(&r, 64);
+    dltcal_camera truth;
+    double w, h;
+    tu_random_camera(&r, 1, &truth, &w, &h);
+    tu_points_in_view(&r, &truth, w, h, N, world);
+    tu_project_mrcal(&truth, N, world, image);
+    tu_add_noise(&r, 0.5, N, image);
+    for (size_t i = 0; i < N; i++) {
+        weight[i] = tu_uniform(&r, 0.5, 2);
+        outlier[i] = tu_index(&r, 10) == 0;
+    }
+    /* A point behind the camera: through the centre and beyond. */
+    const double C[3] = {
+        -(truth.R[0][0] * truth.t[0] + truth.R[1][0] * truth.t[1] + truth.R[2][0] * truth.t[2]),
+        -(truth.R[0][1] * truth.t[0] + truth.R[1][1] * truth.t[1] + truth.R[2][1] * truth.t[2]),
+        -(truth.R[0][2] * truth.t[0] + truth.R[1][2] * truth.t[1] + truth.R[2][2] * truth.t[2])};
+    world[7].x = 2 * C[0] - world[7].x;
+    world[7].y = 2 * C[1] - world[7].y;
+    world[7].z = 2 * C[2] - world[7].z;
+    outlier[7] = 0;
+    const dltcal_lensmodel models[] = {DLTCAL_LENS_PINHOLE, DLTCAL_LENS_OPENCV4,
+                                       DLTCAL_LENS_OPENCV5, DLTCAL_LENS_OPENCV8};
+    int ran = 0;
+    for (int m = 0; m < 4; m++) {
+        dltcal_lens_view v = {0};
+        v.n = N;
+        v.world = world;
+        v.image = image;
+        v.weight = weight;
+        v.outlier = outlier;
+        dltcal_lens lens;
+        dltcal_lens_from_camera(&truth, &lens, &v.pose);
+        const double k[8] = {-0.2, 0.08, 4e-4, -3e-4, -0.01, 0.02, -0.01, 0.005};
+        for (int j = 4; j < dltcal_lensmodel_nparams(models[m]); j++)
+            lens.p[j] = k[j - 4];
+        ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
+        ran = dltcal__bundle_clones_agree(&v, models[m], lens.p);
+        ck_assert_msg(ran >= 0, "%s: the clones differ", dltcal_lensmodel_name(models[m]));
+    }
+    printf("  passes over the points: %d clone%s run, the same bytes\n", ran,
+           ran == 1 ? "" : "s");
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("refine");
@@ -171,6 +308,9 @@ static Suite *suite(void)
     tcase_add_test(tc, test_matches_mrcal_optimizer);
     tcase_add_test(tc, test_never_worse);
     tcase_add_test(tc, test_options);
+    tcase_add_test(tc, test_few_steps);
+    tcase_add_test(tc, test_sigmas_only_when_asked);
+    tcase_add_test(tc, test_clones_agree);
     suite_add_tcase(s, tc);
     return s;
 }

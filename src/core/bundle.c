@@ -16,6 +16,16 @@
  *     (U - sum W_j V_j^-1 W_j') da = -g_a + sum W_j V_j^-1 g_j
  * and then each dp_j = V_j^-1 (-g_j - W_j' da): the memory is O(views),
  * never O(points), and no frame holds more than one 13 x 13 matrix. */
+/* GCC on x86-64: -O3 for this file, whatever the build's level: at -O2
+ * GCC neither unrolls the small inner loops of the per-point Jacobian nor
+ * then vectorizes the loop over a chunk's points (the AVX-512 clone runs it
+ * eight points at a time). The arithmetic is the same at any level (ISO C
+ * mode: no contraction into FMA), so the answers are too. Firmware builds
+ * keep their own level, for size. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) &&        \
+    defined(__OPTIMIZE__) && !defined(__OPTIMIZE_SIZE__)
+#pragma GCC optimize("O3")
+#endif
 #include "bundle.h"
 #include "lens.h"
 #include "linalg.h"
@@ -42,26 +52,25 @@ typedef struct {
     double di[2][NA];         /* d(u, v) / d(intrinsics), all 13 */
 } pt_eval;
 
-DLTCAL__INLINE void eval_point(int np, const double *p,
-                               const double R[3][3], const double tc[3],
-                               const double c[3], const dltcal_point3 *X,
-                               int jac, pt_eval *e)
+/* The pixel of the camera-frame point xc, and with jac its Jacobians, into
+ * e (all but e->y and e->z). */
+DLTCAL__INLINE void project_point(int np, const double *p, const double xc[3],
+                                  int jac, pt_eval *e)
 {
-    const double d[3] = {X->x - c[0], X->y - c[1], X->z - c[2]};
-    dltcal__mat3_vec(R, d, e->y);
     double q[2], dqdp[6], dqdi[2 * 12];
-    e->z = e->y[2] + tc[2];
-    dltcal__lens_point(np, p, e->y[0] + tc[0], e->y[1] + tc[1], e->z, q,
-                       jac ? dqdp : 0, jac ? dqdi : 0);
+    dltcal__lens_point(np, p, xc[0], xc[1], xc[2], q, jac ? dqdp : 0,
+                       jac ? dqdi : 0);
     /* The skew acts on the distorted normalized y. */
     const double s = p[DLTCAL_PARAM_SKEW];
     const double fy = p[DLTCAL_PARAM_FY];
-    const double yd = fy != 0 ? (q[1] - p[DLTCAL_PARAM_CY]) / fy : 0;
+    /* 0 for fy = 0, without a division under a condition (lens.h). */
+    const double fs = fy != 0 ? fy : 1, f1 = fy != 0;
+    const double yd = (q[1] - p[DLTCAL_PARAM_CY]) / fs * f1;
     e->q[0] = q[0] + s * yd;
     e->q[1] = q[1];
     if (!jac)
         return;
-    const double sf = fy != 0 ? s / fy : 0;
+    const double sf = s / fs * f1;
     for (int k = 0; k < 3; k++) {
         e->dp[0][k] = dqdp[k] + sf * dqdp[3 + k];
         e->dp[1][k] = dqdp[3 + k];
@@ -75,6 +84,28 @@ DLTCAL__INLINE void eval_point(int np, const double *p,
     for (int k = 4; k < np; k++)
         e->di[0][k] += sf * e->di[1][k];
     e->di[0][DLTCAL_PARAM_SKEW] = yd;
+}
+
+/* World point X (given relative to the centre c as d) into the camera:
+ * e->y = R d, and xc (out) = e->y + tc, e->z its depth. */
+DLTCAL__INLINE void camera_point(const double R[3][3], const double tc[3],
+                                 const double d[3], double xc[3], pt_eval *e)
+{
+    dltcal__mat3_vec(R, d, e->y);
+    for (int k = 0; k < 3; k++)
+        xc[k] = e->y[k] + tc[k];
+    e->z = xc[2];
+}
+
+DLTCAL__INLINE void eval_point(int np, const double *p,
+                               const double R[3][3], const double tc[3],
+                               const double c[3], const dltcal_point3 *X,
+                               int jac, pt_eval *e)
+{
+    const double d[3] = {X->x - c[0], X->y - c[1], X->z - c[2]};
+    double xc[3];
+    camera_point(R, tc, d, xc, e);
+    project_point(np, p, xc, jac, e);
 }
 
 /* The parameter map: which intrinsics the solver moves, and where. */
@@ -104,42 +135,109 @@ static double weight(const dltcal_lens_view *v, size_t i)
     return v->weight ? v->weight[i] : 1.0;
 }
 
+/* Jacobian rows are staged BCHUNK points (2 BCHUNK rows: every point's u,
+ * then every point's v) at a time, one array per column, so that each
+ * entry of J^T J is a dot product over the rows that the compiler
+ * vectorizes (DLTCAL_LANES independent partial sums, no reassociation).
+ * Missing points are rows of zeros. The rows themselves are computed for
+ * the whole chunk in one loop without branches, which vectorizes too: the
+ * same operations in the same order on every instruction set, lane by
+ * lane, so every clone gives the same numbers. */
+#if defined(__x86_64__)
+#define BCHUNK 32
+#else
+#define BCHUNK 2 /* firmware: the chunk is 0.6 KiB of stack */
+#endif
+#define BROWS (2 * BCHUNK)
+
+typedef struct {
+    double j[NA + 6][BROWS]; /* every intrinsic by its index, then w, tc */
+    double r[BROWS];
+} jchunk;
+
+/* A chunk's points, relative to the view's centre, their weights, and 1
+ * for each point used (0 for the others and for the padding). */
+typedef struct {
+    double d[3][BCHUNK], u[BCHUNK], v[BCHUNK], w[BCHUNK], m[BCHUNK];
+} pchunk;
+
+/* Points [start, start + BCHUNK) of view v into pc. */
+DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
+                                pchunk *pc)
+{
+    const double *c = v->work_.c;
+    for (int s = 0; s < BCHUNK; s++) {
+        const size_t i = start + (size_t)s;
+        const int in = i < v->n;
+        const dltcal_point3 *X = &v->world[in ? i : 0];
+        const dltcal_point2 *q = &v->image[in ? i : 0];
+        pc->d[0][s] = X->x - c[0];
+        pc->d[1][s] = X->y - c[1];
+        pc->d[2][s] = X->z - c[2];
+        pc->u[s] = q->u;
+        pc->v[s] = q->v;
+        pc->m[s] = in && point_used(v, i);
+        pc->w[s] = in ? weight(v, i) : 0;
+    }
+}
+
 /* Statistics of one view's residuals. */
 typedef struct {
     double cost, max_sq;
     size_t max_index, behind, n;
 } view_stats;
 
+/* Point s of a chunk in the camera (e->y, e->z) and, with jac, projected
+ * with its Jacobians; *ok (out) 1 if it is used and in front, else 0. A
+ * point not used or behind is projected as (0, 0, 1), so that no lane
+ * computes a non-finite number. Selects as arithmetic (exact: xc is
+ * finite), no control flow: the loops over a chunk vectorize. */
+DLTCAL__INLINE void chunk_point(int np, const double R[3][3], const double tc[3],
+                                const double *p, const pchunk *pc, int s,
+                                int jac, pt_eval *e, double *ok)
+{
+    double xc[3];
+    const double d[3] = {pc->d[0][s], pc->d[1][s], pc->d[2][s]};
+    camera_point(R, tc, d, xc, e);
+    *ok = pc->m[s] * (double)(e->z > 0);
+    const double one[3] = {*ok * xc[0], *ok * xc[1], *ok * xc[2] + (1 - *ok)};
+    project_point(np, p, one, jac, e);
+}
+
 /* The residuals of view v under intrinsics p and pose (R, tc), for a lens
- * model of np intrinsics (a constant where it is called). */
+ * model of np intrinsics (a constant where it is called): each chunk's
+ * squared errors in one loop that vectorizes, then added up in the points'
+ * order. */
 DLTCAL__INLINE void residuals_np(int np, const dltcal_lens_view *v,
                                  const double *p, const double R[3][3],
                                  const double tc[3], view_stats *st)
 {
-    const dltcal_lens_work_ *w = &v->work_;
-    view_stats s = {0, -1, 0, 0, 0};
-    for (size_t i = 0; i < v->n; i++) {
-        if (!point_used(v, i))
-            continue;
-        pt_eval e;
-        eval_point(np, p, R, tc, w->c, &v->world[i], 0, &e);
-        s.n++;
-        if (!(e.z > 0)) {
-            s.behind++;
-            continue;
+    view_stats t = {0, -1, 0, 0, 0};
+    pchunk pc;
+    double e2[BCHUNK], back[BCHUNK];
+    for (size_t start = 0; start < v->n; start += BCHUNK) {
+        load_points(v, start, &pc);
+        for (int s = 0; s < BCHUNK; s++) {
+            pt_eval e;
+            double ok;
+            chunk_point(np, R, tc, p, &pc, s, 0, &e, &ok);
+            const double du = e.q[0] - pc.u[s], dv = e.q[1] - pc.v[s];
+            e2[s] = ok * (pc.w[s] * pc.w[s] * (du * du + dv * dv));
+            back[s] = pc.m[s] - ok;
         }
-        const double wi = weight(v, i);
-        const double du = e.q[0] - v->image[i].u, dv = e.q[1] - v->image[i].v;
-        const double r2 = wi * wi * (du * du + dv * dv);
-        s.cost += r2;
-        if (r2 > s.max_sq) {
-            s.max_sq = r2;
-            s.max_index = i;
+        for (int s = 0; s < BCHUNK && start + (size_t)s < v->n; s++) {
+            t.n += pc.m[s] != 0;
+            t.behind += back[s] != 0;
+            t.cost += e2[s];
+            if (pc.m[s] != 0 && back[s] == 0 && e2[s] > t.max_sq) {
+                t.max_sq = e2[s];
+                t.max_index = start + (size_t)s;
+            }
         }
     }
-    if (s.max_sq < 0)
-        s.max_sq = 0;
-    *st = s;
+    if (t.max_sq < 0)
+        t.max_sq = 0;
+    *st = t;
 }
 
 void dltcal__bundle_residuals(const pmap *L, const dltcal_lens_view *v,
@@ -184,22 +282,6 @@ static double total_cost(const pmap *L, size_t nviews,
     return cost;
 }
 
-/* Jacobian rows are staged BCHUNK points (2 BCHUNK rows) at a time, one
- * array per column, so that each entry of J^T J is a dot product over the
- * rows that the compiler vectorizes (DLTCAL_LANES independent partial
- * sums, no reassociation). Missing points are rows of zeros. */
-#if defined(__x86_64__)
-#define BCHUNK 32
-#else
-#define BCHUNK 2 /* firmware: the chunk is 0.6 KiB of stack */
-#endif
-#define BROWS (2 * BCHUNK)
-
-typedef struct {
-    double j[NA + 6][BROWS]; /* the free intrinsics, then w and tc */
-    double r[BROWS];
-} jchunk;
-
 DLTCAL__INLINE double dot_rows(const double *restrict x,
                                const double *restrict y)
 {
@@ -215,70 +297,56 @@ DLTCAL__INLINE double dot_rows(const double *restrict x,
     return t;
 }
 
-/* Add a chunk to U, ga (nf free intrinsics) and, with posed, to the view's
- * W, V and g. (Not static: target_clones wants an external name; the
- * version script keeps it out of the shared library's exports.) */
-void dltcal__bundle_accumulate(const jchunk *restrict c, int nf, int posed,
-                               double *restrict U, double *restrict ga,
-                               dltcal_lens_work_ *restrict w);
-DLTCAL__HOT void dltcal__bundle_accumulate(const jchunk *restrict c, int nf,
-                                           int posed, double *restrict U,
-                                           double *restrict ga,
-                                           dltcal_lens_work_ *restrict w)
+/* Add a chunk to U, ga (the nf free intrinsics fi) and, with posed, to the
+ * view's W, V and g. */
+DLTCAL__INLINE void accumulate(const jchunk *restrict c, int nf,
+                               const int *fi, int posed, double *restrict U,
+                               double *restrict ga,
+                               dltcal_lens_work_ *restrict w)
 {
     int k = 0;
     for (int a = 0; a < nf; a++) {
         for (int b = a; b < nf; b++)
-            U[k++] += dot_rows(c->j[a], c->j[b]);
-        ga[a] += dot_rows(c->j[a], c->r);
+            U[k++] += dot_rows(c->j[fi[a]], c->j[fi[b]]);
+        ga[a] += dot_rows(c->j[fi[a]], c->r);
     }
     if (!posed)
         return;
     for (int a = 0; a < nf; a++)
         for (int b = 0; b < 6; b++)
-            w->W[a * 6 + b] += dot_rows(c->j[a], c->j[nf + b]);
+            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b]);
     k = 0;
     for (int a = 0; a < 6; a++) {
         for (int b = a; b < 6; b++)
-            w->V[k++] += dot_rows(c->j[nf + a], c->j[nf + b]);
-        w->g[a] += dot_rows(c->j[nf + a], c->r);
+            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b]);
+        w->g[a] += dot_rows(c->j[NA + a], c->r);
     }
 }
 
-/* Point i of view v as rows 2 slot and 2 slot + 1 of the chunk (zeros if
- * the point is not used or is behind the camera). */
-DLTCAL__INLINE void stage_point(const pmap *L, int np,
-                                const dltcal_lens_view *v, const double *p,
-                                size_t i, int slot, jchunk *c)
+/* The chunk's Jacobian rows and residuals (zero for the points not used
+ * and those behind the camera). */
+DLTCAL__INLINE void stage_chunk(int np, const dltcal_lens_work_ *w,
+                                const double *p, const pchunk *restrict pc,
+                                jchunk *restrict c)
 {
-    const dltcal_lens_work_ *w = &v->work_;
-    const int nf = L->nf;
-    pt_eval e;
-    int ok = point_used(v, i);
-    if (ok) {
-        eval_point(np, p, (const double(*)[3])w->R, w->tc, w->c, &v->world[i],
-                   1, &e);
-        ok = e.z > 0;
-    }
-    const double wi = ok ? weight(v, i) : 0;
-    for (int row = 0; row < 2; row++) {
-        const int r = 2 * slot + row;
-        if (!ok) {
-            for (int k = 0; k < nf + 6; k++)
-                c->j[k][r] = 0;
-            c->r[r] = 0;
-            continue;
+    for (int s = 0; s < BCHUNK; s++) {
+        pt_eval e;
+        double ok;
+        chunk_point(np, (const double(*)[3])w->R, w->tc, p, pc, s, 1, &e, &ok);
+        const double wi = ok * pc->w[s];
+        for (int row = 0; row < 2; row++) {
+            const int r = row * BCHUNK + s;
+            for (int k = 0; k < NA; k++)
+                c->j[k][r] = wi * e.di[row][k];
+            /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
+            double jw[3];
+            dltcal__cross3(e.y, e.dp[row], jw);
+            for (int k = 0; k < 3; k++) {
+                c->j[NA + k][r] = wi * jw[k];
+                c->j[NA + 3 + k][r] = wi * e.dp[row][k];
+            }
+            c->r[r] = wi * (e.q[row] - (row ? pc->v[s] : pc->u[s]));
         }
-        for (int k = 0; k < nf; k++)
-            c->j[k][r] = wi * e.di[row][L->fi[k]];
-        /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
-        double jw[3];
-        dltcal__cross3(e.y, e.dp[row], jw);
-        for (int k = 0; k < 3; k++) {
-            c->j[nf + k][r] = wi * jw[k];
-            c->j[nf + 3 + k][r] = wi * e.dp[row][k];
-        }
-        c->r[r] = wi * (e.q[row] - (row ? v->image[i].v : v->image[i].u));
     }
 }
 
@@ -294,25 +362,20 @@ DLTCAL__INLINE void linearize_np(const pmap *L, int np, dltcal_lens_view *v,
         w->W[k] = 0;
     for (int k = 0; k < 6; k++)
         w->g[k] = 0;
+    pchunk pc;
     jchunk c;
     for (size_t start = 0; start < v->n; start += BCHUNK) {
-        for (int s = 0; s < BCHUNK; s++) {
-            if (start + (size_t)s < v->n) {
-                stage_point(L, np, v, p, start + (size_t)s, s, &c);
-            } else {
-                for (int k = 0; k < L->nf + 6; k++)
-                    c.j[k][2 * s] = c.j[k][2 * s + 1] = 0;
-                c.r[2 * s] = c.r[2 * s + 1] = 0;
-            }
-        }
-        dltcal__bundle_accumulate(&c, L->nf, !v->fix_pose, U, ga, w);
+        load_points(v, start, &pc);
+        stage_chunk(np, w, p, &pc, &c);
+        accumulate(&c, L->nf, L->fi, !v->fix_pose, U, ga, w);
     }
 }
 
 /* Accumulate view v's part of the normal equations at the current state:
  * U (packed, nf) and ga (nf) are added to; W, V, g of the view are set.
- * (External and cloned for AVX2 and AVX-512 like the accumulation: FMA
- * shortens the per-point projection and its derivatives.) */
+ * (Not static: target_clones wants an external name; the version script
+ * keeps it out of the shared library's exports. Cloned for AVX2 and
+ * AVX-512.) */
 void dltcal__bundle_linearize_view(const pmap *L, dltcal_lens_view *v,
                                    const double *p, double *U, double *ga);
 DLTCAL__HOT DLTCAL__NOINLINE void
@@ -809,6 +872,92 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         dltcal__bundle_sigmas(nviews, views, setup, p, info);
     finish_views(&L, nviews, views, p);
     return DLTCAL_OK;
+}
+
+/* Each clone of the passes over the points (bundle.h). */
+#ifdef DLTCAL__CLONES
+#define CLONE_DECL_(isa, name)                                                 \
+    void res_##name(const pmap *, const dltcal_lens_view *, const double *,    \
+                    const double (*)[3], const double *, view_stats *)         \
+        __asm__("dltcal__bundle_residuals." isa);                              \
+    void lin_##name(const pmap *, dltcal_lens_view *, const double *,          \
+                    double *, double *)                                        \
+        __asm__("dltcal__bundle_linearize_view." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+#endif
+
+/* What one clone computes on view v: the residual statistics and the
+ * normal equations' blocks, as bytes. */
+typedef struct {
+    view_stats st;
+    double U[NPACK(NA)], ga[NA], V[21], W[NA * 6], g[6];
+} pass_out;
+
+static void pass_record(const pmap *L, dltcal_lens_view *v, const double *p,
+                        void (*res)(const pmap *, const dltcal_lens_view *,
+                                    const double *, const double (*)[3],
+                                    const double *, view_stats *),
+                        void (*lin)(const pmap *, dltcal_lens_view *,
+                                    const double *, double *, double *),
+                        pass_out *o)
+{
+    dltcal_lens_work_ *w = &v->work_;
+    for (int k = 0; k < NPACK(NA); k++)
+        o->U[k] = 0;
+    for (int k = 0; k < NA; k++)
+        o->ga[k] = 0;
+    res(L, v, p, (const double(*)[3])w->R, w->tc, &o->st);
+    lin(L, v, p, o->U, o->ga);
+    for (int k = 0; k < 21; k++)
+        o->V[k] = w->V[k];
+    for (int k = 0; k < NA * 6; k++)
+        o->W[k] = w->W[k];
+    for (int k = 0; k < 6; k++)
+        o->g[k] = w->g[k];
+}
+
+static int same_bytes(const void *a, const void *b, size_t n)
+{
+    const unsigned char *x = a, *y = b;
+    for (size_t i = 0; i < n; i++)
+        if (x[i] != y[i])
+            return 0;
+    return 1;
+}
+
+int dltcal__bundle_clones_agree(dltcal_lens_view *v, dltcal_lensmodel model,
+                                const double p[NA])
+{
+#ifdef DLTCAL__CLONES
+    const dltcal__bundle_setup setup = {
+        model, dltcal__param_bits(dltcal_lensmodel_nparams(model), 1), 1,
+        0, 0, 0, 0};
+    pmap L;
+    make_pmap(&setup, &L);
+    pass_out base, o;
+    pass_record(&L, v, p, res_base, lin_base, &base);
+    int compared = 1;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v3")) {
+        pass_record(&L, v, p, res_v3, lin_v3, &o);
+        if (!same_bytes(&base, &o, sizeof o))
+            return -1;
+        compared++;
+    }
+    if (__builtin_cpu_supports("x86-64-v4")) {
+        pass_record(&L, v, p, res_v4, lin_v4, &o);
+        if (!same_bytes(&base, &o, sizeof o))
+            return -1;
+        compared++;
+    }
+    return compared;
+#else
+    (void)v, (void)model, (void)p;
+    return 0;
+#endif
 }
 
 size_t dltcal__bundle_classify(dltcal_lens_view *v, dltcal_lensmodel model,

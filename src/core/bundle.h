@@ -81,6 +81,15 @@ void dltcal__bundle_sigmas(size_t nviews, dltcal_lens_view *views,
                            const double p[DLTCAL_NPARAMS],
                            dltcal__bundle_info *info);
 
+/* For the tests: run every clone of the passes over the points that this
+ * CPU can run (the residuals and the linearization, on view v loaded with
+ * dltcal__bundle_load, all intrinsics of model and the skew free, at p)
+ * and compare their results byte for byte with the baseline clone's.
+ * Returns how many clones were run (0 on builds without clones), or -1 if
+ * one differs. */
+int dltcal__bundle_clones_agree(dltcal_lens_view *v, dltcal_lensmodel model,
+                                const double p[DLTCAL_NPARAMS]);
+
 /* Mark as outliers the points of view v whose error under intrinsics p is
  * above limit px (or that are behind the camera), and clear the others.
  * Returns how many marks changed; *kept (out) the points not marked. */

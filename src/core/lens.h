@@ -25,7 +25,10 @@ DLTCAL__INLINE void dltcal__lens_point(int np, const double *in, double X,
     const double fx = in[0], fy = in[1], cx = in[2], cy = in[3];
     const double k1 = k[0], k2 = k[1], p1 = k[2], p2 = k[3], k3 = k[4], k4 = k[5],
                  k5 = k[6], k6 = k[7];
-    const double iz = Z != 0 ? 1.0 / Z : dltcal__inf();
+    /* 1 / Z, or inf for Z = 0, without a division under a condition (one
+     * the compiler could not if-convert: loops of this would not
+     * vectorize). */
+    const double iz = 1.0 / (Z != 0 ? Z : 1) + (Z != 0 ? 0 : dltcal__inf());
     const double x = X * iz, y = Y * iz;
     const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
     const double num = 1 + k1 * r2 + k2 * r4 + k3 * r6;

@@ -39,6 +39,7 @@
  * they are plain. */
 #if defined(__x86_64__) && defined(__ELF__) && defined(__linux__) &&          \
     (defined(__GNUC__) || defined(__clang__)) && !defined(DLTCAL_NO_CLONES)
+#define DLTCAL__CLONES 1 /* the clones: name.default, name.arch_x86_64_v3, v4 */
 #define DLTCAL__HOT                                                            \
     __attribute__((visibility("hidden"),                                      \
                    target_clones("default", "arch=x86-64-v3",                 \
