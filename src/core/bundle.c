@@ -887,7 +887,6 @@ CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
 CLONE_DECL_("arch_x86_64_v4", v4)
 #undef CLONE_DECL_
-#endif
 
 /* What one clone computes on view v: the residual statistics and the
  * normal equations' blocks, as bytes. */
@@ -927,6 +926,7 @@ static int same_bytes(const void *a, const void *b, size_t n)
             return 0;
     return 1;
 }
+#endif
 
 int dltcal__bundle_clones_agree(dltcal_lens_view *v, dltcal_lensmodel model,
                                 const double p[NA])

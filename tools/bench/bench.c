@@ -428,6 +428,35 @@ static void human(double bytes, char *out, size_t len)
         snprintf(out, len, "%.1f MiB", bytes / (1024 * 1024));
 }
 
+/* The pinhole refinement's target: dltcal_calibrate at n = 10^5 within 20
+ * times dltcal_estimate's time, both timed here in turn (medians; the
+ * spread: the ratio of the slowest to the fastest of 5 rounds). */
+static void refine_target(void)
+{
+    const size_t n = 100000;
+    dltcal_point3 *w = malloc(sizeof *w * n);
+    dltcal_point2 *q = malloc(sizeof *q * n);
+    dltcal_camera cam;
+    dltcal_report rep;
+    make_scene(n, w, q, &cam);
+    double lo = 1e300, hi = 0, te = 0, tc = 0;
+    for (int round = 0; round < 5; round++) {
+        const double e = time_job(JOB_ESTIMATE, n, w, q, 0.2);
+        const double c = time_job(JOB_CALIBRATE, n, w, q, 0.3);
+        lo = fmin(lo, c / e);
+        hi = fmax(hi, c / e);
+        te += e / 5;
+        tc += c / 5;
+    }
+    dltcal_calibrate(n, w, q, NULL, &cam, &rep);
+    printf("  dltcal_calibrate at n = 10^5: %.1f ms, %.1fx dltcal_estimate's %.2f ms "
+           "(%.1f-%.1fx over 5 rounds; %d iterations; target <= 20x): %s\n",
+           tc * 1e3, tc / te, te * 1e3, lo, hi, rep.iterations,
+           tc / te <= 20 ? "met" : "NOT met");
+    free(w);
+    free(q);
+}
+
 int main(void)
 {
     static const size_t sizes[] = {6, 100, 1000, 10000, 100000, 1000000};
@@ -494,5 +523,6 @@ int main(void)
     printf("  dltcal_estimate at n >= 10^5: %.2f billion points/s at worst "
            "(target >= 0.2, memory ceiling about 0.66): %s\n",
            worst_rate / 1e9, worst_rate >= 0.2e9 ? "met" : "NOT met");
+    refine_target();
     return 0;
 }

@@ -4,10 +4,12 @@
  * (tools/bench/bench_lens.py runs it beside mrcal's optimizer and OpenCV's
  * calibrateCamera on the same data).
  *
- *   bench-lens POINTS NVIEWS MODEL REPEATS [planar]
+ *   bench-lens POINTS NVIEWS MODEL REPEATS [planar|pinhole]
  *
  * With "planar" the points are on boards (z = 0) and the calibration is
- * dltcal_calibrate_planar; the start lines are then not printed.
+ * dltcal_calibrate_planar; the start lines are then not printed. With
+ * "pinhole" (one view, MODEL LENSMODEL_PINHOLE) the job timed is
+ * dltcal_calibrate without a report (the DLT and the pinhole refinement).
  * POINTS: binary doubles, per point: view X Y Z u v (view as a double).
  * Prints, one per line:
  *   start fx fy cx cy                the start dltcal derives (DLT means)
@@ -30,10 +32,25 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* dltcal_calibrate on one view, as the lens calibration reports it (the
+ * iterations of a second call, with a report: the timed one has none). */
+static int calibrate_pinhole(const dltcal_lens_view *v, dltcal_lens *lens,
+                             dltcal_lens_report *rep)
+{
+    dltcal_camera cam;
+    dltcal_pose pose;
+    int st = dltcal_calibrate(v->n, v->world, v->image, NULL, &cam, NULL);
+    if (st == DLTCAL_OK)
+        st = dltcal_lens_from_camera(&cam, lens, &pose);
+    memset(rep, 0, sizeof *rep);
+    return st;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc != 5 && !(argc == 6 && strcmp(argv[5], "planar") == 0)) {
-        fprintf(stderr, "usage: bench-lens POINTS NVIEWS MODEL REPEATS [planar]\n");
+    if (argc != 5 && !(argc == 6 && (strcmp(argv[5], "planar") == 0 ||
+                                     strcmp(argv[5], "pinhole") == 0))) {
+        fprintf(stderr, "usage: bench-lens POINTS NVIEWS MODEL REPEATS [planar|pinhole]\n");
         return 2;
     }
     FILE *f = fopen(argv[1], "rb");
@@ -81,7 +98,8 @@ int main(int argc, char **argv)
     }
 
     /* The start, as dltcal makes it: each view's DLT, the mean K. */
-    const int planar = argc == 6;
+    const int planar = argc == 6 && strcmp(argv[5], "planar") == 0;
+    const int pinhole = argc == 6 && !planar;
     double k[4] = {0, 0, 0, 0};
     for (size_t j = 0; j < nv && !planar; j++) {
         dltcal_camera cam;
@@ -113,8 +131,9 @@ int main(int argc, char **argv)
     double best = 1e30;
     for (int r = 0; r < repeats; r++) {
         const double t0 = now();
-        const int st = planar ? dltcal_calibrate_planar(nv, views, &opt, &lens, &rep)
-                              : dltcal_calibrate_lens(nv, views, &opt, &lens, &rep);
+        const int st = pinhole  ? calibrate_pinhole(&views[0], &lens, &rep)
+                       : planar ? dltcal_calibrate_planar(nv, views, &opt, &lens, &rep)
+                                : dltcal_calibrate_lens(nv, views, &opt, &lens, &rep);
         const double dt = now() - t0;
         if (st != DLTCAL_OK) {
             fprintf(stderr, "bench-lens: %s\n", dltcal_strerror(st));
@@ -127,6 +146,13 @@ int main(int argc, char **argv)
     printf("result");
     for (int j = 0; j < dltcal_lensmodel_nparams(model); j++)
         printf(" %.17g", lens.p[j]);
+    if (pinhole) {
+        dltcal_camera cam;
+        dltcal_report r;
+        dltcal_calibrate(views[0].n, views[0].world, views[0].image, NULL, &cam, &r);
+        rep.rms_px = r.rms_px;
+        rep.iterations = r.iterations;
+    }
     printf("\nrms %.17g iterations %d\n", rep.rms_px, rep.iterations);
     free(raw);
     free(world);

@@ -7,7 +7,8 @@ then flat boards.
   tools/bench/bench_lens.py BUILD
 
 One job, three solvers, in one run: calibrate a LENSMODEL_OPENCV5 camera
-(OpenCV's default five coefficients) from n = 1000 and 10^5 3D-2D
+(OpenCV's default five coefficients), then a LENSMODEL_OPENCV8 one
+(OpenCV's CALIB_RATIONAL_MODEL), from n = 1000 and 10^5 3D-2D
 correspondences of a non-planar target seen in 1 and in 5 views, 0.3 px
 noise. dltcal does the whole job (each view's DLT, the start, the
 refinement); mrcal's optimizer (python3-mrcal, points fixed, no
@@ -17,7 +18,11 @@ needs) are timed on their refinement alone, started from dltcal's start
 (OpenCV finds its own start poses). Each is timed as the best of a few runs.
 Printed: the time per calibration, dltcal's speed-up over each, and the
 largest relative difference of fx fy cx cy and the largest difference of
-the distortion coefficients between dltcal's answer and theirs.
+the distortion coefficients between dltcal's answer and theirs; with
+OPENCV8 also each one's RMS error, and the target (at least 10 times
+faster than OpenCV) as met or NOT met. Then the pinhole calibration at
+n = 6 (dltcal_calibrate whole, DLT included) against mrcal's optimizer
+started from dltcal's DLT (its time includes the Python call).
 """
 import os
 import subprocess
@@ -76,9 +81,12 @@ def best_of(k, f):
     return best, out
 
 
-def run_dltcal(build, path, nviews, repeats):
+NDIST = {"LENSMODEL_PINHOLE": 0, "LENSMODEL_OPENCV5": 5, "LENSMODEL_OPENCV8": 8}
+
+
+def run_dltcal(build, path, nviews, repeats, model="LENSMODEL_OPENCV5", extra=()):
     out = subprocess.run([os.path.join(build, "bench-lens"), path, str(nviews),
-                          "LENSMODEL_OPENCV5", str(repeats)],
+                          model, str(repeats)] + list(extra),
                          check=True, capture_output=True, text=True).stdout
     res = {"poses": []}
     for line in out.splitlines():
@@ -92,31 +100,35 @@ def run_dltcal(build, path, nviews, repeats):
             res["time"] = float(w[1])
         elif w[0] == "result":
             res["p"] = np.array([float(x) for x in w[1:]])
+        elif w[0] == "rms":
+            res["rms"] = float(w[1])
+            res["iterations"] = int(w[3])
     return res
 
 
-def run_mrcal(data, nviews, d, repeats):
+def run_mrcal(data, nviews, d, repeats, model="LENSMODEL_OPENCV5"):
     n = len(data)
 
     def job():
-        intrinsics = np.array([np.r_[d["start"], np.zeros(5)]])
+        intrinsics = np.array([np.r_[d["start"], np.zeros(NDIST[model])]])
         extrinsics = np.array([mrcal.rt_from_Rt(np.vstack([R, t])) for R, t in d["poses"]])
         obs = np.hstack([data[:, 4:6], np.ones((n, 1))])
         idx = np.stack([np.arange(n), np.zeros(n), data[:, 0]], 1).astype(np.int32)
-        mrcal.optimize(intrinsics, extrinsics, None, data[:, 1:4].copy(),
-                       None, None, obs, idx, "LENSMODEL_OPENCV5",
+        stats = mrcal.optimize(intrinsics, extrinsics, None, data[:, 1:4].copy(),
+                       None, None, obs, idx, model,
                        imagersizes=np.array([[W, H]], dtype=np.int32),
                        Npoints_fixed=n, point_min_range=1e-3, point_max_range=1e6,
                        do_optimize_intrinsics_core=True,
-                       do_optimize_intrinsics_distortions=True,
+                       do_optimize_intrinsics_distortions=NDIST[model] > 0,
                        do_optimize_extrinsics=True, do_optimize_frames=False,
                        do_apply_outlier_rejection=False,
                        do_apply_regularization=False, verbose=False)
-        return intrinsics[0]
-    return best_of(repeats, job)
+        return intrinsics[0], stats["rms_reproj_error__pixels"]
+    t, (p, rms) = best_of(repeats, job)
+    return t, p, rms
 
 
-def run_opencv(data, nviews, d, repeats):
+def run_opencv(data, nviews, d, repeats, model="LENSMODEL_OPENCV5"):
     obj = [data[data[:, 0] == j][:, 1:4].astype(np.float32).reshape(-1, 1, 3)
            for j in range(nviews)]
     img = [data[data[:, 0] == j][:, 4:6].astype(np.float32).reshape(-1, 1, 2)
@@ -124,13 +136,16 @@ def run_opencv(data, nviews, d, repeats):
     fx, fy, cx, cy = d["start"]
     crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 100, 1e-15)
 
+    nd = NDIST[model]
+    flags = cv2.CALIB_USE_INTRINSIC_GUESS | (cv2.CALIB_RATIONAL_MODEL if nd == 8 else 0)
+
     def job():
         K = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]])
-        _, K, dist, _, _ = cv2.calibrateCamera(obj, img, (W, H), K, np.zeros(5),
-                                               flags=cv2.CALIB_USE_INTRINSIC_GUESS,
-                                               criteria=crit)
-        return np.r_[K[0, 0], K[1, 1], K[0, 2], K[1, 2], dist.ravel()[:5]]
-    return best_of(repeats, job)
+        rms, K, dist, _, _ = cv2.calibrateCamera(obj, img, (W, H), K, np.zeros(nd),
+                                                 flags=flags, criteria=crit)
+        return np.r_[K[0, 0], K[1, 1], K[0, 2], K[1, 2], dist.ravel()[:nd]], rms
+    t, (p, rms) = best_of(repeats, job)
+    return t, p, rms
 
 
 def diff(a, b):
@@ -221,13 +236,13 @@ def planar_bench(build, tmp, rng):
           "coefficients)")
 
 
-def main():
-    build = sys.argv[1] if len(sys.argv) > 1 else "build"
-    rng = np.random.default_rng(20261213)
-    print("lens refinement, LENSMODEL_OPENCV5 (make bench; best of several runs each):")
+def lens_bench(build, rng, model, targets):
+    """The 3D-target job for one lens model: a row per size and view count."""
+    print("lens refinement, %s (make bench; best of several runs each):" % model)
     print("  %-17s %10s %10s %10s %9s %9s  %-25s %-25s" %
           ("job", "dltcal", "mrcal", "OpenCV", "vs mrcal", "vs OpenCV",
            "diff mrcal (fx..cy, k)", "diff OpenCV (fx..cy, k)"))
+    rms_rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in (1000, 100000):
             for nviews in (1, 5):
@@ -235,21 +250,71 @@ def main():
                 path = os.path.join(tmp, "points.bin")
                 data.astype(np.float64).tofile(path)
                 rep = 20 if n <= 1000 else 3
-                d = run_dltcal(build, path, nviews, rep)
-                tm, pm = run_mrcal(data, nviews, d, max(3, rep // 4))
-                to, po = run_opencv(data, nviews, d, max(3, rep // 4))
+                d = run_dltcal(build, path, nviews, rep, model)
+                tm, pm, rms_m = run_mrcal(data, nviews, d, max(3, rep // 4), model)
+                to, po, rms_cv = run_opencv(data, nviews, d, max(3, rep // 4), model)
                 dm, dmk = diff(d["p"], pm)
                 do, dok = diff(d["p"], po)
                 print("  n=%-6d %d view%s %8.2f ms %7.2f ms %7.2f ms %8.1fx %8.1fx"
                       "  %.1e, %.1e           %.1e, %.1e" %
                       (n, nviews, "s" if nviews > 1 else " ", 1e3 * d["time"], 1e3 * tm,
                        1e3 * to, tm / d["time"], to / d["time"], dm, dmk, do, dok))
+                rms_rows.append((n, nviews, d["rms"], rms_m, rms_cv, d["iterations"]))
+                if targets is not None:
+                    targets.append(("%s, n = %d, %d view%s: %.1fx faster than "
+                                    "cv2.calibrateCamera (target >= 10x)" %
+                                    (model, n, nviews, "s" if nviews > 1 else "",
+                                     to / d["time"]), to / d["time"] >= 10))
     print("  (dltcal's time is the whole calibration; mrcal's and OpenCV's their "
           "refinement from dltcal's start.")
     print("   OpenCV reads float32 points, so it agrees to about 1e-7 at best.)")
+    if model == "LENSMODEL_OPENCV8":
+        print("  RMS (px) at each one's answer, and dltcal's iterations (the rational "
+              "model's near-flat valley):")
+        for n, nv, r_d, r_m, r_c, it in rms_rows:
+            print("    n=%-6d %d view%s dltcal %.9f  mrcal %.9f  OpenCV %.9f  %3d iterations" %
+                  (n, nv, "s" if nv > 1 else " ", r_d, r_m, r_c, it))
     print()
+
+
+def pinhole_small(build, rng, targets):
+    """n = 6: dltcal_calibrate (the DLT and the pinhole refinement, no report)
+    against mrcal's optimizer started from dltcal's DLT."""
+    fx, fy, cx, cy = 1400.0, 1390.0, 960.0, 540.0
+    n = 6
+    X = rng.uniform(-1, 1, (n, 3)) + [0, 0, 4]
+    q = mrcal.project(X, "LENSMODEL_PINHOLE", np.array([fx, fy, cx, cy]))
+    q += rng.normal(scale=0.5, size=(n, 2))
+    data = np.hstack([np.zeros((n, 1)), X, q])
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "six.bin")
+        data.astype(np.float64).tofile(path)
+        d = run_dltcal(build, path, 1, 20000, "LENSMODEL_PINHOLE", ["pinhole"])
+    tm, pm, _ = run_mrcal(data, 1, d, 300, "LENSMODEL_PINHOLE")
+    print("pinhole calibration at n = 6 (dltcal_calibrate whole, DLT included; mrcal's "
+          "optimizer from its DLT,
+the Python call included):")
+    print("  dltcal %8.2f us (%d iterations)   mrcal %8.2f us   %.1fx   diff %.1e" %
+          (1e6 * d["time"], d["iterations"], 1e6 * tm, tm / d["time"],
+           np.max(np.abs(d["p"] - pm) / np.abs(pm))))
+    print()
+    targets.append(("pinhole at n = 6: %.1fx mrcal's optimizer's speed (target >= 1x)" %
+                    (tm / d["time"]), tm >= d["time"]))
+
+
+def main():
+    build = sys.argv[1] if len(sys.argv) > 1 else "build"
+    rng = np.random.default_rng(20261213)
+    targets = []
+    lens_bench(build, rng, "LENSMODEL_OPENCV5", None)
+    lens_bench(build, rng, "LENSMODEL_OPENCV8", targets)
+    pinhole_small(build, rng, targets)
     with tempfile.TemporaryDirectory() as tmp:
         planar_bench(build, tmp, rng)
+    print()
+    print("targets (lens refinement):")
+    for text, ok in targets:
+        print("  %s: %s" % (text, "met" if ok else "NOT met"))
 
 
 if __name__ == "__main__":
