@@ -106,6 +106,21 @@ def run_dltcal(build, path, nviews, repeats, model="LENSMODEL_OPENCV5", extra=()
     return res
 
 
+class quiet_stderr:
+    """fd 2 to /dev/null: libdogleg prints CHOLMOD's warnings on the
+    OPENCV8 valley's nearly singular steps."""
+
+    def __enter__(self):
+        self.saved = os.dup(2)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        os.close(null)
+
+    def __exit__(self, *args):
+        os.dup2(self.saved, 2)
+        os.close(self.saved)
+
+
 def run_mrcal(data, nviews, d, repeats, model="LENSMODEL_OPENCV5"):
     n = len(data)
 
@@ -124,7 +139,8 @@ def run_mrcal(data, nviews, d, repeats, model="LENSMODEL_OPENCV5"):
                        do_apply_outlier_rejection=False,
                        do_apply_regularization=False, verbose=False)
         return intrinsics[0], stats["rms_reproj_error__pixels"]
-    t, (p, rms) = best_of(repeats, job)
+    with quiet_stderr():
+        t, (p, rms) = best_of(repeats, job)
     return t, p, rms
 
 
@@ -292,8 +308,7 @@ def pinhole_small(build, rng, targets):
         d = run_dltcal(build, path, 1, 20000, "LENSMODEL_PINHOLE", ["pinhole"])
     tm, pm, _ = run_mrcal(data, 1, d, 300, "LENSMODEL_PINHOLE")
     print("pinhole calibration at n = 6 (dltcal_calibrate whole, DLT included; mrcal's "
-          "optimizer from its DLT,
-the Python call included):")
+          "optimizer from its DLT,\nthe Python call included):")
     print("  dltcal %8.2f us (%d iterations)   mrcal %8.2f us   %.1fx   diff %.1e" %
           (1e6 * d["time"], d["iterations"], 1e6 * tm, tm / d["time"],
            np.max(np.abs(d["p"] - pm) / np.abs(pm))))
