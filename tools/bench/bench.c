@@ -428,9 +428,40 @@ static void human(double bytes, char *out, size_t len)
         snprintf(out, len, "%.1f MiB", bytes / (1024 * 1024));
 }
 
-/* The pinhole refinement's target: dltcal_calibrate at n = 10^5 within 20
- * times dltcal_estimate's time, both timed here in turn (medians; the
- * spread: the ratio of the slowest to the fastest of 5 rounds). */
+/* CPU seconds of this thread: on a machine shared with other jobs a call
+ * of tens of milliseconds is often descheduled (measured: 10^5 points, 13 ms
+ * of CPU, 108 ms of wall clock at a load of 7 on 2 cores). */
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The median CPU time of reps calls of job. */
+static double cpu_time_job(int job, size_t n, const dltcal_point3 *w,
+                           const dltcal_point2 *q, int reps)
+{
+    double t[31];
+    dltcal_projection P;
+    for (int r = 0; r < reps; r++) {
+        const double a = cpu_now();
+        run_job(job, n, w, q, &P);
+        t[r] = cpu_now() - a;
+    }
+    for (int i = 1; i < reps; i++)
+        for (int j = i; j > 0 && t[j] < t[j - 1]; j--) {
+            const double x = t[j];
+            t[j] = t[j - 1];
+            t[j - 1] = x;
+        }
+    return t[reps / 2];
+}
+
+/* The pinhole refinement's target: dltcal_calibrate at n = 10^5 (no report,
+ * so no sigmas) within 20 times dltcal_estimate's time, both timed here in
+ * turn in CPU time (medians of 15 calls; the spread: the lowest and highest
+ * ratio of 5 rounds). */
 static void refine_target(void)
 {
     const size_t n = 100000;
@@ -441,15 +472,15 @@ static void refine_target(void)
     make_scene(n, w, q, &cam);
     double lo = 1e300, hi = 0, te = 0, tc = 0;
     for (int round = 0; round < 5; round++) {
-        const double e = time_job(JOB_ESTIMATE, n, w, q, 0.2);
-        const double c = time_job(JOB_CALIBRATE, n, w, q, 0.3);
+        const double e = cpu_time_job(JOB_ESTIMATE, n, w, q, 15);
+        const double c = cpu_time_job(JOB_CALIBRATE, n, w, q, 15);
         lo = fmin(lo, c / e);
         hi = fmax(hi, c / e);
         te += e / 5;
         tc += c / 5;
     }
     dltcal_calibrate(n, w, q, NULL, &cam, &rep);
-    printf("  dltcal_calibrate at n = 10^5: %.1f ms, %.1fx dltcal_estimate's %.2f ms "
+    printf("  dltcal_calibrate at n = 10^5: %.1f ms of CPU, %.1fx dltcal_estimate's %.2f ms "
            "(%.1f-%.1fx over 5 rounds; %d iterations; target <= 20x): %s\n",
            tc * 1e3, tc / te, te * 1e3, lo, hi, rep.iterations,
            tc / te <= 20 ? "met" : "NOT met");

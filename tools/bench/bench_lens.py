@@ -267,8 +267,10 @@ def lens_bench(build, rng, model, targets):
                 data.astype(np.float64).tofile(path)
                 rep = 20 if n <= 1000 else 3
                 d = run_dltcal(build, path, nviews, rep, model)
-                tm, pm, rms_m = run_mrcal(data, nviews, d, max(3, rep // 4), model)
-                to, po, rms_cv = run_opencv(data, nviews, d, max(3, rep // 4), model)
+                # The peers take seconds to minutes per OPENCV8 call at 10^5: once.
+                peer = 1 if n > 1000 and model == "LENSMODEL_OPENCV8" else max(3, rep // 4)
+                tm, pm, rms_m = run_mrcal(data, nviews, d, peer, model)
+                to, po, rms_cv = run_opencv(data, nviews, d, peer, model)
                 dm, dmk = diff(d["p"], pm)
                 do, dok = diff(d["p"], po)
                 print("  n=%-6d %d view%s %8.2f ms %7.2f ms %7.2f ms %8.1fx %8.1fx"
