@@ -21,7 +21,13 @@
 #define dltcal__isfinite(x) __builtin_isfinite(x)
 #define dltcal__inf() __builtin_inf()
 #define DLTCAL__NOINLINE __attribute__((noinline))
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+/* -Os off x86-64 (firmware): the compiler weighs each helper's size;
+ * there are no SIMD clones that would need it inlined. */
+#define DLTCAL__INLINE static inline
+#else
 #define DLTCAL__INLINE static inline __attribute__((always_inline))
+#endif
 #else
 #include <math.h>
 #define dltcal__sqrt(x) sqrt(x)
