@@ -8,6 +8,7 @@
 # over the image's own size.
 set -u
 dltcal=$(cd "$(dirname "${1:-build}/dltcal")" && pwd)/dltcal
+data=$(cd "$(dirname "$0")" && pwd)/data
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
@@ -93,4 +94,33 @@ if $dltcal calibrate --points pts.vnl --imagersize 1280 960 -o m2.cameramodel > 
 else
     fail "--imagersize over the image: $(cat err; grep -A1 imagersize m2.cameramodel)"
 fi
+# 3. The pooled RMS line, in the summary and at the end of --residuals:
+# recomputed from the residual rows (weight^2 (du^2 + dv^2) over the points
+# kept), for a shared calibration of noisy cubes and the planar method on
+# corners whose levels differ (weights 1, 1/4, 1/16).
+pooled() { # WHAT -- COMMAND...
+    what=$1
+    shift 2
+    if "$@" --residuals pool.vnl > pool_sum.vnl 2> err &&
+            [ "$(grep -c '^## pooled rms_px' pool_sum.vnl)" = 1 ] &&
+            [ "$(tail -1 pool.vnl | cut -d: -f1)" = "$(grep '^## pooled' pool_sum.vnl | cut -d: -f1)" ] &&
+            awk '/^## pooled rms_px/ { p = $4; pn = $6; pm = $8 + 0 }
+                 !/^#/ && $9 == 0 { s += $8 * $8 * ($5 * $5 + $6 * $6); n++; img[$1] = 1 }
+                 END { for (k in img) m++; r = sqrt(s / n)
+                       exit !(pn == n && pm == m && p - r <= 1e-8 * r && r - p <= 1e-8 * r && r > 0.05) }' \
+                pool.vnl; then
+        ok "$what: the pooled RMS $(grep '^## pooled' pool.vnl | cut -d' ' -f4) equals the residual file's"
+    else
+        fail "$what: $(cat err; grep '^## pooled' pool_sum.vnl pool.vnl)"
+    fi
+}
+{ echo "# image X Y Z u v"
+  for k in 0 1 2; do cube cam$k.pgm; done |
+      awk 'BEGIN { srand(5) } { $5 += rand() - 0.5; $6 += rand() - 0.5; print }'; } > noisy.vnl
+pooled "--shared-intrinsics" -- $dltcal calibrate --points noisy.vnl --shared-intrinsics
+awk 'NR > 2 && $4 != "-" { $4 = NR % 3 * 2 } NR <= 1002' "$data/mrcal-board/corners.vnl" \
+    > levels.vnl
+pooled "planar, weighted by level" -- $dltcal calibrate --corners-cache levels.vnl \
+    --object-spacing 0.1 --object-width-n 10 --lensmodel LENSMODEL_OPENCV4
+
 exit $failed

@@ -391,6 +391,9 @@ int calibrate_write(const options *o, const dltcal_views *views, calibration *ca
     print_legend(o);
     for (size_t i = 0; i < nv; i++)
         failed += finish_image(o, &views->views[i], cal, i, outliers.f, residuals.f);
+    print_pooled(stdout, cal);
+    if (residuals.f)
+        print_pooled(residuals.f, cal);
     int status = write_reference(o, views, cal);
     if (status == CLI_OK && o->dlt)
         status = write_dlt(o, views, cal);

@@ -78,6 +78,30 @@ void print_legend(const options *o)
     printf(" sigma_rx sigma_ry sigma_rz sigma_tx sigma_ty sigma_tz rejected method status\n");
 }
 
+/* The pooled RMS of every image calibrated, as a vnlog comment (vnl-filter
+ * passes it through): the rows' rms_px pooled by their point counts, that
+ * is sqrt(sum(weight^2 (du^2 + dv^2)) / n) over the n points kept (outlier
+ * 0) of the images whose status is ok. Nothing when none is. */
+void print_pooled(FILE *f, const calibration *cal)
+{
+    double sum = 0;
+    size_t n = 0, m = 0;
+    for (size_t i = 0; i < cal->nviews; i++) {
+        const result *r = &cal->res[i];
+        if (r->status != DLTCAL_OK)
+            continue;
+        sum += r->lv.rms_px * r->lv.rms_px * (double)r->lv.n_used;
+        n += r->lv.n_used;
+        m++;
+    }
+    if (!m)
+        return;
+    fputs("## pooled rms_px ", f);
+    cli_number(f, n ? sqrt(sum / (double)n) : 0);
+    fprintf(f, " n %zu images %zu: sqrt(sum(weight^2 (du^2 + dv^2)) / n) over the points "
+            "kept of the images calibrated\n", n, m);
+}
+
 /* The outliers of one image with their errors under the result. */
 void print_outliers(FILE *f, const dltcal_view *v, const result *r,
                            const unsigned char *outlier)

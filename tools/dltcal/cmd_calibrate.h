@@ -86,5 +86,8 @@ void print_outliers(FILE *f, const dltcal_view *v, const result *r,
  * or NULL for no such column). */
 void print_residuals(FILE *f, const dltcal_view *v, const result *r,
                      const unsigned char *outlier, const double *loo);
+/* The pooled RMS over every image calibrated, as a "## pooled rms_px R n N
+ * images M: DEFINITION" comment line (none when no image is calibrated). */
+void print_pooled(FILE *f, const calibration *cal);
 
 #endif
