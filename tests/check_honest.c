@@ -2,7 +2,8 @@
  * Copyright (c) 2026 The dltcal authors */
 /* check_honest.c: the silent wrong answers of issue 11 (items 1, 3, 7, 18,
  * 20) on every calibration path of the library: mirrored rigs (real and
- * synthetic), a consensus of less than half a view, a gross world outlier,
+ * synthetic), a consensus of less than half a view, a plane or a line
+ * with gross outliers judged on the consensus, a gross world outlier,
  * the start that --fix holds, weights that underflow, P and the world at
  * extreme scales. The real rigs are skipped, and say so, when
  * ../shared/data is absent. */
@@ -215,6 +216,122 @@ START_TEST(test_consensus_below_half_planar)
     ck_assert_int_eq(dltcal_calibrate_planar(3, v, &o, &lens, &rep), DLTCAL_EOUTLIERS);
     ck_assert_uint_eq(rep.bad_view, 1);
     ck_assert_int_eq(v[1].status, DLTCAL_EOUTLIERS);
+}
+END_TEST
+
+static int calibrate_robust(rig *r, dltcal_lensmodel model, dltcal_lens *lens,
+                            dltcal_lens_report *rep);
+
+/* The robust path judges the target on RANSAC's consensus: a synthetic
+ * view of 300 points flattened onto the plane (dim 2) or the line (dim 1)
+ * through its first points, 0.3 px noise. */
+static void flat_rig(uint64_t seed, int dim, rig *r)
+{
+    dltcal_camera cam;
+    tu_rng g;
+    synthetic_rig(seed, 300, r, &cam);
+    tu_seed(&g, seed + 1000);
+    const dltcal_point3 a = r->world[0], b = r->world[1], c = r->world[2];
+    for (size_t i = 0; i < r->n; i++) {
+        const double s = tu_uniform(&g, 0, 1), t = dim == 2 ? tu_uniform(&g, 0, 1) : 0;
+        r->world[i] = (dltcal_point3){a.x + s * (b.x - a.x) + t * (c.x - a.x),
+                                      a.y + s * (b.y - a.y) + t * (c.y - a.y),
+                                      a.z + s * (b.z - a.z) + t * (c.z - a.z)};
+    }
+    tu_project_mrcal(&cam, r->n, r->world, r->image);
+    tu_add_noise(&g, 0.3, r->n, r->image);
+}
+
+/* Five gross outliers: world points thrown up to 3 target sizes off,
+ * their pixels kept (kind 0), or pixels moved 300 px (kind 1). */
+static void plant_outliers(rig *r, uint64_t seed, int kind)
+{
+    tu_rng g;
+    tu_seed(&g, seed);
+    const double size = fabs(r->world[1].x - r->world[0].x) +
+                        fabs(r->world[1].y - r->world[0].y) +
+                        fabs(r->world[1].z - r->world[0].z);
+    for (size_t k = 0; k < 5; k++) {
+        const size_t i = 11 + 37 * k;
+        if (kind == 1) {
+            r->image[i].u += 300;
+            r->image[i].v -= 200;
+            continue;
+        }
+        r->world[i].x += size * tu_uniform(&g, -3, 3);
+        r->world[i].y += size * tu_uniform(&g, -3, 3);
+        r->world[i].z += size * tu_uniform(&g, -3, 3);
+    }
+}
+
+/* The robust lens calibration (pinhole and OPENCV4) of r gives want. */
+static void robust_gives(rig *r, int want, const char *what)
+{
+    for (int m = 0; m < 2; m++) {
+        dltcal_lens lens;
+        dltcal_lens_report rep;
+        const int st = calibrate_robust(r, m ? DLTCAL_LENS_OPENCV4 : DLTCAL_LENS_PINHOLE,
+                                        &lens, &rep);
+        ck_assert_msg(st == want, "%s, model %d: %s, not %s", what, m,
+                      dltcal_status_name(st), dltcal_status_name(want));
+    }
+}
+
+/* A plane or a line with a few gross outliers: the status the non-robust
+ * path gives the same target without them (measured before the fix: a
+ * plane with world outliers came back ok or singular, a line mirrored). */
+START_TEST(test_degenerate_consensus)
+{
+    static rig r;
+    char what[96];
+    for (int dim = 1; dim <= 2; dim++)
+        for (uint64_t seed = 1; seed <= 4; seed++) {
+            flat_rig(seed, dim, &r);
+            dltcal_camera cam;
+            dltcal_options po = {0};
+            const int clean = dltcal_calibrate(r.n, r.world, r.image, &po, &cam, NULL);
+            ck_assert_int_eq(clean, DLTCAL_ECOPLANAR);
+            for (int kind = 0; kind < 2; kind++) {
+                flat_rig(seed, dim, &r);
+                plant_outliers(&r, seed, kind);
+                snprintf(what, sizeof what, "%s, seed %llu, %s outliers",
+                         dim == 2 ? "plane" : "line", (unsigned long long)seed,
+                         kind ? "pixel" : "world");
+                robust_gives(&r, clean, what);
+            }
+        }
+}
+END_TEST
+
+/* Good rigs with the same outliers are not judged degenerate (the whole
+ * view's DLT calls them coplanar), and the outliers are found. */
+START_TEST(test_good_consensus)
+{
+    static rig r;
+    dltcal_camera cam;
+    for (uint64_t seed = 1; seed <= 4; seed++)
+        for (int kind = 0; kind < 2; kind++) {
+            synthetic_rig(seed, 300, &r, &cam);
+            plant_outliers(&r, seed, kind);
+            robust_gives(&r, DLTCAL_OK, "synthetic rig with outliers");
+            for (size_t k = 0; k < 5; k++)
+                ck_assert_int_eq(r.outlier[11 + 37 * k], 1);
+        }
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: %s not found (heikkila-oulu, gatech-ps3-dlt)\n", DLTCAL_DATA);
+        return;
+    }
+    static const char *const names[3] = {"heikkila", "pic_a", "pic_b"};
+    for (int k = 0; k < 3; k++) {
+        ck_assert(load_rig(dir, k, &r));
+        const double x = r.world[3].x;
+        r.world[3].x = 1e10; /* and pixel 5 moved 300 px */
+        r.image[5].u += 300;
+        robust_gives(&r, DLTCAL_OK, names[k]);
+        ck_assert(r.outlier[3] && r.outlier[5]);
+        r.world[3].x = x;
+    }
 }
 END_TEST
 
@@ -437,6 +554,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_consensus_below_half);
     tcase_add_test(tc, test_consensus_below_half_planar);
     tcase_add_test(tc, test_gross_world_outlier);
+    tcase_add_test(tc, test_degenerate_consensus);
+    tcase_add_test(tc, test_good_consensus);
     tcase_add_test(tc, test_fixed_start);
     tcase_add_test(tc, test_weights_underflow);
     tcase_add_test(tc, test_decompose_scales);

@@ -24,8 +24,9 @@ static void set_pose(dltcal_lens_view *v, const dltcal_camera *cam)
 /* The judgement dltcal_estimate makes, on the whole view, before RANSAC
  * looks at samples of it: a view whose DLT passes the spectrum test but
  * puts most of its points behind the camera is mirrored, whatever a
- * 6-point sample says. Other failures of the whole set are left to RANSAC,
- * since a few gross outliers can cause them. */
+ * 6-point sample says. Its other failures are judged on RANSAC's
+ * consensus instead (dltcal__consensus_judgement), since a few gross
+ * outliers can cause them, or hide them. */
 static int whole_view_judgement(const dltcal_lens_view *v)
 {
     dltcal__dlt dlt;
@@ -34,6 +35,24 @@ static int whole_view_judgement(const dltcal_lens_view *v)
     if (st == DLTCAL_EMIRRORED && 2 * rep.n_behind > v->n)
         return DLTCAL_EMIRRORED;
     return DLTCAL_OK;
+}
+
+/* The whole-view judgement of a degenerate target (coplanar, too few
+ * distinct points, a degenerate spectrum), made on RANSAC's consensus less
+ * the 6 points of its sample: those are fitted whatever they are, so one
+ * stray point off a plane, drawn into the sample, would make the plane's
+ * consensus look three-dimensional. With fewer than 6 distinct points left
+ * the whole consensus is judged. */
+static int judge_consensus(dltcal_lens_view *v, const size_t sample[6])
+{
+    for (int j = 0; j < 6; j++)
+        v->outlier[sample[j]] = 1;
+    int st = dltcal__consensus_judgement(v->n, v->world, v->image, v->outlier);
+    for (int j = 0; j < 6; j++)
+        v->outlier[sample[j]] = 0;
+    if (st == DLTCAL_ETOOFEW)
+        st = dltcal__consensus_judgement(v->n, v->world, v->image, v->outlier);
+    return st;
 }
 
 /* Too few points kept: fewer than half the view is DLTCAL_EOUTLIERS. */
@@ -51,18 +70,24 @@ static int robust_start(dltcal_lens_view *v, const dltcal_lens_options *o,
                         uint64_t *rng, dltcal_camera *cam, int *samples,
                         int *iterations)
 {
+    size_t sample[6];
     const dltcal__ransac_setup rs = {o->ransac_px, o->confidence,
                                      o->ransac_max_iterations, 6,
-                                     dltcal__minimal_dlt};
+                                     dltcal__minimal_dlt, sample};
     size_t inliers;
     dltcal_projection P;
-    int st = whole_view_judgement(v);
-    if (st == DLTCAL_OK)
-        st = dltcal__bundle_load(v); /* the centre */
+    const int whole = whole_view_judgement(v);
+    int st = dltcal__bundle_load(v); /* the centre */
     if (st == DLTCAL_OK)
         st = dltcal__ransac(v, v->work_.c, &rs, rng, &P, &inliers, samples);
     if (st == DLTCAL_OK)
         st = too_few_kept(inliers, v->n);
+    if (st == DLTCAL_OK)
+        st = judge_consensus(v, sample);
+    /* A degenerate target beats the whole view's cheirality: the DLT of a
+     * plane or a line with stray points off it is meaningless. */
+    if (whole != DLTCAL_OK && st != DLTCAL_ECOPLANAR && st != DLTCAL_EDEGENERATE)
+        st = whole;
     if (st == DLTCAL_OK)
         st = dltcal_decompose(&P, cam, 0);
     if (st != DLTCAL_OK)

@@ -25,7 +25,7 @@ static int planar_start(dltcal_lens_view *v, const dltcal_lens_options *o,
         return dltcal__homography(v->n, v->world, v->image, v->work_.H);
     const dltcal__ransac_setup rs = {o->ransac_px, o->confidence,
                                      o->ransac_max_iterations, 4,
-                                     dltcal__minimal_homography};
+                                     dltcal__minimal_homography, 0};
     dltcal_projection P;
     size_t inliers;
     if ((st = dltcal__bundle_load(v)) != DLTCAL_OK ||

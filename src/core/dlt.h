@@ -147,6 +147,19 @@ int dltcal__dlt_finish(size_t n, const dltcal_point3 *world,
                        const double sv[12], const double v[144],
                        dltcal_report *report, int sigmas);
 
+/* The judgement of the spectrum of the DLT system summarized by m (in a
+ * Hartley frame), as dltcal_estimate makes it (estimate.c). Returns
+ * DLTCAL_OK, DLTCAL_ECOPLANAR, DLTCAL_EDEGENERATE, DLTCAL_ENONFINITE or
+ * DLTCAL_ESOLVER. */
+int dltcal__judge_moments(const dltcal__moments *m);
+
+/* The same judgement on the consensus set of a robust fit: the n points
+ * with outlier[i] == 0, in their own Hartley frame (consensus.c); with
+ * fewer than 6 distinct world points among them DLTCAL_ETOOFEW. */
+int dltcal__consensus_judgement(size_t n, const dltcal_point3 *world,
+                                const dltcal_point2 *image,
+                                const unsigned char *outlier);
+
 /* The camera of a normalized projection: denormalize, then decompose. */
 int dltcal__camera_of(const dltcal__norm *nm, const double pn[12],
                       dltcal_camera *cam);

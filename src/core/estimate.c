@@ -174,3 +174,18 @@ int dltcal_estimate(size_t n, const dltcal_point3 *world,
     *P = out;
     return DLTCAL_OK;
 }
+
+/* The spectrum's judgement alone, on moments summed by the caller (the
+ * consensus set of a robust fit, consensus.c): what solve() decides before
+ * it takes the solution. */
+int dltcal__judge_moments(const dltcal__moments *m)
+{
+    double sv[12], v[144];
+    int st = dltcal__dlt_spectrum(m, sv, v);
+    if (st != DLTCAL_OK)
+        return st;
+    for (int i = 0; i < 12; i++)
+        if (!dltcal__isfinite(sv[i]))
+            return DLTCAL_ENONFINITE;
+    return judge_spectrum(sv, planarity_of(m));
+}

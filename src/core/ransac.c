@@ -145,6 +145,8 @@ int dltcal__ransac(dltcal_lens_view *v, const double c[3],
             best_cost = cost;
             best_in = in;
             best = S;
+            for (int j = 0; setup->sample && j < k; j++)
+                setup->sample[j] = idx[j];
             const int n = needed((double)in / (double)v->n, k,
                                  setup->confidence, setup->max_iter);
             goal = n < setup->max_iter ? n : setup->max_iter;

@@ -21,6 +21,8 @@ typedef struct {
     int max_iter;       /* samples at most */
     int k;              /* points per sample (at most 6) */
     dltcal__minimal solve;
+    size_t *sample;     /* out, may be NULL: [k] the best sample's indices
+                         * (its points are fitted whatever the data) */
 } dltcal__ransac_setup;
 
 /* The 3D DLT of 6 points, and the homography of 4 (world on z = 0). */
