@@ -418,10 +418,13 @@ DLTCAL_API int dltcal_file_write(const char *path, const void *data,
  * Images
  */
 
-/* The width and height of a PNG, JPEG or PGM/PPM file, from its header
- * (nothing is decoded). Returns DLTCAL_OK, DLTCAL_EIO (cannot open),
- * DLTCAL_EUNSUPPORTED (not one of those formats), DLTCAL_EPARSE (a broken
- * header). */
+/* The width and height of a PNG, JPEG, PGM/PPM, BMP or TIFF file (TIFF in
+ * either byte order, ImageWidth and ImageLength of its first IFD, SHORT or
+ * LONG), from its header (nothing is decoded). Returns DLTCAL_OK,
+ * DLTCAL_EIO (cannot open, or not a regular file), DLTCAL_EUNSUPPORTED
+ * (none of those formats, or BigTIFF), DLTCAL_EPARSE (a header that is
+ * truncated, points beyond the end of the file, or claims 0 pixels or
+ * more than DLTCAL_MAX_IMAGE_PIXELS; the message says which). */
 DLTCAL_API int dltcal_image_size(const char *path, unsigned *width,
                                  unsigned *height, dltcal_error *err);
 

@@ -94,6 +94,18 @@ if $dltcal calibrate --points pts.vnl --imagersize 1280 960 -o m2.cameramodel > 
 else
     fail "--imagersize over the image: $(cat err; grep -A1 imagersize m2.cameramodel)"
 fi
+# A BMP image gives its model its size (a 1280 x 960 OS/2 BMP header).
+printf 'BM\042\000\000\000\000\000\000\000\032\000\000\000\014\000\000\000\000\005\300\003\001\000\030\000' \
+    > cam1.bmp
+head -c 8 /dev/zero >> cam1.bmp
+{ echo "# image X Y Z u v"; cube cam1.bmp; } > bmp.vnl
+if $dltcal calibrate --points bmp.vnl -o m3.cameramodel > /dev/null 2> err &&
+        grep -A1 imagersize m3.cameramodel | tr -d ' \n' | grep -q '1280,960'; then
+    ok "a BMP image's size goes into its model"
+else
+    fail "the size of a BMP image: $(cat err)"
+fi
+
 # 3. The pooled RMS line, in the summary and at the end of --residuals:
 # recomputed from the residual rows (weight^2 (du^2 + dv^2) over the points
 # kept), for a shared calibration of noisy cubes and the planar method on

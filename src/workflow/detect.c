@@ -154,14 +154,14 @@ static int load(const dltcal_detector *d, const char *path, image_u8_t **out,
                 dltcal_error *err)
 {
     struct stat st;
-    unsigned w, h;
+    unsigned long w, h;
     dltcal_error ignored = {0};
     if (stat(path, &st) != 0)
         return dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot open: %s", strerror(errno));
     if (!S_ISREG(st.st_mode))
         return dltcal__fail(err, DLTCAL_EIO, path, 0,
                             "not a regular file: images are read from files only");
-    if (dltcal_image_size(path, &w, &h, &ignored) == DLTCAL_OK &&
+    if (dltcal__image_header(path, &w, &h, &ignored) == DLTCAL_OK &&
         size_ok(d, w, h, path, err) != DLTCAL_OK)
         return DLTCAL_EUNSUPPORTED;
     if (d->apriltag_jpeg && is_jpeg(path)) {

@@ -20,6 +20,12 @@
 int dltcal__fail(dltcal_error *err, int status, const char *where, long line,
             const char *fmt, ...) DLTCAL__PRINTF(5, 6);
 
+/* The width and height an image's header claims (imagesize.c), whatever
+ * their product: dltcal_image_size() without its DLTCAL_MAX_IMAGE_PIXELS
+ * limit, for the detector, which has its own (max_pixels). */
+int dltcal__image_header(const char *path, unsigned long *width,
+                         unsigned long *height, dltcal_error *err);
+
 /* Read all of path ("-": standard input) into a NUL-terminated buffer.
  * *text (out): malloc'ed, owned by the caller; *len its length.
  * Returns DLTCAL_OK, DLTCAL_EIO (with the system's reason) or
