@@ -606,9 +606,10 @@ typedef struct {
     int ransac_max_iterations; /* per view; 0: 2000 */
     double k_sigma;         /* the cut, in sigmas of the pixel noise; 0: 5 */
     unsigned long seed;     /* RANSAC's generator (any value, 0 included) */
-    int skip_bad_views;     /* nonzero: a view whose DLT fails is left out
-                             * (its status says why) instead of failing the
-                             * call */
+    int skip_bad_views;     /* nonzero: a view whose DLT fails, or that the
+                             * cut leaves fewer than half or 6 of its points,
+                             * is left out (its status says why) instead of
+                             * failing the call */
     /* May be NULL. Called after every accepted refinement step with the
      * round (1: the first refinement, then one per change of the outlier
      * sets), the step and the RMS error so far (px): for progress

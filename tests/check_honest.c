@@ -457,6 +457,60 @@ START_TEST(test_weights_underflow)
 }
 END_TEST
 
+/* Item 17: one board at level 0 among boards at level 8 (weights 1 and
+ * 1/256, the same 0.3 px noise): its weighted residuals are 256 times the
+ * others', so the cut takes most of its points. With skip_bad_views (as
+ * dltcal calibrate runs) that view alone is too-many-outliers and the others
+ * are calibrated; measured before: the whole calibration failed. */
+START_TEST(test_one_level_among_others)
+{
+    enum { NV = 8 };
+    static rig r[NV];
+    static double w[NV][100];
+    tu_rng g;
+    tu_seed(&g, 17);
+    dltcal_lens_view v[NV];
+    for (int j = 0; j < NV; j++) {
+        const double a = 0.3 * (j % 3 - 1), b = 0.25 * ((j / 3) % 3 - 1) + 0.05 * j;
+        dltcal_camera cam = {800, 810, 0, 320, 240,
+                             {{cos(a), 0, sin(a)},
+                              {sin(a) * sin(b), cos(b), -cos(a) * sin(b)},
+                              {-sin(a) * cos(b), sin(b), cos(a) * cos(b)}},
+                             {-0.45, -0.45, 2.5}};
+        r[j].n = 100;
+        for (size_t i = 0; i < 100; i++) {
+            r[j].world[i] = (dltcal_point3){0.1 * (double)(i % 10), 0.1 * (double)(i / 10), 0};
+            w[j][i] = j == 0 ? 1 : 1.0 / 256;
+        }
+        tu_project_mrcal(&cam, 100, r[j].world, r[j].image);
+        tu_add_noise(&g, 0.3, 100, r[j].image);
+    }
+    for (int skip = 0; skip < 2; skip++) {
+        for (int j = 0; j < NV; j++) {
+            v[j] = view_of(&r[j]);
+            v[j].weight = w[j];
+        }
+        dltcal_lens_options o = {0};
+        o.reject_outliers = 1;
+        o.skip_bad_views = skip;
+        dltcal_lens lens;
+        dltcal_lens_report rep;
+        const int st = dltcal_calibrate_planar(NV, v, &o, &lens, &rep);
+        if (!skip) {
+            ck_assert_int_eq(st, DLTCAL_EOUTLIERS);
+            ck_assert_uint_eq(rep.bad_view, 0);
+            continue;
+        }
+        ck_assert_msg(st == DLTCAL_OK, "%s", dltcal_status_name(st));
+        ck_assert_int_eq(v[0].status, DLTCAL_EOUTLIERS);
+        for (int j = 1; j < NV; j++)
+            ck_assert_int_eq(v[j].status, DLTCAL_OK);
+        ck_assert(fabs(lens.p[DLTCAL_PARAM_FX] - 800) <= 8);
+        ck_assert(fabs(lens.p[DLTCAL_PARAM_FY] - 810) <= 8);
+    }
+}
+END_TEST
+
 /* Item 20: dltcal_decompose at any non-zero finite scale. */
 START_TEST(test_decompose_scales)
 {
@@ -558,6 +612,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_good_consensus);
     tcase_add_test(tc, test_fixed_start);
     tcase_add_test(tc, test_weights_underflow);
+    tcase_add_test(tc, test_one_level_among_others);
     tcase_add_test(tc, test_decompose_scales);
     tcase_add_test(tc, test_world_scales);
     suite_add_tcase(s, tc);

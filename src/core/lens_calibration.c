@@ -51,6 +51,15 @@ static void clear_outputs(dltcal_lens_view *v)
             v->outlier[i] = 0;
 }
 
+/* The views still calibrated. */
+static size_t views_left(size_t nviews, const dltcal_lens_view *views)
+{
+    size_t k = 0;
+    for (size_t j = 0; j < nviews; j++)
+        k += views[j].status == DLTCAL_OK;
+    return k;
+}
+
 /* The cut: readmit (grow) or reject points by their error under the lens
  * model, and refine again, until the sets stop changing. */
 static int cut(size_t nviews, dltcal_lens_view *views,
@@ -72,9 +81,14 @@ static int cut(size_t nviews, dltcal_lens_view *views,
                 changed += dltcal__bundle_classify(&views[j], o->lensmodel, p,
                                                    limit, &kept);
                 if (kept < 6 || 2 * kept < views[j].n) {
-                    rep->bad_view = j;
-                    return 2 * kept < views[j].n ? DLTCAL_EOUTLIERS
-                                                 : DLTCAL_ETOOFEW;
+                    const int why = 2 * kept < views[j].n ? DLTCAL_EOUTLIERS
+                                                          : DLTCAL_ETOOFEW;
+                    if (!o->skip_bad_views || views_left(nviews, views) < 2) {
+                        rep->bad_view = j;
+                        return why;
+                    }
+                    views[j].status = why; /* skipped: the others go on */
+                    changed++;
                 }
             }
             if (!changed)

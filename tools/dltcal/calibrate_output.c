@@ -71,7 +71,9 @@ static void explain(const dltcal_view *v, int st)
         cli_error("calibrate", "%s: %s; the threshold is --ransac-px for RANSAC, then "
                   "--k-sigma times the noise of the weighted residuals of all the images "
                   "calibrated together (with weights, such as corner levels, that differ "
-                  "between images, the noisier images lose their points)",
+                  "between images, an image whose weighted residuals stand out loses "
+                  "its points: a noisier one, or one whose levels claim more precision "
+                  "than the others', such as level 0 among images at level 8)",
                   name, dltcal_strerror(st));
         break;
     default:
