@@ -32,7 +32,8 @@ if $dltcal calibrate --points pts.vnl --imagersize 1280 960 --residuals res.vnl 
         head -1 res.vnl | grep -qx '# image point u v du dv error_px weight outlier' &&
         awk '$2 == "line9" { exit !($9 == 1 && $5 + 9 < 1e-6 && $5 + 9 > -1e-6 &&
                                     $7 - 9 < 1e-6 && $7 - 9 > -1e-6) }' res.vnl &&
-        awk '!/^#/ && $2 != "line9" { if ($9 != 0 || $7 > 1e-6) exit 1 }' res.vnl; then
+        awk '!/^#/ && $2 != "line9" { if ($9 != 0 || $7 > 1e-6) exit 1 }' res.vnl &&
+        ! grep -q '^## pooled' sum.vnl res.vnl; then
     ok "--residuals: 27 rows, the moved point an outlier 9 px off, the others 0"
 else
     fail "--residuals: $(cat err res.vnl)"

@@ -154,7 +154,8 @@ static void run_each(calibration *cal, const options *o, const dltcal_views *vie
 void calibration_run(calibration *cal, const options *o, const dltcal_views *views)
 {
     const int planar = !o->no_refine && on_board(views);
-    if (o->shared || planar)
+    cal->pooled = o->shared || planar;
+    if (cal->pooled)
         run_pooled(cal, o, planar);
     else
         run_each(cal, o, views);

@@ -81,7 +81,8 @@ void print_legend(const options *o)
 /* The pooled RMS of every image calibrated, as a vnlog comment (vnl-filter
  * passes it through): the rows' rms_px pooled by their point counts, that
  * is sqrt(sum(weight^2 (du^2 + dv^2)) / n) over the n points kept (outlier
- * 0) of the images whose status is ok. Nothing when none is. */
+ * 0) of the images whose status is ok. Only for a pooled calibration
+ * (--shared-intrinsics, planar), and when an image was calibrated. */
 void print_pooled(FILE *f, const calibration *cal)
 {
     double sum = 0;
@@ -94,7 +95,7 @@ void print_pooled(FILE *f, const calibration *cal)
         n += r->lv.n_used;
         m++;
     }
-    if (!m)
+    if (!m || !cal->pooled)
         return;
     fputs("## pooled rms_px ", f);
     cli_number(f, n ? sqrt(sum / (double)n) : 0);

@@ -46,6 +46,7 @@ typedef struct {
     unsigned char **mask;   /* [i][n]: the outliers of view i */
     result *res;
     int whole_failed;       /* a pooled calibration failed as a whole */
+    int pooled;             /* one camera for every image (shared, planar) */
 } calibration;
 
 /* calibrate_args.c: parse argv into o. Returns 0, CLI_USAGE (the error
@@ -87,7 +88,8 @@ void print_outliers(FILE *f, const dltcal_view *v, const result *r,
 void print_residuals(FILE *f, const dltcal_view *v, const result *r,
                      const unsigned char *outlier, const double *loo);
 /* The pooled RMS over every image calibrated, as a "## pooled rms_px R n N
- * images M: DEFINITION" comment line (none when no image is calibrated). */
+ * images M: DEFINITION" comment line (none when no image is calibrated, or
+ * when each image was calibrated alone). */
 void print_pooled(FILE *f, const calibration *cal);
 
 #endif
