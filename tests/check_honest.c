@@ -2,7 +2,8 @@
  * Copyright (c) 2026 The dltcal authors */
 /* check_honest.c: the silent wrong answers of issue 11 (items 1, 3, 7, 18,
  * 20) on every calibration path of the library: mirrored rigs (real and
- * synthetic), a consensus of less than half a view, a gross world outlier,
+ * synthetic), a consensus of less than half a view, a plane or a line
+ * with gross outliers judged on the consensus, a gross world outlier,
  * the start that --fix holds, weights that underflow, P and the world at
  * extreme scales. The real rigs are skipped, and say so, when
  * ../shared/data is absent. */
@@ -218,6 +219,122 @@ START_TEST(test_consensus_below_half_planar)
 }
 END_TEST
 
+static int calibrate_robust(rig *r, dltcal_lensmodel model, dltcal_lens *lens,
+                            dltcal_lens_report *rep);
+
+/* The robust path judges the target on RANSAC's consensus: a synthetic
+ * view of 300 points flattened onto the plane (dim 2) or the line (dim 1)
+ * through its first points, 0.3 px noise. */
+static void flat_rig(uint64_t seed, int dim, rig *r)
+{
+    dltcal_camera cam;
+    tu_rng g;
+    synthetic_rig(seed, 300, r, &cam);
+    tu_seed(&g, seed + 1000);
+    const dltcal_point3 a = r->world[0], b = r->world[1], c = r->world[2];
+    for (size_t i = 0; i < r->n; i++) {
+        const double s = tu_uniform(&g, 0, 1), t = dim == 2 ? tu_uniform(&g, 0, 1) : 0;
+        r->world[i] = (dltcal_point3){a.x + s * (b.x - a.x) + t * (c.x - a.x),
+                                      a.y + s * (b.y - a.y) + t * (c.y - a.y),
+                                      a.z + s * (b.z - a.z) + t * (c.z - a.z)};
+    }
+    tu_project_mrcal(&cam, r->n, r->world, r->image);
+    tu_add_noise(&g, 0.3, r->n, r->image);
+}
+
+/* Five gross outliers: world points thrown up to 3 target sizes off,
+ * their pixels kept (kind 0), or pixels moved 300 px (kind 1). */
+static void plant_outliers(rig *r, uint64_t seed, int kind)
+{
+    tu_rng g;
+    tu_seed(&g, seed);
+    const double size = fabs(r->world[1].x - r->world[0].x) +
+                        fabs(r->world[1].y - r->world[0].y) +
+                        fabs(r->world[1].z - r->world[0].z);
+    for (size_t k = 0; k < 5; k++) {
+        const size_t i = 11 + 37 * k;
+        if (kind == 1) {
+            r->image[i].u += 300;
+            r->image[i].v -= 200;
+            continue;
+        }
+        r->world[i].x += size * tu_uniform(&g, -3, 3);
+        r->world[i].y += size * tu_uniform(&g, -3, 3);
+        r->world[i].z += size * tu_uniform(&g, -3, 3);
+    }
+}
+
+/* The robust lens calibration (pinhole and OPENCV4) of r gives want. */
+static void robust_gives(rig *r, int want, const char *what)
+{
+    for (int m = 0; m < 2; m++) {
+        dltcal_lens lens;
+        dltcal_lens_report rep;
+        const int st = calibrate_robust(r, m ? DLTCAL_LENS_OPENCV4 : DLTCAL_LENS_PINHOLE,
+                                        &lens, &rep);
+        ck_assert_msg(st == want, "%s, model %d: %s, not %s", what, m,
+                      dltcal_status_name(st), dltcal_status_name(want));
+    }
+}
+
+/* A plane or a line with a few gross outliers: the status the non-robust
+ * path gives the same target without them (measured before the fix: a
+ * plane with world outliers came back ok or singular, a line mirrored). */
+START_TEST(test_degenerate_consensus)
+{
+    static rig r;
+    char what[96];
+    for (int dim = 1; dim <= 2; dim++)
+        for (uint64_t seed = 1; seed <= 4; seed++) {
+            flat_rig(seed, dim, &r);
+            dltcal_camera cam;
+            dltcal_options po = {0};
+            const int clean = dltcal_calibrate(r.n, r.world, r.image, &po, &cam, NULL);
+            ck_assert_int_eq(clean, DLTCAL_ECOPLANAR);
+            for (int kind = 0; kind < 2; kind++) {
+                flat_rig(seed, dim, &r);
+                plant_outliers(&r, seed, kind);
+                snprintf(what, sizeof what, "%s, seed %llu, %s outliers",
+                         dim == 2 ? "plane" : "line", (unsigned long long)seed,
+                         kind ? "pixel" : "world");
+                robust_gives(&r, clean, what);
+            }
+        }
+}
+END_TEST
+
+/* Good rigs with the same outliers are not judged degenerate (the whole
+ * view's DLT calls them coplanar), and the outliers are found. */
+START_TEST(test_good_consensus)
+{
+    static rig r;
+    dltcal_camera cam;
+    for (uint64_t seed = 1; seed <= 4; seed++)
+        for (int kind = 0; kind < 2; kind++) {
+            synthetic_rig(seed, 300, &r, &cam);
+            plant_outliers(&r, seed, kind);
+            robust_gives(&r, DLTCAL_OK, "synthetic rig with outliers");
+            for (size_t k = 0; k < 5; k++)
+                ck_assert_int_eq(r.outlier[11 + 37 * k], 1);
+        }
+    const char *dir = tu_data_dir();
+    if (!dir) {
+        printf("  SKIPPED: %s not found (heikkila-oulu, gatech-ps3-dlt)\n", DLTCAL_DATA);
+        return;
+    }
+    static const char *const names[3] = {"heikkila", "pic_a", "pic_b"};
+    for (int k = 0; k < 3; k++) {
+        ck_assert(load_rig(dir, k, &r));
+        const double x = r.world[3].x;
+        r.world[3].x = 1e10; /* and pixel 5 moved 300 px */
+        r.image[5].u += 300;
+        robust_gives(&r, DLTCAL_OK, names[k]);
+        ck_assert(r.outlier[3] && r.outlier[5]);
+        r.world[3].x = x;
+    }
+}
+END_TEST
+
 /* Item 3: lens calibration of r with outliers rejected. */
 static int calibrate_robust(rig *r, dltcal_lensmodel model, dltcal_lens *lens,
                             dltcal_lens_report *rep)
@@ -340,6 +457,60 @@ START_TEST(test_weights_underflow)
 }
 END_TEST
 
+/* Item 17: one board at level 0 among boards at level 8 (weights 1 and
+ * 1/256, the same 0.3 px noise): its weighted residuals are 256 times the
+ * others', so the cut takes most of its points. With skip_bad_views (as
+ * dltcal calibrate runs) that view alone is too-many-outliers and the others
+ * are calibrated; measured before: the whole calibration failed. */
+START_TEST(test_one_level_among_others)
+{
+    enum { NV = 8 };
+    static rig r[NV];
+    static double w[NV][100];
+    tu_rng g;
+    tu_seed(&g, 17);
+    dltcal_lens_view v[NV];
+    for (int j = 0; j < NV; j++) {
+        const double a = 0.3 * (j % 3 - 1), b = 0.25 * ((j / 3) % 3 - 1) + 0.05 * j;
+        dltcal_camera cam = {800, 810, 0, 320, 240,
+                             {{cos(a), 0, sin(a)},
+                              {sin(a) * sin(b), cos(b), -cos(a) * sin(b)},
+                              {-sin(a) * cos(b), sin(b), cos(a) * cos(b)}},
+                             {-0.45, -0.45, 2.5}};
+        r[j].n = 100;
+        for (size_t i = 0; i < 100; i++) {
+            r[j].world[i] = (dltcal_point3){0.1 * (double)(i % 10), 0.1 * (double)(i / 10), 0};
+            w[j][i] = j == 0 ? 1 : 1.0 / 256;
+        }
+        tu_project_mrcal(&cam, 100, r[j].world, r[j].image);
+        tu_add_noise(&g, 0.3, 100, r[j].image);
+    }
+    for (int skip = 0; skip < 2; skip++) {
+        for (int j = 0; j < NV; j++) {
+            v[j] = view_of(&r[j]);
+            v[j].weight = w[j];
+        }
+        dltcal_lens_options o = {0};
+        o.reject_outliers = 1;
+        o.skip_bad_views = skip;
+        dltcal_lens lens;
+        dltcal_lens_report rep;
+        const int st = dltcal_calibrate_planar(NV, v, &o, &lens, &rep);
+        if (!skip) {
+            ck_assert_int_eq(st, DLTCAL_EOUTLIERS);
+            ck_assert_uint_eq(rep.bad_view, 0);
+            continue;
+        }
+        ck_assert_msg(st == DLTCAL_OK, "%s", dltcal_status_name(st));
+        ck_assert_int_eq(v[0].status, DLTCAL_EOUTLIERS);
+        for (int j = 1; j < NV; j++)
+            ck_assert_int_eq(v[j].status, DLTCAL_OK);
+        ck_assert(fabs(lens.p[DLTCAL_PARAM_FX] - 800) <= 8);
+        ck_assert(fabs(lens.p[DLTCAL_PARAM_FY] - 810) <= 8);
+    }
+}
+END_TEST
+
 /* Item 20: dltcal_decompose at any non-zero finite scale. */
 START_TEST(test_decompose_scales)
 {
@@ -437,8 +608,11 @@ static Suite *suite(void)
     tcase_add_test(tc, test_consensus_below_half);
     tcase_add_test(tc, test_consensus_below_half_planar);
     tcase_add_test(tc, test_gross_world_outlier);
+    tcase_add_test(tc, test_degenerate_consensus);
+    tcase_add_test(tc, test_good_consensus);
     tcase_add_test(tc, test_fixed_start);
     tcase_add_test(tc, test_weights_underflow);
+    tcase_add_test(tc, test_one_level_among_others);
     tcase_add_test(tc, test_decompose_scales);
     tcase_add_test(tc, test_world_scales);
     suite_add_tcase(s, tc);
