@@ -171,6 +171,67 @@ DLTCAL_API void dltcal_rodrigues_to_matrix(const double r[3],
 DLTCAL_API void dltcal_matrix_to_rodrigues(double R[3][3], double r[3]);
 
 /* ---------------------------------------------------------------------------
+ * mrcal's optimization_inputs: a flat-board calibration stored in its
+ * .cameramodel the way mrcal 2.x stores its own (see dltcal-formats(5)),
+ * so that mrcal's tools (mrcal-show-residuals,
+ * mrcal-show-residuals-board-observation,
+ * mrcal-show-projection-uncertainty, mrcal.optimizer_callback) run on it.
+ * A 3D target has no such representation in mrcal 2.2.
+ */
+
+/* One camera's calibration from views of a flat grid of corners (a
+ * chessboard, the corners of `dltcal corners`): the views as
+ * dltcal_calibrate_planar() or dltcal_calibrate_lens() left them (points,
+ * weights, outlier marks, poses, status). The caller owns everything. */
+typedef struct {
+    size_t nviews;
+    const dltcal_lens_view *views; /* [nviews]; views whose status is not
+                                    * DLTCAL_OK are left out */
+    int width_n, height_n;         /* the grid's corners along x and y */
+    double spacing;                /* between corners (world unit): corner
+                                    * (i, j) is at (i spacing, j spacing, 0) */
+    unsigned fixed;                /* bits 1u << DLTCAL_PARAM_* held fixed (as
+                                    * dltcal_lens_options.fixed) */
+} dltcal_board_solve;
+
+/* mrcal's optimization_inputs of solve, as base85 text (Python's
+ * base64.b85encode alphabet) of a numpy .npz archive (a zip of stored
+ * .npy entries) of mrcal.optimize()'s keyword arguments: the lens model,
+ * intrinsics [1][nintrinsics] and image size of m (its skew-free
+ * intrinsics: a calibration with skew has residuals mrcal would not
+ * reproduce), no camera extrinsics (the camera is the reference), one
+ * frame per view used with its pose as rt_cam_board, observations_board
+ * [frames][height_n][width_n][3] (u, v, weight: the point's weight, 1 if
+ * the view has none; -1 for an outlier and, at (-1, -1), for a corner
+ * the view lacks, as mrcal marks them), the do_optimize_* flags (the
+ * core's and the distortions' false when all of them are held fixed;
+ * frames and extrinsics true (there are none, but mrcal's uncertainty
+ * refuses false), calobject_warp false and None), no regularization,
+ * no outlier rejection (the outliers are marked), and
+ * observed_pixel_uncertainty = the residuals' noise per coordinate,
+ * sqrt(cost / (2 n - parameters)).
+ * text (out): malloc'ed, NUL-terminated, the caller's to free(); *len
+ * (out, may be NULL) its length.
+ * Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL pointer, no view used, a grid
+ * size or spacing not positive, a number that is not finite),
+ * DLTCAL_EUNSUPPORTED (a point that is not a corner of the grid, or two
+ * points at one corner of a view), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_optimization_inputs(const dltcal_model *m,
+                                          const dltcal_board_solve *solve,
+                                          char **text /* out */, size_t *len,
+                                          dltcal_error *err);
+
+/* dltcal_model_write() with two more keys, 'icam_intrinsics': 0 and
+ * 'optimization_inputs': the bytes of dltcal_optimization_inputs(m,
+ * solve); solve NULL writes what dltcal_model_write() does. The file grows
+ * by about 30 bytes per corner of the grid and view (e.g. 60 KiB for 20
+ * views of a 10 x 10 board). Returns what both return. */
+DLTCAL_API int dltcal_model_write_board(const dltcal_model *m,
+                                        const dltcal_board_solve *solve,
+                                        const char *path, const char *comment,
+                                        dltcal_error *err);
+
+/* ---------------------------------------------------------------------------
  * A 3x4 projection matrix as text: 12 numbers, row-major, or the 11 DLT
  * coefficients L1..L11 (then P34 = 1), separated by white space (any line
  * breaks; '#' starts a comment to the end of line). Returns DLTCAL_OK,

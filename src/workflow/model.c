@@ -456,8 +456,11 @@ static void put_list(text *t, const double *x, int n)
     put(t, " ]");
 }
 
-static int model_write_c(const dltcal_model *m, const char *path,
-                       const char *comment, dltcal_error *err) {
+/* The model as text, with inputs (NULL: none) as its
+ * optimization_inputs. */
+static int model_write_c(const dltcal_model *m, const char *inputs, const char *path,
+                         const char *comment, dltcal_error *err)
+{
     if (m->nintrinsics < 4 || !m->intrinsics)
         return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "a model needs at least 4 intrinsics");
     for (int i = 0; i < m->nintrinsics; i++)
@@ -482,8 +485,14 @@ static int model_write_c(const dltcal_model *m, const char *path,
     put_list(&t, m->intrinsics, m->nintrinsics);
     put(&t, ",\n\n    # extrinsics are rt_fromref\n    'extrinsics': ");
     put_list(&t, m->extrinsics, 6);
-    put(&t, ",\n\n    'imagersize': [ %u, %u, ],\n}\n", m->imagersize[0],
-        m->imagersize[1]);
+    put(&t, ",\n\n    'imagersize': [ %u, %u, ],\n", m->imagersize[0], m->imagersize[1]);
+    if (inputs)
+        put(&t, "\n    'icam_intrinsics': 0,\n\n"
+                "    # mrcal's optimization_inputs: the observations, poses and settings\n"
+                "    # of the calibration (base85 of a numpy .npz archive of\n"
+                "    # mrcal.optimize()'s arguments), for mrcal's tools\n"
+                "    'optimization_inputs': b'%s',\n", inputs);
+    put(&t, "}\n");
     if (t.failed) {
         free(t.s);
         return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
@@ -498,8 +507,24 @@ int dltcal_model_write(const dltcal_model *m, const char *path,
                        const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(m, path, comment, err);
+    const int st = model_write_c(m, NULL, path, comment, err);
     dltcal__locale_restore(saved);
+    return st;
+}
+
+int dltcal_model_write_board(const dltcal_model *m, const dltcal_board_solve *solve,
+                             const char *path, const char *comment, dltcal_error *err)
+{
+    char *inputs = NULL;
+    if (solve) {
+        const int st = dltcal_optimization_inputs(m, solve, &inputs, NULL, err);
+        if (st != DLTCAL_OK)
+            return st;
+    }
+    void *saved = dltcal__locale_c();
+    const int st = model_write_c(m, inputs, path, comment, err);
+    dltcal__locale_restore(saved);
+    free(inputs);
     return st;
 }
 

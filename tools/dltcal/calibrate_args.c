@@ -18,6 +18,7 @@ static const char help[] =
     "                        [--ransac-px PX] [--k-sigma K] [--seed N]\n"
     "                        [--outliers FILE] [--no-refine] [--mrcal-pixels]\n"
     "                        [--dlt FILE [--pixels CONV]] [--residuals FILE [--loo]]\n"
+    "                        [--no-optimization-inputs]\n"
     "\n"
     "Calibrate cameras from 3D-2D correspondences of a 3D target, or of a flat\n"
     "board seen in several images:\n"
@@ -66,7 +67,10 @@ static const char help_more[] =
     "camera is the reference frame) -o MODEL writes the camera's model with\n"
     "identity extrinsics, and --outdir DIR writes it as DIR/camera.cameramodel\n"
     "beside a model per image posed in the board's frame: a start for mrcal\n"
-    "(see dltcal-calibrate(1) for the recipes).\n"
+    "(see dltcal-calibrate(1) for the recipes). The camera's model also holds\n"
+    "mrcal's optimization_inputs (the observations, poses and settings), so\n"
+    "that mrcal-show-residuals and mrcal-show-projection-uncertainty run on\n"
+    "it, unless --no-optimization-inputs.\n"
     "\n"
     "Standard output gets a vnlog summary, one row per image:\n"
     "  image n outliers fx fy skew cx cy [k1 k2 p1 p2 k3 k4 k5 k6] rms_px\n"
@@ -169,6 +173,7 @@ static int parse_fix(const char *list, dltcal_lensmodel model, unsigned *fixed)
     X(OPT_DLT, "dlt", required_argument)                \
     X(OPT_RESIDUALS, "residuals", required_argument)    \
     X(OPT_LOO, "loo", no_argument)                      \
+    X(OPT_NO_INPUTS, "no-optimization-inputs", no_argument) \
     X(OPT_PIXELS, "pixels", required_argument)
 
 #define OPT_ENUM_(value, name, has_arg) value,
@@ -254,6 +259,7 @@ static int take_flag(int c, options *o)
                 : c == OPT_NO_REFINE     ? &o->no_refine
                 : c == OPT_MRCAL_PIXELS  ? &o->mrcal_pixels
                 : c == OPT_LOO           ? &o->loo
+                : c == OPT_NO_INPUTS     ? &o->no_inputs
                                          : NULL;
     if (!flag)
         return CLI_USAGE;

@@ -23,6 +23,7 @@ typedef struct {
     int width_n, height_n;
     unsigned size[2];
     int have_size, skew, no_refine, mrcal_pixels, shared, keep_outliers;
+    int no_inputs;           /* --no-optimization-inputs */
     dltcal_lensmodel lensmodel;
     unsigned fixed;
     double ransac_px, k_sigma;
