@@ -274,6 +274,7 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/run_counted.sh check_layout.sh tests/check_layout.sh $(BUILD); fi
 	@tests/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/check_mrcal_seed.py $(BUILD)
+	@tests/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/check_mrcal_inputs.py $(BUILD)
 	@tests/run_counted.sh check_rig.py $(PYTHON) tests/check_rig.py $(BUILD)
 	@tests/run_counted.sh check_exports_formats.py $(PYTHON) tests/check_exports_formats.py $(BUILD)
 	@tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD)
