@@ -26,12 +26,13 @@ outliers cut):
   5. mrcal-show-residuals, mrcal-show-residuals-board-observation and
      mrcal-show-projection-uncertainty exit 0 and write a non-empty PNG
      with gnuplot's pngcairo terminal (--hardcopy);
-and --no-optimization-inputs leaves them out, the per-image models of
+and mrcal's C reader reads the model; --no-optimization-inputs leaves them out, the per-image models of
 --outdir have none, nor the models of a 3D target or of a flat --points
 board (mrcal 2.2 cannot represent them).
 """
 import base64
 import copy
+import ctypes
 import io
 import os
 import subprocess
@@ -165,6 +166,11 @@ def check_board(tmp, board, tools):
           inputs["calibration_object_spacing"] == board[2],
           "%s: mrcal.cameramodel reads it: icam_intrinsics 0, the model's intrinsics, "
           "%d frames of %d x %d corners" % (name, len(rows), board[3], board[4]))
+    lib = ctypes.CDLL("libmrcal.so.2")
+    lib.mrcal_read_cameramodel_file.restype = ctypes.c_void_p
+    lib.mrcal_read_cameramodel_file.argtypes = [ctypes.c_char_p]
+    check(lib.mrcal_read_cameramodel_file(path.encode()) is not None,
+          "%s: mrcal's C reader (mrcal_read_cameramodel_file) reads the model too" % name)
     check_rms(name, rows, inputs)
     check_optimum(name, inputs)
     if tools:
