@@ -214,8 +214,9 @@ typedef struct {
  * (out, may be NULL) its length.
  * Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL pointer, no view used, a grid
  * size or spacing not positive, a number that is not finite),
- * DLTCAL_EUNSUPPORTED (a point that is not a corner of the grid, or two
- * points at one corner of a view), DLTCAL_ENOMEM. */
+ * DLTCAL_EUNSUPPORTED (a point that is not a corner of the grid, two
+ * points at one corner of a view, a point kept with a weight <= 0, which
+ * mrcal would take for an outlier), DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_optimization_inputs(const dltcal_model *m,
                                           const dltcal_board_solve *solve,
                                           char **text /* out */, size_t *len,

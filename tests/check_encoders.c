@@ -272,7 +272,20 @@ START_TEST(test_inputs_errors)
     ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, NULL, &err),
                      DLTCAL_EUNSUPPORTED);
     ck_assert(strstr(err.message, "two points") != NULL);
+    unsigned char outlier[2] = {1, 0}; /* a duplicate after an outlier, too */
+    v.outlier = outlier;
+    ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, NULL, &err),
+                     DLTCAL_EUNSUPPORTED);
+    ck_assert(strstr(err.message, "two points") != NULL);
+    v.outlier = NULL;
+    const double zero[1] = {0};
+    v.world = twice;
     v.n = 1;
+    v.weight = zero;
+    ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, NULL, &err),
+                     DLTCAL_EUNSUPPORTED);
+    ck_assert(strstr(err.message, "takes for an outlier") != NULL);
+    v.weight = NULL;
     v.status = DLTCAL_ETOOFEW;
     ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, NULL, &err), DLTCAL_EINVAL);
     v.status = DLTCAL_OK;

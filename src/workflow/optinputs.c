@@ -66,34 +66,51 @@ static long grid_cell(const dltcal_board_solve *s, const dltcal_point3 *X)
     return (long)j * s->width_n + (long)i;
 }
 
-/* View v's observations into obs[height_n * width_n * 3] (filled with -1
- * first). Returns DLTCAL_OK, DLTCAL_EUNSUPPORTED or DLTCAL_EINVAL. */
+/* Point k of view v into obs (see observe()). */
+static int observe_point(const dltcal_board_solve *s, const dltcal_lens_view *v, size_t k,
+                         double *obs, size_t iview, dltcal_error *err)
+{
+    const long c = grid_cell(s, &v->world[k]);
+    const double w = v->weight ? v->weight[k] : 1;
+    const int outlier = v->outlier && v->outlier[k];
+    if (c < 0)
+        return dltcal__fail(err, DLTCAL_EUNSUPPORTED, "optimization_inputs", 0,
+                            "view %zu, point %zu (%g %g %g) is not a corner of the "
+                            "%d x %d grid of spacing %g", iview, k, v->world[k].x,
+                            v->world[k].y, v->world[k].z, s->width_n, s->height_n,
+                            s->spacing);
+    if (!isnan(obs[3 * c + 2]))
+        return dltcal__fail(err, DLTCAL_EUNSUPPORTED, "optimization_inputs", 0,
+                            "view %zu: two points at corner %ld", iview, c);
+    if (!isfinite(v->image[k].u) || !isfinite(v->image[k].v) || !isfinite(w))
+        return dltcal__fail(err, DLTCAL_EINVAL, "optimization_inputs", 0,
+                            "view %zu, point %zu: not finite", iview, k);
+    if (!outlier && !(w > 0))
+        return dltcal__fail(err, DLTCAL_EUNSUPPORTED, "optimization_inputs", 0,
+                            "view %zu, point %zu: a weight of %g, which mrcal takes for "
+                            "an outlier", iview, k, w);
+    obs[3 * c] = v->image[k].u;
+    obs[3 * c + 1] = v->image[k].v;
+    obs[3 * c + 2] = outlier ? -1 : w;
+    return DLTCAL_OK;
+}
+
+/* View v's observations into obs[height_n * width_n * 3]: the corners it
+ * lacks at (-1, -1, -1). Returns DLTCAL_OK, DLTCAL_EUNSUPPORTED or
+ * DLTCAL_EINVAL. */
 static int observe(const dltcal_board_solve *s, const dltcal_lens_view *v, double *obs,
                    size_t iview, dltcal_error *err)
 {
     const size_t cells = (size_t)s->width_n * (size_t)s->height_n;
     for (size_t k = 0; k < 3 * cells; k++)
-        obs[k] = -1;
-    for (size_t k = 0; k < v->n; k++) {
-        const long c = grid_cell(s, &v->world[k]);
-        const double w = v->weight ? v->weight[k] : 1;
-        if (c < 0)
-            return dltcal__fail(err, DLTCAL_EUNSUPPORTED, "optimization_inputs", 0,
-                                "view %zu, point %zu (%g %g %g) is not a corner of the "
-                                "%d x %d grid of spacing %g", iview, k, v->world[k].x,
-                                v->world[k].y, v->world[k].z, s->width_n, s->height_n,
-                                s->spacing);
-        if (obs[3 * c + 2] != -1)
-            return dltcal__fail(err, DLTCAL_EUNSUPPORTED, "optimization_inputs", 0,
-                                "view %zu: two points at corner %ld", iview, c);
-        if (!isfinite(v->image[k].u) || !isfinite(v->image[k].v) || !isfinite(w))
-            return dltcal__fail(err, DLTCAL_EINVAL, "optimization_inputs", 0,
-                                "view %zu, point %zu: not finite", iview, k);
-        obs[3 * c] = v->image[k].u;
-        obs[3 * c + 1] = v->image[k].v;
-        obs[3 * c + 2] = v->outlier && v->outlier[k] ? -1 : w;
-    }
-    return DLTCAL_OK;
+        obs[k] = k % 3 == 2 ? NAN : -1; /* NAN: not seen yet */
+    int st = DLTCAL_OK;
+    for (size_t k = 0; k < v->n && st == DLTCAL_OK; k++)
+        st = observe_point(s, v, k, obs, iview, err);
+    for (size_t k = 2; k < 3 * cells; k += 3)
+        if (isnan(obs[k]))
+            obs[k] = -1;
+    return st;
 }
 
 /* The frames: every view used, its pose as rt and its observations. The
