@@ -72,7 +72,7 @@ CORE_LIBS = $(LAPACK_LIBS)
 else
 CORE_LIBS =
 endif
-WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm
+WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm -lpthread
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 
 .PHONY: all deps check check-run bench install clean lint-man demo FORCE \
@@ -174,7 +174,7 @@ $(CLI_OBJ) $(RENDER_OBJ) $(BUILD)/obj/tools/render/render.o \
 $(RENDER_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 
 $(DLTCAL): $(CLI_OBJ) $(WF_A) $(LIB_A)
-	$(LINK) $(CLI_OBJ) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
+	$(LINK) $(CLI_OBJ) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS) -lpthread
 
 # The renderer and the demo share the drawing and the scene.
 $(BUILD)/dltcal-render: $(BUILD)/obj/tools/render/render.o $(RENDER_OBJ) $(WF_A) $(LIB_A)

@@ -414,6 +414,55 @@ DLTCAL_API int dltcal_views_from_detections(dltcal_views *out,
 DLTCAL_API int dltcal_file_write(const char *path, const void *data,
                                  size_t size, dltcal_error *err);
 
+/* Files written together, whole or not at all, at the cost of about one
+ * sync instead of one per file: dltcal_file_batch_add() writes each file's
+ * bytes to a temporary file beside it, dltcal_file_batch_commit() syncs
+ * them all, renames them over their paths and syncs each folder once. A
+ * zeroed struct is an empty batch; its arrays are the batch's own
+ * (malloc'ed), freed by the commit or dltcal_file_batch_abort(). */
+typedef struct {
+    size_t n, cap;
+    char **temp;     /* [n]: the temporary files, written and closed */
+    char **target;   /* [n]: the path each one becomes (symlinks followed) */
+} dltcal_file_batch;
+
+/* Add size bytes for path to b: path is checked as dltcal_file_write()
+ * checks it and the bytes are written to ".NAME.dltcal-tmp-XXXXXX" beside
+ * it, not yet synced: nothing is in place until the commit. "-" writes to
+ * standard output at once. On failure the whole batch is given up (every
+ * temporary removed, b emptied). Returns DLTCAL_OK, DLTCAL_EINVAL,
+ * DLTCAL_ENOMEM or DLTCAL_EIO (the message names path and why). */
+DLTCAL_API int dltcal_file_batch_add(dltcal_file_batch *b, const char *path,
+                                     const void *data, size_t size,
+                                     dltcal_error *err);
+
+/* Put every file of b in place: sync every temporary file (on several
+ * threads, so that the file system commits them together), then rename
+ * each over its path in the order added, then sync each folder once. If a
+ * sync fails, nothing is renamed and every temporary is removed. If a
+ * rename fails (rare: the temporary is in the target's own folder), the
+ * files renamed before it that were new are removed again, those that
+ * replaced a file keep their new contents (the old ones are gone), and the
+ * temporaries left are removed. b is emptied in every case. A crash (or
+ * SIGKILL) at any moment leaves each path either as it was or whole with
+ * its new contents, never partly written, plus possibly
+ * .NAME.dltcal-tmp-XXXXXX files, which are dltcal's and may be removed;
+ * before the folders are synced, a crash may keep some renames and lose
+ * others. If a folder cannot be synced, the files are in place but may
+ * not survive a crash, and the status says so. Returns DLTCAL_OK, DLTCAL_ENOMEM or DLTCAL_EIO (the first
+ * failing file, in the order added, named). */
+DLTCAL_API int dltcal_file_batch_commit(dltcal_file_batch *b, dltcal_error *err);
+
+/* Give up b: remove every temporary file, empty b. */
+DLTCAL_API void dltcal_file_batch_abort(dltcal_file_batch *b);
+
+/* dltcal_model_write() into the batch b (dltcal_file_batch_add()): in place only when
+ * b is committed. On failure b is given up. Returns what
+ * dltcal_model_write() returns, or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
+                                        const char *path, const char *comment,
+                                        dltcal_error *err);
+
 /* ---------------------------------------------------------------------------
  * Images
  */

@@ -4,11 +4,14 @@
  * never over anything but a regular file. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "internal.h"
@@ -75,6 +78,31 @@ static char *temp_name(const char *target)
     return tmp;
 }
 
+/* Create tmp (ending in XXXXXX, which is replaced) exclusively, with the
+ * mode 0666 less the umask as any new file: not mkstemp's 0600, and no
+ * umask() call to undo it, since the umask is the whole process's and
+ * another thread may be creating files. Returns the descriptor or -1. */
+static int create_temp(char *tmp)
+{
+    static const char digits[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+    char *x = tmp + strlen(tmp) - 6;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    unsigned long long h = (unsigned long long)ts.tv_nsec ^
+                           ((unsigned long long)getpid() << 32) ^ (uintptr_t)tmp;
+    for (int attempt = 0; attempt < 1000; attempt++) {
+        h = h * 6364136223846793005ULL + 1442695040888963407ULL + (unsigned)attempt;
+        unsigned long long r = h >> 16;
+        for (int k = 0; k < 6; k++, r /= 36)
+            x[k] = digits[r % 36];
+        const int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        if (fd >= 0 || errno != EEXIST)
+            return fd;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
 static int write_all(int fd, const char *data, size_t size)
 {
     size_t done = 0;
@@ -89,11 +117,41 @@ static int write_all(int fd, const char *data, size_t size)
     return 0;
 }
 
-static int write_stdout(const void *data, size_t size, dltcal_error *err)
+int dltcal__file_stdout(const void *data, size_t size, dltcal_error *err)
 {
     if (fwrite(data, 1, size, stdout) != size || fflush(stdout) != 0)
         return dltcal__fail(err, DLTCAL_EIO, "stdout", 0, "cannot write: %s",
                             strerror(errno));
+    return DLTCAL_OK;
+}
+
+int dltcal__file_stage(const char *path, const void *bytes, size_t size, int sync,
+                       char **tmp, char *target, dltcal_error *err)
+{
+    *tmp = NULL;
+    int st = resolve(path, target, err);
+    if (st != DLTCAL_OK)
+        return st;
+    char *name = temp_name(target);
+    if (!name)
+        return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
+    const int fd = create_temp(name);
+    if (fd < 0) {
+        const int e = errno;
+        free(name);
+        return dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot create a file beside it: %s",
+                            strerror(e));
+    }
+    int bad = write_all(fd, bytes, size) != 0 || (sync && fsync(fd) != 0);
+    int e = errno;
+    if (close(fd) != 0 && !bad) /* closed in every case: no descriptor leaks */
+        bad = 1, e = errno;
+    if (bad) {
+        unlink(name);
+        free(name);
+        return dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot write: %s", strerror(e));
+    }
+    *tmp = name;
     return DLTCAL_OK;
 }
 
@@ -103,34 +161,16 @@ int dltcal_file_write(const char *path, const void *bytes, size_t size,
     if (!path || (!bytes && size))
         return dltcal__fail(err, DLTCAL_EINVAL, "file", 0, "invalid argument");
     if (strcmp(path, "-") == 0)
-        return write_stdout(bytes, size, err);
-    char target[PATH_MAX];
-    int st = resolve(path, target, err);
+        return dltcal__file_stdout(bytes, size, err);
+    char target[PATH_MAX], *tmp;
+    int st = dltcal__file_stage(path, bytes, size, 1, &tmp, target, err);
     if (st != DLTCAL_OK)
         return st;
-    char *tmp = temp_name(target);
-    if (!tmp)
-        return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
-    const int fd = mkstemp(tmp);
-    if (fd < 0) {
+    if (rename(tmp, target) != 0) {
         const int e = errno;
-        free(tmp);
-        return dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot create a file beside it: %s",
-                            strerror(e));
-    }
-    /* mkstemp makes the file 0600; a model is as readable as any file. */
-    const mode_t mask = umask(0);
-    umask(mask);
-    int bad = fchmod(fd, 0666 & ~mask) != 0 || write_all(fd, bytes, size) != 0 ||
-              fsync(fd) != 0;
-    int e = errno;
-    if (close(fd) != 0 && !bad) /* closed in every case: no descriptor leaks */
-        bad = 1, e = errno;
-    if (!bad && rename(tmp, target) != 0)
-        bad = 1, e = errno;
-    if (bad)
         unlink(tmp);
+        st = dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot write: %s", strerror(e));
+    }
     free(tmp);
-    return bad ? dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot write: %s", strerror(e))
-               : DLTCAL_OK;
+    return st;
 }

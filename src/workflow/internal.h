@@ -26,6 +26,18 @@ int dltcal__fail(dltcal_error *err, int status, const char *where, long line,
  * DLTCAL_ENOMEM. */
 int dltcal__slurp(const char *path, char **text, size_t *len, dltcal_error *err);
 
+/* Writing files whole (filewrite.c). dltcal__file_stage: check path as
+ * dltcal_file_write() does (symlinks followed into target[PATH_MAX], out;
+ * anything but a regular file refused) and write the bytes to a new
+ * temporary file beside target, fsync'ed when sync, closed; *tmp (out):
+ * its name, malloc'ed, the caller's (NULL on failure, when nothing is
+ * left). dltcal__file_stdout: the bytes to standard output, flushed. Both
+ * return DLTCAL_OK, DLTCAL_ENOMEM or DLTCAL_EIO (named). */
+int dltcal__file_stage(const char *path, const void *bytes, size_t size, int sync,
+                       char **tmp /* out */, char *target /* out: [PATH_MAX] */,
+                       dltcal_error *err);
+int dltcal__file_stdout(const void *data, size_t size, dltcal_error *err);
+
 /* The parser of a reader: reads text[len] (NUL-terminated) into out;
  * name is the file's name for messages. */
 typedef int (*dltcal__parser)(void *out, const char *text, size_t len,

@@ -456,8 +456,9 @@ static void put_list(text *t, const double *x, int n)
     put(t, " ]");
 }
 
-static int model_write_c(const dltcal_model *m, const char *path,
-                       const char *comment, dltcal_error *err) {
+/* Into the batch b, or alone when b is NULL. */
+static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char *path,
+                         const char *comment, dltcal_error *err) {
     if (m->nintrinsics < 4 || !m->intrinsics)
         return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "a model needs at least 4 intrinsics");
     for (int i = 0; i < m->nintrinsics; i++)
@@ -488,7 +489,8 @@ static int model_write_c(const dltcal_model *m, const char *path,
         free(t.s);
         return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
     }
-    int st = dltcal_file_write(path, t.s, t.n, err);
+    int st = b ? dltcal_file_batch_add(b, path, t.s, t.n, err)
+               : dltcal_file_write(path, t.s, t.n, err);
     free(t.s);
     return st;
 }
@@ -498,8 +500,19 @@ int dltcal_model_write(const dltcal_model *m, const char *path,
                        const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(m, path, comment, err);
+    const int st = model_write_c(NULL, m, path, comment, err);
     dltcal__locale_restore(saved);
+    return st;
+}
+
+int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m, const char *path,
+                             const char *comment, dltcal_error *err)
+{
+    void *saved = dltcal__locale_c();
+    const int st = model_write_c(b, m, path, comment, err);
+    dltcal__locale_restore(saved);
+    if (st != DLTCAL_OK)
+        dltcal_file_batch_abort(b);
     return st;
 }
 

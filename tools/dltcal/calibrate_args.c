@@ -18,6 +18,7 @@ static const char help[] =
     "                        [--ransac-px PX] [--k-sigma K] [--seed N]\n"
     "                        [--outliers FILE] [--no-refine] [--mrcal-pixels]\n"
     "                        [--dlt FILE [--pixels CONV]] [--residuals FILE [--loo]]\n"
+    "                        [--jobs N]\n"
     "\n"
     "Calibrate cameras from 3D-2D correspondences of a 3D target, or of a flat\n"
     "board seen in several images:\n"
@@ -96,6 +97,11 @@ static const char help_more[] =
     "dltcal-triangulate(1)); LENSMODEL_PINHOLE only (the coefficients cannot\n"
     "hold a distortion).\n"
     "\n"
+    "--jobs N calibrates N images at once (default: the number of processors,\n"
+    "here %d) when each image is its own camera; the output is the same for\n"
+    "every N. --shared-intrinsics and the planar method are one joint\n"
+    "calibration and run on one thread.\n"
+    "\n"
     "Detections are in AprilTag's pixel convention unless --mrcal-pixels says\n"
     "they already are in mrcal's; they are converted once, when read.\n"
     "\n"    "The DETECTIONS file of --target ('-': standard input) is an operand:\n"
@@ -111,7 +117,7 @@ static void print_help(void)
     char params[256];
     cli_param_names(DLTCAL_LENS_OPENCV8, params, sizeof params);
     printf(help, params);
-    fputs(help_more, stdout);
+    printf(help_more, cli_jobs_default());
 }
 
 /* --fix LIST: comma-separated parameter names of the lens model. */
@@ -169,7 +175,8 @@ static int parse_fix(const char *list, dltcal_lensmodel model, unsigned *fixed)
     X(OPT_DLT, "dlt", required_argument)                \
     X(OPT_RESIDUALS, "residuals", required_argument)    \
     X(OPT_LOO, "loo", no_argument)                      \
-    X(OPT_PIXELS, "pixels", required_argument)
+    X(OPT_PIXELS, "pixels", required_argument)          \
+    X(OPT_JOBS, "jobs", required_argument)
 
 #define OPT_ENUM_(value, name, has_arg) value,
 #define OPT_ENTRY_(value, name, has_arg) {name, has_arg, NULL, value},
@@ -228,6 +235,7 @@ static int take_value(int c, options *o, const char **fix)
     case OPT_K_SIGMA:
         return in_range("--k-sigma", optarg, K_SIGMA_MIN, K_SIGMA_MAX, &o->k_sigma);
     case OPT_SEED: return cli_count("calibrate", "--seed", optarg, &o->seed);
+    case OPT_JOBS: return cli_jobs_option("calibrate", optarg, &o->jobs);
     case OPT_WIDTH:
     case OPT_HEIGHT:
         if (cli_integer("calibrate", c == OPT_WIDTH ? "--object-width-n" : "--object-height-n",
@@ -325,6 +333,7 @@ int calibrate_parse_args(int argc, char **argv, options *o)
     const char *fix = NULL;
     o->ransac_px = 8;
     o->k_sigma = 5;
+    o->jobs = cli_jobs_default();
     optind = 0;
     int c;
     while ((c = cli_getopt("calibrate", argc, argv, "-:ho:", longopts)) != -1) {

@@ -131,24 +131,36 @@ static void run_pooled(calibration *cal, const options *o, int planar)
     }
 }
 
-/* Each image its own camera. */
+/* What the threads of run_each share (read only, but their own result). */
+typedef struct {
+    calibration *cal;
+    const options *o;
+    const dltcal_views *views;
+    dltcal_lens_options opt;
+} each_job;
+
+/* Image i alone: the core only, so that it may run on any thread. */
+static void calibrate_one(void *ctx, size_t i)
+{
+    const each_job *job = ctx;
+    calibration *cal = job->cal;
+    result *r = &cal->res[i];
+    r->method = "dlt";
+    if (job->o->no_refine) {
+        dlt_only(&job->views->views[i], job->o, r);
+        return;
+    }
+    dltcal_lens_report rep;
+    r->status = dltcal_calibrate_lens(1, &cal->lv[i], &job->opt, &r->lens, &rep);
+    r->lv = cal->lv[i];
+    memcpy(r->sigma, rep.sigma, sizeof rep.sigma);
+}
+
+/* Each image its own camera, --jobs at once. */
 static void run_each(calibration *cal, const options *o, const dltcal_views *views)
 {
-    const dltcal_lens_options opt = lens_options(o);
-    for (size_t i = 0; i < cal->nviews; i++) {
-        result *r = &cal->res[i];
-        cli_progress("calibrate", i, cal->nviews, "images");
-        r->method = "dlt";
-        if (o->no_refine) {
-            dlt_only(&views->views[i], o, r);
-            continue;
-        }
-        dltcal_lens_report rep;
-        r->status = dltcal_calibrate_lens(1, &cal->lv[i], &opt, &r->lens, &rep);
-        r->lv = cal->lv[i];
-        memcpy(r->sigma, rep.sigma, sizeof rep.sigma);
-    }
-    cli_progress_end();
+    each_job job = {cal, o, views, lens_options(o)};
+    cli_jobs_run(o->jobs, cal->nviews, 1, calibrate_one, &job, "calibrate", "images");
 }
 
 void calibration_run(calibration *cal, const options *o, const dltcal_views *views)

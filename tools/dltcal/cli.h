@@ -115,6 +115,31 @@ int cli_imagersize(const char *sub, int argc, char **argv, unsigned size[2] /* o
 void cli_param_names(dltcal_lensmodel model, char *buf, size_t size);
 
 /* ---------------------------------------------------------------------------
+ * cli_jobs.c: --jobs N, independent items on N threads.
+ */
+
+#define CLI_JOBS_MAX 256
+
+/* The default of --jobs: the number of online processors (1 to
+ * CLI_JOBS_MAX). */
+int cli_jobs_default(void);
+
+/* --jobs TEXT: an integer from 1 to CLI_JOBS_MAX into *jobs. Returns CLI_OK
+ * or CLI_USAGE (printed, naming --jobs). */
+int cli_jobs_option(const char *sub, const char *text, int *jobs /* out */);
+
+/* One item of a cli_jobs_run: it may write only item i's own results and
+ * call only reentrant functions (the core's; no printing). */
+typedef void (*cli_job)(void *ctx, size_t i);
+
+/* fn(ctx, i) for every i < n, on up to jobs threads (the calling thread
+ * one of them), grain consecutive items at a time; returns when all are
+ * done. what (may be NULL): the items' name for the progress line of
+ * sub. */
+void cli_jobs_run(int jobs, size_t n, size_t grain, cli_job fn, void *ctx, const char *sub,
+                  const char *what);
+
+/* ---------------------------------------------------------------------------
  * cli_target.c: a target layout and its detections.
  */
 

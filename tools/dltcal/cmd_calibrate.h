@@ -27,6 +27,7 @@ typedef struct {
     unsigned fixed;
     double ransac_px, k_sigma;
     unsigned long seed;
+    int jobs;                /* --jobs N: images calibrated at once */
 } options;
 
 /* What one image came to: the lens, its pose, and the view's results. */

@@ -14,7 +14,7 @@ static const char help[] =
     "usage: dltcal triangulate (--dlt FILE [--pixels CONV] [--imagersize W H] |\n"
     "                           --models MODEL,MODEL,...)\n"
     "                          [--wand A,B,LENGTH] [--xyzpts FILE] [--linear]\n"
-    "                          [--sigma-px S] TRACKS\n"
+    "                          [--sigma-px S] [--jobs N] TRACKS\n"
     "\n"
     "Triangulate the points of TRACKS, frame by frame, from the cameras of\n"
     "--dlt FILE (the 11 DLT coefficients of DLTdv, DLTcal, easyWand or Argus:\n"
@@ -45,6 +45,9 @@ static const char help[] =
     "reports the wand's measured length: frames, mean, SD and the wand score\n"
     "100 SD / mean (%), on stderr and as a trailing '##' comment.\n"
     "\n"
+    "--jobs N triangulates N frames at once (default: the number of\n"
+    "processors); the output is the same for every N.\n"
+    "\n"
     "Options and operands may come in any order. Exit status: 0 (each point's\n"
     "status says whether it was triangulated); 1 if no point could be, or\n"
     "the wand's ends never were; 2 for bad arguments or input.\n";
@@ -59,7 +62,8 @@ static const char help[] =
     X(OPT_WAND, "wand", required_argument)            \
     X(OPT_XYZPTS, "xyzpts", required_argument)        \
     X(OPT_LINEAR, "linear", no_argument)              \
-    X(OPT_SIGMA, "sigma-px", required_argument)
+    X(OPT_SIGMA, "sigma-px", required_argument)       \
+    X(OPT_JOBS, "jobs", required_argument)
 
 #define OPT_ENUM_(value, name, has_arg) value,
 #define OPT_ENTRY_(value, name, has_arg) {name, has_arg, NULL, value},
@@ -99,6 +103,7 @@ static int take_option(int c, int argc, char **argv, tri_args *a)
     case OPT_XYZPTS: a->xyzpts = optarg; return CLI_OK;
     case OPT_LINEAR: a->opt.linear = 1; return CLI_OK;
     case OPT_WAND: return wand_arg(optarg, a);
+    case OPT_JOBS: return cli_jobs_option("triangulate", optarg, &a->jobs);
     case OPT_SIGMA: return cli_positive("triangulate", "--sigma-px", optarg, &a->opt.sigma_px);
     case OPT_IMAGERSIZE:
         a->have_size = 1;
@@ -117,6 +122,7 @@ static int take_option(int c, int argc, char **argv, tri_args *a)
 static int parse_args(int argc, char **argv, tri_args *a)
 {
     memset(a, 0, sizeof *a);
+    a->jobs = cli_jobs_default();
     optind = 0;
     int c;
     while ((c = cli_getopt("triangulate", argc, argv, "-:h", longopts)) != -1) {

@@ -16,6 +16,7 @@ typedef struct {
     long wand_a, wand_b;
     double wand_length;
     dltcal_triangulate_options opt; /* --linear, --sigma-px */
+    int jobs;                      /* --jobs N: frames triangulated at once */
 } tri_args;
 
 /* The cameras, and each one's image height (for the pixel convention). */

@@ -205,27 +205,56 @@ static int write_xyz(const tri_args *a, const dltcal_tracks *t, const dltcal_poi
     return st == DLTCAL_OK ? CLI_OK : cli_fail("triangulate", &err);
 }
 
+/* What the threads of tri_run share; each frame writes its own rows and
+ * its count of failures. */
+typedef struct {
+    const tri_args *a;
+    const tri_rig *rig;
+    const dltcal_tracks *t;
+    dltcal_point3 *X;
+    dltcal_triangulation *res;
+    size_t *bad; /* [nframes] */
+} tri_job;
+
+/* Frame f: the core only, so that it may run on any thread. */
+static void triangulate_frame(void *ctx, size_t f)
+{
+    const tri_job *job = ctx;
+    const size_t i = f * job->t->npoints;
+    dltcal_triangulate_batch(job->rig->ncams, job->rig->cams, job->t->npoints,
+                             job->t->q + i * job->rig->ncams, &job->a->opt, job->X + i,
+                             job->res + i, &job->bad[f]);
+}
+
+/* Every frame, --jobs at once. Returns the number of points that failed. */
+static size_t triangulate_all(const tri_job *job)
+{
+    const size_t nf = job->t->nframes, np = job->t->npoints;
+    const size_t grain = np >= 256 ? 1 : 256 / (np ? np : 1);
+    cli_jobs_run(job->a->jobs, nf, grain, triangulate_frame, (void *)job, "triangulate",
+                 "frames");
+    size_t failed = 0;
+    for (size_t f = 0; f < nf; f++)
+        failed += job->bad[f];
+    return failed;
+}
+
 int tri_run(const tri_args *a, const tri_rig *rig, const dltcal_tracks *t)
 {
     const size_t n = t->nframes * t->npoints;
     dltcal_point3 *X = malloc((n ? n : 1) * sizeof *X);
     dltcal_triangulation *res = malloc((n ? n : 1) * sizeof *res);
-    if (!X || !res) {
+    size_t *bad = calloc(t->nframes ? t->nframes : 1, sizeof *bad);
+    if (!X || !res || !bad) {
         free(X);
         free(res);
+        free(bad);
         cli_error("triangulate", "out of memory");
         return CLI_USAGE;
     }
-    size_t failed = 0;
-    for (size_t f = 0; f < t->nframes; f++) {
-        size_t bad;
-        const size_t i = f * t->npoints;
-        dltcal_triangulate_batch(rig->ncams, rig->cams, t->npoints, t->q + i * rig->ncams,
-                                 &a->opt, X + i, res + i, &bad);
-        failed += bad;
-        cli_progress("triangulate", f + 1, t->nframes, "frames");
-    }
-    cli_progress_end();
+    const tri_job job = {a, rig, t, X, res, bad};
+    const size_t failed = triangulate_all(&job);
+    free(bad);
     print_rows(t, X, res);
     int st = failed == n ? CLI_PARTIAL : CLI_OK;
     if (st == CLI_PARTIAL)
