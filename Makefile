@@ -279,6 +279,7 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD)
 	@tests/run_counted.sh check_plot.sh tests/check_plot.sh $(BUILD)
 	@tests/run_counted.sh check_calibrate_outputs.sh tests/check_calibrate_outputs.sh $(BUILD)
+	@tests/run_counted.sh check_jobs.sh tests/check_jobs.sh $(BUILD)
 	@tests/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/run_counted.sh check_cmake.sh tests/check_cmake.sh $(BUILD); fi
