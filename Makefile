@@ -299,7 +299,7 @@ lint-man:
 
 BENCH_OBJ = $(BUILD)/obj/tools/bench/bench.o $(BUILD)/obj/tools/bench/bench_lens.o \
             $(BUILD)/obj/tools/bench/bench_triangulate.o \
-            $(BUILD)/obj/tools/bench/bench_parse.o
+            $(BUILD)/obj/tools/bench/bench_parse.o $(BUILD)/obj/tools/bench/bench_write.o
 $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
@@ -319,6 +319,13 @@ bench:
 	@$(MAKE) --no-print-directory $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/check_numbers
 	$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000
 	DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/check_numbers
+	@echo
+	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
+	$(BUILD)/bench-write $(BUILD)/bench-models 1000
+	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs
+
+$(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
+	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread
 
 $(BUILD)/bench-parse: $(BUILD)/obj/tools/bench/bench_parse.o
 	$(LINK) $< -o $@
