@@ -86,7 +86,8 @@ START_TEST(test_commit)
     FILE *f = fopen(at("old"), "w");
     fputs("old contents", f);
     fclose(f);
-    ck_assert_int_eq(symlink("real", at("link")), 0);
+    ck_assert_int_eq(mkdir(at("sub"), 0777), 0);
+    ck_assert_int_eq(symlink("sub/real", at("link")), 0); /* a second folder */
     const mode_t mask = umask(022);
     dltcal_file_batch b = {0};
     add(&b, "new", "new file");
@@ -94,9 +95,9 @@ START_TEST(test_commit)
     add(&b, "link", "through the link");
     ck_assert_uint_eq(b.n, 3);
     /* nothing in place before the commit */
-    ck_assert(!exists("new") && !exists("real"));
+    ck_assert(!exists("new") && !exists("sub/real"));
     ck_assert_str_eq(contents("old"), "old contents");
-    ck_assert_int_eq(count(".dltcal-tmp-"), 3);
+    ck_assert_int_eq(count(".dltcal-tmp-"), 2); /* and one in sub */
     dltcal_error err = {0};
     ck_assert_int_eq(dltcal_file_batch_commit(&b, &err), DLTCAL_OK);
     umask(mask);
@@ -104,7 +105,7 @@ START_TEST(test_commit)
     ck_assert_ptr_null(b.temp);
     ck_assert_str_eq(contents("new"), "new file");
     ck_assert_str_eq(contents("old"), "replaced");
-    ck_assert_str_eq(contents("real"), "through the link");
+    ck_assert_str_eq(contents("sub/real"), "through the link");
     struct stat sb;
     ck_assert_int_eq(lstat(at("link"), &sb), 0);
     ck_assert(S_ISLNK(sb.st_mode));

@@ -126,14 +126,18 @@ static size_t folder_len(const char *path)
     return slash ? (size_t)(slash - path) : 0;
 }
 
-/* Sync the folder of target i unless an earlier target shares it. */
+/* 1 if targets i and j are in one folder. */
+static int same_folder(const dltcal_file_batch *b, size_t i, size_t j)
+{
+    const size_t n = folder_len(b->target[i]);
+    return folder_len(b->target[j]) == n && memcmp(b->target[i], b->target[j], n) == 0;
+}
+
+/* Sync the folder of target i. Returns 0 or an errno. */
 static int sync_folder(const dltcal_file_batch *b, size_t i)
 {
     const char *t = b->target[i];
     const size_t n = folder_len(t);
-    for (size_t j = 0; j < i; j++)
-        if (folder_len(b->target[j]) == n && memcmp(b->target[j], t, n) == 0)
-            return 0;
     char dir[PATH_MAX];
     if (n == 0)
         strcpy(dir, t[0] == '/' ? "/" : ".");
@@ -148,13 +152,37 @@ static int sync_folder(const dltcal_file_batch *b, size_t i)
     return e;
 }
 
+/* Sync each folder of b's targets once (first[k]: the first target of
+ * each folder met so far). Returns DLTCAL_OK or DLTCAL_EIO. */
+static int sync_folders(const dltcal_file_batch *b, size_t *first, dltcal_error *err)
+{
+    size_t nfolders = 0;
+    for (size_t i = 0; i < b->n; i++) {
+        size_t k = 0;
+        while (k < nfolders && !same_folder(b, first[k], i))
+            k++;
+        if (k < nfolders)
+            continue;
+        first[nfolders++] = i;
+        const int e = sync_folder(b, i);
+        if (e)
+            return dltcal__fail(err, DLTCAL_EIO, b->target[i], 0,
+                                "cannot sync its folder: %s", strerror(e));
+    }
+    return DLTCAL_OK;
+}
+
 /* Rename every file in place, in order; on a failure undo what can be
  * undone (see the header). Returns DLTCAL_OK or DLTCAL_EIO. */
 static int rename_all(dltcal_file_batch *b, dltcal_error *err)
 {
     unsigned char *existed = calloc(b->n ? b->n : 1, 1);
-    if (!existed)
+    size_t *first = calloc(b->n ? b->n : 1, sizeof *first);
+    if (!existed || !first) {
+        free(existed);
+        free(first);
         return dltcal__fail(err, DLTCAL_ENOMEM, b->target[0], 0, "out of memory");
+    }
     struct stat sb;
     for (size_t i = 0; i < b->n; i++)
         existed[i] = lstat(b->target[i], &sb) == 0;
@@ -172,13 +200,10 @@ static int rename_all(dltcal_file_batch *b, dltcal_error *err)
     for (size_t j = 0; st != DLTCAL_OK && j < i; j++)
         if (!existed[j])
             unlink(b->target[j]);
-    for (size_t j = 0; st == DLTCAL_OK && j < b->n; j++) {
-        const int e = sync_folder(b, j);
-        if (e)
-            st = dltcal__fail(err, DLTCAL_EIO, b->target[j], 0,
-                              "cannot sync its folder: %s", strerror(e));
-    }
+    if (st == DLTCAL_OK)
+        st = sync_folders(b, first, err);
     free(existed);
+    free(first);
     return st;
 }
 
