@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
 /* check_threads.c: the core is reentrant. dltcal_calibrate,
- * dltcal_calibrate_lens (with RANSAC) and dltcal_calibrate_planar run from
- * 8 threads at once give, bit for bit, what one thread gives. Run it under
+ * dltcal_calibrate_lens (with RANSAC), dltcal_calibrate_planar and
+ * dltcal_triangulate_batch (what dltcal calibrate and triangulate --jobs
+ * run on their threads) run from 8 threads at once give, bit for bit, what
+ * one thread gives. Run it under
  * ThreadSanitizer with `make check SANITIZE=thread`. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
@@ -20,13 +22,16 @@
 typedef struct {
     dltcal_point3 rig[NPT], board[NV][NPT];
     dltcal_point2 rig_q[NPT], board_q[NV][NPT];
+    dltcal_rig_camera cams[2];
+    dltcal_point2 pair_q[NPT * 2]; /* the rig's points in cams, point-major */
 } scene;
 
 typedef struct {
     dltcal_camera cam;
     dltcal_lens lens, planar;
     dltcal_pose poses[NV];
-    int st[3];
+    dltcal_point3 X[NPT];     /* triangulated from cams */
+    int st[4];
 } answer;
 
 static scene S;
@@ -57,6 +62,17 @@ static void make_scene(void)
         dltcal_project_world_lens(&lens, &bp, NPT, S.board[v], S.board_q[v]);
         tu_add_noise(&r, 0.3, NPT, S.board_q[v]);
     }
+    for (int k = 0; k < 2; k++) {
+        dltcal_point2 q[NPT];
+        S.cams[k].has_lens = 1;
+        S.cams[k].lens = lens;
+        S.cams[k].pose = pose;
+        S.cams[k].pose.t[0] -= 0.8 * k;
+        dltcal_project_world_lens(&lens, &S.cams[k].pose, NPT, S.rig, q);
+        tu_add_noise(&r, 0.3, NPT, q);
+        for (int i = 0; i < NPT; i++)
+            S.pair_q[2 * i + k] = q[i];
+    }
 }
 
 static void *solve(void *out)
@@ -80,6 +96,9 @@ static void *solve(void *out)
     a->st[2] = dltcal_calibrate_planar(NV, views, &lo, &a->planar, NULL);
     for (int v = 0; v < NV; v++)
         a->poses[v] = views[v].pose;
+    size_t bad = 1;
+    a->st[3] = dltcal_triangulate_batch(2, S.cams, NPT, S.pair_q, NULL, a->X, NULL, &bad);
+    a->st[3] = a->st[3] ? a->st[3] : (int)bad;
     return NULL;
 }
 
@@ -93,6 +112,8 @@ START_TEST(test_threads)
     ck_assert_int_eq(one.st[0], DLTCAL_OK);
     ck_assert_int_eq(one.st[1], DLTCAL_OK);
     ck_assert_int_eq(one.st[2], DLTCAL_OK);
+    ck_assert_int_eq(one.st[3], 0);
+    ck_assert(fabs(one.X[3].x - S.rig[3].x) <= 0.05);
     ck_assert(fabs(one.lens.p[DLTCAL_PARAM_FX] - 900) <= 5);
     pthread_t th[NT];
     for (int i = 0; i < NT; i++)
