@@ -392,7 +392,7 @@ static int mem_write(mem_file *m, const char *path)
 
 /* Every model, written together or not at all (dltcal_file_batch): when
  * one cannot be, no image has its model, and each says so in the summary
- * (io). Returns CLI_OK, or CLI_USAGE if the camera's model of
+ * (io-error). Returns CLI_OK, or CLI_USAGE if the camera's model of
  * --corners-cache was not written. */
 static int write_models(const options *o, const dltcal_views *views, calibration *cal)
 {
