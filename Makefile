@@ -72,7 +72,7 @@ CORE_LIBS = $(LAPACK_LIBS)
 else
 CORE_LIBS =
 endif
-WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm
+WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm -lpthread
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 
 .PHONY: all deps check check-run bench install clean lint-man demo FORCE \
@@ -174,7 +174,7 @@ $(CLI_OBJ) $(RENDER_OBJ) $(BUILD)/obj/tools/render/render.o \
 $(RENDER_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 
 $(DLTCAL): $(CLI_OBJ) $(WF_A) $(LIB_A)
-	$(LINK) $(CLI_OBJ) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS)
+	$(LINK) $(CLI_OBJ) -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(CORE_LIBS) -lpthread
 
 # The renderer and the demo share the drawing and the scene.
 $(BUILD)/dltcal-render: $(BUILD)/obj/tools/render/render.o $(RENDER_OBJ) $(WF_A) $(LIB_A)
@@ -280,6 +280,7 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD)
 	@tests/run_counted.sh check_plot.sh tests/check_plot.sh $(BUILD)
 	@tests/run_counted.sh check_calibrate_outputs.sh tests/check_calibrate_outputs.sh $(BUILD)
+	@tests/run_counted.sh check_jobs.sh tests/check_jobs.sh $(BUILD)
 	@tests/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/run_counted.sh check_cmake.sh tests/check_cmake.sh $(BUILD); fi
@@ -299,7 +300,7 @@ lint-man:
 
 BENCH_OBJ = $(BUILD)/obj/tools/bench/bench.o $(BUILD)/obj/tools/bench/bench_lens.o \
             $(BUILD)/obj/tools/bench/bench_triangulate.o \
-            $(BUILD)/obj/tools/bench/bench_parse.o
+            $(BUILD)/obj/tools/bench/bench_parse.o $(BUILD)/obj/tools/bench/bench_write.o
 $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
@@ -319,6 +320,13 @@ bench:
 	@$(MAKE) --no-print-directory $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/check_numbers
 	$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000
 	DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/check_numbers
+	@echo
+	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
+	$(BUILD)/bench-write $(BUILD)/bench-models 1000
+	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs
+
+$(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
+	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread
 
 $(BUILD)/bench-parse: $(BUILD)/obj/tools/bench/bench_parse.o
 	$(LINK) $< -o $@

@@ -456,10 +456,10 @@ static void put_list(text *t, const double *x, int n)
     put(t, " ]");
 }
 
-/* The model as text, with inputs (NULL: none) as its
- * optimization_inputs. */
-static int model_write_c(const dltcal_model *m, const char *inputs, const char *path,
-                         const char *comment, dltcal_error *err)
+/* The model as text, with inputs (NULL: none) as its optimization_inputs,
+ * into the batch b, or alone when b is NULL. */
+static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char *inputs,
+                         const char *path, const char *comment, dltcal_error *err)
 {
     if (m->nintrinsics < 4 || !m->intrinsics)
         return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "a model needs at least 4 intrinsics");
@@ -497,7 +497,8 @@ static int model_write_c(const dltcal_model *m, const char *inputs, const char *
         free(t.s);
         return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
     }
-    int st = dltcal_file_write(path, t.s, t.n, err);
+    int st = b ? dltcal_file_batch_add(b, path, t.s, t.n, err)
+               : dltcal_file_write(path, t.s, t.n, err);
     free(t.s);
     return st;
 }
@@ -507,13 +508,16 @@ int dltcal_model_write(const dltcal_model *m, const char *path,
                        const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(m, NULL, path, comment, err);
+    const int st = model_write_c(NULL, m, NULL, path, comment, err);
     dltcal__locale_restore(saved);
     return st;
 }
 
-int dltcal_model_write_board(const dltcal_model *m, const dltcal_board_solve *solve,
-                             const char *path, const char *comment, dltcal_error *err)
+/* With solve's optimization_inputs (solve NULL: none), into the batch b or
+ * alone (b NULL), in the C locale. */
+static int write_board(dltcal_file_batch *b, const dltcal_model *m,
+                       const dltcal_board_solve *solve, const char *path,
+                       const char *comment, dltcal_error *err)
 {
     char *inputs = NULL;
     if (solve) {
@@ -522,9 +526,25 @@ int dltcal_model_write_board(const dltcal_model *m, const dltcal_board_solve *so
             return st;
     }
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(m, inputs, path, comment, err);
+    const int st = model_write_c(b, m, inputs, path, comment, err);
     dltcal__locale_restore(saved);
     free(inputs);
+    return st;
+}
+
+int dltcal_model_write_board(const dltcal_model *m, const dltcal_board_solve *solve,
+                             const char *path, const char *comment, dltcal_error *err)
+{
+    return write_board(NULL, m, solve, path, comment, err);
+}
+
+int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
+                             const dltcal_board_solve *solve, const char *path,
+                             const char *comment, dltcal_error *err)
+{
+    const int st = write_board(b, m, solve, path, comment, err);
+    if (st != DLTCAL_OK)
+        dltcal_file_batch_abort(b);
     return st;
 }
 
