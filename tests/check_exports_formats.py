@@ -291,6 +291,15 @@ def test_kalibr(tmp, models):
               "kalibr cam%d %s: PyYAML reads pinhole-radtan; OpenCV's projection of it = "
               "dltcal project (%.2g px)" % (i, l, e))
     check(erel <= 1e-12, "kalibr: T_cn_cnm1 = T_cam1 T_cam0^-1 (%.2g)" % erel)
+    # import writes its models all or none: cam1's path is a folder, so
+    # cam0 must not be written either.
+    d = os.path.join(tmp, "allornone")
+    os.makedirs(os.path.join(d, "cam1.cameramodel"))
+    r = run("import", "--format", "kalibr", out, "--outdir", d)
+    check(r.returncode != 0 and sorted(os.listdir(d)) == ["cam1.cameramodel"] and
+          "cam1.cameramodel" in r.stderr and not r.stdout,
+          "kalibr: import writes every model or none (%s; %s)"
+          % (sorted(os.listdir(d)), r.stderr.strip()))
     # Kalibr's ConfigReader.py refuses a focal length or principal point that
     # YAML reads as an integer: 1000 must be written 1000.0.
     whole = os.path.join(tmp, "whole.cameramodel")

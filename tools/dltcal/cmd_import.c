@@ -21,7 +21,8 @@ static const char help[] =
     "Prints the paths written. FORMAT is one of:\n" CLI_FORMAT_HELP
     "For colmap, FILE is cameras.txt; images.txt beside it, when there is one,\n"
     "gives one camera per image with its pose. Every camera is read and checked\n"
-    "before the first file is written. See dltcal-formats(5).\n";
+    "before the first file is written, and the files are written all or none.\n"
+    "See dltcal-formats(5).\n";
 
 static const struct option longopts[] = {
     {"format", required_argument, NULL, 'f'},
@@ -144,29 +145,39 @@ static int to_models(const dltcal_xcamera *c, size_t n, dltcal_model *m)
     return CLI_OK;
 }
 
-/* Every model as DIR/NAME.cameramodel; the paths on stdout. */
+/* Every model as DIR/NAME.cameramodel, all or none (one batch); the paths
+ * on stdout once they are in place. */
 static int write_models(const char *dir, const dltcal_xcamera *c, const dltcal_model *m,
                         size_t n, const char *from)
 {
     dltcal_error err = {0};
+    dltcal_file_batch b = {0};
     char comment[600];
+    char **paths = calloc(n ? n : 1, sizeof *paths);
+    int st = paths ? DLTCAL_OK : DLTCAL_ENOMEM;
     snprintf(comment, sizeof comment, "imported by dltcal import from %s", from);
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; st == DLTCAL_OK && i < n; i++) {
         size_t len = strlen(dir) + strlen(c[i].name) + sizeof "/.cameramodel";
-        char *path = malloc(len);
-        if (!path) {
-            cli_error("import", "out of memory");
-            return CLI_USAGE;
+        if (!(paths[i] = malloc(len))) {
+            st = DLTCAL_ENOMEM;
+            break;
         }
-        snprintf(path, len, "%s/%s.cameramodel", dir, c[i].name);
-        int st = dltcal_model_write(&m[i], path, comment, &err);
-        if (st == DLTCAL_OK)
-            printf("%s\n", path);
-        free(path);
-        if (st != DLTCAL_OK)
-            return cli_fail("import", &err);
+        snprintf(paths[i], len, "%s/%s.cameramodel", dir, c[i].name);
+        st = dltcal_model_write_batch(&b, &m[i], NULL, paths[i], comment, &err);
     }
-    return CLI_OK;
+    if (st == DLTCAL_OK)
+        st = dltcal_file_batch_commit(&b, &err);
+    dltcal_file_batch_abort(&b);
+    for (size_t i = 0; st == DLTCAL_OK && i < n; i++)
+        printf("%s\n", paths[i]);
+    for (size_t i = 0; paths && i < n; i++)
+        free(paths[i]);
+    free(paths);
+    if (st == DLTCAL_ENOMEM && !err.message[0]) {
+        cli_error("import", "out of memory");
+        return CLI_USAGE;
+    }
+    return st == DLTCAL_OK ? CLI_OK : cli_fail("import", &err);
 }
 
 int cmd_import(int argc, char **argv)
