@@ -10,6 +10,7 @@
 #include "portable.h"
 
 #define TRI_MAX_ITER 50
+#define TRI_ACCEPT 1e-9 /* a step this small (of the size) is the last */
 #define TRI_CACHE 8 /* cameras whose centres a call keeps (the rest: computed again) */
 #define TRI_MIN_ANGLE_DEG 0.01
 #define PI 3.14159265358979323846
@@ -118,19 +119,22 @@ DLTCAL__INLINE void project(const dltcal_rig_camera *c, const double X[3], doubl
 {
     if (!c->has_lens) {
         const double(*m)[4] = c->P.m;
-        double h[3];
-        for (int r = 0; r < 3; r++)
-            h[r] = m[r][0] * X[0] + m[r][1] * X[1] + m[r][2] * X[2] + m[r][3];
-        const double iz = 1 / h[2];
-        q[0] = h[0] * iz;
-        q[1] = h[1] * iz;
-        if (J)
-            for (int k = 0; k < 3; k++) {
-                J[k] = (m[0][k] - q[0] * m[2][k]) * iz;
-                J[3 + k] = (m[1][k] - q[1] * m[2][k]) * iz;
-            }
+        const double h0 = m[0][0] * X[0] + m[0][1] * X[1] + m[0][2] * X[2] + m[0][3];
+        const double h1 = m[1][0] * X[0] + m[1][1] * X[1] + m[1][2] * X[2] + m[1][3];
+        const double h2 = m[2][0] * X[0] + m[2][1] * X[1] + m[2][2] * X[2] + m[2][3];
+        const double iz = 1 / h2, u = h0 * iz, v = h1 * iz;
+        q[0] = u;
+        q[1] = v;
+        if (J) { /* written out: the hot path of the batch */
+            J[0] = (m[0][0] - u * m[2][0]) * iz;
+            J[1] = (m[0][1] - u * m[2][1]) * iz;
+            J[2] = (m[0][2] - u * m[2][2]) * iz;
+            J[3] = (m[1][0] - v * m[2][0]) * iz;
+            J[4] = (m[1][1] - v * m[2][1]) * iz;
+            J[5] = (m[1][2] - v * m[2][2]) * iz;
+        }
         if (depth)
-            *depth = sign * h[2];
+            *depth = sign * h2;
         return;
     }
     const dltcal_lens *L = &c->lens;
@@ -165,18 +169,18 @@ DLTCAL__INLINE int solve3(const double A[9], const double b[3], double x[3])
     const double d0 = A[0];
     if (!(d0 > 0))
         return -1;
-    const double l10 = A[1] / d0, l20 = A[2] / d0;
+    const double i0 = 1 / d0, l10 = A[1] * i0, l20 = A[2] * i0;
     const double d1 = A[4] - l10 * A[1];
     if (!(d1 > 0))
         return -1;
-    const double l21 = (A[5] - l20 * A[1]) / d1;
+    const double i1 = 1 / d1, l21 = (A[5] - l20 * A[1]) * i1;
     const double d2 = A[8] - l20 * A[2] - l21 * l21 * d1;
     if (!(d2 > 0))
         return -1;
     const double y0 = b[0], y1 = b[1] - l10 * y0, y2 = b[2] - l20 * y0 - l21 * y1;
     x[2] = y2 / d2;
-    x[1] = y1 / d1 - l21 * x[2];
-    x[0] = y0 / d0 - l10 * x[1] - l20 * x[2];
+    x[1] = y1 * i1 - l21 * x[2];
+    x[0] = y0 * i0 - l10 * x[1] - l20 * x[2];
     return 0;
 }
 
@@ -303,12 +307,16 @@ static int linear(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
             const double n2 = dltcal__dot3(a, a);
             if (!(n2 > 0))
                 continue;
-            const double w = 1 / n2;
-            for (int k = 0; k < 3; k++) {
-                for (int j = k; j < 3; j++)
-                    A[3 * k + j] += a[k] * a[j] * w;
-                b[k] += a[k] * rhs * w;
-            }
+            const double w = 1 / n2, wa[3] = {a[0] * w, a[1] * w, a[2] * w};
+            A[0] += wa[0] * a[0];
+            A[1] += wa[0] * a[1];
+            A[2] += wa[0] * a[2];
+            A[4] += wa[1] * a[1];
+            A[5] += wa[1] * a[2];
+            A[8] += wa[2] * a[2];
+            b[0] += wa[0] * rhs;
+            b[1] += wa[1] * rhs;
+            b[2] += wa[2] * rhs;
         }
     }
     double Xp[3];
@@ -340,8 +348,9 @@ static double cost_at(size_t ncams, const dltcal_rig_camera *cams,
         cost += r[0] * r[0] + r[1] * r[1];
         if (JtJ) {
             add_jtj(JtJ, J);
-            for (int k = 0; k < 3; k++)
-                Jtr[k] += J[k] * r[0] + J[3 + k] * r[1];
+            Jtr[0] += J[0] * r[0] + J[3] * r[1];
+            Jtr[1] += J[1] * r[0] + J[4] * r[1];
+            Jtr[2] += J[2] * r[0] + J[5] * r[1];
         }
     }
     return cost;
@@ -351,9 +360,13 @@ static double cost_at(size_t ncams, const dltcal_rig_camera *cams,
  * the damping raised only when one does not. Near the minimum the cost
  * cannot see a step (its decrease is below its rounding) while the
  * gradient still can: Gauss-Newton steps that predict a decrease below
- * 1e-8 of the cost are taken as they are, until a step is negligible
- * against scale (the size of the rig). Each trial is evaluated once, with
- * its Jacobian; JtJ (out) is J^T J at the X returned. */
+ * 1e-8 of the cost are taken as they are. An undamped step below
+ * TRI_ACCEPT of the size (|X| + scale, scale the size of the rig) ends the
+ * loop taken but not evaluated: Gauss-Newton's next step would be smaller
+ * by the rate of its convergence (about the residual over the focal
+ * length, 1e-3 for 1 px), which leaves a gradient below 1e-12 of
+ * |J| |r|. Each trial is evaluated once, with its Jacobian; JtJ (out) is
+ * J^T J at the last X evaluated (within TRI_ACCEPT of the X returned). */
 static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
                   int max_iter, double scale, double X[3], int *iterations, double JtJ[9])
 {
@@ -363,7 +376,10 @@ static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
     while (it < max_iter && cost > 0) {
         double A[9], step[3], Xt[3], JtJt[9], Jtrt[3];
         for (int k = 0; k < 9; k++)
-            A[k] = JtJ[k] + (k % 4 == 0 ? lambda * JtJ[k] : 0);
+            A[k] = JtJ[k];
+        A[0] += lambda * JtJ[0];
+        A[4] += lambda * JtJ[4];
+        A[8] += lambda * JtJ[8];
         if (solve3(A, Jtr, step) != 0)
             return DLTCAL_ERAYS;
         for (int k = 0; k < 3; k++)
@@ -371,9 +387,15 @@ static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
         it++;
         const double size = dltcal__fabs(X[0]) + dltcal__fabs(X[1]) + dltcal__fabs(X[2]) +
                             scale;
-        if (dltcal__fabs(step[0]) + dltcal__fabs(step[1]) + dltcal__fabs(step[2]) <=
-            1e-14 * size)
+        const double len = dltcal__fabs(step[0]) + dltcal__fabs(step[1]) +
+                           dltcal__fabs(step[2]);
+        if (len <= 1e-14 * size)
             break;
+        if (lambda == 0 && len <= TRI_ACCEPT * size) {
+            for (int k = 0; k < 3; k++)
+                X[k] = Xt[k];
+            break;
+        }
         const int tiny = lambda == 0 && dltcal__dot3(step, Jtr) <= 1e-8 * cost;
         const double ct = cost_at(ncams, cams, q, Xt, JtJt, Jtrt);
         if (tiny || (ct < cost && dltcal__isfinite(ct))) {
@@ -411,7 +433,8 @@ static double angle_of(double y, double x)
     return swapped ? PI / 2 - sum : sum;
 }
 
-/* The unit ray from camera i's centre to X into u; 0 if it has none. */
+/* The ray from camera i's centre to X (not normalised) into u; 0 if it
+ * has none. */
 static int ray(const dltcal_rig_camera *cams, size_t i, const frame *f, const double X[3],
                double u[3])
 {
@@ -420,51 +443,83 @@ static int ray(const dltcal_rig_camera *cams, size_t i, const frame *f, const do
         return 0;
     for (int k = 0; k < 3; k++)
         u[k] = X[k] - C[k];
-    const double n = dltcal__norm3(u);
-    for (int k = 0; k < 3; k++)
-        u[k] /= n;
-    return n > 0;
+    return u[0] != 0 || u[1] != 0 || u[2] != 0;
 }
 
-/* The largest angle (degrees) between the rays from the seen cameras'
- * centres to X: the pair with the largest |a - b| / |a + b| (which grows
- * with the angle), then its angle, 2 atan2(|a - b|, |a + b|), accurate at
- * every angle (Kahan). */
-static double max_ray_angle(size_t ncams, const dltcal_rig_camera *cams,
-                            const dltcal_point2 *q, const frame *f, const double X[3])
+/* The widest pair of rays from the seen cameras' centres to X, as
+ * pair[0] = |a x b| and pair[1] = a . b (the sine and cosine of its angle
+ * times |a| |b|; 0 and 1 when there is no pair). A pair is wider when its
+ * cotangent a . b / |a x b| is smaller. */
+static void widest_pair(size_t ncams, const dltcal_rig_camera *cams,
+                        const dltcal_point2 *q, const frame *f, const double X[3],
+                        double pair[2])
 {
-    double best_d = 0, best_s = 1;
-    for (size_t i = 0; i < ncams; i++) {
+    double best_c = 0, best_d = 1;
+    int have = 0;
+    for (size_t i = 0; i + 1 < ncams; i++) {
         double a[3];
         if (!seen(&q[i]) || !ray(cams, i, f, X, a))
             continue;
         for (size_t j = i + 1; j < ncams; j++) {
-            double b[3], d[3], s[3];
+            double b[3], x[3];
             if (!seen(&q[j]) || !ray(cams, j, f, X, b))
                 continue;
-            for (int k = 0; k < 3; k++)
-                d[k] = a[k] - b[k], s[k] = a[k] + b[k];
-            const double nd = dltcal__norm3(d), ns = dltcal__norm3(s);
-            if (nd * best_s > best_d * ns)
-                best_d = nd, best_s = ns;
+            dltcal__cross3(a, b, x);
+            const double c = dltcal__norm3(x), d = dltcal__dot3(a, b);
+            if (!have || d * best_c < best_d * c)
+                best_c = c, best_d = d, have = 1;
         }
     }
-    return best_d == 0 ? 0 : 2 * angle_of(best_d, best_s) * 180 / PI;
+    pair[0] = best_c;
+    pair[1] = best_d;
+}
+
+/* The angle (degrees) of a pair: atan2(|a x b|, a . b), accurate at every
+ * angle (unlike acos of the cosine). */
+static double pair_angle(const double pair[2])
+{
+    const double c = pair[0], d = pair[1];
+    if (c == 0)
+        return d < 0 ? 180 : 0;
+    return (d >= 0 ? angle_of(c, d) : PI - angle_of(c, -d)) * 180 / PI;
+}
+
+/* Whether the pair's angle is below min_deg; the angle is computed only
+ * when neither tan(x) < 2x (0 < x <= 1.16) nor a right or obtuse angle
+ * can tell. */
+static int too_parallel(const double pair[2], double min_deg)
+{
+    const double x = min_deg * PI / 180;
+    if (x <= 1.16 && pair[1] > 0 && pair[0] >= 2 * x * pair[1])
+        return 0;
+    if (x <= PI / 2 && pair[1] <= 0 && pair[0] > 0)
+        return 0;
+    return pair_angle(pair) < min_deg;
+}
+
+/* J^T J's determinant and leading minors (upper triangle): whether the
+ * covariance exists; its cofactors into c (may be NULL). */
+static int invertible(const double A[9], double *det, double c[6])
+{
+    const double a = A[0], b = A[1], cc = A[2], d = A[4], e = A[5], f = A[8];
+    const double c00 = d * f - e * e, c01 = cc * e - b * f, c02 = b * e - cc * d;
+    *det = a * c00 + b * c01 + cc * c02;
+    if (c) {
+        c[0] = c00, c[1] = c01, c[2] = c02;
+        c[3] = a * f - cc * cc, c[4] = b * cc - a * e, c[5] = a * d - b * b;
+    }
+    return *det > 0 && a > 0 && a * d - b * b > 0;
 }
 
 /* The covariance of X for sigma_px from J^T J (upper triangle), into r:
  * the inverse by its cofactors. */
 static int covariance(const double A[9], double sigma_px, dltcal_triangulation *r)
 {
-    const double a = A[0], b = A[1], c = A[2], d = A[4], e = A[5], f = A[8];
-    const double c00 = d * f - e * e, c01 = c * e - b * f, c02 = b * e - c * d;
-    const double det = a * c00 + b * c01 + c * c02;
-    if (!(det > 0) || !(a > 0) || !(a * d - b * b > 0))
+    double det, c[6];
+    if (!invertible(A, &det, c))
         return DLTCAL_ERAYS;
     const double s = sigma_px * sigma_px / det;
-    const double inv[3][3] = {{c00, c01, c02},
-                              {c01, a * f - c * c, b * c - a * e},
-                              {c02, b * c - a * e, a * d - b * b}};
+    const double inv[3][3] = {{c[0], c[1], c[2]}, {c[1], c[3], c[4]}, {c[2], c[4], c[5]}};
     for (int j = 0; j < 3; j++)
         for (int k = 0; k < 3; k++)
             r->cov[j][k] = s * inv[j][k];
@@ -473,32 +528,50 @@ static int covariance(const double A[9], double sigma_px, dltcal_triangulation *
     return DLTCAL_OK;
 }
 
-/* Residuals, depths and the uncertainty of X (J^T J given), into r. */
+/* The depth of X in camera c (> 0: in front); sign is det_sign(c). */
+DLTCAL__INLINE double depth_of(const dltcal_rig_camera *c, const double X[3], double sign)
+{
+    const double *m = c->has_lens ? &c->pose.R[2][0] : &c->P.m[2][0];
+    const double w = c->has_lens ? c->pose.t[2] : m[3];
+    return (c->has_lens ? 1 : sign) * (m[0] * X[0] + m[1] * X[1] + m[2] * X[2] + w);
+}
+
+/* What a point's status needs (the depths, the widest pair of rays into
+ * pair, J^T J invertible) and, when full, what its result reports: the residuals, the
+ * ray angle, the uncertainty of X (J^T J given). Into r. */
 static int judge(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
                  const frame *f, const double X[3], const double JtJ[9], double sigma_px,
-                 dltcal_triangulation *r, double *camera_px)
+                 int full, dltcal_triangulation *r, double *camera_px, double pair[2])
 {
-    double sum = 0;
+    double sum = 0, max2 = 0;
     for (size_t i = 0; i < ncams; i++) {
         if (camera_px)
             camera_px[i] = nan_value();
         if (!seen(&q[i]))
             continue;
-        double p[2], depth;
-        project(&cams[i], X, p, NULL, &depth,
-                i < TRI_CACHE ? f->cc->sign[i] : det_sign(&cams[i]));
+        const double sign = i < TRI_CACHE ? f->cc->sign[i] : det_sign(&cams[i]);
+        if (!(depth_of(&cams[i], X, sign) > 0) && r->n_behind++ == 0)
+            r->behind_camera = i;
+        if (!full)
+            continue;
+        double p[2];
+        project(&cams[i], X, p, NULL, NULL, 1);
         const double e2 = (p[0] - q[i].u) * (p[0] - q[i].u) +
                           (p[1] - q[i].v) * (p[1] - q[i].v);
         sum += e2;
-        r->max_px = dltcal__sqrt(e2) > r->max_px ? dltcal__sqrt(e2) : r->max_px;
+        max2 = e2 > max2 ? e2 : max2;
         if (camera_px)
             camera_px[i] = dltcal__sqrt(e2);
-        if (!(depth > 0) && r->n_behind++ == 0)
-            r->behind_camera = i;
     }
+    widest_pair(ncams, cams, q, f, X, pair);
+    if (!full) {
+        double det;
+        return invertible(JtJ, &det, NULL) ? DLTCAL_OK : DLTCAL_ERAYS;
+    }
+    r->max_px = dltcal__sqrt(max2);
     r->rms_px = dltcal__sqrt(sum / (double)r->ncams);
     r->dltdv_res_px = dltcal__sqrt(sum / (double)(2 * r->ncams - 3));
-    r->max_ray_angle_deg = max_ray_angle(ncams, cams, q, f, X);
+    r->max_ray_angle_deg = pair_angle(pair);
     return covariance(JtJ, sigma_px, r);
 }
 
@@ -520,14 +593,28 @@ static int check_cameras(size_t ncams, const dltcal_rig_camera *cams)
     return DLTCAL_OK;
 }
 
-/* One point, the options and cameras already checked. */
-static int triangulate_point(size_t ncams, const dltcal_rig_camera *cams,
-                             const cam_cache *cc, const dltcal_point2 *q,
-                             const dltcal_triangulate_options *opt, dltcal_point3 *Xout,
-                             dltcal_triangulation *r, double *camera_px)
+/* A result to fill: all of it when full, else what the status needs. */
+static void clear(dltcal_triangulation *r, int full)
 {
     const dltcal_triangulation zero = {0};
-    *r = zero;
+    if (full) {
+        *r = zero;
+        return;
+    }
+    r->ncams = r->n_behind = r->behind_camera = 0;
+    r->iterations = 0;
+}
+
+/* One point, the options and cameras already checked. With full 0 only
+ * X and the status are asked for (r is scratch): the residuals, the
+ * covariance and the ray angle's value are skipped, nothing else. */
+static int triangulate_point(size_t ncams, const dltcal_rig_camera *cams,
+                             const cam_cache *cc, const dltcal_point2 *q,
+                             const dltcal_triangulate_options *opt, int full,
+                             dltcal_point3 *Xout, dltcal_triangulation *r,
+                             double *camera_px)
+{
+    clear(r, full);
     Xout->x = Xout->y = Xout->z = nan_value();
     int st = DLTCAL_OK;
     for (size_t i = 0; i < ncams && st == DLTCAL_OK; i++)
@@ -537,7 +624,7 @@ static int triangulate_point(size_t ncams, const dltcal_rig_camera *cams,
     f.cc = cc;
     if (st == DLTCAL_OK)
         st = make_frame(ncams, cams, q, &f, &r->ncams);
-    double X[3], JtJ[9], Jtr[3];
+    double X[3], JtJ[9], Jtr[3], pair[2];
     if (st == DLTCAL_OK)
         st = linear(ncams, cams, q, &f, X);
     if (st == DLTCAL_OK && !(opt && opt->linear))
@@ -548,10 +635,10 @@ static int triangulate_point(size_t ncams, const dltcal_rig_camera *cams,
         cost_at(ncams, cams, q, X, JtJ, Jtr);
     if (st == DLTCAL_OK)
         st = judge(ncams, cams, q, &f, X, JtJ, opt && opt->sigma_px > 0 ? opt->sigma_px : 1,
-                   r, camera_px);
+                   full, r, camera_px, pair);
     const double min_angle =
         opt && opt->min_ray_angle_deg > 0 ? opt->min_ray_angle_deg : TRI_MIN_ANGLE_DEG;
-    if (st == DLTCAL_OK && r->max_ray_angle_deg < min_angle)
+    if (st == DLTCAL_OK && too_parallel(pair, min_angle))
         st = DLTCAL_ERAYS;
     if (st == DLTCAL_OK && r->n_behind)
         st = DLTCAL_EBEHIND;
@@ -580,7 +667,8 @@ int dltcal_triangulate(size_t ncams, const dltcal_rig_camera *cams,
     }
     cam_cache cc;
     cache_cameras(ncams, cams, &cc);
-    return triangulate_point(ncams, cams, &cc, pixels, opt, Xout, r, camera_px);
+    return triangulate_point(ncams, cams, &cc, pixels, opt, result || camera_px, Xout, r,
+                             camera_px);
 }
 
 int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *cams,
@@ -599,8 +687,9 @@ int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *cams,
     cache_cameras(ncams, cams, &cc);
     for (size_t i = 0; i < npoints; i++) {
         dltcal_triangulation r;
-        failed += triangulate_point(ncams, cams, &cc, pixels + i * ncams, opt, &X[i],
-                                    results ? &results[i] : &r, NULL) != DLTCAL_OK;
+        failed += triangulate_point(ncams, cams, &cc, pixels + i * ncams, opt,
+                                    results != NULL, &X[i], results ? &results[i] : &r,
+                                    NULL) != DLTCAL_OK;
     }
     if (nfailed)
         *nfailed = failed;
