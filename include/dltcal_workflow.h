@@ -477,6 +477,44 @@ DLTCAL_API int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv,
                                         size_t ncams, const dltcal_projection *P,
                                         dltcal_error *err);
 
+/* One camera's profile, the row Argus, easyWand and DLTdv 8 read with the
+ * DLT coefficients of undistorted pixels: cam# f w h cx cy AR k1 k2 t1 t2
+ * k3 (dltcal-dlt(5) says what each tool makes of each field). The
+ * distortion is OpenCV's 5-parameter model (t1 t2 are its p1 p2) in the
+ * normalized point ((u - cx) / f, (v - cy) / f), one focal length, no
+ * skew, in the profile's pixel convention. */
+typedef struct {
+    double f;             /* focal length (px), for both axes */
+    double width, height; /* the image (px) */
+    double cx, cy;        /* principal point, in the profile's convention */
+    double aspect;        /* written as 1 (see dltcal-dlt(5)) */
+    double k1, k2, t1, t2, k3;
+} dltcal_profile;
+
+/* The profile of a lens camera of an image width x height in the pixel
+ * convention conv: f the mean of fx and fy; cx, cy moved into conv; a
+ * convention that flips y negates t1 (OpenCV's p1). The profile holds the
+ * camera exactly when fx = fy and the skew is 0; max_move_px (out, may be
+ * NULL) says by how much it misses otherwise: the largest distance
+ * between the camera's distorted pixel and the profile's for the same
+ * undistorted pixel (that of the DLT of lens's fx fy cx cy and skew), over
+ * a 9 x 9 grid of the image. Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL
+ * pointer, a zero size, an unknown model or convention, fx + fy = 0),
+ * DLTCAL_ENONFINITE, or DLTCAL_EUNSUPPORTED for a lens model the profile
+ * cannot hold (anything but LENSMODEL_PINHOLE, OPENCV4 and OPENCV5). */
+DLTCAL_API int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width,
+                                        unsigned height, dltcal_pixels conv,
+                                        dltcal_profile *profile /* out */,
+                                        double *max_move_px /* out, may be NULL */);
+
+/* Write n profiles to path, one row each, cam# (from 1) then the fields
+ * at 17 digits, separated by blanks (numpy.loadtxt and MATLAB's load
+ * read it); whole or not at all (dltcal_file_write()). Returns DLTCAL_OK,
+ * DLTCAL_EINVAL, DLTCAL_ENONFINITE, DLTCAL_ENOMEM or DLTCAL_EIO. */
+DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
+                                    const dltcal_profile *profiles,
+                                    dltcal_error *err);
+
 /* ---------------------------------------------------------------------------
  * Tracks: points followed over frames by several cameras, for
  * triangulation. Two formats are read, told apart by their content: vnlog

@@ -285,12 +285,79 @@ def test_calibrate_dlt(tmp):
                              frame[int(row[0]) - 1]) for row in rows)
     check(len(rows) == 40 and err < 5e-3,
           "the frame's points triangulated back from y-up pixels (worst %.2g)" % err)
-    r = subprocess.run([DLTCAL, "calibrate", "--points", os.path.join(tmp, "frame.vnl"),
-                        "--dlt", os.path.join(tmp, "no.csv"), "--lensmodel",
-                        "LENSMODEL_OPENCV4"], capture_output=True, text=True)
-    check(r.returncode == 2 and "cannot" not in r.stdout and
-          "hold a pinhole camera" in r.stderr and not os.path.exists(os.path.join(tmp, "no.csv")),
-          "calibrate --dlt with a distorting lens model is refused before anything runs")
+
+
+def test_calibrate_profile(tmp):
+    """calibrate --dlt with LENSMODEL_OPENCV5: the coefficients of the
+    undistorted pixels and the camera profile beside them; the profile read
+    here and applied as the tools do (OpenCV's undistortPoints with one
+    focal length, iterated to convergence) gives the DLT's pixels, and the
+    DLT triangulates the true points; OPENCV8 refused by name."""
+    import cv2
+    import mrcal
+    rng = np.random.default_rng(12)
+    cams = rig(rng, 3)
+    frame = rng.uniform(-0.5, 0.5, (60, 3))
+    dist = np.array([-0.2, 0.05, 0.001, -0.0005, 0.01])  # k1 k2 p1 p2 k3
+    lines, seen = ["# image X Y Z u v"], []
+    for c, (K, R, t) in enumerate(cams):
+        intr = np.concatenate([[K[0, 0], K[0, 0], K[0, 2], K[1, 2]], dist])
+        q = mrcal.project(frame @ R.T + t, "LENSMODEL_OPENCV5", intr)
+        seen.append(q)
+        for X, qi in zip(frame, q):
+            lines.append("cam%d %.17g %.17g %.17g %.17g %.17g" % ((c,) + tuple(X) + tuple(qi)))
+    open(os.path.join(tmp, "lens_frame.vnl"), "w").write("\n".join(lines) + "\n")
+    for conv, T in (("matlab", np.array([[1, 0, 1], [0, 1, 1], [0, 0, 1]])),
+                    ("bottom-left", np.array([[1, 0, 1], [0, -1, H], [0, 0, 1]]))):
+        out = os.path.join(tmp, "lens_%s.csv" % conv)
+        r = subprocess.run([DLTCAL, "calibrate", "--points", os.path.join(tmp, "lens_frame.vnl"),
+                            "--dlt", out, "--pixels", conv, "--imagersize", "%d" % W, "%d" % H,
+                            "--lensmodel", "LENSMODEL_OPENCV5", "--keep-outliers"],
+                           capture_output=True, text=True)
+        prof_path = os.path.join(tmp, "lens_%s-profile.txt" % conv)
+        check(r.returncode == 0 and os.path.exists(prof_path) and "lens_%s-profile.txt" % conv
+              in r.stderr, "calibrate --dlt --lensmodel LENSMODEL_OPENCV5 --pixels %s writes "
+              "the profile beside the coefficients" % conv)
+        if r.returncode != 0:
+            print(r.stderr)
+            continue
+        L = np.loadtxt(out, delimiter=",")
+        prof = np.loadtxt(prof_path, ndmin=2)
+        check(prof.shape == (3, 12) and (prof[:, 0] == [1, 2, 3]).all() and
+              (prof[:, 2:4] == [W, H]).all() and (prof[:, 6] == 1).all(),
+              "%s profile: cam# f w h cx cy AR=1 k1 k2 t1 t2 k3, a row per camera" % conv)
+        worst_px, worst_xyz, uvs = 0, 0, []
+        for c in range(3):
+            f, cx, cy = prof[c, 1], prof[c, 4], prof[c, 5]
+            Kp = np.array([[f, 0, cx], [0, f, cy], [0, 0, 1]])
+            qc = (np.hstack([seen[c], np.ones((60, 1))]) @ T.T)[:, :2]  # the tool's pixels
+            und = cv2.undistortPointsIter(qc.reshape(-1, 1, 2), Kp, prof[c, 7:12], None, Kp,
+                                          (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS,
+                                           1000, 1e-300)).reshape(-1, 2)
+            P = np.append(L[:, c], 1).reshape(3, 4)
+            want = np.array([project(P, X) for X in frame])
+            worst_px = max(worst_px, np.abs(und - want).max())
+            uvs.append(und)
+        for i, X in enumerate(frame):  # the DLTdv/Argus linear system, both rows of each
+            A, b = [], []
+            for c in range(3):
+                u, v = uvs[c][i]
+                A += [u * L[8:11, c] - L[0:3, c], v * L[8:11, c] - L[4:7, c]]
+                b += [L[3, c] - u, L[7, c] - v]
+            got = np.linalg.lstsq(np.array(A), np.array(b), rcond=None)[0]
+            worst_xyz = max(worst_xyz, np.abs(got - X).max())
+        check(worst_px <= 1e-9, "%s: the profile undistorts to the DLT's pixels (%.2g px)" %
+              (conv, worst_px))
+        check(worst_xyz <= 1e-9, "%s: and the DLT triangulates them to the true points "
+              "(%.2g)" % (conv, worst_xyz))
+    r = subprocess.run([DLTCAL, "calibrate", "--points", os.path.join(tmp, "lens_frame.vnl"),
+                        "--dlt", os.path.join(tmp, "no8.csv"), "--lensmodel",
+                        "LENSMODEL_OPENCV8"], capture_output=True, text=True)
+    check(r.returncode == 2 and "LENSMODEL_OPENCV8" in r.stderr and
+          "k1 k2 p1 p2 k3 only" in r.stderr and
+          not os.path.exists(os.path.join(tmp, "no8.csv")) and
+          not os.path.exists(os.path.join(tmp, "no8-profile.txt")),
+          "calibrate --dlt with LENSMODEL_OPENCV8 is refused by name before anything runs")
 
 
 def test_decompose_dlt(tmp):
@@ -339,6 +406,7 @@ with tempfile.TemporaryDirectory() as tmp:
     test_models(tmp)
     test_errors(tmp)
     test_calibrate_dlt(tmp)
+    test_calibrate_profile(tmp)
     test_decompose_dlt(tmp)
 print("check_rig.py: %s" % ("FAILED" if failed else "all passed"))
 sys.exit(1 if failed else 0)

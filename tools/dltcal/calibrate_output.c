@@ -230,11 +230,13 @@ static int sizes_known(const options *o, const dltcal_views *views)
 int calibrate_outputs_ready(options *o, const dltcal_views *views)
 {
     const size_t nviews = views->nviews;
-    if (o->dlt && o->lensmodel != DLTCAL_LENS_PINHOLE) {
-        cli_error("calibrate", "--dlt with --lensmodel %s: the 11 DLT coefficients hold a "
-                  "pinhole camera (with skew), not a distortion; calibrate with "
-                  "LENSMODEL_PINHOLE, or keep the .cameramodel files (dltcal triangulate "
-                  "--models reads them)", dltcal_lensmodel_name(o->lensmodel));
+    if (o->dlt && o->lensmodel != DLTCAL_LENS_PINHOLE &&
+        o->lensmodel != DLTCAL_LENS_OPENCV4 && o->lensmodel != DLTCAL_LENS_OPENCV5) {
+        cli_error("calibrate", "--dlt with --lensmodel %s: the camera profile that holds "
+                  "the distortion beside the DLT (Argus's, easyWand's, DLTdv 8's) has k1 k2 "
+                  "p1 p2 k3 only; calibrate with LENSMODEL_OPENCV5, OPENCV4 or PINHOLE, or "
+                  "keep the .cameramodel files (dltcal triangulate --models reads them)",
+                  dltcal_lensmodel_name(o->lensmodel));
         return CLI_USAGE;
     }
     if (o->model && nviews != 1 && !o->corners) {
@@ -297,45 +299,61 @@ static int write_reference(const options *o, const dltcal_views *views,
 }
 
 /* --dlt FILE: the coefficients of every image that was calibrated, in
- * the summary's order. Returns CLI_OK or CLI_USAGE (printed). */
+ * the summary's order: of its undistorted pixels, with the distortion in
+ * the camera profile beside FILE (calibrate_profile.c) when the lens model
+ * has one. Returns CLI_OK or CLI_USAGE (printed). */
 static int write_dlt(const options *o, const dltcal_views *views, const calibration *cal)
 {
-    dltcal_projection *P = malloc((cal->nviews ? cal->nviews : 1) * sizeof *P);
-    double *heights = malloc((cal->nviews ? cal->nviews : 1) * sizeof *heights);
+    const size_t nv = cal->nviews ? cal->nviews : 1;
+    dltcal_projection *P = malloc(nv * sizeof *P);
+    double *heights = malloc(nv * sizeof *heights);
+    dltcal_lens *lenses = malloc(nv * sizeof *lenses);
+    unsigned *sizes = malloc(2 * nv * sizeof *sizes);
+    const char **names = malloc(nv * sizeof *names);
+    const int profile = o->lensmodel != DLTCAL_LENS_PINHOLE;
     size_t n = 0, skipped = 0;
-    int st = P && heights ? CLI_OK : CLI_USAGE;
+    int st = P && heights && lenses && sizes && names ? CLI_OK : CLI_USAGE;
     for (size_t i = 0; st == CLI_OK && i < cal->nviews; i++) {
         const result *r = &cal->res[i];
         dltcal_camera cam;
-        unsigned size[2];
+        dltcal_lens pin = r->lens; /* the undistorted pixels' camera */
+        pin.lensmodel = DLTCAL_LENS_PINHOLE;
+        for (int k = DLTCAL_PARAM_K1; k < DLTCAL_PARAM_SKEW; k++)
+            pin.p[k] = 0;
         if (r->status != DLTCAL_OK ||
-            dltcal_camera_from_lens(&r->lens, &r->lv.pose, &cam) != DLTCAL_OK) {
+            dltcal_camera_from_lens(&pin, &r->lv.pose, &cam) != DLTCAL_OK) {
             skipped++;
             continue;
         }
-        if (dltcal_pixels_needs_height(o->pixels) &&
-            !image_size(o, views->views[i].name, size)) {
-            cli_error("calibrate", "--dlt --pixels %s: %s: no image height (give "
-                      "--imagersize W H)", dltcal_pixels_name(o->pixels),
+        if ((profile || dltcal_pixels_needs_height(o->pixels)) &&
+            !image_size(o, views->views[i].name, &sizes[2 * n])) {
+            cli_error("calibrate", "--dlt: %s: no image size (give --imagersize W H)",
                       views->views[i].name);
             st = CLI_USAGE;
         }
-        heights[n] = dltcal_pixels_needs_height(o->pixels) ? size[1] : 0;
+        heights[n] = dltcal_pixels_needs_height(o->pixels) ? sizes[2 * n + 1] : 0;
+        lenses[n] = r->lens;
+        names[n] = views->views[i].name;
         dltcal_compose(&cam, &P[n++]);
     }
     dltcal_error err = {0};
     if (st == CLI_OK && n == 0)
         cli_error("calibrate", "--dlt %s: no image was calibrated: nothing written", o->dlt);
-    else if (st == CLI_OK &&
-             dltcal_dlt_write_cameras(o->dlt, o->pixels, n, heights, n, P, &err) != DLTCAL_OK)
+    else if (st == CLI_OK && profile)
+        st = calibrate_write_profile(o, n, lenses, sizes, names);
+    if (st == CLI_OK && n > 0 &&
+        dltcal_dlt_write_cameras(o->dlt, o->pixels, n, heights, n, P, &err) != DLTCAL_OK)
         st = cli_fail("calibrate", &err);
-    else if (st == CLI_OK && skipped)
+    else if (st == CLI_OK && n > 0 && skipped)
         cli_error("calibrate", "--dlt %s: %zu columns, for the %zu images that were "
                   "calibrated (%zu failed and have none)", o->dlt, n, n, skipped);
-    if (!P || !heights)
+    if (!P || !heights || !lenses || !sizes || !names)
         cli_error("calibrate", "out of memory");
     free(P);
     free(heights);
+    free(lenses);
+    free(sizes);
+    free(names);
     return st == CLI_OK && n == 0 ? CLI_PARTIAL : st;
 }
 
