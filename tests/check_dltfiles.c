@@ -185,6 +185,56 @@ START_TEST(test_dlt8_file)
 }
 END_TEST
 
+/* The camera profile: the fields in each convention, the y flip's sign of
+ * t1, the move of a profile that cannot hold fx != fy or a skew, the
+ * models refused, and the file as written. */
+START_TEST(test_profile)
+{
+    dltcal_lens L = {DLTCAL_LENS_OPENCV5, {1000, 1000, 630.25, 500.5, -0.2, 0.05, 0.001,
+                                           -0.0005, 0.01, 0, 0, 0, 0}};
+    dltcal_profile p;
+    double move = -1;
+    ck_assert_int_eq(dltcal_profile_from_lens(&L, 1280, 1024, DLTCAL_PIXELS_MATLAB, &p, &move),
+                     DLTCAL_OK);
+    ck_assert(p.f == 1000 && p.cx == 631.25 && p.cy == 501.5 && p.aspect == 1);
+    ck_assert(p.width == 1280 && p.height == 1024 && p.t1 == 0.001 && p.t2 == -0.0005);
+    ck_assert(p.k1 == -0.2 && p.k2 == 0.05 && p.k3 == 0.01);
+    ck_assert(move <= 1e-12); /* fx = fy, no skew: exact */
+    ck_assert_int_eq(
+        dltcal_profile_from_lens(&L, 1280, 1024, DLTCAL_PIXELS_BOTTOM_LEFT, &p, NULL),
+        DLTCAL_OK);
+    ck_assert(p.cx == 631.25 && p.cy == 1024 - 500.5 && p.t1 == -0.001 && p.t2 == -0.0005);
+    L.p[DLTCAL_PARAM_FY] = 1001; /* one focal length cannot hold fx != fy */
+    ck_assert_int_eq(dltcal_profile_from_lens(&L, 1280, 1024, DLTCAL_PIXELS_OPENCV, &p, &move),
+                     DLTCAL_OK);
+    ck_assert(p.f == 1000.5 && move > 0.01 && move < 0.1); /* 0.042 px */
+    L.p[DLTCAL_PARAM_FY] = 1000;
+    L.p[DLTCAL_PARAM_SKEW] = 2;
+    ck_assert_int_eq(dltcal_profile_from_lens(&L, 1280, 1024, DLTCAL_PIXELS_OPENCV, &p, &move),
+                     DLTCAL_OK);
+    ck_assert(move > 0.05 && move < 1); /* 0.13 px */
+    L.lensmodel = DLTCAL_LENS_OPENCV8;
+    ck_assert_int_eq(dltcal_profile_from_lens(&L, 1280, 1024, DLTCAL_PIXELS_OPENCV, &p, &move),
+                     DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_profile_from_lens(&L, 0, 1024, DLTCAL_PIXELS_OPENCV, &p, &move),
+                     DLTCAL_EINVAL);
+    const dltcal_profile two[2] = {{1000, 1280, 1024, 631.25, 501.5, 1, -0.2, 0.05, 0.001,
+                                    -0.0005, 0.01},
+                                   {0.1, 2, 3, 4, 5, 1, 0, 0, 0, 0, 0}};
+    char path[128], text[512] = {0};
+    snprintf(path, sizeof path, "%s/p-profile.txt", dir);
+    dltcal_error e = {0};
+    ck_assert_int_eq(dltcal_profile_write(path, 2, two, &e), DLTCAL_OK);
+    FILE *f = fopen(path, "r");
+    ck_assert_ptr_nonnull(f);
+    ck_assert(fread(text, 1, sizeof text - 1, f) > 0);
+    fclose(f);
+    ck_assert_str_eq(text, "1 1000 1280 1024 631.25 501.5 1 -0.20000000000000001 "
+                           "0.050000000000000003 0.001 -0.00050000000000000001 "
+                           "0.01\n2 0.10000000000000001 2 3 4 5 1 0 0 0 0 0\n");
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("dltfiles");
@@ -195,6 +245,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_round_trip);
     tcase_add_test(tc, test_cameras_refused);
     tcase_add_test(tc, test_dlt8_file);
+    tcase_add_test(tc, test_profile);
     suite_add_tcase(s, tc);
     return s;
 }
