@@ -5,8 +5,9 @@
  *
  *   bench-triangulate FILE: FILE holds ncams, npoints (as doubles), the
  *   ncams 3x4 P row-major, then npoints x ncams pixels (u v), point-major.
- * Prints "linear SECONDS" and "refined SECONDS" (best of 5) and writes the
- * refined points to FILE.out (raw doubles) for the answer check. */
+ * Prints "linear SECONDS" and "refined SECONDS" (best of 5, CPU time of
+ * the process: the machine is shared, and waiting is not work) and writes
+ * the refined points to FILE.out (raw doubles) for the answer check. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,7 +18,7 @@
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 

@@ -10,9 +10,12 @@ noise, all cameras seeing every point. dltcal_triangulate_batch, linear and
 refined (BUILD/bench-triangulate), against OpenCV's cv2.triangulatePoints
 (2 cameras, linear only: what OpenCV has) and a per-point
 numpy.linalg.lstsq of the 2n x 3 system (the DLTdv and Argus method), in one
-run on the same data. Prints points/s, the ratios, the targets (refined with
-2 cameras >= 3x cv2.triangulatePoints, >= 50x numpy) as met or NOT met,
-and the largest distance between dltcal's points and the others'.
+run on the same data. Every time is CPU time of its process (the machine
+is shared: waiting for a core is not work), the best of several runs taken
+in rounds that alternate dltcal and OpenCV. Prints points per CPU second,
+the ratios, the targets (refined with 2 cameras >= 3x
+cv2.triangulatePoints, >= 50x numpy) as met or NOT met, and the largest
+distance between dltcal's points and the others'.
 """
 import os
 import subprocess
@@ -48,9 +51,9 @@ def pixels(Ps, X, rng):
 def best(f, reps=3):
     t = 1e300
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         out = f()
-        t = min(t, time.perf_counter() - t0)
+        t = min(t, time.process_time() - t0)
     return t, out
 
 
@@ -79,28 +82,34 @@ def run(nc, n, rng, tmp):
         np.array([nc, n], float).tofile(f)
         np.array(Ps).tofile(f)
         q.astype(float).tofile(f)
-    r = subprocess.run([os.path.join(BUILD, "bench-triangulate"), path],
-                       capture_output=True, text=True, check=True)
-    t = dict(l.split() for l in r.stdout.splitlines())
+    res = {"linear": 0, "refined": 0, "opencv": 0}
+    a, b = np.ascontiguousarray(q[:, 0].T), np.ascontiguousarray(q[:, 1].T)
+    for _ in range(3 if nc == 2 else 1):  # rounds: dltcal, then OpenCV
+        r = subprocess.run([os.path.join(BUILD, "bench-triangulate"), path],
+                           capture_output=True, text=True, check=True)
+        t = dict(l.split() for l in r.stdout.splitlines())
+        res["linear"] = max(res["linear"], n / float(t["linear"]))
+        res["refined"] = max(res["refined"], n / float(t["refined"]))
+        if nc == 2:
+            tc, h = best(lambda: cv2.triangulatePoints(Ps[0], Ps[1], a, b))
+            res["opencv"] = max(res["opencv"], n / tc)
     ours = np.fromfile(path + ".out").reshape(n, 3)
-    res = {"linear": n / float(t["linear"]), "refined": n / float(t["refined"])}
     m = 5000  # numpy's per-point loop is slow: time a part, scale the rate
     tn, xn = best(lambda: numpy_lstsq(Ps, q[:m]), reps=1)
     res["numpy"] = m / tn
     res["numpy_diff"] = np.max(np.linalg.norm(xn - ours[:m], axis=1))
     if nc == 2:
-        a, b = np.ascontiguousarray(q[:, 0].T), np.ascontiguousarray(q[:, 1].T)
-        tc, h = best(lambda: cv2.triangulatePoints(Ps[0], Ps[1], a, b))
         xc = (h[:3] / h[3]).T
-        res["opencv"] = n / tc
         res["opencv_diff"] = np.max(np.linalg.norm(xc - ours, axis=1))
+    else:
+        del res["opencv"]
     return res
 
 
 def main():
     rng = np.random.default_rng(1)
     n = 100000
-    print("triangulation, %d points, 0.3 px noise (points/s, best of runs):" % n)
+    print("triangulation, %d points, 0.3 px noise (points per CPU second, best of runs):" % n)
     print("%-6s %14s %14s %14s %14s" % ("cams", "dltcal linear", "dltcal refined",
                                          "cv2 (linear)", "numpy lstsq"))
     with tempfile.TemporaryDirectory() as tmp:
