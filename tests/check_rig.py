@@ -400,6 +400,48 @@ def test_decompose_dlt(tmp):
     check(a.returncode == 0 and a.stdout == b.stdout, "11 numbers decompose as 12 with P34 = 1")
 
 
+def test_gatech(tmp):
+    """A real two-camera rig: Georgia Tech's PS3 set (../shared/data, not
+    stored here: no licence), 20 surveyed points clicked in two
+    photographs (integer pixels). Each point left out in turn: both cameras
+    calibrated (--dlt) on the other 19, the point triangulated from its two
+    pixels and compared with its surveyed coordinates."""
+    data = os.path.join(os.environ.get("DLTCAL_DATA", "../shared/data"), "gatech-ps3-dlt")
+    if not os.path.exists(os.path.join(data, "pts2d-pic_b.txt")):
+        print(("FAIL" if os.environ.get("DLTCAL_REQUIRE_DATA") == "1" else "SKIP") +
+              " rig: the Georgia Tech two-camera set: %s not found" % data)
+        return
+    X = np.loadtxt(os.path.join(data, "pts3d.txt"))
+    q = [np.loadtxt(os.path.join(data, "pts2d-pic_%s.txt" % c)) for c in "ab"]
+    head = "pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,pt1_cam2_Y\n"
+    err = []
+    for i in range(len(X)):
+        lines = ["# image X Y Z u v"]
+        for c in range(2):
+            lines += ["pic_%s %.17g %.17g %.17g %.17g %.17g" % (("ab"[c],) + tuple(X[k]) +
+                                                               tuple(q[c][k]))
+                      for k in range(len(X)) if k != i]
+        open(os.path.join(tmp, "g.vnl"), "w").write("\n".join(lines) + "\n")
+        coefs = os.path.join(tmp, "g.csv")
+        r = subprocess.run([DLTCAL, "calibrate", "--points", os.path.join(tmp, "g.vnl"),
+                            "--dlt", coefs, "--skew", "--keep-outliers"],
+                           capture_output=True, text=True)
+        open(os.path.join(tmp, "g_xypts.csv"), "w").write(
+            head + "%.17g,%.17g,%.17g,%.17g\n" % (tuple(q[0][i]) + tuple(q[1][i])))
+        t = run(["--dlt", coefs, os.path.join(tmp, "g_xypts.csv")])
+        rows = [l.split() for l in t.stdout.splitlines() if l and not l.startswith("#")]
+        ok = r.returncode == 0 and t.returncode == 0 and len(rows) == 1
+        err.append(np.linalg.norm(np.array([float(v) for v in rows[0][2:5]]) - X[i])
+                   if ok else np.nan)
+    err = np.array(err)
+    rms, worst = np.sqrt(np.mean(err ** 2)), np.max(err)
+    # Measured: RMS 0.024, largest 0.044 (the points span 7 units; the
+    # pixels are whole numbers, so +-0.5 px of rounding).
+    check(rms <= 0.03 and worst <= 0.06,
+          "Georgia Tech two-camera set, each point left out of the calibration: "
+          "triangulated %.3g RMS, %.3g at most from its surveyed coordinates" % (rms, worst))
+
+
 with tempfile.TemporaryDirectory() as tmp:
     test_dlt(tmp)
     test_residual_definition(tmp)
@@ -408,5 +450,6 @@ with tempfile.TemporaryDirectory() as tmp:
     test_calibrate_dlt(tmp)
     test_calibrate_profile(tmp)
     test_decompose_dlt(tmp)
+    test_gatech(tmp)
 print("check_rig.py: %s" % ("FAILED" if failed else "all passed"))
 sys.exit(1 if failed else 0)
