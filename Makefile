@@ -304,6 +304,10 @@ BENCH_OBJ = $(BUILD)/obj/tools/bench/bench.o $(BUILD)/obj/tools/bench/bench_lens
 $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
+# BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
+# benchmark keeps working; its figures are not the README's).
+BENCH_QUICK ?= 0
+bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
 bench:
 	@tools/deps.sh bench
 	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens
@@ -323,7 +327,8 @@ bench:
 	@echo
 	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
 	$(BUILD)/bench-write $(BUILD)/bench-models 1000
-	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs
+	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs \
+	    $(if $(filter 1,$(BENCH_QUICK)),400 2000)
 
 $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
 	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread

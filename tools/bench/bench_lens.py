@@ -35,6 +35,10 @@ import mrcal
 import numpy as np
 
 W, H = 1280, 960
+# DLTCAL_BENCH_QUICK=1 (make bench BENCH_QUICK=1, which CI runs to keep the
+# benchmark working): n = 1000 only, as mrcal's OPENCV8 refinement at 10^5
+# points takes minutes.
+SIZES = (1000,) if os.environ.get("DLTCAL_BENCH_QUICK") == "1" else (1000, 100000)
 TRUTH = np.array([1000.0, 1003.0, 645.0, 478.0, -0.21, 0.08, 4e-4, -3e-4, -0.01])
 
 
@@ -260,7 +264,7 @@ def lens_bench(build, rng, model, targets):
            "diff mrcal (fx..cy, k)", "diff OpenCV (fx..cy, k)"))
     rms_rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for n in (1000, 100000):
+        for n in SIZES:
             for nviews in (1, 5):
                 data = make_data(n, nviews, rng)
                 path = os.path.join(tmp, "points.bin")
