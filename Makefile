@@ -315,6 +315,8 @@ bench:
 	@echo
 	$(PYTHON) tools/bench/bench_lens.py $(BUILD)
 	@echo
+	@if [ -n "$(PY_ALL)" ]; then LD_LIBRARY_PATH=$(BUILD) $(PYTHON) tools/bench/bench_python.py $(BUILD); fi
+	@echo
 	@$(MAKE) --no-print-directory $(BUILD)/bench-triangulate
 	$(PYTHON) tools/bench/bench_triangulate.py $(BUILD)
 	@echo

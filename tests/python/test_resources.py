@@ -2,21 +2,19 @@
 # Copyright (c) 2026 The dltcal authors
 """10^5 calls leave the process's memory flat (no reference leak, on the
 error paths too); the GIL is released while the C code runs: the main
-thread runs during a long calibrate_lens, and 4 threads calling
-calibrate_lens finish sooner than one thread doing the same work (timed
-only when the shared machine has a core to spare)."""
+thread runs during a long calibrate_lens. (How much 4 threads gain is
+measured by make bench, tools/bench/bench_python.py: no timing thresholds
+here.)"""
 import os
 import threading
 import time
 
 import numpy as np
-import pytest
 
 import dltcal
 from conftest import lens_views, look_at, pinhole_view
 
 CALLS = 100000
-WORK_VIEWS = dict(nviews=6, n=200, outliers=6)
 
 
 def rss_kib():
@@ -74,48 +72,6 @@ def test_memory_is_flat(rng):
     grown = rss_kib() - before
     print("memory: %d calls, RSS grew by %d KiB" % (CALLS + CALLS // 1000, grown))
     assert grown <= 1024
-
-
-def run_threads(nthreads, work):
-    threads = [threading.Thread(target=work) for _ in range(nthreads)]
-    t0 = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    return time.perf_counter() - t0
-
-
-def lens_work(views, ref, per_thread, spans):
-    def work():
-        for _ in range(per_thread):
-            t0 = time.perf_counter()
-            cal = dltcal.calibrate_lens(views, seed=3)
-            spans.append((t0, time.perf_counter()))
-            assert np.array_equal(cal.intrinsics, ref.intrinsics)
-    return work
-
-
-def test_threads_finish_faster(rng):
-    """4 threads doing 4 x 8 calls finish sooner than one thread doing the
-    32: the best of 3 tries at most 0.85 of the serial time. Measured only
-    when the machine has a core to spare (the load average is printed)."""
-    cores = os.cpu_count() or 1
-    load = os.getloadavg()[0]
-    if cores < 2 or load > cores - 0.5:
-        pytest.skip("%d cores, load average %.1f: no core to spare for the timing" % (cores, load))
-    views = lens_views(rng, **WORK_VIEWS)
-    ref = dltcal.calibrate_lens(views, seed=3)
-    best = None
-    for attempt in range(3):
-        serial = run_threads(1, lens_work(views, ref, 32, []))
-        parallel = run_threads(4, lens_work(views, ref, 8, []))
-        print("threads: serial %.3f s, 4 threads %.3f s (%.2f), load %.1f"
-              % (serial, parallel, parallel / serial, os.getloadavg()[0]))
-        best = parallel / serial if best is None else min(best, parallel / serial)
-        if best <= 0.85:
-            break
-    assert best <= 0.85
 
 
 def test_gil_released_during_the_c_call(rng):
