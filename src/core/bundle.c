@@ -282,13 +282,37 @@ static double total_cost(const pmap *L, size_t nviews,
     return cost;
 }
 
+/* The rows of a chunk where a column can be nonzero: the u rows (the
+ * first BCHUNK), the v rows (the last BCHUNK), or both. u does not depend
+ * on fy or cy, nor v on fx, cx or the skew (lens.h, project_point): those
+ * entries are exactly zero, so leaving them out of a dot product changes
+ * no bit of it (each lane's sum, from +0, is the same with or without
+ * its +-0 terms). */
+enum { ROWS_U = 1, ROWS_V = 2, ROWS_ALL = 3 };
+
+static int column_rows(int k)
+{
+    switch (k) {
+    case DLTCAL_PARAM_FX: case DLTCAL_PARAM_CX: case DLTCAL_PARAM_SKEW:
+        return ROWS_U;
+    case DLTCAL_PARAM_FY: case DLTCAL_PARAM_CY:
+        return ROWS_V;
+    default:
+        return ROWS_ALL;
+    }
+}
+
+/* The dot product of columns x and y over the rows of rows (ROWS_*), in
+ * DLTCAL_LANES partial sums. */
 DLTCAL__INLINE double dot_rows(const double *restrict x,
-                               const double *restrict y)
+                               const double *restrict y, int rows)
 {
     double s[DLTCAL_LANES];
     for (int l = 0; l < DLTCAL_LANES; l++)
         s[l] = 0;
-    for (int r = 0; r < BROWS; r += DLTCAL_LANES)
+    const int lo = rows & ROWS_U ? 0 : BCHUNK;
+    const int hi = rows & ROWS_V ? BROWS : BCHUNK;
+    for (int r = lo; r < hi; r += DLTCAL_LANES)
         for (int l = 0; l < DLTCAL_LANES; l++)
             s[l] += x[r + l] * y[r + l];
     double t = 0;
@@ -297,29 +321,31 @@ DLTCAL__INLINE double dot_rows(const double *restrict x,
     return t;
 }
 
-/* Add a chunk to U, ga (the nf free intrinsics fi) and, with posed, to the
- * view's W, V and g. */
+/* Add a chunk to U, ga (the nf free intrinsics fi, their rows fr) and,
+ * with posed, to the view's W, V and g. Entries whose columns share no
+ * rows are exactly zero and left as they are. */
 DLTCAL__INLINE void accumulate(const jchunk *restrict c, int nf,
-                               const int *fi, int posed, double *restrict U,
-                               double *restrict ga,
+                               const int *fi, const int *fr, int posed,
+                               double *restrict U, double *restrict ga,
                                dltcal_lens_work_ *restrict w)
 {
     int k = 0;
     for (int a = 0; a < nf; a++) {
-        for (int b = a; b < nf; b++)
-            U[k++] += dot_rows(c->j[fi[a]], c->j[fi[b]]);
-        ga[a] += dot_rows(c->j[fi[a]], c->r);
+        for (int b = a; b < nf; b++, k++)
+            if (fr[a] & fr[b])
+                U[k] += dot_rows(c->j[fi[a]], c->j[fi[b]], fr[a] & fr[b]);
+        ga[a] += dot_rows(c->j[fi[a]], c->r, fr[a]);
     }
     if (!posed)
         return;
     for (int a = 0; a < nf; a++)
         for (int b = 0; b < 6; b++)
-            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b]);
+            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b], fr[a]);
     k = 0;
     for (int a = 0; a < 6; a++) {
         for (int b = a; b < 6; b++)
-            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b]);
-        w->g[a] += dot_rows(c->j[NA + a], c->r);
+            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b], ROWS_ALL);
+        w->g[a] += dot_rows(c->j[NA + a], c->r, ROWS_ALL);
     }
 }
 
@@ -336,8 +362,9 @@ DLTCAL__INLINE void stage_chunk(int np, const dltcal_lens_work_ *w,
         const double wi = ok * pc->w[s];
         for (int row = 0; row < 2; row++) {
             const int r = row * BCHUNK + s;
-            for (int k = 0; k < NA; k++)
-                c->j[k][r] = wi * e.di[row][k];
+            for (int k = 0; k < NA; k++) /* the model's columns only */
+                if (k < np || k == DLTCAL_PARAM_SKEW)
+                    c->j[k][r] = wi * e.di[row][k];
             /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
             double jw[3];
             dltcal__cross3(e.y, e.dp[row], jw);
@@ -362,12 +389,15 @@ DLTCAL__INLINE void linearize_np(const pmap *L, int np, dltcal_lens_view *v,
         w->W[k] = 0;
     for (int k = 0; k < 6; k++)
         w->g[k] = 0;
+    int fr[NA];
+    for (int a = 0; a < L->nf; a++)
+        fr[a] = column_rows(L->fi[a]);
     pchunk pc;
     jchunk c;
     for (size_t start = 0; start < v->n; start += BCHUNK) {
         load_points(v, start, &pc);
         stage_chunk(np, w, p, &pc, &c);
-        accumulate(&c, L->nf, L->fi, !v->fix_pose, U, ga, w);
+        accumulate(&c, L->nf, L->fi, fr, !v->fix_pose, U, ga, w);
     }
 }
 
