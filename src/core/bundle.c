@@ -260,22 +260,35 @@ DLTCAL__HOT void dltcal__bundle_residuals(const pmap *L,
 #endif
 }
 
+/* Keep a view's residual statistics in its work_. */
+static void keep_stats(dltcal_lens_work_ *w, const view_stats *s)
+{
+    w->cost = s->cost;
+    w->max_sq = s->max_sq;
+    w->max_index = s->max_index;
+    w->n_behind = s->behind;
+    w->n_used = s->n;
+}
+
 /* Total cost of the trial (try != 0: the views' Rtry/tctry) or current
- * state, and the points behind. */
+ * state, and the points behind; each view's statistics kept in its work_
+ * (finish_views uses them when this state is the one kept). */
 static double total_cost(const pmap *L, size_t nviews,
-                         const dltcal_lens_view *views, const double *p,
-                         int try, size_t *behind)
+                         dltcal_lens_view *views, const double *p, int try,
+                         size_t *behind)
 {
     double cost = 0;
     *behind = 0;
     for (size_t j = 0; j < nviews; j++) {
-        const dltcal_lens_view *v = &views[j];
+        dltcal_lens_view *v = &views[j];
         if (!used(v))
             continue;
-        const dltcal_lens_work_ *w = &v->work_;
+        dltcal_lens_work_ *w = &v->work_;
         view_stats s;
-        dltcal__bundle_residuals(L, v, p, try ? w->Rtry : w->R, try ? w->tctry : w->tc,
-                       &s);
+        dltcal__bundle_residuals(L, v, p,
+                                 (const double(*)[3])(try ? w->Rtry : w->R),
+                                 try ? w->tctry : w->tc, &s);
+        keep_stats(w, &s);
         cost += s.cost;
         *behind += s.behind;
     }
@@ -705,26 +718,26 @@ static void make_pmap(const dltcal__bundle_setup *setup, pmap *L)
             L->fi[L->nf++] = k;
 }
 
-/* Write back each used view's pose and statistics. */
+/* Write back each used view's pose and statistics; fresh: the statistics
+ * in work_ are those of the final state already (the last residual pass
+ * was of it), else they are computed again. */
 static void finish_views(const pmap *L, size_t nviews,
-                         dltcal_lens_view *views, const double *p)
+                         dltcal_lens_view *views, const double *p, int fresh)
 {
     for (size_t j = 0; j < nviews; j++) {
         dltcal_lens_view *v = &views[j];
         if (!used(v))
             continue;
         dltcal_lens_work_ *w = &v->work_;
-        view_stats s;
-        dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
-        w->cost = s.cost;
-        w->max_sq = s.max_sq;
-        w->max_index = s.max_index;
-        w->n_behind = s.behind;
-        w->n_used = s.n;
-        v->n_used = s.n;
-        v->rms_px = s.n ? dltcal__sqrt(s.cost / (double)s.n) : 0;
-        v->max_px = dltcal__sqrt(s.max_sq);
-        v->max_index = s.max_index;
+        if (!fresh) {
+            view_stats s;
+            dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
+            keep_stats(w, &s);
+        }
+        v->n_used = w->n_used;
+        v->rms_px = w->n_used ? dltcal__sqrt(w->cost / (double)w->n_used) : 0;
+        v->max_px = dltcal__sqrt(w->max_sq);
+        v->max_index = w->max_index;
         double rc[3];
         dltcal__mat3_vec((const double(*)[3])w->R, w->c, rc);
         for (int i = 0; i < 3; i++) {
@@ -870,15 +883,19 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     if (!dltcal__isfinite(cost))
         return DLTCAL_ENONFINITE;
     info->cost_start = cost;
+    int fresh = 1; /* the views' statistics are of the current state */
 
     for (int it = 0; it < setup->max_iter && !negligible(cost, n, p); it++) {
         linearize(&L, nviews, views, p, &ne);
         ne.cost = cost;
         double trial;
-        if (flat(&L, nviews, views, &ne) ||
-            !find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
-                       &trial_behind))
+        if (flat(&L, nviews, views, &ne))
             break;
+        if (!find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
+                       &trial_behind)) {
+            fresh = 0; /* they are of a step refused */
+            break;
+        }
         info->iterations = it + 1;
         if (setup->progress)
             setup->progress(setup->progress_ctx, setup->round, it + 1,
@@ -900,7 +917,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     info->sigma_px = dltcal__sqrt(cost / ((double)(2 * n) - (double)info->n_params));
     if (setup->sigmas)
         dltcal__bundle_sigmas(nviews, views, setup, p, info);
-    finish_views(&L, nviews, views, p);
+    finish_views(&L, nviews, views, p, fresh);
     return DLTCAL_OK;
 }
 
