@@ -138,7 +138,7 @@ static double weight(const dltcal_lens_view *v, size_t i)
 /* Jacobian rows are staged BCHUNK points (2 BCHUNK rows: every point's u,
  * then every point's v) at a time, one array per column, so that each
  * entry of J^T J is a dot product over the rows that the compiler
- * vectorizes (DLTCAL_LANES independent partial sums, no reassociation).
+ * vectorizes (BLANES independent partial sums, no reassociation).
  * Missing points are rows of zeros. The rows themselves are computed for
  * the whole chunk in one loop without branches, which vectorizes too: the
  * same operations in the same order on every instruction set, lane by
@@ -149,6 +149,16 @@ static double weight(const dltcal_lens_view *v, size_t i)
 #define BCHUNK 2 /* firmware: the chunk is 0.6 KiB of stack */
 #endif
 #define BROWS (2 * BCHUNK)
+/* The partial sums of a dot product over a chunk's rows: row r goes to
+ * lane r % BLANES. On x86-64 as many as an AVX-512 register holds: with
+ * fewer, GCC's AVX-512 clone folds the wider vector into the lanes one
+ * element at a time (in order, as it must without reassociation), a
+ * chain of scalar additions that took most of the linearization's time. */
+#if defined(__x86_64__)
+#define BLANES 8
+#else
+#define BLANES DLTCAL_LANES
+#endif
 
 typedef struct {
     double j[NA + 6][BROWS]; /* every intrinsic by its index, then w, tc */
@@ -316,20 +326,20 @@ static int column_rows(int k)
 }
 
 /* The dot product of columns x and y over the rows of rows (ROWS_*), in
- * DLTCAL_LANES partial sums. */
+ * BLANES partial sums. */
 DLTCAL__INLINE double dot_rows(const double *restrict x,
                                const double *restrict y, int rows)
 {
-    double s[DLTCAL_LANES];
-    for (int l = 0; l < DLTCAL_LANES; l++)
+    double s[BLANES];
+    for (int l = 0; l < BLANES; l++)
         s[l] = 0;
     const int lo = rows & ROWS_U ? 0 : BCHUNK;
     const int hi = rows & ROWS_V ? BROWS : BCHUNK;
-    for (int r = lo; r < hi; r += DLTCAL_LANES)
-        for (int l = 0; l < DLTCAL_LANES; l++)
+    for (int r = lo; r < hi; r += BLANES)
+        for (int l = 0; l < BLANES; l++)
             s[l] += x[r + l] * y[r + l];
     double t = 0;
-    for (int l = 0; l < DLTCAL_LANES; l++)
+    for (int l = 0; l < BLANES; l++)
         t += s[l];
     return t;
 }
