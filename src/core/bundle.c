@@ -171,14 +171,15 @@ typedef struct {
     double d[3][BCHUNK], u[BCHUNK], v[BCHUNK], w[BCHUNK], m[BCHUNK];
 } pchunk;
 
-/* Points [start, start + BCHUNK) of view v into pc. */
-DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
-                                pchunk *pc)
+/* Points [start, start + BCHUNK) of view v into pc; full (a constant
+ * where it is called): all of them exist. */
+DLTCAL__INLINE void load_span(const dltcal_lens_view *v, size_t start,
+                              int full, pchunk *pc)
 {
     const double *c = v->work_.c;
     for (int s = 0; s < BCHUNK; s++) {
         const size_t i = start + (size_t)s;
-        const int in = i < v->n;
+        const int in = full || i < v->n;
         const dltcal_point3 *X = &v->world[in ? i : 0];
         const dltcal_point2 *q = &v->image[in ? i : 0];
         pc->d[0][s] = X->x - c[0];
@@ -189,6 +190,17 @@ DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
         pc->m[s] = in && point_used(v, i);
         pc->w[s] = in ? weight(v, i) : 0;
     }
+}
+
+/* Points [start, start + BCHUNK) of view v into pc: the loop over a
+ * whole chunk without the test of the end. */
+DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
+                                pchunk *pc)
+{
+    if (start + BCHUNK <= v->n)
+        load_span(v, start, 1, pc);
+    else
+        load_span(v, start, 0, pc);
 }
 
 /* Statistics of one view's residuals. */
