@@ -202,6 +202,51 @@ START_TEST(test_few_steps)
 }
 END_TEST
 
+/* The report's residual statistics are those of the camera returned (the
+ * refinement keeps them from its last pass over the points, or computes
+ * them again when that pass was of a step refused), whatever cap stops
+ * it. */
+START_TEST(test_report_of_answer)
+{
+    static dltcal_point3 world[NMAX];
+    static dltcal_point2 image[NMAX], q[NMAX];
+    tu_rng r;
+    tu_seed(&r, 64);
+    for (int trial = 0; trial < 30; trial++) {
+        dltcal_camera truth, cam;
+        double w, h;
+        tu_random_camera(&r, 0, &truth, &w, &h);
+        const size_t n = 20 + tu_index(&r, 400);
+        tu_points_in_view(&r, &truth, w, h, n, world);
+        tu_project_mrcal(&truth, n, world, image);
+        tu_add_noise(&r, tu_uniform(&r, 0.01, 2), n, image);
+        for (int cap = 0; cap <= 4; cap++) {
+            dltcal_options opt = {0};
+            opt.max_iterations = cap; /* 0: the default */
+            dltcal_report rep;
+            ck_assert_int_eq(dltcal_calibrate(n, world, image, &opt, &cam, &rep),
+                             DLTCAL_OK);
+            dltcal_project_world(&cam, n, world, q);
+            double top = 0, s = 0;
+            for (size_t i = 0; i < n; i++) {
+                const double du = q[i].u - image[i].u, dv = q[i].v - image[i].v;
+                s += du * du + dv * dv;
+                top = fmax(top, sqrt(du * du + dv * dv));
+            }
+            const size_t k = rep.max_index;
+            ck_assert(k < n);
+            const double at = hypot(q[k].u - image[k].u, q[k].v - image[k].v);
+            ck_assert_msg(fabs(rep.max_px - top) <= 1e-9 * (1 + top) &&
+                              fabs(at - top) <= 1e-9 * (1 + top) &&
+                              fabs(rep.rms_px - sqrt(s / n)) <= 1e-9 * (1 + rep.rms_px),
+                          "trial %d cap %d: max %.17g (at %zu: %.17g) for %.17g, rms "
+                          "%.17g for %.17g",
+                          trial, cap, rep.max_px, k, at, top, rep.rms_px, sqrt(s / n));
+        }
+    }
+}
+END_TEST
+
 /* The sigmas are computed only for a report, and leaving them out changes
  * nothing else: the same camera, to the bit. */
 START_TEST(test_sigmas_only_when_asked)
@@ -309,6 +354,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_never_worse);
     tcase_add_test(tc, test_options);
     tcase_add_test(tc, test_few_steps);
+    tcase_add_test(tc, test_report_of_answer);
     tcase_add_test(tc, test_sigmas_only_when_asked);
     tcase_add_test(tc, test_clones_agree);
     suite_add_tcase(s, tc);
