@@ -138,7 +138,7 @@ static double weight(const dltcal_lens_view *v, size_t i)
 /* Jacobian rows are staged BCHUNK points (2 BCHUNK rows: every point's u,
  * then every point's v) at a time, one array per column, so that each
  * entry of J^T J is a dot product over the rows that the compiler
- * vectorizes (DLTCAL_LANES independent partial sums, no reassociation).
+ * vectorizes (BLANES independent partial sums, no reassociation).
  * Missing points are rows of zeros. The rows themselves are computed for
  * the whole chunk in one loop without branches, which vectorizes too: the
  * same operations in the same order on every instruction set, lane by
@@ -149,6 +149,16 @@ static double weight(const dltcal_lens_view *v, size_t i)
 #define BCHUNK 2 /* firmware: the chunk is 0.6 KiB of stack */
 #endif
 #define BROWS (2 * BCHUNK)
+/* The partial sums of a dot product over a chunk's rows: row r goes to
+ * lane r % BLANES. On x86-64 as many as an AVX-512 register holds: with
+ * fewer, GCC's AVX-512 clone folds the wider vector into the lanes one
+ * element at a time (in order, as it must without reassociation), a
+ * chain of scalar additions that took most of the linearization's time. */
+#if defined(__x86_64__)
+#define BLANES 8
+#else
+#define BLANES DLTCAL_LANES
+#endif
 
 typedef struct {
     double j[NA + 6][BROWS]; /* every intrinsic by its index, then w, tc */
@@ -161,14 +171,15 @@ typedef struct {
     double d[3][BCHUNK], u[BCHUNK], v[BCHUNK], w[BCHUNK], m[BCHUNK];
 } pchunk;
 
-/* Points [start, start + BCHUNK) of view v into pc. */
-DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
-                                pchunk *pc)
+/* Points [start, start + BCHUNK) of view v into pc; full (a constant
+ * where it is called): all of them exist. */
+DLTCAL__INLINE void load_span(const dltcal_lens_view *v, size_t start,
+                              int full, pchunk *pc)
 {
     const double *c = v->work_.c;
     for (int s = 0; s < BCHUNK; s++) {
         const size_t i = start + (size_t)s;
-        const int in = i < v->n;
+        const int in = full || i < v->n;
         const dltcal_point3 *X = &v->world[in ? i : 0];
         const dltcal_point2 *q = &v->image[in ? i : 0];
         pc->d[0][s] = X->x - c[0];
@@ -179,6 +190,17 @@ DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
         pc->m[s] = in && point_used(v, i);
         pc->w[s] = in ? weight(v, i) : 0;
     }
+}
+
+/* Points [start, start + BCHUNK) of view v into pc: the loop over a
+ * whole chunk without the test of the end. */
+DLTCAL__INLINE void load_points(const dltcal_lens_view *v, size_t start,
+                                pchunk *pc)
+{
+    if (start + BCHUNK <= v->n)
+        load_span(v, start, 1, pc);
+    else
+        load_span(v, start, 0, pc);
 }
 
 /* Statistics of one view's residuals. */
@@ -260,66 +282,105 @@ DLTCAL__HOT void dltcal__bundle_residuals(const pmap *L,
 #endif
 }
 
+/* Keep a view's residual statistics in its work_. */
+static void keep_stats(dltcal_lens_work_ *w, const view_stats *s)
+{
+    w->cost = s->cost;
+    w->max_sq = s->max_sq;
+    w->max_index = s->max_index;
+    w->n_behind = s->behind;
+    w->n_used = s->n;
+}
+
 /* Total cost of the trial (try != 0: the views' Rtry/tctry) or current
- * state, and the points behind. */
+ * state, and the points behind; each view's statistics kept in its work_
+ * (finish_views uses them when this state is the one kept). */
 static double total_cost(const pmap *L, size_t nviews,
-                         const dltcal_lens_view *views, const double *p,
-                         int try, size_t *behind)
+                         dltcal_lens_view *views, const double *p, int try,
+                         size_t *behind)
 {
     double cost = 0;
     *behind = 0;
     for (size_t j = 0; j < nviews; j++) {
-        const dltcal_lens_view *v = &views[j];
+        dltcal_lens_view *v = &views[j];
         if (!used(v))
             continue;
-        const dltcal_lens_work_ *w = &v->work_;
+        dltcal_lens_work_ *w = &v->work_;
         view_stats s;
-        dltcal__bundle_residuals(L, v, p, try ? w->Rtry : w->R, try ? w->tctry : w->tc,
-                       &s);
+        dltcal__bundle_residuals(L, v, p,
+                                 (const double(*)[3])(try ? w->Rtry : w->R),
+                                 try ? w->tctry : w->tc, &s);
+        keep_stats(w, &s);
         cost += s.cost;
         *behind += s.behind;
     }
     return cost;
 }
 
-DLTCAL__INLINE double dot_rows(const double *restrict x,
-                               const double *restrict y)
+/* The rows of a chunk where a column can be nonzero: the u rows (the
+ * first BCHUNK), the v rows (the last BCHUNK), or both. u does not depend
+ * on fy or cy, nor v on fx, cx or the skew (lens.h, project_point): those
+ * entries are exactly zero, so leaving them out of a dot product changes
+ * no bit of it (each lane's sum, from +0, is the same with or without
+ * its +-0 terms). */
+enum { ROWS_U = 1, ROWS_V = 2, ROWS_ALL = 3 };
+
+static int column_rows(int k)
 {
-    double s[DLTCAL_LANES];
-    for (int l = 0; l < DLTCAL_LANES; l++)
+    switch (k) {
+    case DLTCAL_PARAM_FX: case DLTCAL_PARAM_CX: case DLTCAL_PARAM_SKEW:
+        return ROWS_U;
+    case DLTCAL_PARAM_FY: case DLTCAL_PARAM_CY:
+        return ROWS_V;
+    default:
+        return ROWS_ALL;
+    }
+}
+
+/* The dot product of columns x and y over the rows of rows (ROWS_*), in
+ * BLANES partial sums. */
+DLTCAL__INLINE double dot_rows(const double *restrict x,
+                               const double *restrict y, int rows)
+{
+    double s[BLANES];
+    for (int l = 0; l < BLANES; l++)
         s[l] = 0;
-    for (int r = 0; r < BROWS; r += DLTCAL_LANES)
-        for (int l = 0; l < DLTCAL_LANES; l++)
+    const int lo = rows & ROWS_U ? 0 : BCHUNK;
+    const int hi = rows & ROWS_V ? BROWS : BCHUNK;
+    for (int r = lo; r < hi; r += BLANES)
+        for (int l = 0; l < BLANES; l++)
             s[l] += x[r + l] * y[r + l];
     double t = 0;
-    for (int l = 0; l < DLTCAL_LANES; l++)
+    for (int l = 0; l < BLANES; l++)
         t += s[l];
     return t;
 }
 
-/* Add a chunk to U, ga (the nf free intrinsics fi) and, with posed, to the
- * view's W, V and g. */
+/* Add a chunk to U, ga (the nf free intrinsics fi, their rows fr) and,
+ * with posed, to the view's W, V and g. Entries whose columns share no
+ * rows are exactly zero and left as they are. */
 DLTCAL__INLINE void accumulate(const jchunk *restrict c, int nf,
-                               const int *fi, int posed, double *restrict U,
-                               double *restrict ga,
+                               const int *fi, const int *fr, int posed,
+                               double *restrict U, double *restrict ga,
                                dltcal_lens_work_ *restrict w)
 {
     int k = 0;
     for (int a = 0; a < nf; a++) {
-        for (int b = a; b < nf; b++)
-            U[k++] += dot_rows(c->j[fi[a]], c->j[fi[b]]);
-        ga[a] += dot_rows(c->j[fi[a]], c->r);
+        for (int b = a; b < nf; b++, k++)
+            if (fr[a] & fr[b])
+                U[k] += dot_rows(c->j[fi[a]], c->j[fi[b]], fr[a] & fr[b]);
+        ga[a] += dot_rows(c->j[fi[a]], c->r, fr[a]);
     }
     if (!posed)
         return;
     for (int a = 0; a < nf; a++)
         for (int b = 0; b < 6; b++)
-            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b]);
+            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b], fr[a]);
     k = 0;
     for (int a = 0; a < 6; a++) {
         for (int b = a; b < 6; b++)
-            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b]);
-        w->g[a] += dot_rows(c->j[NA + a], c->r);
+            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b], ROWS_ALL);
+        w->g[a] += dot_rows(c->j[NA + a], c->r, ROWS_ALL);
     }
 }
 
@@ -336,8 +397,9 @@ DLTCAL__INLINE void stage_chunk(int np, const dltcal_lens_work_ *w,
         const double wi = ok * pc->w[s];
         for (int row = 0; row < 2; row++) {
             const int r = row * BCHUNK + s;
-            for (int k = 0; k < NA; k++)
-                c->j[k][r] = wi * e.di[row][k];
+            for (int k = 0; k < NA; k++) /* the model's columns only */
+                if (k < np || k == DLTCAL_PARAM_SKEW)
+                    c->j[k][r] = wi * e.di[row][k];
             /* d/dw of g . (w x y) is y x g; d/dtc is g itself. */
             double jw[3];
             dltcal__cross3(e.y, e.dp[row], jw);
@@ -362,12 +424,15 @@ DLTCAL__INLINE void linearize_np(const pmap *L, int np, dltcal_lens_view *v,
         w->W[k] = 0;
     for (int k = 0; k < 6; k++)
         w->g[k] = 0;
+    int fr[NA];
+    for (int a = 0; a < L->nf; a++)
+        fr[a] = column_rows(L->fi[a]);
     pchunk pc;
     jchunk c;
     for (size_t start = 0; start < v->n; start += BCHUNK) {
         load_points(v, start, &pc);
         stage_chunk(np, w, p, &pc, &c);
-        accumulate(&c, L->nf, L->fi, !v->fix_pose, U, ga, w);
+        accumulate(&c, L->nf, L->fi, fr, !v->fix_pose, U, ga, w);
     }
 }
 
@@ -675,26 +740,26 @@ static void make_pmap(const dltcal__bundle_setup *setup, pmap *L)
             L->fi[L->nf++] = k;
 }
 
-/* Write back each used view's pose and statistics. */
+/* Write back each used view's pose and statistics; fresh: the statistics
+ * in work_ are those of the final state already (the last residual pass
+ * was of it), else they are computed again. */
 static void finish_views(const pmap *L, size_t nviews,
-                         dltcal_lens_view *views, const double *p)
+                         dltcal_lens_view *views, const double *p, int fresh)
 {
     for (size_t j = 0; j < nviews; j++) {
         dltcal_lens_view *v = &views[j];
         if (!used(v))
             continue;
         dltcal_lens_work_ *w = &v->work_;
-        view_stats s;
-        dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
-        w->cost = s.cost;
-        w->max_sq = s.max_sq;
-        w->max_index = s.max_index;
-        w->n_behind = s.behind;
-        w->n_used = s.n;
-        v->n_used = s.n;
-        v->rms_px = s.n ? dltcal__sqrt(s.cost / (double)s.n) : 0;
-        v->max_px = dltcal__sqrt(s.max_sq);
-        v->max_index = s.max_index;
+        if (!fresh) {
+            view_stats s;
+            dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
+            keep_stats(w, &s);
+        }
+        v->n_used = w->n_used;
+        v->rms_px = w->n_used ? dltcal__sqrt(w->cost / (double)w->n_used) : 0;
+        v->max_px = dltcal__sqrt(w->max_sq);
+        v->max_index = w->max_index;
         double rc[3];
         dltcal__mat3_vec((const double(*)[3])w->R, w->c, rc);
         for (int i = 0; i < 3; i++) {
@@ -840,15 +905,19 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     if (!dltcal__isfinite(cost))
         return DLTCAL_ENONFINITE;
     info->cost_start = cost;
+    int fresh = 1; /* the views' statistics are of the current state */
 
     for (int it = 0; it < setup->max_iter && !negligible(cost, n, p); it++) {
         linearize(&L, nviews, views, p, &ne);
         ne.cost = cost;
         double trial;
-        if (flat(&L, nviews, views, &ne) ||
-            !find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
-                       &trial_behind))
+        if (flat(&L, nviews, views, &ne))
             break;
+        if (!find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
+                       &trial_behind)) {
+            fresh = 0; /* they are of a step refused */
+            break;
+        }
         info->iterations = it + 1;
         if (setup->progress)
             setup->progress(setup->progress_ctx, setup->round, it + 1,
@@ -870,7 +939,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     info->sigma_px = dltcal__sqrt(cost / ((double)(2 * n) - (double)info->n_params));
     if (setup->sigmas)
         dltcal__bundle_sigmas(nviews, views, setup, p, info);
-    finish_views(&L, nviews, views, p);
+    finish_views(&L, nviews, views, p, fresh);
     return DLTCAL_OK;
 }
 
