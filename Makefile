@@ -246,14 +246,19 @@ $(BUILD)/tests/check_endtoend: $(BUILD)/obj/tests/check_endtoend.o $(RENDER_OBJ)
 # tu_need, the scripts through tests/run_counted.sh), and check ends with
 # their sum. DLTCAL_REQUIRE_DATA=1 in the environment makes a missing data
 # directory (DATA) or tool a failure instead of a SKIP.
+# Under the sanitizers the second pass leaves out the scripts about files
+# and the command line (CHECK_IO=0), which do not depend on the solver: the
+# first pass runs them under the sanitizers.
 CHECK_COUNTS ?=
+CHECK_IO ?= 1
 check: deps
 	@mkdir -p $(BUILD)
 	@rm -f $(abspath $(BUILD))/check-counts.txt
 	@$(MAKE) --no-print-directory check-run CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt
 	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
 	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack \
-	    CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt
+	    CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt \
+	    CHECK_IO=$(if $(filter 0,$(SANITIZE)),$(CHECK_IO),0)
 	@echo "== the fuzz targets' corpora, once each"
 	@$(MAKE) --no-print-directory fuzz-replay
 	@echo "run $(words $(FUZZ_TARGETS)) skip 0 fuzz-replay" >> $(BUILD)/check-counts.txt
@@ -269,18 +274,18 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
 	    tests/run_counted.sh run_examples.sh tests/run_examples.sh $(BUILD)
-	@tests/run_counted.sh check_exports.sh tests/check_exports.sh $(BUILD)
-	@tests/run_counted.sh check_cli.sh tests/check_cli.sh $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_exports.sh tests/check_exports.sh $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_cli.sh tests/check_cli.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/run_counted.sh check_layout.sh tests/check_layout.sh $(BUILD); fi
 	@tests/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/check_mrcal_seed.py $(BUILD)
-	@tests/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/check_mrcal_inputs.py $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/check_mrcal_inputs.py $(BUILD); fi
 	@tests/run_counted.sh check_rig.py $(PYTHON) tests/check_rig.py $(BUILD)
-	@tests/run_counted.sh check_exports_formats.py $(PYTHON) tests/check_exports_formats.py $(BUILD)
-	@tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD)
-	@tests/run_counted.sh check_plot.sh tests/check_plot.sh $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_exports_formats.py $(PYTHON) tests/check_exports_formats.py $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_plot.sh tests/check_plot.sh $(BUILD); fi
 	@tests/run_counted.sh check_calibrate_outputs.sh tests/check_calibrate_outputs.sh $(BUILD)
-	@tests/run_counted.sh check_jobs.sh tests/check_jobs.sh $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_jobs.sh tests/check_jobs.sh $(BUILD); fi
 	@tests/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/run_counted.sh check_cmake.sh tests/check_cmake.sh $(BUILD); fi
