@@ -106,6 +106,18 @@ if $dltcal calibrate --points bmp.vnl -o m3.cameramodel > /dev/null 2> err &&
 else
     fail "the size of a BMP image: $(cat err)"
 fi
+# An image whose size cannot be read (a GIF) is there: the messages say
+# why, never that the file is not there.
+printf 'GIF89a\020\000\040\000\000\000\000;' > cam2.gif
+{ echo "# image X Y Z u v"; cube cam2.gif; } > gif.vnl
+$dltcal calibrate --points gif.vnl --outdir gifmodels > /dev/null 2> err
+if grep -q 'cam2.gif: not a PNG, JPEG, PGM, BMP or TIFF' err &&
+        grep -q 'cam2.gif: no image size: its size could not be read.*--imagersize' err &&
+        ! grep -q 'not there' err && [ -z "$(ls gifmodels 2>/dev/null)" ]; then
+    ok "an image whose size cannot be read: named, not 'not there'"
+else
+    fail "an unreadable image's size: $(cat err)"
+fi
 
 # 3. The pooled RMS line, in the summary and at the end of --residuals:
 # recomputed from the residual rows (weight^2 (du^2 + dv^2) over the points

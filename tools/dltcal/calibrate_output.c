@@ -82,7 +82,8 @@ static void explain(const dltcal_view *v, int st)
 }
 
 /* The size of image: --imagersize when given, else from the image's file.
- * Returns 1 if known. */
+ * Returns 1 if known, 0 if there is no such file, -1 if its size could not
+ * be read (said why). */
 static int image_size(const options *o, const char *image, unsigned size[2])
 {
     struct stat sb;
@@ -95,9 +96,9 @@ static int image_size(const options *o, const char *image, unsigned size[2])
         if (dltcal_image_size(image, &size[0], &size[1], &err) == DLTCAL_OK)
             return 1;
         cli_error("calibrate", "%s", err.message);
-        return 0;
+        return -1;
     }
-    return o->have_size;
+    return 0;
 }
 
 /* Add the model of lens and pose at path (NULL: out of memory) to the
@@ -117,9 +118,10 @@ static int write_model(const options *o, dltcal_file_batch *b, char *path, const
         dltcal_file_batch_abort(b);
         st = DLTCAL_EIO;
         *word = cli_status_word(DLTCAL_ENOMEM);
-    } else if (!have) {
-        cli_error("calibrate", "%s: no image size: the image file is not there; give "
-                  "--imagersize W H", image[0] ? image : "(the points)");
+    } else if (have != 1) {
+        cli_error("calibrate", "%s: no image size: %s; give --imagersize W H",
+                  image[0] ? image : "(the points)",
+                  have ? "its size could not be read (above)" : "the image file is not there");
         st = DLTCAL_EINVAL;
         *word = "no-imagersize";
     } else {
@@ -348,7 +350,7 @@ static int write_dlt(const options *o, const dltcal_views *views, const calibrat
             continue;
         }
         if ((profile || dltcal_pixels_needs_height(o->pixels)) &&
-            !image_size(o, views->views[i].name, &sizes[2 * n])) {
+            image_size(o, views->views[i].name, &sizes[2 * n]) != 1) {
             cli_error("calibrate", "--dlt: %s: no image size (give --imagersize W H)",
                       views->views[i].name);
             st = CLI_USAGE;
