@@ -23,6 +23,14 @@ OPENCV8 also each one's RMS error, and the target (at least 10 times
 faster than OpenCV) as met or NOT met. Then the pinhole calibration at
 n = 6 (dltcal_calibrate whole, DLT included) against mrcal's optimizer
 started from dltcal's DLT (its time includes the Python call).
+
+  tools/bench/bench_lens.py BUILD --seeds SEED... [--sizes N...]
+
+instead runs the OPENCV8 job alone on other scenes, made the same way from
+each seed (numpy's default_rng(SEED)), in 1 and 5 views at each size
+(default 1000 and 10^5), against cv2.calibrateCamera once each: dltcal's
+time, iterations and RMS, OpenCV's time and RMS, and the speed-up. The
+rational model's valley makes the iteration count depend on the scene.
 """
 import os
 import subprocess
@@ -323,8 +331,40 @@ def pinhole_small(build, rng, targets):
                     (tm / d["time"]), tm >= d["time"]))
 
 
+def seed_scenes(build, seeds, sizes):
+    """The OPENCV8 job on the scenes of other seeds, against OpenCV."""
+    model = "LENSMODEL_OPENCV8"
+    print("LENSMODEL_OPENCV8 on the scenes of other seeds (dltcal best of 3, OpenCV once):")
+    print("  %-5s %-17s %10s %5s %12s %11s %12s %9s" %
+          ("seed", "job", "dltcal", "iter", "RMS dltcal", "OpenCV", "RMS OpenCV", "speed-up"))
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in seeds:
+            rng = np.random.default_rng(seed)
+            for n in sizes:
+                for nviews in (1, 5):
+                    data = make_data(n, nviews, rng)
+                    path = os.path.join(tmp, "points.bin")
+                    data.astype(np.float64).tofile(path)
+                    d = run_dltcal(build, path, nviews, 3, model)
+                    to, _, rms_cv = run_opencv(data, nviews, d, 1, model)
+                    print("  %-5d n=%-6d %d view%s %8.2f ms %5d %12.9f %8.1f ms %12.9f %8.1fx" %
+                          (seed, n, nviews, "s" if nviews > 1 else " ", 1e3 * d["time"],
+                           d["iterations"], d["rms"], 1e3 * to, rms_cv, to / d["time"]),
+                          flush=True)
+
+
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build"
+    if "--seeds" in sys.argv:
+        args = sys.argv[2:]
+        seeds, sizes, cur = [], [], None
+        for a in args:
+            if a in ("--seeds", "--sizes"):
+                cur = seeds if a == "--seeds" else sizes
+            else:
+                cur.append(int(a))
+        seed_scenes(build, seeds, sizes or [1000, 100000])
+        return
     rng = np.random.default_rng(20261213)
     targets = []
     lens_bench(build, rng, "LENSMODEL_OPENCV5", None)
