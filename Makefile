@@ -416,11 +416,23 @@ FW_LIBS_riscv64   = -nostdlib -lgcc
 FW_START_riscv64  = tools/firmware/start_riscv.c
 FW_LD_riscv64     = tools/firmware/riscv64.ld
 
+# The archive holds fat LTO objects (-flto -ffat-lto-objects): a program
+# linked with -flto, as FW_PROGS are, is optimized across the core and
+# itself (what a call with constant arguments never reaches, such as a
+# report nobody asks for, is not linked); a link without -flto takes the
+# objects' ordinary code. GCC writes no .su/.ci for LTO objects, so the
+# core's frames and call graph (budget.py) come from the same sources
+# compiled without LTO into obj/, and each program's from its own link.
 FW_CFLAGS = $(WARN) -Werror -Os -g \
             -ffunction-sections -fdata-sections -fno-math-errno \
             -fno-tree-loop-distribute-patterns -DDLTCAL_WITH_LAPACK=0 \
-            -Iinclude -fstack-usage -fcallgraph-info=su
+            -Iinclude
+FW_LTO = -flto -flto-partition=one
+FW_STACK = -fstack-usage -fcallgraph-info=su
 FW_SRC = $(CORE_SRC) src/core/freestanding.c
+# memcpy and friends stay ordinary code: calls to them that GCC makes up
+# during the link-time optimization cannot bind to LTO bodies.
+FW_NOLTO_freestanding = -fno-lto
 
 FW_PROGS = pinhole lens rig
 FW_DEFS_pinhole = -DFW_LENS=0
@@ -430,8 +442,8 @@ FW_ELFS = $(foreach t,$(FW_TARGETS),$(foreach p,$(FW_PROGS), \
               $(FW_DIR)/$(t)/dltcal-$(p).elf $(FW_DIR)/$(t)/dltcal-$(p)-qemu.elf))
 
 # FW_LINK target program extra-flags output
-FW_LINK = $(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) $(FW_DEFS_$(2)) $(3) \
-    -nostartfiles -T $(FW_LD_$(1)) -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
+FW_LINK = $(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) $(FW_LTO) $(FW_STACK) \
+    $(FW_DEFS_$(2)) $(3) -nostartfiles -T $(FW_LD_$(1)) -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
     tools/firmware/app.c $(FW_START_$(1)) $(FW_DIR)/$(1)/libdltcal.a \
     -o $(4) $(FW_LIBS_$(1))
 
@@ -449,11 +461,17 @@ endef
 define FW_RULES
 $(FW_DIR)/$(1)/obj/%.o: src/core/%.c Makefile
 	@mkdir -p $$(@D)
-	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) $(DEPFLAGS) -c $$< -o $$@
+	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) $(FW_STACK) $(DEPFLAGS) -c $$< -o $$@
 
-$(FW_DIR)/$(1)/libdltcal.a: $(FW_SRC:src/core/%.c=$(FW_DIR)/$(1)/obj/%.o)
+$(FW_DIR)/$(1)/lto/%.o: src/core/%.c Makefile
+	@mkdir -p $$(@D)
+	$(FW_CC_$(1)) $(FW_CFLAGS) $(FW_ARCH_$(1)) $(FW_LTO) -ffat-lto-objects \
+	    $$(FW_NOLTO_$$*) $(DEPFLAGS) -c $$< -o $$@
+
+$(FW_DIR)/$(1)/libdltcal.a: $(FW_SRC:src/core/%.c=$(FW_DIR)/$(1)/lto/%.o) \
+        $(FW_SRC:src/core/%.c=$(FW_DIR)/$(1)/obj/%.o)
 	rm -f $$@
-	$(patsubst %gcc,%ar,$(FW_CC_$(1))) rcs $$@ $$^
+	$(patsubst %gcc,%ar,$(FW_CC_$(1))) rcs $$@ $(FW_SRC:src/core/%.c=$(FW_DIR)/$(1)/lto/%.o)
 
 # A program per entry of FW_PROGS, each linked twice: for a board (with a
 # map, whose .text budget.py measures) and, reporting its result through

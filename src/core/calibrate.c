@@ -14,36 +14,36 @@ static int camera_finite(const dltcal_camera *c)
     return dltcal__isfinite(s);
 }
 
-/* The pinhole refinement: one view, one camera, the lens refinement's
- * machinery with the pinhole model. */
-static DLTCAL__NOINLINE int refine(size_t n, const dltcal_point3 *world,
-                                   const dltcal_point2 *image, int free_skew,
-                                   int max_iter, dltcal_camera *c,
-                                   dltcal_report *report)
+/* The pinhole refinement of view v (loaded with the start c): one view,
+ * one camera, the lens refinement's machinery with the pinhole model. Its
+ * frame holds the solver's (inlined under link-time optimization), not
+ * the view's. The sigmas only for a report, and then by their own call: a
+ * program that never asks a report does not link them. */
+static DLTCAL__NOINLINE int refine_view(dltcal_lens_view *v, int free_skew,
+                                        int max_iter, dltcal_camera *c,
+                                        dltcal_report *report)
 {
-    dltcal_lens_view v = {0};
-    v.n = n;
-    v.world = world;
-    v.image = image;
     dltcal_lens lens;
-    dltcal_lens_from_camera(c, &lens, &v.pose);
+    dltcal_lens_from_camera(c, &lens, &v->pose);
     if (!free_skew)
         lens.p[DLTCAL_PARAM_SKEW] = 0;
     const dltcal__bundle_setup setup = {
         DLTCAL_LENS_PINHOLE,
         dltcal__param_bits(dltcal_lensmodel_nparams(DLTCAL_LENS_PINHOLE), free_skew),
-        max_iter, 0, 0, 0, report != NULL}; /* the sigmas for a report */
+        max_iter, 0, 0, 0, 0};
     dltcal__bundle_info info;
-    int st = dltcal__bundle_load(&v);
+    int st = dltcal__bundle_load(v);
     if (st == DLTCAL_OK)
-        st = dltcal__bundle(1, &v, &setup, lens.p, &info);
+        st = dltcal__bundle(1, v, &setup, lens.p, &info);
     if (st != DLTCAL_OK)
         return st;
-    dltcal_camera_from_lens(&lens, &v.pose, c);
+    if (report)
+        dltcal__bundle_sigmas(1, v, &setup, lens.p, &info);
+    dltcal_camera_from_lens(&lens, &v->pose, c);
     if (report) {
-        report->rms_px = dltcal__sqrt(info.cost / (double)n);
-        report->max_px = v.max_px;
-        report->max_index = v.max_index;
+        report->rms_px = dltcal__sqrt(info.cost / (double)v->n);
+        report->max_px = v->max_px;
+        report->max_index = v->max_index;
         report->n_behind = info.n_behind;
         report->sigma_fx = info.sigma[DLTCAL_PARAM_FX];
         report->sigma_fy = info.sigma[DLTCAL_PARAM_FY];
@@ -54,6 +54,19 @@ static DLTCAL__NOINLINE int refine(size_t n, const dltcal_point3 *world,
         report->refined = info.cost < info.cost_start;
     }
     return info.n_behind > 0 ? DLTCAL_EMIRRORED : DLTCAL_OK;
+}
+
+/* The view of the points, in a frame of its own. */
+static DLTCAL__NOINLINE int refine(size_t n, const dltcal_point3 *world,
+                                   const dltcal_point2 *image, int free_skew,
+                                   int max_iter, dltcal_camera *c,
+                                   dltcal_report *report)
+{
+    dltcal_lens_view v = {0};
+    v.n = n;
+    v.world = world;
+    v.image = image;
+    return refine_view(&v, free_skew, max_iter, c, report);
 }
 
 int dltcal_calibrate(size_t n, const dltcal_point3 *world,

@@ -73,7 +73,9 @@ static void dlt_sigmas(const dltcal__dlt *dlt, const double sv[12],
     }
 }
 
-int dltcal__dlt_finish(size_t n, const dltcal_point3 *world,
+/* Not inlined, also under link-time optimization: its frame (the
+ * sigmas' gradients and moments) stays out of solve_full's 12x12 one. */
+DLTCAL__NOINLINE int dltcal__dlt_finish(size_t n, const dltcal_point3 *world,
                        const dltcal_point2 *image, const dltcal__dlt *dlt,
                        const double sv[12], const double v[144],
                        dltcal_report *report, int sigmas)

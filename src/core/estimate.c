@@ -119,6 +119,13 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
     st = orient(out->pn);
     if (st != DLTCAL_OK)
         return st;
+    /* Without a report only the cheirality is wanted: the depth pass, not
+     * the residual pass (a program that asks no report links neither the
+     * residual pass nor the sigmas). */
+    if (!report)
+        return dltcal__count_behind(n, world, &out->nm, out->pn) > 0
+                   ? DLTCAL_EMIRRORED
+                   : DLTCAL_OK;
     return dltcal__dlt_finish(n, world, image, out, sv, v, report, sigmas);
 }
 

@@ -65,8 +65,10 @@ void dltcal__dlt_root(const dltcal__moments *m, double r[144])
         }
 }
 
-int dltcal__dlt_spectrum(const dltcal__moments *m, double sv[12],
-                         double v[144])
+/* Not inlined (also under link-time optimization): its 12x12 r must not
+ * share a frame with the caller's 12x12 v. */
+DLTCAL__NOINLINE int dltcal__dlt_spectrum(const dltcal__moments *m,
+                                          double sv[12], double v[144])
 {
     double r[144];
     dltcal__dlt_root(m, r);

@@ -198,8 +198,11 @@ static int start(double M[4][4][4], elim *e, double p[12], double *mu)
     return 1;
 }
 
-int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
-                         double *lambda)
+/* Not inlined, also under link-time optimization (as the helpers of
+ * dltcal__reduced_one_below): their 12x12 work stays out of the caller's
+ * frame. */
+DLTCAL__NOINLINE int dltcal__reduced_null(const dltcal__moments *m,
+                                          double pn[12], double *lambda)
 {
     double M[4][4][4], p[12], g[16], mu, l = 0;
     elim e;
@@ -240,8 +243,8 @@ int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
     return 0;
 }
 
-int dltcal__reduced_one_below(const dltcal__moments *m, double t,
-                              const double pn[12])
+DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
+                                               double t, const double pn[12])
 {
     double M[4][4][4], g[16], q[4], norm = 0, gamma = t;
     elim e;

@@ -11,7 +11,9 @@
  * proves that the functions it calls need no heap, no stdio and no symbol
  * the target lacks, and what it links is what its budget measures. The
  * results go to `fw_result` for a debugger (or an emulator) to read; main
- * returns 0 only when they match the camera the points were made with. */
+ * returns 0 only when they match the camera the points were made with.
+ * It asks no report (NULL): linked with -flto, as the Makefile links it,
+ * it then carries neither the report's 12x12 spectrum nor the sigmas. */
 #include "dltcal.h"
 #include "points.h"
 
@@ -27,7 +29,6 @@ typedef struct {
                              * triangulate */
     dltcal_camera dlt, refined;
     double lens[DLTCAL_NPARAMS];
-    double rms_px;
 } fw_result_t;
 
 volatile fw_result_t fw_result;
@@ -46,15 +47,13 @@ static int pinhole(void)
 {
     dltcal_projection P;
     dltcal_camera dlt, cam;
-    dltcal_report rep;
     int st[3];
-    st[0] = dltcal_estimate(FW_N, fw_world, fw_image, &P, &rep);
+    st[0] = dltcal_estimate(FW_N, fw_world, fw_image, &P, 0);
     st[1] = dltcal_decompose(&P, &dlt, 0);
-    st[2] = dltcal_calibrate(FW_N, fw_world, fw_image, 0, &cam, &rep);
+    st[2] = dltcal_calibrate(FW_N, fw_world, fw_image, 0, &cam, 0);
     for (int i = 0; i < 3; i++)
         fw_result.status[i] = st[i];
     fw_result.dlt.fx = dlt.fx;
-    fw_result.rms_px = rep.rms_px;
     fw_result.refined = cam;
     if (st[0] || st[1] || st[2])
         return 1;
