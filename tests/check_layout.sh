@@ -141,15 +141,25 @@ else
         if ! cmp -s "$tmp/got" "$tmp/want"; then
             say FAIL "the firmware recipe compiles other files than src/core/*.c but freestanding.c:"
             diff "$tmp/want" "$tmp/got"
-        elif ! arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb \
-                -std=c99 -Os -Iinclude -nostartfiles -T tools/firmware/cortex-m.ld \
-                -Wl,--gc-sections -Wl,--no-warn-rwx-segments tools/firmware/app.c \
-                tools/firmware/start_cortexm.c "$tmp"/fw/*.o -o "$tmp/fw/app.elf" \
-                -lm -lc -lgcc > "$tmp/fw.log" 2>&1; then
-            say FAIL "the objects of the firmware recipe do not link into tools/firmware/app.c:"
-            cat "$tmp/fw.log"
         else
-            say ok "the firmware recipe of README.md and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files)"
+            # Linked as ordinary code and with -flto (the recipe's fat LTO
+            # objects serve both).
+            linked=0
+            for lto in "" -flto; do
+                # shellcheck disable=SC2086
+                if arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb \
+                        -std=c99 -Os -fno-math-errno $lto -Iinclude -nostartfiles \
+                        -T tools/firmware/cortex-m.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
+                        tools/firmware/app.c tools/firmware/start_cortexm.c "$tmp"/fw/*.o \
+                        -o "$tmp/fw/app.elf" -lm -lc -lgcc > "$tmp/fw.log" 2>&1; then
+                    linked=$((linked + 1))
+                else
+                    say FAIL "the objects of the firmware recipe do not link into tools/firmware/app.c (${lto:-without -flto}):"
+                    cat "$tmp/fw.log"
+                fi
+            done
+            [ "$linked" = 2 ] &&
+                say ok "the firmware recipe of README.md and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files), linked with -flto and without"
         fi
     else
         say FAIL "the firmware recipe fails: $recipe"; cat "$tmp/fw.log"

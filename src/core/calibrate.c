@@ -14,6 +14,22 @@ static int camera_finite(const dltcal_camera *c)
     return dltcal__isfinite(s);
 }
 
+/* *out = *c, by its fields: no call to memcpy (the pinhole path of the
+ * firmware links none; README, "Firmware"). */
+static void copy_camera(const dltcal_camera *c, dltcal_camera *out)
+{
+    out->fx = c->fx;
+    out->fy = c->fy;
+    out->skew = c->skew;
+    out->cx = c->cx;
+    out->cy = c->cy;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            out->R[i][j] = c->R[i][j];
+        out->t[i] = c->t[i];
+    }
+}
+
 /* The pinhole refinement of view v (loaded with the start c): one view,
  * one camera, the lens refinement's machinery with the pinhole model. Its
  * frame holds the solver's (inlined under link-time optimization), not
@@ -101,6 +117,6 @@ int dltcal_calibrate(size_t n, const dltcal_point3 *world,
     }
     if (!camera_finite(&c))
         return DLTCAL_ENONFINITE;
-    *cam = c;
+    copy_camera(&c, cam);
     return DLTCAL_OK;
 }

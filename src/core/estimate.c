@@ -268,7 +268,9 @@ static int estimate(size_t n, const dltcal_point3 *world,
             if (!dltcal__isfinite(out.m[r][c]))
                 return DLTCAL_ENONFINITE;
         }
-    *P = out;
+    for (int r = 0; r < 3; r++) /* not *P = out: no call to memcpy */
+        for (int c = 0; c < 4; c++)
+            P->m[r][c] = out.m[r][c];
     return DLTCAL_OK;
 }
 

@@ -27,7 +27,8 @@
 typedef struct {
     int status[5];          /* estimate, decompose, calibrate, lens,
                              * triangulate */
-    dltcal_camera dlt, refined;
+    double dlt_fx;          /* the DLT's fx */
+    double refined[4];      /* the refined fx, fy, cx, cy */
     double lens[DLTCAL_NPARAMS];
 } fw_result_t;
 
@@ -38,28 +39,36 @@ static double absd(double x) { return x < 0 ? -x : x; }
 /* 0 if cam is the camera of points.h. */
 static int wrong_camera(const dltcal_camera *cam)
 {
-    return !(absd(cam->fx - 800) < 1e-6 && absd(cam->fy - 805) < 1e-6 &&
-             absd(cam->cx - 320) < 1e-6 && absd(cam->cy - 240) < 1e-6);
+    const double got[4] = {cam->fx, cam->fy, cam->cx, cam->cy};
+    const double want[4] = {800, 805, 320, 240};
+    for (int k = 0; k < 4; k++)
+        if (!(absd(got[k] - want[k]) < 1e-6))
+            return 1;
+    return 0;
 }
 
-/* The pinhole DLT: 0 when every call succeeds with the right camera. */
-static int pinhole(void)
+/* The pinhole DLT: 0 when every call succeeds with the right camera,
+ * the refined one in cam. */
+static int pinhole(dltcal_camera *cam)
 {
     dltcal_projection P;
-    dltcal_camera dlt, cam;
+    dltcal_camera dlt;
     int st[3];
     st[0] = dltcal_estimate(FW_N, fw_world, fw_image, &P, 0);
     st[1] = dltcal_decompose(&P, &dlt, 0);
-    st[2] = dltcal_calibrate(FW_N, fw_world, fw_image, 0, &cam, 0);
+    st[2] = dltcal_calibrate(FW_N, fw_world, fw_image, 0, cam, 0);
     for (int i = 0; i < 3; i++)
         fw_result.status[i] = st[i];
-    fw_result.dlt.fx = dlt.fx;
-    fw_result.refined = cam;
+    fw_result.dlt_fx = dlt.fx;
+    fw_result.refined[0] = cam->fx;
+    fw_result.refined[1] = cam->fy;
+    fw_result.refined[2] = cam->cx;
+    fw_result.refined[3] = cam->cy;
     if (st[0] || st[1] || st[2])
         return 1;
     if (wrong_camera(&dlt))
         return 2;
-    return wrong_camera(&cam) ? 3 : 0;
+    return wrong_camera(cam) ? 3 : 0;
 }
 
 #if FW_LENS
@@ -91,16 +100,16 @@ static int lens_calibration(void)
 #endif
 
 #if FW_RIG
-/* The points triangulated from the calibrated camera and a second one a
+/* The points triangulated from the calibrated camera a and a second one a
  * unit to its right: 0 when every point comes back. */
-static int triangulation(void)
+static int triangulation(const dltcal_camera *a)
 {
     static dltcal_point2 q[2 * FW_N];
     static dltcal_point3 X[FW_N];
-    dltcal_camera a = fw_result.refined, b = a;
+    dltcal_camera b = *a;
     b.t[0] -= 1;
     dltcal_rig_camera rig[2] = {{0}, {0}};
-    dltcal_compose(&a, &rig[0].P);
+    dltcal_compose(a, &rig[0].P);
     dltcal_compose(&b, &rig[1].P);
     for (int i = 0; i < FW_N; i++) {
         q[2 * i] = fw_image[i];
@@ -121,14 +130,16 @@ static int triangulation(void)
 
 int main(void)
 {
-    int st = pinhole();
+    dltcal_camera cam;
+    fw_lattice();
+    int st = pinhole(&cam);
 #if FW_LENS
     if (st == 0)
         st = lens_calibration();
 #endif
 #if FW_RIG
     if (st == 0)
-        st = triangulation();
+        st = triangulation(&cam);
 #endif
     return st;
 }

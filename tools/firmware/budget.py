@@ -39,7 +39,7 @@ import sys
 PROGRAMS = ["pinhole", "lens", "rig"]
 # Limits on the whole program's .text (bytes), cortex-m7: issue 10's 16 KiB
 # for the pinhole program, 32 KiB for the lens and the rig programs.
-PROGRAM_BUDGET = {"cortex-m7": {"pinhole": 24 * 1024, "lens": 32 * 1024,
+PROGRAM_BUDGET = {"cortex-m7": {"pinhole": 16 * 1024, "lens": 32 * 1024,
                                 "rig": 32 * 1024}}
 FRAME_BUDGET = 2048
 FORBIDDEN = ["malloc", "free", "calloc", "realloc", "printf", "fprintf",

@@ -1,38 +1,22 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* points.h: a 3 x 3 x 3 lattice (0.5 apart) and its exact pixels for a
- * camera with fx 800, fy 805, cx 320, cy 240, rotated 0.1 rad about y,
- * t = (-0.5, -0.5, 3): the static data of the firmware program. */
+/* points.h: a 3 x 3 x 3 lattice (0.5 apart), computed by fw_lattice(),
+ * and its exact pixels (a table) for a camera with fx 800, fy 805, cx 320,
+ * cy 240, rotated 0.1 rad about y, t = (-0.5, -0.5, 3): the data of the
+ * firmware program. */
 #define FW_N 27
-static const dltcal_point3 fw_world[FW_N] = {
-    {0, 0, 0},
-    {0, 0, 0.5},
-    {0, 0, 1},
-    {0, 0.5, 0},
-    {0, 0.5, 0.5},
-    {0, 0.5, 1},
-    {0, 1, 0},
-    {0, 1, 0.5},
-    {0, 1, 1},
-    {0.5, 0, 0},
-    {0.5, 0, 0.5},
-    {0.5, 0, 1},
-    {0.5, 0.5, 0},
-    {0.5, 0.5, 0.5},
-    {0.5, 0.5, 1},
-    {0.5, 1, 0},
-    {0.5, 1, 0.5},
-    {0.5, 1, 1},
-    {1, 0, 0},
-    {1, 0, 0.5},
-    {1, 0, 1},
-    {1, 0.5, 0},
-    {1, 0.5, 0.5},
-    {1, 0.5, 1},
-    {1, 1, 0},
-    {1, 1, 0.5},
-    {1, 1, 1},
-};
+static dltcal_point3 fw_world[FW_N];
+
+/* Point i of the lattice: x, y, z = i / 9, i / 3 % 3, i % 3 halves
+ * (exact in binary). */
+static void fw_lattice(void)
+{
+    for (int i = 0; i < FW_N; i++) {
+        fw_world[i].x = 0.5 * (i / 9);
+        fw_world[i].y = 0.5 * (i / 3 % 3);
+        fw_world[i].z = 0.5 * (i % 3);
+    }
+}
 static const dltcal_point2 fw_image[FW_N] = {
     {186.66666666666666, 105.83333333333334},
     {217.05034483651167, 124.9178669548363},
