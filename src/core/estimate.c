@@ -119,6 +119,13 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
     st = orient(out->pn);
     if (st != DLTCAL_OK)
         return st;
+    /* Without a report only the cheirality is wanted: the depth pass, not
+     * the residual pass (a program that asks no report links neither the
+     * residual pass nor the sigmas). */
+    if (!report)
+        return dltcal__count_behind(n, world, &out->nm, out->pn) > 0
+                   ? DLTCAL_EMIRRORED
+                   : DLTCAL_OK;
     return dltcal__dlt_finish(n, world, image, out, sv, v, report, sigmas);
 }
 
@@ -261,7 +268,9 @@ static int estimate(size_t n, const dltcal_point3 *world,
             if (!dltcal__isfinite(out.m[r][c]))
                 return DLTCAL_ENONFINITE;
         }
-    *P = out;
+    for (int r = 0; r < 3; r++) /* not *P = out: no call to memcpy */
+        for (int c = 0; c < 4; c++)
+            P->m[r][c] = out.m[r][c];
     return DLTCAL_OK;
 }
 
