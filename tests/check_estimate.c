@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include "dltcal.h"
+#include "dlt.h"
 #include "testutil.h"
 
 #define NMAX 500
@@ -215,6 +216,73 @@ START_TEST(test_reduction_verdicts)
 }
 END_TEST
 
+/* The moments pass and the depth pass give the same bytes on every
+ * instruction set the CPU runs (baseline, AVX2, AVX-512 clones), on
+ * partial chunks, one and several blocks; and the moments are the sums
+ * a plain loop takes, to rounding. */
+START_TEST(test_passes_clones_agree)
+{
+    enum { N = 5017 };
+    static dltcal_point3 w[N];
+    static dltcal_point2 q[N];
+    static const size_t sizes[] = {6, 7, 33, 255, 256, 257, 2049, N};
+    tu_rng r;
+    tu_seed(&r, 21);
+    dltcal_camera cam;
+    double wd, ht;
+    tu_random_camera(&r, 1, &cam, &wd, &ht);
+    tu_points_in_view(&r, &cam, wd, ht, N, w);
+    tu_project_mrcal(&cam, N, w, q);
+    tu_add_noise(&r, 0.5, N, q);
+    int ran = 0;
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        const size_t n = sizes[s];
+        dltcal__norm nm;
+        ck_assert_int_eq(dltcal__normalize_exact(n, w, q, &nm), DLTCAL_OK);
+        ran = dltcal__moments_clones_agree(n, w, q, &nm);
+        ck_assert_msg(ran >= 0, "n %zu: the moments' clones differ", n);
+        /* A depth plane through the normalized points: about half behind. */
+        const double pn[12] = {0.3, -0.1, 0.2, 0.1, 0.05, 0.4, -0.2, 0.3,
+                               0.1, 0.2, 0.9, 0.05};
+        ck_assert_msg(dltcal__count_behind_clones_agree(n, w, &nm, pn) == ran,
+                      "n %zu: the depth pass's clones differ", n);
+        const size_t behind = dltcal__count_behind(n, w, &nm, pn);
+        ck_assert_msg(n < 33 || (behind > n / 4 && behind < n - n / 4),
+                      "n %zu: %zu behind", n, behind);
+        /* Against a plain loop. */
+        dltcal__moments m;
+        dltcal__moments_sum(n, w, q, &nm, &m);
+        double ref[4][10] = {{0}}, scale = 0, worst = 0;
+        for (size_t i = 0; i < n; i++) {
+            const double x = nm.ws * (w[i].x - nm.wc[0]), y = nm.ws * (w[i].y - nm.wc[1]),
+                         z = nm.ws * (w[i].z - nm.wc[2]), u = nm.is * (q[i].u - nm.ic[0]),
+                         v = nm.is * (q[i].v - nm.ic[1]);
+            const double mono[10] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
+            const double wt[4] = {1, u, v, u * u + v * v};
+            for (int a = 0; a < 4; a++)
+                for (int k = 0; k < 10; k++) {
+                    ref[a][k] += wt[a] * mono[k];
+                    scale += fabs(wt[a] * mono[k]);
+                }
+        }
+        for (int a = 0; a < 4; a++)
+            for (int k = 0; k < 10; k++)
+            {
+                const double d = fabs(m.s[a][k] - ref[a][k]) / scale;
+                if (!(d <= worst)) /* NaN too */
+                    worst = d;
+            }
+        ck_assert_msg(worst <= 1e-14 && m.s[0][0] == (double)n, "n %zu: moments off by %g",
+                      n, worst);
+    }
+#ifdef DLTCAL__CLONES
+    ck_assert_int_ge(ran, 1);
+#endif
+    printf("  moments and depth passes: %d clone%s run, the same bytes\n", ran,
+           ran == 1 ? "" : "s");
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -226,6 +294,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_far_from_origin);
     tcase_add_test(tc, test_point_order);
     tcase_add_test(tc, test_reduction_verdicts);
+    tcase_add_test(tc, test_passes_clones_agree);
     suite_add_tcase(s, tc);
     return s;
 }

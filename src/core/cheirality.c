@@ -34,3 +34,39 @@ DLTCAL__HOT size_t dltcal__count_behind(size_t n,
     }
     return (size_t)behind;
 }
+
+/* Each clone of the pass (for the test that they agree). */
+#ifdef DLTCAL__CLONES
+#define CLONE_DECL_(isa, name)                                                 \
+    size_t behind_##name(size_t, const dltcal_point3 *, const dltcal__norm *,  \
+                         const double *) __asm__("dltcal__count_behind." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+#endif
+
+int dltcal__count_behind_clones_agree(size_t n, const dltcal_point3 *world,
+                                      const dltcal__norm *nm,
+                                      const double pn[12])
+{
+#ifdef DLTCAL__CLONES
+    const size_t base = behind_base(n, world, nm, pn);
+    int compared = 1;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v3")) {
+        if (behind_v3(n, world, nm, pn) != base)
+            return -1;
+        compared++;
+    }
+    if (__builtin_cpu_supports("x86-64-v4")) {
+        if (behind_v4(n, world, nm, pn) != base)
+            return -1;
+        compared++;
+    }
+    return compared;
+#else
+    (void)n, (void)world, (void)nm, (void)pn;
+    return 0;
+#endif
+}

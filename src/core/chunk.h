@@ -19,6 +19,22 @@
 #define DLTCAL__CHUNK DLTCAL_CHUNK
 #define DLTCAL__LANES DLTCAL_LANES
 
+/* The lanes of the moment sums (dltcal__lanes). On x86-64 as many as an
+ * AVX-512 register holds: with 4, GCC's AVX-512 clone sums in 256-bit
+ * vectors and the 39 additions per point, on two adders, bound the pass
+ * at about 5 cycles a point; with 8 they take half that, near what the
+ * memory delivers. The baseline and AVX2 clones hold the 8 lanes in 4 or
+ * 2 registers and add the same numbers in the same order. Firmware keeps
+ * DLTCAL_LANES (stack). */
+#if defined(__x86_64__)
+#define DLTCAL__MLANES 8
+#else
+#define DLTCAL__MLANES DLTCAL__LANES
+#endif
+#if DLTCAL__CHUNK % DLTCAL__MLANES != 0 || DLTCAL__CHUNK % DLTCAL__LANES != 0
+#error "DLTCAL_CHUNK must be a multiple of the lanes (DLTCAL_LANES, and 8 on x86-64)"
+#endif
+
 typedef struct {
     double x[DLTCAL__CHUNK], y[DLTCAL__CHUNK], z[DLTCAL__CHUNK];
     double u[DLTCAL__CHUNK], v[DLTCAL__CHUNK];
@@ -27,7 +43,7 @@ typedef struct {
 
 /* Lane partial sums of the 40 moments: [weight * 10 + monomial][lane]. */
 typedef struct {
-    double a[40][DLTCAL__LANES];
+    double a[40][DLTCAL__MLANES];
 } dltcal__lanes;
 
 /* Load points [start, start + m) normalized by nm into c; m <=
@@ -66,10 +82,10 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
  * sums that carry a coordinate; the count is kept by the caller). */
 DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
                                         int weight, int unit,
-                                        double (*restrict a)[DLTCAL__LANES])
+                                        double (*restrict a)[DLTCAL__MLANES])
 {
-    for (size_t i = 0; i < DLTCAL__CHUNK; i += DLTCAL__LANES) {
-        for (size_t l = 0; l < DLTCAL__LANES; l++) {
+    for (size_t i = 0; i < DLTCAL__CHUNK; i += DLTCAL__MLANES) {
+        for (size_t l = 0; l < DLTCAL__MLANES; l++) {
             double f = unit ? 1.0 : c->f[i + l];
             double u = c->u[i + l], v = c->v[i + l];
             double w = weight == 0   ? f
@@ -106,8 +122,17 @@ DLTCAL__INLINE void dltcal__chunk_moments(const dltcal__chunk *restrict c,
 DLTCAL__INLINE void dltcal__lanes_zero(dltcal__lanes *s)
 {
     for (int k = 0; k < 40; k++)
-        for (int l = 0; l < DLTCAL__LANES; l++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
             s->a[k][l] = 0;
+}
+
+/* total += s, lane by lane (no lane is added to another). */
+DLTCAL__INLINE void dltcal__lanes_fold(const dltcal__lanes *restrict s,
+                                      dltcal__lanes *restrict total)
+{
+    for (int k = 0; k < 40; k++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
+            total->a[k][l] += s->a[k][l];
 }
 
 /* m += the lanes of s, added up. */
@@ -116,7 +141,7 @@ DLTCAL__INLINE void dltcal__lanes_add_to(const dltcal__lanes *s,
 {
     for (int k = 0; k < 40; k++) {
         double t = 0;
-        for (int l = 0; l < DLTCAL__LANES; l++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
             t += s->a[k][l];
         m->s[k / 10][k % 10] += t;
     }

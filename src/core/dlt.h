@@ -58,6 +58,13 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                          const dltcal_point2 *image, const dltcal__norm *nm,
                          dltcal__moments *m);
 
+/* How many clones of dltcal__moments_sum (the baseline, AVX2, AVX-512:
+ * those the CPU runs) give the baseline's bytes on these points; -1 if
+ * one differs, 0 in a build without clones. For the tests. */
+int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
+                                 const dltcal_point2 *image,
+                                 const dltcal__norm *nm);
+
 /* 1 if every moment is finite. */
 int dltcal__moments_finite(const dltcal__moments *m);
 
@@ -149,6 +156,11 @@ void dltcal__residuals_sum(size_t n, const dltcal_point3 *world,
  * dltcal__residuals_sum counts them in n_behind). */
 size_t dltcal__count_behind(size_t n, const dltcal_point3 *world,
                             const dltcal__norm *nm, const double pn[12]);
+
+/* dltcal__moments_clones_agree for dltcal__count_behind. */
+int dltcal__count_behind_clones_agree(size_t n, const dltcal_point3 *world,
+                                      const dltcal__norm *nm,
+                                      const double pn[12]);
 
 /* P = U^-1 pn T: the projection in the original coordinates. */
 void dltcal__denormalize(const dltcal__norm *nm, const double pn[12],

@@ -32,8 +32,16 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
 {
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
-    /* Blocks bound the rounding error of the sums: each total receives
-     * n / DLTCAL_BLOCK partial sums instead of n terms. */
+    /* Blocks bound the rounding error of the sums: each lane's total
+     * receives n / DLTCAL_BLOCK partial sums instead of n / DLTCAL__MLANES
+     * terms. With several lanes, the lanes keep their own totals and are
+     * added to each other only at the end: doing it for every block (40
+     * chains of 8 dependent additions every 256 points) took a fifth of
+     * the pass. With one (firmware), the moments are the totals. */
+#if DLTCAL__MLANES > 1
+    dltcal__lanes total;
+    dltcal__lanes_zero(&total);
+#endif
     for (size_t start = 0; start < n; start += DLTCAL_BLOCK) {
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
         dltcal__lanes lanes;
@@ -48,8 +56,15 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
                 dltcal__chunk_load(&c, i, end - i, world, image, nm);
             dltcal__chunk_moments(&c, 1, &lanes);
         }
+#if DLTCAL__MLANES > 1
+        dltcal__lanes_fold(&lanes, &total);
+#else
         dltcal__lanes_add_to(&lanes, m);
+#endif
     }
+#if DLTCAL__MLANES > 1
+    dltcal__lanes_add_to(&total, m);
+#endif
 }
 
 /* The 4x4 moment matrix sum w h h^T for weight w. */
@@ -157,4 +172,54 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
                 out->s[w][mono_of[i][j]] = s;
             }
     }
+}
+
+/* Each clone of the pass (for the test that they agree). */
+#ifdef DLTCAL__CLONES
+#define CLONE_DECL_(isa, name)                                                 \
+    void sum_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
+                    const dltcal__norm *, dltcal__moments *)                   \
+        __asm__("dltcal__moments_sum." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+
+static int same_moments(const dltcal__moments *a, const dltcal__moments *b)
+{
+    const unsigned char *x = (const unsigned char *)a;
+    const unsigned char *y = (const unsigned char *)b;
+    for (size_t i = 0; i < sizeof *a; i++)
+        if (x[i] != y[i])
+            return 0;
+    return 1;
+}
+#endif
+
+int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
+                                 const dltcal_point2 *image,
+                                 const dltcal__norm *nm)
+{
+#ifdef DLTCAL__CLONES
+    dltcal__moments base, o;
+    sum_base(n, world, image, nm, &base);
+    int compared = 1;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v3")) {
+        sum_v3(n, world, image, nm, &o);
+        if (!same_moments(&base, &o))
+            return -1;
+        compared++;
+    }
+    if (__builtin_cpu_supports("x86-64-v4")) {
+        sum_v4(n, world, image, nm, &o);
+        if (!same_moments(&base, &o))
+            return -1;
+        compared++;
+    }
+    return compared;
+#else
+    (void)n, (void)world, (void)image, (void)nm;
+    return 0;
+#endif
 }
