@@ -234,7 +234,7 @@ START_TEST(test_passes_clones_agree)
     tu_points_in_view(&r, &cam, wd, ht, N, w);
     tu_project_mrcal(&cam, N, w, q);
     tu_add_noise(&r, 0.5, N, q);
-    int ran = 0;
+    int ran = 0, ran_depth = 0;
     for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
         const size_t n = sizes[s];
         dltcal__norm nm;
@@ -244,8 +244,8 @@ START_TEST(test_passes_clones_agree)
         /* A depth plane through the normalized points: about half behind. */
         const double pn[12] = {0.3, -0.1, 0.2, 0.1, 0.05, 0.4, -0.2, 0.3,
                                0.1, 0.2, 0.9, 0.05};
-        ck_assert_msg(dltcal__count_behind_clones_agree(n, w, &nm, pn) == ran,
-                      "n %zu: the depth pass's clones differ", n);
+        ran_depth = dltcal__count_behind_clones_agree(n, w, &nm, pn);
+        ck_assert_msg(ran_depth >= 0, "n %zu: the depth pass's clones differ", n);
         const size_t behind = dltcal__count_behind(n, w, &nm, pn);
         ck_assert_msg(n < 33 || (behind > n / 4 && behind < n - n / 4),
                       "n %zu: %zu behind", n, behind);
@@ -276,10 +276,11 @@ START_TEST(test_passes_clones_agree)
                       n, worst);
     }
 #ifdef DLTCAL__CLONES
-    ck_assert_int_ge(ran, 1);
+    ck_assert_int_ge(ran, 2); /* with the pass 4 lanes at a time at least */
+    ck_assert_int_ge(ran_depth, 1);
 #endif
-    printf("  moments and depth passes: %d clone%s run, the same bytes\n", ran,
-           ran == 1 ? "" : "s");
+    printf("  moments pass: %d variants run, depth pass: %d clones, the same bytes\n",
+           ran, ran_depth);
 }
 END_TEST
 

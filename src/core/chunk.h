@@ -77,22 +77,29 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
 }
 
 /* Add the chunk's moments for one weight (0: f, 1: f u, 2: f v,
- * 3: f (u^2 + v^2)) to the 10 lane sums a. With unit set, f is taken as 1
- * (and the padding is zero in every coordinate, so it adds nothing to the
- * sums that carry a coordinate; the count is kept by the caller). */
+ * 3: f (u^2 + v^2)) to the lane sums a, for lanes [first, first + group)
+ * (constants): lane l gets points l, l + DLTCAL__MLANES, ... however the
+ * lanes are taken (the same terms in the same order), only the loops
+ * differ. All the lanes at once suits AVX-512 (a lane sum per register
+ * element); with 8 lanes, AVX2 needs them 4 at a time (with 8, GCC keeps
+ * the sums in memory). With unit set, f is taken as 1 (and the padding is
+ * zero in every coordinate, so it adds nothing to the sums that carry a
+ * coordinate; the count is kept by the caller). */
 DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
-                                        int weight, int unit,
+                                        int weight, int unit, size_t first,
+                                        size_t group,
                                         double (*restrict a)[DLTCAL__MLANES])
 {
-    for (size_t i = 0; i < DLTCAL__CHUNK; i += DLTCAL__MLANES) {
-        for (size_t l = 0; l < DLTCAL__MLANES; l++) {
-            double f = unit ? 1.0 : c->f[i + l];
-            double u = c->u[i + l], v = c->v[i + l];
+    for (size_t i = first; i < DLTCAL__CHUNK; i += DLTCAL__MLANES)
+        for (size_t k = 0; k < group; k++) {
+            const size_t l = first + k, j = i + k;
+            double f = unit ? 1.0 : c->f[j];
+            double u = c->u[j], v = c->v[j];
             double w = weight == 0   ? f
                        : weight == 1 ? f * u
                        : weight == 2 ? f * v
                                      : f * (u * u + v * v);
-            double x = c->x[i + l], y = c->y[i + l], z = c->z[i + l];
+            double x = c->x[j], y = c->y[j], z = c->z[j];
             double wx = w * x, wy = w * y, wz = w * z;
             if (!(unit && weight == 0))
                 a[0][l] += w;
@@ -106,18 +113,34 @@ DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
             a[8][l] += wy * z;
             a[9][l] += wz * z;
         }
-    }
 }
 
-/* All four weights of a chunk. */
+/* All four weights of a chunk, every lane at once. */
 DLTCAL__INLINE void dltcal__chunk_moments(const dltcal__chunk *restrict c,
                                          int unit, dltcal__lanes *restrict s)
 {
-    dltcal__chunk_weight(c, 0, unit, s->a + 0);
-    dltcal__chunk_weight(c, 1, unit, s->a + 10);
-    dltcal__chunk_weight(c, 2, unit, s->a + 20);
-    dltcal__chunk_weight(c, 3, unit, s->a + 30);
+    dltcal__chunk_weight(c, 0, unit, 0, DLTCAL__MLANES, s->a + 0);
+    dltcal__chunk_weight(c, 1, unit, 0, DLTCAL__MLANES, s->a + 10);
+    dltcal__chunk_weight(c, 2, unit, 0, DLTCAL__MLANES, s->a + 20);
+    dltcal__chunk_weight(c, 3, unit, 0, DLTCAL__MLANES, s->a + 30);
 }
+
+#if DLTCAL__MLANES == 8
+/* The same sums, 4 lanes at a time. */
+DLTCAL__INLINE void dltcal__chunk_moments_by4(const dltcal__chunk *restrict c,
+                                             int unit, dltcal__lanes *restrict s)
+{
+    /* The weight a constant in each (a loop over it is not unrolled). */
+    dltcal__chunk_weight(c, 0, unit, 0, 4, s->a + 0);
+    dltcal__chunk_weight(c, 0, unit, 4, 4, s->a + 0);
+    dltcal__chunk_weight(c, 1, unit, 0, 4, s->a + 10);
+    dltcal__chunk_weight(c, 1, unit, 4, 4, s->a + 10);
+    dltcal__chunk_weight(c, 2, unit, 0, 4, s->a + 20);
+    dltcal__chunk_weight(c, 2, unit, 4, 4, s->a + 20);
+    dltcal__chunk_weight(c, 3, unit, 0, 4, s->a + 30);
+    dltcal__chunk_weight(c, 3, unit, 4, 4, s->a + 30);
+}
+#endif
 
 DLTCAL__INLINE void dltcal__lanes_zero(dltcal__lanes *s)
 {

@@ -59,8 +59,9 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                          dltcal__moments *m);
 
 /* How many clones of dltcal__moments_sum (the baseline, AVX2, AVX-512:
- * those the CPU runs) give the baseline's bytes on these points; -1 if
- * one differs, 0 in a build without clones. For the tests. */
+ * those the CPU runs; on x86-64 with the pass taken 4 lanes at a time, as
+ * on AVX2, too) give the baseline's bytes on these points; -1 if one
+ * differs, 0 in a build without clones. For the tests. */
 int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
                                  const dltcal_point2 *image,
                                  const dltcal__norm *nm);

@@ -24,11 +24,11 @@ int dltcal__moments_finite(const dltcal__moments *m)
     return s == 0;
 }
 
-DLTCAL__HOT void dltcal__moments_sum(size_t n,
-                                     const dltcal_point3 *restrict world,
-                                     const dltcal_point2 *restrict image,
-                                     const dltcal__norm *restrict nm,
-                                     dltcal__moments *restrict m)
+/* The pass, the lanes all at once or (by4) 4 at a time. */
+DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
+                                const dltcal_point2 *restrict image,
+                                const dltcal__norm *restrict nm, int by4,
+                                dltcal__moments *restrict m)
 {
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
@@ -54,7 +54,12 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
                 dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
             else
                 dltcal__chunk_load(&c, i, end - i, world, image, nm);
-            dltcal__chunk_moments(&c, 1, &lanes);
+#if DLTCAL__MLANES == 8
+            if (by4)
+                dltcal__chunk_moments_by4(&c, 1, &lanes);
+            else
+#endif
+                dltcal__chunk_moments(&c, 1, &lanes);
         }
 #if DLTCAL__MLANES > 1
         dltcal__lanes_fold(&lanes, &total);
@@ -65,6 +70,45 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
 #if DLTCAL__MLANES > 1
     dltcal__lanes_add_to(&total, m);
 #endif
+}
+
+#if DLTCAL__MLANES == 8
+/* The pass 4 lanes at a time: what suits AVX2 (the same sums). */
+DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
+                                         const dltcal_point3 *restrict world,
+                                         const dltcal_point2 *restrict image,
+                                         const dltcal__norm *restrict nm,
+                                         dltcal__moments *restrict m)
+{
+    moments_pass(n, world, image, nm, 1, m);
+}
+#endif
+
+/* 1 on a CPU with AVX2 and without AVX-512 (where the AVX2 clone runs). */
+static int avx2_only(void)
+{
+#ifdef DLTCAL__CLONES
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("x86-64-v3") &&
+           !__builtin_cpu_supports("x86-64-v4");
+#else
+    return 0;
+#endif
+}
+
+DLTCAL__HOT void dltcal__moments_sum(size_t n,
+                                     const dltcal_point3 *restrict world,
+                                     const dltcal_point2 *restrict image,
+                                     const dltcal__norm *restrict nm,
+                                     dltcal__moments *restrict m)
+{
+#if DLTCAL__MLANES == 8
+    if (avx2_only()) {
+        dltcal__moments_sum_by4(n, world, image, nm, m);
+        return;
+    }
+#endif
+    moments_pass(n, world, image, nm, 0, m);
 }
 
 /* The 4x4 moment matrix sum w h h^T for weight w. */
@@ -184,6 +228,16 @@ CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
 CLONE_DECL_("arch_x86_64_v4", v4)
 #undef CLONE_DECL_
+#if DLTCAL__MLANES == 8
+#define CLONE_DECL_(isa, name)                                                 \
+    void by4_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
+                    const dltcal__norm *, dltcal__moments *)                   \
+        __asm__("dltcal__moments_sum_by4." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+#endif
 
 static int same_moments(const dltcal__moments *a, const dltcal__moments *b)
 {
@@ -201,18 +255,27 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
                                  const dltcal__norm *nm)
 {
 #ifdef DLTCAL__CLONES
+    typedef void (*sum_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
+                           const dltcal__norm *, dltcal__moments *);
+    /* Each clone with the instruction set it needs (0, 3: v3, 4: v4). */
+    static const struct {
+        sum_fn f;
+        int isa;
+    } clones[] = {{sum_v3, 3}, {sum_v4, 4},
+#if DLTCAL__MLANES == 8
+                  {by4_base, 0}, {by4_v3, 3}, {by4_v4, 4},
+#endif
+    };
     dltcal__moments base, o;
     sum_base(n, world, image, nm, &base);
     int compared = 1;
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("x86-64-v3")) {
-        sum_v3(n, world, image, nm, &o);
-        if (!same_moments(&base, &o))
-            return -1;
-        compared++;
-    }
-    if (__builtin_cpu_supports("x86-64-v4")) {
-        sum_v4(n, world, image, nm, &o);
+    const int v3 = __builtin_cpu_supports("x86-64-v3"),
+              v4 = __builtin_cpu_supports("x86-64-v4");
+    for (size_t k = 0; k < sizeof clones / sizeof clones[0]; k++) {
+        if ((clones[k].isa == 3 && !v3) || (clones[k].isa == 4 && !v4))
+            continue;
+        clones[k].f(n, world, image, nm, &o);
         if (!same_moments(&base, &o))
             return -1;
         compared++;
