@@ -30,6 +30,7 @@ DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
                                 const dltcal__norm *restrict nm, int by4,
                                 dltcal__moments *restrict m)
 {
+    (void)by4; /* used with 8 lanes only */
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
     /* Blocks bound the rounding error of the sums: each lane's total
@@ -82,7 +83,6 @@ DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
 {
     moments_pass(n, world, image, nm, 1, m);
 }
-#endif
 
 /* 1 on a CPU with AVX2 and without AVX-512 (where the AVX2 clone runs). */
 static int avx2_only(void)
@@ -95,6 +95,7 @@ static int avx2_only(void)
     return 0;
 #endif
 }
+#endif
 
 DLTCAL__HOT void dltcal__moments_sum(size_t n,
                                      const dltcal_point3 *restrict world,
