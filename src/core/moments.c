@@ -74,7 +74,18 @@ DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
 }
 
 #if DLTCAL__MLANES == 8
-/* The pass 4 lanes at a time: what suits AVX2 (the same sums). */
+/* The pass with all the lanes at once (what suits AVX-512 and the
+ * baseline) and 4 at a time (AVX2): the same sums. Each is its own
+ * function, so that the call below holds one pass's frame, not two. */
+DLTCAL__HOT void dltcal__moments_sum_wide(size_t n,
+                                          const dltcal_point3 *restrict world,
+                                          const dltcal_point2 *restrict image,
+                                          const dltcal__norm *restrict nm,
+                                          dltcal__moments *restrict m)
+{
+    moments_pass(n, world, image, nm, 0, m);
+}
+
 DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
                                          const dltcal_point3 *restrict world,
                                          const dltcal_point2 *restrict image,
@@ -84,33 +95,31 @@ DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
     moments_pass(n, world, image, nm, 1, m);
 }
 
-/* 1 on a CPU with AVX2 and without AVX-512 (where the AVX2 clone runs). */
-static int avx2_only(void)
+void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
+                         const dltcal_point2 *image, const dltcal__norm *nm,
+                         dltcal__moments *m)
 {
+    int avx2_only = 0; /* where the AVX2 clone runs */
 #ifdef DLTCAL__CLONES
     __builtin_cpu_init();
-    return __builtin_cpu_supports("x86-64-v3") &&
-           !__builtin_cpu_supports("x86-64-v4");
-#else
-    return 0;
+    avx2_only = __builtin_cpu_supports("x86-64-v3") &&
+                !__builtin_cpu_supports("x86-64-v4");
 #endif
+    if (avx2_only)
+        dltcal__moments_sum_by4(n, world, image, nm, m);
+    else
+        dltcal__moments_sum_wide(n, world, image, nm, m);
 }
-#endif
-
+#else
 DLTCAL__HOT void dltcal__moments_sum(size_t n,
                                      const dltcal_point3 *restrict world,
                                      const dltcal_point2 *restrict image,
                                      const dltcal__norm *restrict nm,
                                      dltcal__moments *restrict m)
 {
-#if DLTCAL__MLANES == 8
-    if (avx2_only()) {
-        dltcal__moments_sum_by4(n, world, image, nm, m);
-        return;
-    }
-#endif
     moments_pass(n, world, image, nm, 0, m);
 }
+#endif
 
 /* The 4x4 moment matrix sum w h h^T for weight w. */
 static void moment4(const dltcal__moments *m, int w, double M[4][4])
@@ -220,16 +229,15 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
 }
 
 /* Each clone of the pass (for the test that they agree). */
-#ifdef DLTCAL__CLONES
+#if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
 #define CLONE_DECL_(isa, name)                                                 \
     void sum_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
                     const dltcal__norm *, dltcal__moments *)                   \
-        __asm__("dltcal__moments_sum." isa);
+        __asm__("dltcal__moments_sum_wide." isa);
 CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
 CLONE_DECL_("arch_x86_64_v4", v4)
 #undef CLONE_DECL_
-#if DLTCAL__MLANES == 8
 #define CLONE_DECL_(isa, name)                                                 \
     void by4_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
                     const dltcal__norm *, dltcal__moments *)                   \
@@ -238,7 +246,6 @@ CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
 CLONE_DECL_("arch_x86_64_v4", v4)
 #undef CLONE_DECL_
-#endif
 
 static int same_moments(const dltcal__moments *a, const dltcal__moments *b)
 {
@@ -255,18 +262,15 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
                                  const dltcal_point2 *image,
                                  const dltcal__norm *nm)
 {
-#ifdef DLTCAL__CLONES
+#if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
     typedef void (*sum_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
                            const dltcal__norm *, dltcal__moments *);
     /* Each clone with the instruction set it needs (0, 3: v3, 4: v4). */
     static const struct {
         sum_fn f;
         int isa;
-    } clones[] = {{sum_v3, 3}, {sum_v4, 4},
-#if DLTCAL__MLANES == 8
-                  {by4_base, 0}, {by4_v3, 3}, {by4_v4, 4},
-#endif
-    };
+    } clones[] = {{sum_v3, 3},   {sum_v4, 4},   {by4_base, 0},
+                  {by4_v3, 3},   {by4_v4, 4}};
     dltcal__moments base, o;
     sum_base(n, world, image, nm, &base);
     int compared = 1;
