@@ -79,7 +79,9 @@ extern "C" {
  *                        hosts, 8 elsewhere (firmware stack budgets).
  *   DLTCAL_LANES         independent partial sums per quantity in those
  *                        passes (SIMD width; 320 bytes of stack each).
- *                        Default 4 on x86-64 and AArch64, 1 elsewhere.
+ *                        Default 4 on x86-64 and AArch64, 1 elsewhere. On
+ *                        x86-64 the DLT's moment sums take 8 whatever it
+ *                        is (src/core/chunk.h).
  *   DLTCAL_NO_CLONES     if defined, the passes over the points are built
  *                        for the baseline instruction set only; otherwise,
  *                        on x86-64 Linux, also for AVX2 and AVX-512, picked

@@ -20,12 +20,14 @@
 #define DLTCAL__LANES DLTCAL_LANES
 
 /* The lanes of the moment sums (dltcal__lanes). On x86-64 as many as an
- * AVX-512 register holds: with 4, GCC's AVX-512 clone sums in 256-bit
- * vectors and the 39 additions per point, on two adders, bound the pass
- * at about 5 cycles a point; with 8 they take half that, near what the
- * memory delivers. The baseline and AVX2 clones hold the 8 lanes in 4 or
- * 2 registers and add the same numbers in the same order. Firmware keeps
- * DLTCAL_LANES (stack). */
+ * AVX-512 register holds: with 4, GCC's AVX-512 clone summed in 256-bit
+ * vectors, and the 39 additions a point, on two adders, took 1.5 ns of
+ * the pass's 2.5 a point (in the cache); with 8, 0.85 of 1.8. The AVX2
+ * clone cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps
+ * them in memory: 1.6 times slower), so where it runs the moments pass
+ * takes them 4 at a time (dltcal__chunk_moments_by4; the weighted residual
+ * pass, residuals.c, does not). The sums are the same either way.
+ * Firmware keeps DLTCAL_LANES (stack). */
 #if defined(__x86_64__)
 #define DLTCAL__MLANES 8
 #else
