@@ -24,13 +24,21 @@ int dltcal__moments_finite(const dltcal__moments *m)
     return s == 0;
 }
 
+#if DLTCAL__MLANES == 8
 /* The pass, the lanes all at once or (by4) 4 at a time. */
 DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
                                 const dltcal_point2 *restrict image,
                                 const dltcal__norm *restrict nm, int by4,
                                 dltcal__moments *restrict m)
+#else
+/* The pass itself (with fewer lanes, taken all at once). */
+DLTCAL__HOT void dltcal__moments_sum(size_t n,
+                                     const dltcal_point3 *restrict world,
+                                     const dltcal_point2 *restrict image,
+                                     const dltcal__norm *restrict nm,
+                                     dltcal__moments *restrict m)
+#endif
 {
-    (void)by4; /* used with 8 lanes only */
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
     /* Blocks bound the rounding error of the sums: each lane's total
@@ -109,15 +117,6 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
         dltcal__moments_sum_by4(n, world, image, nm, m);
     else
         dltcal__moments_sum_wide(n, world, image, nm, m);
-}
-#else
-DLTCAL__HOT void dltcal__moments_sum(size_t n,
-                                     const dltcal_point3 *restrict world,
-                                     const dltcal_point2 *restrict image,
-                                     const dltcal__norm *restrict nm,
-                                     dltcal__moments *restrict m)
-{
-    moments_pass(n, world, image, nm, 0, m);
 }
 #endif
 
