@@ -19,6 +19,24 @@
 #define DLTCAL__CHUNK DLTCAL_CHUNK
 #define DLTCAL__LANES DLTCAL_LANES
 
+/* The lanes of the moment sums (dltcal__lanes). On x86-64 as many as an
+ * AVX-512 register holds: with 4, GCC's AVX-512 clone summed in 256-bit
+ * vectors, and the 39 additions a point, on two adders, took 1.5 ns of
+ * the pass's 2.5 a point (in the cache); with 8, 0.85 of 1.8. The AVX2
+ * clone cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps
+ * them in memory: 1.6 times slower), so where it runs the moments pass
+ * takes them 4 at a time (dltcal__chunk_moments_by4; the weighted residual
+ * pass, residuals.c, does not). The sums are the same either way.
+ * Firmware keeps DLTCAL_LANES (stack). */
+#if defined(__x86_64__)
+#define DLTCAL__MLANES 8
+#else
+#define DLTCAL__MLANES DLTCAL__LANES
+#endif
+#if DLTCAL__CHUNK % DLTCAL__MLANES != 0 || DLTCAL__CHUNK % DLTCAL__LANES != 0
+#error "DLTCAL_CHUNK must be a multiple of the lanes (DLTCAL_LANES, and 8 on x86-64)"
+#endif
+
 typedef struct {
     double x[DLTCAL__CHUNK], y[DLTCAL__CHUNK], z[DLTCAL__CHUNK];
     double u[DLTCAL__CHUNK], v[DLTCAL__CHUNK];
@@ -27,7 +45,7 @@ typedef struct {
 
 /* Lane partial sums of the 40 moments: [weight * 10 + monomial][lane]. */
 typedef struct {
-    double a[40][DLTCAL__LANES];
+    double a[40][DLTCAL__MLANES];
 } dltcal__lanes;
 
 /* Load points [start, start + m) normalized by nm into c; m <=
@@ -61,22 +79,29 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
 }
 
 /* Add the chunk's moments for one weight (0: f, 1: f u, 2: f v,
- * 3: f (u^2 + v^2)) to the 10 lane sums a. With unit set, f is taken as 1
- * (and the padding is zero in every coordinate, so it adds nothing to the
- * sums that carry a coordinate; the count is kept by the caller). */
+ * 3: f (u^2 + v^2)) to the lane sums a, for lanes [first, first + group)
+ * (constants): lane l gets points l, l + DLTCAL__MLANES, ... however the
+ * lanes are taken (the same terms in the same order), only the loops
+ * differ. All the lanes at once suits AVX-512 (a lane sum per register
+ * element); with 8 lanes, AVX2 needs them 4 at a time (with 8, GCC keeps
+ * the sums in memory). With unit set, f is taken as 1 (and the padding is
+ * zero in every coordinate, so it adds nothing to the sums that carry a
+ * coordinate; the count is kept by the caller). */
 DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
-                                        int weight, int unit,
-                                        double (*restrict a)[DLTCAL__LANES])
+                                        int weight, int unit, size_t first,
+                                        size_t group,
+                                        double (*restrict a)[DLTCAL__MLANES])
 {
-    for (size_t i = 0; i < DLTCAL__CHUNK; i += DLTCAL__LANES) {
-        for (size_t l = 0; l < DLTCAL__LANES; l++) {
-            double f = unit ? 1.0 : c->f[i + l];
-            double u = c->u[i + l], v = c->v[i + l];
+    for (size_t i = first; i < DLTCAL__CHUNK; i += DLTCAL__MLANES)
+        for (size_t k = 0; k < group; k++) {
+            const size_t l = first + k, j = i + k;
+            double f = unit ? 1.0 : c->f[j];
+            double u = c->u[j], v = c->v[j];
             double w = weight == 0   ? f
                        : weight == 1 ? f * u
                        : weight == 2 ? f * v
                                      : f * (u * u + v * v);
-            double x = c->x[i + l], y = c->y[i + l], z = c->z[i + l];
+            double x = c->x[j], y = c->y[j], z = c->z[j];
             double wx = w * x, wy = w * y, wz = w * z;
             if (!(unit && weight == 0))
                 a[0][l] += w;
@@ -90,24 +115,49 @@ DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
             a[8][l] += wy * z;
             a[9][l] += wz * z;
         }
-    }
 }
 
-/* All four weights of a chunk. */
+/* All four weights of a chunk, every lane at once. */
 DLTCAL__INLINE void dltcal__chunk_moments(const dltcal__chunk *restrict c,
                                          int unit, dltcal__lanes *restrict s)
 {
-    dltcal__chunk_weight(c, 0, unit, s->a + 0);
-    dltcal__chunk_weight(c, 1, unit, s->a + 10);
-    dltcal__chunk_weight(c, 2, unit, s->a + 20);
-    dltcal__chunk_weight(c, 3, unit, s->a + 30);
+    dltcal__chunk_weight(c, 0, unit, 0, DLTCAL__MLANES, s->a + 0);
+    dltcal__chunk_weight(c, 1, unit, 0, DLTCAL__MLANES, s->a + 10);
+    dltcal__chunk_weight(c, 2, unit, 0, DLTCAL__MLANES, s->a + 20);
+    dltcal__chunk_weight(c, 3, unit, 0, DLTCAL__MLANES, s->a + 30);
 }
+
+#if DLTCAL__MLANES == 8
+/* The same sums, 4 lanes at a time. */
+DLTCAL__INLINE void dltcal__chunk_moments_by4(const dltcal__chunk *restrict c,
+                                             int unit, dltcal__lanes *restrict s)
+{
+    /* The weight a constant in each (a loop over it is not unrolled). */
+    dltcal__chunk_weight(c, 0, unit, 0, 4, s->a + 0);
+    dltcal__chunk_weight(c, 0, unit, 4, 4, s->a + 0);
+    dltcal__chunk_weight(c, 1, unit, 0, 4, s->a + 10);
+    dltcal__chunk_weight(c, 1, unit, 4, 4, s->a + 10);
+    dltcal__chunk_weight(c, 2, unit, 0, 4, s->a + 20);
+    dltcal__chunk_weight(c, 2, unit, 4, 4, s->a + 20);
+    dltcal__chunk_weight(c, 3, unit, 0, 4, s->a + 30);
+    dltcal__chunk_weight(c, 3, unit, 4, 4, s->a + 30);
+}
+#endif
 
 DLTCAL__INLINE void dltcal__lanes_zero(dltcal__lanes *s)
 {
     for (int k = 0; k < 40; k++)
-        for (int l = 0; l < DLTCAL__LANES; l++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
             s->a[k][l] = 0;
+}
+
+/* total += s, lane by lane (no lane is added to another). */
+DLTCAL__INLINE void dltcal__lanes_fold(const dltcal__lanes *restrict s,
+                                      dltcal__lanes *restrict total)
+{
+    for (int k = 0; k < 40; k++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
+            total->a[k][l] += s->a[k][l];
 }
 
 /* m += the lanes of s, added up. */
@@ -116,7 +166,7 @@ DLTCAL__INLINE void dltcal__lanes_add_to(const dltcal__lanes *s,
 {
     for (int k = 0; k < 40; k++) {
         double t = 0;
-        for (int l = 0; l < DLTCAL__LANES; l++)
+        for (int l = 0; l < DLTCAL__MLANES; l++)
             t += s->a[k][l];
         m->s[k / 10][k % 10] += t;
     }

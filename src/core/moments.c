@@ -24,16 +24,33 @@ int dltcal__moments_finite(const dltcal__moments *m)
     return s == 0;
 }
 
+#if DLTCAL__MLANES == 8
+/* The pass, the lanes all at once or (by4) 4 at a time. */
+DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
+                                const dltcal_point2 *restrict image,
+                                const dltcal__norm *restrict nm, int by4,
+                                dltcal__moments *restrict m)
+#else
+/* The pass itself (with fewer lanes, taken all at once). */
 DLTCAL__HOT void dltcal__moments_sum(size_t n,
                                      const dltcal_point3 *restrict world,
                                      const dltcal_point2 *restrict image,
                                      const dltcal__norm *restrict nm,
                                      dltcal__moments *restrict m)
+#endif
 {
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
-    /* Blocks bound the rounding error of the sums: each total receives
-     * n / DLTCAL_BLOCK partial sums instead of n terms. */
+    /* Blocks bound the rounding error of the sums: each lane's total
+     * receives n / DLTCAL_BLOCK partial sums instead of n / DLTCAL__MLANES
+     * terms. With several lanes, the lanes keep their own totals and are
+     * added to each other only at the end: doing it for every block (40
+     * chains of 8 dependent additions every 256 points) took a fifth of
+     * the pass. With one (firmware), the moments are the totals. */
+#if DLTCAL__MLANES > 1
+    dltcal__lanes total;
+    dltcal__lanes_zero(&total);
+#endif
     for (size_t start = 0; start < n; start += DLTCAL_BLOCK) {
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
         dltcal__lanes lanes;
@@ -46,11 +63,62 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
                 dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
             else
                 dltcal__chunk_load(&c, i, end - i, world, image, nm);
-            dltcal__chunk_moments(&c, 1, &lanes);
+#if DLTCAL__MLANES == 8
+            if (by4)
+                dltcal__chunk_moments_by4(&c, 1, &lanes);
+            else
+#endif
+                dltcal__chunk_moments(&c, 1, &lanes);
         }
+#if DLTCAL__MLANES > 1
+        dltcal__lanes_fold(&lanes, &total);
+#else
         dltcal__lanes_add_to(&lanes, m);
+#endif
     }
+#if DLTCAL__MLANES > 1
+    dltcal__lanes_add_to(&total, m);
+#endif
 }
+
+#if DLTCAL__MLANES == 8
+/* The pass with all the lanes at once (what suits AVX-512 and the
+ * baseline) and 4 at a time (AVX2): the same sums. Each is its own
+ * function, so that the call below holds one pass's frame, not two. */
+DLTCAL__HOT void dltcal__moments_sum_wide(size_t n,
+                                          const dltcal_point3 *restrict world,
+                                          const dltcal_point2 *restrict image,
+                                          const dltcal__norm *restrict nm,
+                                          dltcal__moments *restrict m)
+{
+    moments_pass(n, world, image, nm, 0, m);
+}
+
+DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
+                                         const dltcal_point3 *restrict world,
+                                         const dltcal_point2 *restrict image,
+                                         const dltcal__norm *restrict nm,
+                                         dltcal__moments *restrict m)
+{
+    moments_pass(n, world, image, nm, 1, m);
+}
+
+void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
+                         const dltcal_point2 *image, const dltcal__norm *nm,
+                         dltcal__moments *m)
+{
+    int avx2_only = 0; /* where the AVX2 clone runs */
+#ifdef DLTCAL__CLONES
+    __builtin_cpu_init();
+    avx2_only = __builtin_cpu_supports("x86-64-v3") &&
+                !__builtin_cpu_supports("x86-64-v4");
+#endif
+    if (avx2_only)
+        dltcal__moments_sum_by4(n, world, image, nm, m);
+    else
+        dltcal__moments_sum_wide(n, world, image, nm, m);
+}
+#endif
 
 /* The 4x4 moment matrix sum w h h^T for weight w. */
 static void moment4(const dltcal__moments *m, int w, double M[4][4])
@@ -157,4 +225,68 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
                 out->s[w][mono_of[i][j]] = s;
             }
     }
+}
+
+/* Each clone of the pass (for the test that they agree). */
+#if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
+#define CLONE_DECL_(isa, name)                                                 \
+    void sum_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
+                    const dltcal__norm *, dltcal__moments *)                   \
+        __asm__("dltcal__moments_sum_wide." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+#define CLONE_DECL_(isa, name)                                                 \
+    void by4_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
+                    const dltcal__norm *, dltcal__moments *)                   \
+        __asm__("dltcal__moments_sum_by4." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+
+static int same_moments(const dltcal__moments *a, const dltcal__moments *b)
+{
+    const unsigned char *x = (const unsigned char *)a;
+    const unsigned char *y = (const unsigned char *)b;
+    for (size_t i = 0; i < sizeof *a; i++)
+        if (x[i] != y[i])
+            return 0;
+    return 1;
+}
+#endif
+
+int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
+                                 const dltcal_point2 *image,
+                                 const dltcal__norm *nm)
+{
+#if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
+    typedef void (*sum_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
+                           const dltcal__norm *, dltcal__moments *);
+    /* Each clone with the instruction set it needs (0, 3: v3, 4: v4). */
+    static const struct {
+        sum_fn f;
+        int isa;
+    } clones[] = {{sum_v3, 3},   {sum_v4, 4},   {by4_base, 0},
+                  {by4_v3, 3},   {by4_v4, 4}};
+    dltcal__moments base, o;
+    sum_base(n, world, image, nm, &base);
+    int compared = 1;
+    __builtin_cpu_init();
+    const int v3 = __builtin_cpu_supports("x86-64-v3"),
+              v4 = __builtin_cpu_supports("x86-64-v4");
+    for (size_t k = 0; k < sizeof clones / sizeof clones[0]; k++) {
+        if ((clones[k].isa == 3 && !v3) || (clones[k].isa == 4 && !v4))
+            continue;
+        clones[k].f(n, world, image, nm, &o);
+        if (!same_moments(&base, &o))
+            return -1;
+        compared++;
+    }
+    return compared;
+#else
+    (void)n, (void)world, (void)image, (void)nm;
+    return 0;
+#endif
 }
