@@ -28,28 +28,79 @@ static int cmp_long(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The sorted distinct values of v[n] into *out (malloc'ed), *m of them. */
+static long value_of(const obs *o, int which) { return which ? o->point : o->frame; }
+
+/* The first index of v[0..n) (sorted) whose value is >= x. */
+static size_t lower_bound(const long *v, size_t n, long x)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (v[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* The sorted distinct values into v, as they come: a value seen before or
+ * greater than all is cheap (frames in order, a few points over and
+ * over); an insertion elsewhere moves the values after it. Returns their
+ * number, or 0 when the moves exceed n (then sort instead). */
+static size_t distinct_in_order(const obs *o, size_t n, int which, long *v)
+{
+    size_t k = 0, moved = 0;
+    for (size_t i = 0; i < n; i++) {
+        const long x = value_of(&o[i], which);
+        if (k && v[k - 1] == x)
+            continue;
+        if (k == 0 || x > v[k - 1]) {
+            v[k++] = x;
+            continue;
+        }
+        const size_t at = lower_bound(v, k, x);
+        if (v[at] == x)
+            continue;
+        if ((moved += k - at) > n)
+            return 0;
+        memmove(v + at + 1, v + at, (k - at) * sizeof *v);
+        v[at] = x;
+        k++;
+    }
+    return k;
+}
+
+/* The sorted distinct values of o[n]'s frames (which 0) or points (1)
+ * into *out (malloc'ed), *m of them. */
 static int distinct(const obs *o, size_t n, int which, long **out, size_t *m)
 {
     long *v = malloc((n ? n : 1) * sizeof *v);
     if (!v)
         return DLTCAL_ENOMEM;
-    for (size_t i = 0; i < n; i++)
-        v[i] = which ? o[i].point : o[i].frame;
-    qsort(v, n, sizeof *v, cmp_long);
-    size_t k = 0;
-    for (size_t i = 0; i < n; i++)
-        if (k == 0 || v[k - 1] != v[i])
-            v[k++] = v[i];
+    size_t k = distinct_in_order(o, n, which, v);
+    if (k == 0 && n) {
+        for (size_t i = 0; i < n; i++)
+            v[i] = value_of(&o[i], which);
+        qsort(v, n, sizeof *v, cmp_long);
+        for (size_t i = 0; i < n; i++)
+            if (k == 0 || v[k - 1] != v[i])
+                v[k++] = v[i];
+    }
     *out = v;
     *m = k;
     return DLTCAL_OK;
 }
 
-static size_t index_of(const long *v, size_t n, long x)
+/* The index of x in v[0..n) (sorted, x among them); hint: the last
+ * answer, tried first, and the one after it. */
+static size_t index_of(const long *v, size_t n, long x, size_t hint)
 {
-    const long *p = bsearch(&x, v, n, sizeof *v, cmp_long);
-    return (size_t)(p - v);
+    if (hint < n && v[hint] == x)
+        return hint;
+    if (hint + 1 < n && v[hint + 1] == x)
+        return hint + 1;
+    return lower_bound(v, n, x);
 }
 
 /* The frames x points x cameras table of the observations. */
@@ -66,11 +117,13 @@ static int tabulate(obs *o, size_t n, size_t ncams, dltcal_tracks *t, const char
     t->q = malloc((cells ? cells : 1) * sizeof *t->q);
     if (!t->q)
         return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+    const double nan = nan_value();
     for (size_t i = 0; i < cells; i++)
-        t->q[i].u = t->q[i].v = nan_value();
+        t->q[i].u = t->q[i].v = nan;
+    size_t f = 0, p = 0;
     for (size_t i = 0; i < n; i++) {
-        size_t f = index_of(t->frame, t->nframes, o[i].frame);
-        size_t p = index_of(t->point, t->npoints, o[i].point);
+        f = index_of(t->frame, t->nframes, o[i].frame, f);
+        p = index_of(t->point, t->npoints, o[i].point, p);
         dltcal_point2 *cell = &t->q[(f * t->npoints + p) * ncams + o[i].cam];
         if (cell->u == cell->u)
             return dltcal__fail(err, DLTCAL_EPARSE, name, o[i].line,

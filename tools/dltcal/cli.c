@@ -63,10 +63,22 @@ const char *cli_status_word(int status)
     return dltcal_status_name(status);
 }
 
+int cli_short_text(char *buf, double x)
+{
+    return isfinite(x) ? snprintf(buf, CLI_NUMBER_MAX, CLI_SHORT_FMT, x)
+                       : (buf[0] = '-', buf[1] = 0, 1);
+}
+
+int cli_number_text(char *buf, double x)
+{
+    return isfinite(x) ? snprintf(buf, CLI_NUMBER_MAX, CLI_NUMBER_FMT, x)
+                       : (buf[0] = '-', buf[1] = 0, 1);
+}
+
 void cli_short(FILE *f, double x)
 {
     if (isfinite(x))
-        fprintf(f, "%.10g", x);
+        fprintf(f, CLI_SHORT_FMT, x);
     else
         fputc('-', f);
 }
@@ -74,7 +86,7 @@ void cli_short(FILE *f, double x)
 void cli_number(FILE *f, double x)
 {
     if (isfinite(x))
-        fprintf(f, "%.17g", x);
+        fprintf(f, CLI_NUMBER_FMT, x);
     else
         fputc('-', f);
 }

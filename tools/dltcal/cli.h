@@ -66,6 +66,15 @@ const char *cli_status_word(int status);
 void cli_number(FILE *f, double x);
 void cli_short(FILE *f, double x);
 
+/* The same into buf (at least CLI_NUMBER_MAX bytes, NUL-terminated), for
+ * threads that format rows in memory; return the length. A finite x is
+ * printed with CLI_NUMBER_FMT or CLI_SHORT_FMT by all four. */
+#define CLI_NUMBER_MAX 32
+#define CLI_NUMBER_FMT "%.17g"
+#define CLI_SHORT_FMT "%.10g"
+int cli_number_text(char *buf, double x);
+int cli_short_text(char *buf, double x);
+
 /* ---------------------------------------------------------------------------
  * cli_args.c: the option loop of every subcommand, and option values.
  */

@@ -112,31 +112,47 @@ int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t)
     return CLI_OK;
 }
 
-static void print_rows(const dltcal_tracks *t, const dltcal_point3 *X,
-                       const dltcal_triangulation *res)
+static const char legend[] =
+    "# frame point X Y Z ncams rms_px dltdv_res_px sigma_X sigma_Y sigma_Z "
+    "max_ray_angle_deg status\n";
+
+/* The longest row: two longs, 9 numbers, a count and a status word. */
+#define ROW_MAX (2 * 21 + 10 * (CLI_NUMBER_MAX + 1) + 24 + 64)
+
+/* Row i (frame f, point p) into s (ROW_MAX bytes), each number as
+ * cli_number() or cli_short() prints it; returns its length. */
+static size_t format_row(char *s, const dltcal_tracks *t, const dltcal_point3 *X,
+                         const dltcal_triangulation *res, size_t f, size_t p)
 {
-    printf("# frame point X Y Z ncams rms_px dltdv_res_px sigma_X sigma_Y sigma_Z "
-           "max_ray_angle_deg status\n");
-    for (size_t f = 0; f < t->nframes; f++)
-        for (size_t p = 0; p < t->npoints; p++) {
-            const size_t i = f * t->npoints + p;
-            const dltcal_triangulation *r = &res[i];
-            const int ok = r->status == DLTCAL_OK;
-            printf("%ld %ld", t->frame[f], t->point[p]);
-            const double xyz[3] = {X[i].x, X[i].y, X[i].z};
-            for (int k = 0; k < 3; k++) {
-                putchar(' ');
-                cli_number(stdout, ok ? xyz[k] : NAN);
-            }
-            printf(" %zu", r->ncams);
-            const double more[6] = {r->rms_px, r->dltdv_res_px, r->sigma[0], r->sigma[1],
-                                    r->sigma[2], r->max_ray_angle_deg};
-            for (int k = 0; k < 6; k++) {
-                putchar(' ');
-                cli_short(stdout, ok ? more[k] : NAN);
-            }
-            printf(" %s\n", cli_status_word(r->status));
-        }
+    const size_t i = f * t->npoints + p;
+    const dltcal_triangulation *r = &res[i];
+    const double xyz[3] = {X[i].x, X[i].y, X[i].z};
+    const double more[6] = {r->rms_px, r->dltdv_res_px, r->sigma[0], r->sigma[1],
+                            r->sigma[2], r->max_ray_angle_deg};
+    const char *word = cli_status_word(r->status);
+    int finite = r->status == DLTCAL_OK;
+    for (int k = 0; k < 9; k++)
+        finite &= isfinite(k < 3 ? xyz[k] : more[k - 3]);
+    if (finite) /* the usual row, in one call */
+        return (size_t)snprintf(s, ROW_MAX, "%ld %ld " CLI_NUMBER_FMT " " CLI_NUMBER_FMT
+                                " " CLI_NUMBER_FMT " %zu " CLI_SHORT_FMT " " CLI_SHORT_FMT
+                                " " CLI_SHORT_FMT " " CLI_SHORT_FMT " " CLI_SHORT_FMT
+                                " " CLI_SHORT_FMT " %.40s\n",
+                                t->frame[f], t->point[p], xyz[0], xyz[1], xyz[2], r->ncams,
+                                more[0], more[1], more[2], more[3], more[4], more[5], word);
+    const int ok = r->status == DLTCAL_OK;
+    size_t n = (size_t)snprintf(s, ROW_MAX, "%ld %ld", t->frame[f], t->point[p]);
+    for (int k = 0; k < 3; k++) {
+        s[n++] = ' ';
+        n += (size_t)cli_number_text(s + n, ok ? xyz[k] : NAN);
+    }
+    n += (size_t)snprintf(s + n, ROW_MAX - n, " %zu", r->ncams);
+    for (int k = 0; k < 6; k++) {
+        s[n++] = ' ';
+        n += (size_t)cli_short_text(s + n, ok ? more[k] : NAN);
+    }
+    n += (size_t)snprintf(s + n, ROW_MAX - n, " %.40s\n", word);
+    return n;
 }
 
 /* Index of the point numbered id, or -1. */
@@ -205,38 +221,74 @@ static int write_xyz(const tri_args *a, const dltcal_tracks *t, const dltcal_poi
     return st == DLTCAL_OK ? CLI_OK : cli_fail("triangulate", &err);
 }
 
-/* What the threads of tri_run share; each frame writes its own rows and
- * its count of failures. */
+/* A block of consecutive frames: its rows, formatted by the thread that
+ * triangulated it, and its count of failures. */
+typedef struct {
+    char *text;
+    size_t len;
+    size_t bad;
+    int nomem; /* the rows could not be formatted */
+} tri_block;
+
+/* What the threads of tri_run share; each block writes only its own. */
 typedef struct {
     const tri_args *a;
     const tri_rig *rig;
     const dltcal_tracks *t;
     dltcal_point3 *X;
     dltcal_triangulation *res;
-    size_t *bad; /* [nframes] */
+    size_t per;        /* frames per block */
+    tri_block *blocks; /* [nframes / per, rounded up] */
 } tri_job;
 
-/* Frame f: the core only, so that it may run on any thread. */
-static void triangulate_frame(void *ctx, size_t f)
+/* Block b: its frames triangulated (the core), then its rows formatted
+ * into memory (nothing printed: that is the main thread's, in order). */
+static void triangulate_block(void *ctx, size_t b)
 {
     const tri_job *job = ctx;
-    const size_t i = f * job->t->npoints;
-    dltcal_triangulate_batch(job->rig->ncams, job->rig->cams, job->t->npoints,
-                             job->t->q + i * job->rig->ncams, &job->a->opt, job->X + i,
-                             job->res + i, &job->bad[f]);
+    const dltcal_tracks *t = job->t;
+    tri_block *blk = &job->blocks[b];
+    const size_t f0 = b * job->per;
+    const size_t f1 = t->nframes - f0 < job->per ? t->nframes : f0 + job->per;
+    for (size_t f = f0; f < f1; f++) {
+        const size_t i = f * t->npoints;
+        size_t bad = 0;
+        dltcal_triangulate_batch(job->rig->ncams, job->rig->cams, t->npoints,
+                                 t->q + i * job->rig->ncams, &job->a->opt, job->X + i,
+                                 job->res + i, &bad);
+        blk->bad += bad;
+    }
+    blk->text = malloc((f1 - f0) * (t->npoints ? t->npoints : 1) * ROW_MAX);
+    blk->nomem = !blk->text;
+    for (size_t f = f0; blk->text && f < f1; f++)
+        for (size_t p = 0; p < t->npoints; p++)
+            blk->len += format_row(blk->text + blk->len, t, job->X, job->res, f, p);
 }
 
-/* Every frame, --jobs at once. Returns the number of points that failed. */
-static size_t triangulate_all(const tri_job *job)
+/* Every frame, --jobs blocks at once, then the rows printed in order.
+ * Returns the number of points that failed, or (size_t)-1 if out of
+ * memory (printed). */
+static size_t triangulate_all(tri_job *job)
 {
     const size_t nf = job->t->nframes, np = job->t->npoints;
-    const size_t grain = np >= 256 ? 1 : 256 / (np ? np : 1);
-    cli_jobs_run(job->a->jobs, nf, grain, triangulate_frame, (void *)job, "triangulate",
-                 "frames");
+    job->per = np >= 256 ? 1 : 256 / (np ? np : 1);
+    const size_t nb = (nf + job->per - 1) / job->per;
+    job->blocks = calloc(nb ? nb : 1, sizeof *job->blocks);
+    if (!job->blocks)
+        return (size_t)-1;
+    cli_jobs_run(job->a->jobs, nb, 1, triangulate_block, job, "triangulate", "blocks of frames");
     size_t failed = 0;
-    for (size_t f = 0; f < nf; f++)
-        failed += job->bad[f];
-    return failed;
+    int nomem = 0;
+    fputs(legend, stdout);
+    for (size_t b = 0; b < nb; b++) {
+        nomem |= job->blocks[b].nomem;
+        if (!nomem)
+            fwrite(job->blocks[b].text, 1, job->blocks[b].len, stdout);
+        failed += job->blocks[b].bad;
+        free(job->blocks[b].text);
+    }
+    free(job->blocks);
+    return nomem ? (size_t)-1 : failed;
 }
 
 int tri_run(const tri_args *a, const tri_rig *rig, const dltcal_tracks *t)
@@ -244,18 +296,14 @@ int tri_run(const tri_args *a, const tri_rig *rig, const dltcal_tracks *t)
     const size_t n = t->nframes * t->npoints;
     dltcal_point3 *X = malloc((n ? n : 1) * sizeof *X);
     dltcal_triangulation *res = malloc((n ? n : 1) * sizeof *res);
-    size_t *bad = calloc(t->nframes ? t->nframes : 1, sizeof *bad);
-    if (!X || !res || !bad) {
+    tri_job job = {a, rig, t, X, res, 0, NULL};
+    const size_t failed = X && res ? triangulate_all(&job) : (size_t)-1;
+    if (failed == (size_t)-1) {
         free(X);
         free(res);
-        free(bad);
         cli_error("triangulate", "out of memory");
         return CLI_USAGE;
     }
-    const tri_job job = {a, rig, t, X, res, bad};
-    const size_t failed = triangulate_all(&job);
-    free(bad);
-    print_rows(t, X, res);
     int st = failed == n ? CLI_PARTIAL : CLI_OK;
     if (st == CLI_PARTIAL)
         cli_error("triangulate", "no point could be triangulated");
