@@ -515,6 +515,16 @@ DLTCAL_API int dltcal_file_batch_add(dltcal_file_batch *b, const char *path,
  * failing file, in the order added, named). */
 DLTCAL_API int dltcal_file_batch_commit(dltcal_file_batch *b, dltcal_error *err);
 
+/* Move every file of from to the end of b, in from's order, and empty
+ * from: nothing is written, synced or renamed. Batches filled apart (on
+ * several threads, each its own, with dltcal_file_batch_add() or
+ * dltcal_model_write_batch()) are so joined, in the order the caller
+ * chooses, and committed as one. On failure both are given up (every
+ * temporary of either removed, both emptied). Returns DLTCAL_OK,
+ * DLTCAL_EINVAL (b or from NULL, or the same batch) or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_file_batch_merge(dltcal_file_batch *b, dltcal_file_batch *from,
+                                       dltcal_error *err);
+
 /* Give up b: remove every temporary file, empty b. */
 DLTCAL_API void dltcal_file_batch_abort(dltcal_file_batch *b);
 

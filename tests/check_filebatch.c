@@ -140,6 +140,46 @@ START_TEST(test_many)
 }
 END_TEST
 
+/* Batches filled apart, merged in a chosen order, committed as one: the
+ * files in place in the merged order (the later of two for one path
+ * wins), the sources emptied; a bad merge gives both up. */
+START_TEST(test_merge)
+{
+    make_dir();
+    dltcal_file_batch b = {0}, part[3] = {{0}};
+    add(&part[0], "a", "first a");
+    add(&part[1], "b", "b");
+    add(&part[1], "c", "c");
+    add(&part[2], "a", "second a");
+    dltcal_error err = {0};
+    dltcal_file_batch empty = {0};
+    ck_assert_int_eq(dltcal_file_batch_merge(&b, &empty, &err), DLTCAL_OK);
+    ck_assert_uint_eq(b.n, 0);
+    for (int k = 0; k < 3; k++) {
+        ck_assert_int_eq(dltcal_file_batch_merge(&b, &part[k], &err), DLTCAL_OK);
+        ck_assert_uint_eq(part[k].n, 0);
+        ck_assert_ptr_null(part[k].temp);
+    }
+    ck_assert_uint_eq(b.n, 4);
+    ck_assert(!exists("a") && !exists("b"));
+    ck_assert_int_eq(count(".dltcal-tmp-"), 4);
+    ck_assert_int_eq(dltcal_file_batch_commit(&b, &err), DLTCAL_OK);
+    ck_assert_str_eq(contents("a"), "second a");
+    ck_assert_str_eq(contents("b"), "b");
+    ck_assert_str_eq(contents("c"), "c");
+    ck_assert_int_eq(count(".dltcal-tmp-"), 0);
+    add(&b, "d", "d");
+    ck_assert_int_eq(dltcal_file_batch_merge(&b, &b, &err), DLTCAL_EINVAL);
+    ck_assert_uint_eq(b.n, 0);
+    add(&part[0], "e", "e");
+    ck_assert_int_eq(dltcal_file_batch_merge(NULL, &part[0], &err), DLTCAL_EINVAL);
+    ck_assert_uint_eq(part[0].n, 0);
+    ck_assert(!exists("d") && !exists("e"));
+    ck_assert_int_eq(count(".dltcal-tmp-"), 0);
+    remove_dir();
+}
+END_TEST
+
 /* A file that cannot be added halfway: the batch is given up, nothing
  * new, nothing left; so are a device and a folder. */
 START_TEST(test_add_fails)
@@ -245,6 +285,7 @@ static Suite *suite(void)
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_commit);
     tcase_add_test(tc, test_many);
+    tcase_add_test(tc, test_merge);
     tcase_add_test(tc, test_add_fails);
     tcase_add_test(tc, test_rename_fails);
     tcase_add_test(tc, test_model_batch);

@@ -69,6 +69,37 @@ int dltcal_file_batch_add(dltcal_file_batch *b, const char *path, const void *da
     return DLTCAL_OK;
 }
 
+int dltcal_file_batch_merge(dltcal_file_batch *b, dltcal_file_batch *from,
+                            dltcal_error *err)
+{
+    if (!b || !from || b == from) {
+        if (b)
+            dltcal_file_batch_abort(b);
+        if (from && from != b)
+            dltcal_file_batch_abort(from);
+        return dltcal__fail(err, DLTCAL_EINVAL, "file", 0, "invalid argument");
+    }
+    size_t cap = b->cap, cap2 = b->cap;
+    if (dltcal__reserve((void **)&b->temp, &cap, b->n + from->n, sizeof *b->temp) != 0 ||
+        dltcal__reserve((void **)&b->target, &cap2, b->n + from->n, sizeof *b->target) != 0) {
+        const int st = dltcal__fail(err, DLTCAL_ENOMEM, from->n ? from->target[0] : "file", 0,
+                                    "out of memory");
+        b->cap = cap < cap2 ? cap : cap2;
+        dltcal_file_batch_abort(from);
+        dltcal_file_batch_abort(b);
+        return st;
+    }
+    b->cap = cap < cap2 ? cap : cap2;
+    for (size_t i = 0; i < from->n; i++) {
+        b->temp[b->n] = from->temp[i];
+        b->target[b->n++] = from->target[i];
+    }
+    free(from->temp);
+    free(from->target);
+    memset(from, 0, sizeof *from);
+    return DLTCAL_OK;
+}
+
 /* The syncs, shared by the threads: the next file, each one's errno. */
 typedef struct {
     pthread_mutex_t lock;
@@ -76,6 +107,16 @@ typedef struct {
     size_t next;
     int *errs; /* [n]: 0 or why file i could not be synced */
 } syncs;
+
+/* Sync file i of s's batch into s->errs[i]. */
+static void sync_one(syncs *s, size_t i)
+{
+    const int fd = open(s->b->temp[i], O_RDONLY);
+    int e = fd < 0 || fsync(fd) != 0 ? errno : 0;
+    if (fd >= 0 && close(fd) != 0 && !e)
+        e = errno;
+    s->errs[i] = e;
+}
 
 static void *sync_worker(void *arg)
 {
@@ -86,30 +127,40 @@ static void *sync_worker(void *arg)
         pthread_mutex_unlock(&s->lock);
         if (i >= s->b->n)
             return NULL;
-        const int fd = open(s->b->temp[i], O_RDONLY);
-        int e = fd < 0 || fsync(fd) != 0 ? errno : 0;
-        if (fd >= 0 && close(fd) != 0 && !e)
-            e = errno;
-        s->errs[i] = e;
+        sync_one(s, i);
     }
+}
+
+/* Every file on the calling thread (no lock could be made). */
+static void sync_alone(syncs *s)
+{
+    for (size_t i = 0; i < s->b->n; i++)
+        sync_one(s, i);
 }
 
 /* Sync every temporary file of b. Returns DLTCAL_OK, or the first failure
  * in b's order. */
 static int sync_all(const dltcal_file_batch *b, dltcal_error *err)
 {
-    syncs s = {PTHREAD_MUTEX_INITIALIZER, b, 0, calloc(b->n ? b->n : 1, sizeof(int))};
+    syncs s = {.b = b, .next = 0, .errs = calloc(b->n ? b->n : 1, sizeof(int))};
     if (!s.errs)
         return dltcal__fail(err, DLTCAL_ENOMEM, b->target[0], 0, "out of memory");
+    /* not PTHREAD_MUTEX_INITIALIZER (for static mutexes only); without a
+     * lock, the calling thread syncs every file alone */
+    const int locked = pthread_mutex_init(&s.lock, NULL) == 0;
     pthread_t th[DLTCAL__SYNC_THREADS];
     int started = 0;
-    while (started + 1 < DLTCAL__SYNC_THREADS && (size_t)started + 1 < b->n &&
+    while (locked && started + 1 < DLTCAL__SYNC_THREADS && (size_t)started + 1 < b->n &&
            pthread_create(&th[started], NULL, sync_worker, &s) == 0)
         started++;
-    sync_worker(&s);
-    for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
-    pthread_mutex_destroy(&s.lock);
+    if (locked) {
+        sync_worker(&s);
+        for (int i = 0; i < started; i++)
+            pthread_join(th[i], NULL);
+        pthread_mutex_destroy(&s.lock);
+    } else {
+        sync_alone(&s);
+    }
     int st = DLTCAL_OK;
     for (size_t i = 0; st == DLTCAL_OK && i < b->n; i++)
         if (s.errs[i])

@@ -138,13 +138,17 @@ int cli_jobs_default(void);
 int cli_jobs_option(const char *sub, const char *text, int *jobs /* out */);
 
 /* One item of a cli_jobs_run: it may write only item i's own results and
- * call only reentrant functions (the core's; no printing). */
+ * call only functions safe on any thread: the core's, and the workflow's
+ * that touch only what they are given (a model written into a batch of
+ * item i's own, dltcal_file_batch_merge()d in order afterwards); it never
+ * prints: the main thread says everything, in the items' order. */
 typedef void (*cli_job)(void *ctx, size_t i);
 
 /* fn(ctx, i) for every i < n, on up to jobs threads (the calling thread
- * one of them), grain consecutive items at a time; returns when all are
- * done. what (may be NULL): the items' name for the progress line of
- * sub. */
+ * one of them; all of them if no lock or thread can be made), grain
+ * consecutive items at a time; returns when all are done. what (may be
+ * NULL): the items' name for the progress line of sub, which the calling
+ * thread alone shows. */
 void cli_jobs_run(int jobs, size_t n, size_t grain, cli_job fn, void *ctx, const char *sub,
                   const char *what);
 

@@ -33,42 +33,63 @@ typedef struct {
     const char *sub, *what;
 } pool;
 
-/* Take items [*begin, *end) (none left: 0), the progress shown. */
-static int claim(pool *p, size_t *begin, size_t *end)
+/* Take items [*begin, *end) (none left: 0); the progress shown by the
+ * calling thread only (show), so that everything printed is the main
+ * thread's. */
+static int claim(pool *p, size_t *begin, size_t *end, int show)
 {
     pthread_mutex_lock(&p->lock);
     *begin = p->next;
     *end = p->n - *begin < p->grain ? p->n : *begin + p->grain;
     p->next = *end;
-    if (p->what && *begin < p->n)
-        cli_progress(p->sub, *begin, p->n, p->what);
     pthread_mutex_unlock(&p->lock);
+    if (show && p->what && *begin < p->n)
+        cli_progress(p->sub, *begin, p->n, p->what);
     return *begin < *end;
+}
+
+static void run_items(pool *p, int show)
+{
+    size_t begin, end;
+    while (claim(p, &begin, &end, show))
+        for (size_t i = begin; i < end; i++)
+            p->fn(p->ctx, i);
 }
 
 static void *worker(void *arg)
 {
-    pool *p = arg;
-    size_t begin, end;
-    while (claim(p, &begin, &end))
-        for (size_t i = begin; i < end; i++)
-            p->fn(p->ctx, i);
+    run_items(arg, 0);
     return NULL;
 }
 
 void cli_jobs_run(int jobs, size_t n, size_t grain, cli_job fn, void *ctx, const char *sub,
                   const char *what)
 {
-    pool p = {PTHREAD_MUTEX_INITIALIZER, 0, n, grain ? grain : 1, fn, ctx, sub, what};
+    pool p = {.next = 0, .n = n, .grain = grain ? grain : 1, .fn = fn, .ctx = ctx,
+              .sub = sub, .what = what};
     pthread_t th[CLI_JOBS_MAX];
     int started = 0;
     const size_t chunks = (n + p.grain - 1) / p.grain;
+    /* POSIX promises PTHREAD_MUTEX_INITIALIZER for static mutexes only:
+     * this one is on the stack. A lock that cannot be made means no other
+     * thread: the calling thread does every item alone. */
+    const int locked = pthread_mutex_init(&p.lock, NULL) == 0;
+    if (!locked) {
+        for (size_t i = 0; i < n; i++) {
+            if (what && i % p.grain == 0)
+                cli_progress(sub, i, n, what);
+            fn(ctx, i);
+        }
+        if (what)
+            cli_progress_end();
+        return;
+    }
     /* the calling thread is one of the jobs; a thread that cannot be made
      * only means fewer */
     while (started + 1 < jobs && (size_t)started + 1 < chunks &&
            pthread_create(&th[started], NULL, worker, &p) == 0)
         started++;
-    worker(&p);
+    run_items(&p, 1);
     for (int i = 0; i < started; i++)
         pthread_join(th[i], NULL);
     pthread_mutex_destroy(&p.lock);
