@@ -7,7 +7,10 @@
 # the same for N = 1, 2, 3 and more jobs than items; a bad N is named. And
 # calibrate's models are written together or not at all: a model that
 # cannot be written (halfway through the images) leaves no new model, no
-# temporary file, and an older model as it was.
+# temporary file, and an older model as it was, and the first failing one
+# is the one named, whatever N; an image whose size cannot be read halfway
+# loses its model only. triangulate's rows: X Y Z as --xyzpts writes them,
+# blocks of one frame (256 points) as blocks of many.
 set -u
 dltcal=$(cd "$(dirname "${1:-build}/dltcal")" && pwd)/dltcal
 tmp=$(mktemp -d)
@@ -110,7 +113,7 @@ if [ "$(cat t1/exit)" = 0 ] && [ "$(grep -c ' ok$' t1/stdout)" = 1160 ] &&
 else
     fail "triangulate --jobs 1: exit $(cat t1/exit): $(cat t1/stderr; head -3 t1/stdout)"
 fi
-for j in 2 7 256; do # 256: more jobs than the 5 chunks of 85 frames
+for j in 2 3 7 64 256; do # 256: more jobs than the 16 blocks of 25 frames
     tri $j t$j
     if diff -r t1 t$j > /dev/null; then
         ok "triangulate --jobs $j: stdout, stderr, exit, xyzpts as --jobs 1"
@@ -118,6 +121,53 @@ for j in 2 7 256; do # 256: more jobs than the 5 chunks of 85 frames
         fail "triangulate --jobs $j differs from --jobs 1: $(diff -r t1 t$j | head -5)"
     fi
 done
+# X Y Z of each row as xyzpts.csv has them (%.17g there too; "-" is NaN)
+if awk -F, 'NR == FNR { if (FNR > 1) for (k = 1; k <= NF; k++) x[FNR - 1, k] = $k; next }
+        /^#/ { next }
+        { split($0, c, " "); for (k = 0; k < 3; k++) {
+              w = x[c[1], 3 * (c[2] - 1) + k + 1]; v = c[3 + k] == "-" ? "NaN" : c[3 + k]
+              if (w != v) { print "frame " c[1] " point " c[2] ": " v " against " w; bad = 1 } }
+          n++ }
+        END { exit bad || n != 1200 }' t1/xyzpts.csv FS=' ' t1/stdout > xyzcmp; then
+    ok "triangulate: the rows' X Y Z are xyzpts.csv's"
+else
+    fail "triangulate: the rows' X Y Z differ from xyzpts.csv's: $(head -3 xyzcmp)"
+fi
+
+# 300 points a frame (blocks of one frame), every 7th point of frame 5 to
+# 30 unseen; and a middle line that is wrong: the same message and exit.
+awk 'BEGIN { srand(9); print "# frame point camera u v"
+    for (fr = 1; fr <= 40; fr++) for (p = 1; p <= 300; p++) {
+        X = rand() - 0.5; Y = rand() - 0.5; Z = rand()
+        for (k = 1; k <= 2; k++) {
+            if (k == 2 && p % 7 == 0 && fr >= 5 && fr <= 30) continue
+            printf "%d %d %d %.6f %.6f\n", fr, p, k,
+                   1000 * (X - (k - 1)) / (Z + 5) + 640 + 0.2 * (rand() - 0.5),
+                   1000 * Y / (Z + 5) + 480 + 0.2 * (rand() - 0.5) } } }' > wide.vnl
+awk 'NR == 9000 { print "17 3 3 600 400"; next } { print }' wide.vnl > badline.vnl
+for j in 1 2 3 64; do
+    mkdir -p wide$j bad$j
+    "$dltcal" triangulate --dlt rig.csv --jobs $j wide.vnl > wide$j/stdout 2> wide$j/stderr
+    echo $? > wide$j/exit
+    "$dltcal" triangulate --dlt rig.csv --jobs $j badline.vnl > bad$j/stdout 2> bad$j/stderr
+    echo $? > bad$j/exit
+done
+if [ "$(cat wide1/exit)" = 0 ] && [ "$(grep -c ' unseen$' wide1/stdout)" = 1092 ] &&
+        [ "$(grep -c ' ok$' wide1/stdout)" = 10908 ] && [ "$(cat bad1/exit)" = 2 ] &&
+        grep -q 'badline.vnl:9000: camera 3: the cameras are 1 to 2' bad1/stderr &&
+        [ ! -s bad1/stdout ]; then
+    ok "triangulate, 300 points a frame --jobs 1: 10908 ok, 1092 unseen; a bad line 9000 named, exit 2"
+else
+    fail "triangulate, 300 points a frame --jobs 1: exit $(cat wide1/exit) $(cat bad1/exit): $(cat wide1/stderr bad1/stderr)"
+fi
+for j in 2 3 64; do
+    if diff -r wide1 wide$j > /dev/null && diff -r bad1 bad$j > /dev/null; then
+        ok "triangulate, 300 points a frame and a bad line --jobs $j as --jobs 1"
+    else
+        fail "triangulate, 300 points a frame --jobs $j differs: $(diff -r wide1 wide$j | head -3; diff -r bad1 bad$j | head -3)"
+    fi
+done
+
 "$dltcal" triangulate --dlt rig.csv --jobs 0 tracks.vnl > out 2> err
 st=$?
 if [ $st = 2 ] && grep -q -- "--jobs needs an integer from 1 to 256, not '0'" err && [ ! -s out ]; then
@@ -140,18 +190,72 @@ nothing_new() { # WHAT DIR
         fail "$1: exit $(cat "$2/exit"): $(cat "$2/stderr"; ls -A "$2/models")"
     fi
 }
-for j in 1 2; do
-    mkdir -p w$j/models && echo "an old model" > w$j/models/img03.cameramodel
-    ln -s /nonexistent-dir/x w$j/models/img15.cameramodel
-    calib $j w$j --outdir w$j/models
+same_as() { # WHAT DIR1 DIRJ: the same stdout, stderr, exit and models
+    if diff -r --no-dereference "$2" "$3" > /dev/null; then
+        ok "$1 as --jobs 1"
+    else
+        fail "$1 differs from --jobs 1: $(diff -r --no-dereference "$2" "$3" | head -5)"
+    fi
+}
+# run_in DIR JOBS LINKS...: calib in the folder run (the messages name
+# it), an old model of img03, each LINKS pair NAME TARGET a symlink in
+# the models' folder; then run is renamed DIR.
+run_in() {
+    rd=$1 rj=$2
+    shift 2
+    rm -rf run && mkdir -p run/models && echo "an old model" > run/models/img03.cameramodel
+    while [ $# -ge 2 ]; do ln -s "$2" "run/models/$1.cameramodel"; shift 2; done
+    calib "$rj" run --outdir run/models
+    rm -rf "$rd" && mv run "$rd"
+}
+for j in 1 2 3 64; do
+    run_in w$j $j img15 /nonexistent-dir/x
     nothing_new "a model into a missing folder (--jobs $j)" w$j
     grep -q 'img15.cameramodel: cannot create a file beside it' w$j/stderr ||
         fail "the failing model is not named: $(cat w$j/stderr)"
+    [ $j = 1 ] || same_as "a model into a missing folder, --jobs $j," w1 w$j
+    run_in f$j $j img15 /dev/full
+    nothing_new "a model that is a symlink to /dev/full (--jobs $j)" f$j
+    [ $j = 1 ] || same_as "a model that is a symlink to /dev/full, --jobs $j," f1 f$j
+    # two that cannot be written: the first is named, the second never tried
+    run_in d$j $j img11 /nonexistent-dir/x img25 /dev/full
+    if [ "$(cat d$j/exit)" = 1 ] && [ "$(ls -A d$j/models | wc -l)" = 3 ] &&
+            grep -q 'img11.cameramodel: cannot create a file beside it' d$j/stderr &&
+            ! grep -q 'img25' d$j/stderr &&
+            [ "$(cat d$j/models/img03.cameramodel)" = "an old model" ]; then
+        ok "two models that cannot be written (--jobs $j): the first named, nothing new"
+    else
+        fail "two models that cannot be written (--jobs $j): $(cat d$j/stderr; ls -A d$j/models)"
+    fi
+    [ $j = 1 ] || same_as "two models that cannot be written, --jobs $j," d1 d$j
 done
-mkdir -p f1/models && echo "an old model" > f1/models/img03.cameramodel
-ln -s /dev/full f1/models/img15.cameramodel
-calib 1 f1 --outdir f1/models
-nothing_new "a model that is a symlink to /dev/full" f1
+
+# The sizes from the images' files (no --imagersize), img11's header
+# broken: its model alone is missing (no-imagersize), the size's reason
+# said first; the other 27 written.
+mkdir -p imgs
+for c in $(seq -w 0 29); do printf 'P5\n1280 960\n255\n' > imgs/img$c.pgm; done
+printf 'P5\n12x0 960\n255\n' > imgs/img11.pgm
+sed 's|^img|imgs/img|' pts.vnl > ipts.vnl
+for j in 1 2 3 64; do
+    rm -rf run && mkdir -p run
+    "$dltcal" calibrate --points ipts.vnl --jobs $j --outdir run/models > run/stdout 2> run/stderr
+    echo $? > run/exit
+    mv run z$j
+done
+if [ "$(cat z1/exit)" = 1 ] && [ "$(ls z1/models | wc -l)" = 27 ] &&
+        [ ! -e z1/models/img11.cameramodel ] &&
+        grep -q '^imgs/img11.pgm .* dlt no-imagersize$' z1/stdout &&
+        [ "$(grep -n 'img11' z1/stderr | cut -d: -f1 | tr '\n' ' ')" = "2 3 " ] &&
+        grep -q 'img11.pgm: a broken image header' z1/stderr &&
+        grep -q 'imgs/img11.pgm: no image size: its size could not be read (above)' z1/stderr; then
+    ok "a broken image size halfway (--jobs 1): its model alone missing, said in order"
+else
+    fail "a broken image size halfway (--jobs 1): exit $(cat z1/exit): $(cat z1/stderr)"
+fi
+for j in 2 3 64; do
+    same_as "a broken image size halfway, --jobs $j," z1 z$j
+done
 if diff c1/stdout c2/stdout > /dev/null && [ -z "$(ls -A c1/models | grep dltcal-tmp)" ]; then
     ok "no temporary left beside the models written"
 else

@@ -5,9 +5,9 @@
 # whole processes: dltcal calibrate on IMAGES generated images (4000 by
 # default, 64 points each, each its own camera, LENSMODEL_OPENCV4), with
 # and without --outdir, and dltcal triangulate on FRAMES frames (20000) of
-# 10 points seen by 2 cameras. Best of 3 each, the two alternating; DIR
-# holds the inputs and is removed at the end. It measures, asserts
-# nothing.
+# 10 points seen by 2 cameras. Best of 3 each, the two alternating (wall
+# time, and the CPU time user + sys); DIR holds the inputs and is removed
+# at the end. It measures, asserts nothing.
 set -u
 dltcal=$1 dir=$2 images=${3:-4000} frames=${4:-20000}
 mkdir -p "$dir" || exit 1
@@ -34,26 +34,37 @@ awk -v F="$frames" 'BEGIN { srand(5); print "# frame point camera u v"
                    1000 * Y / (Z + 5) + 480 + 0.2 * (rand() - 0.5) } }' > "$dir/tracks.vnl"
 
 now() { date +%s.%N; }
-# best NAME COMMAND...: the best of 3 wall times of COMMAND, --jobs 1 and
-# --jobs 2 alternating (the word JOBS in COMMAND is replaced); prints a
-# line and leaves the ratio in $ratio.
+# cpu: the user + sys seconds of the shell's children so far, into $cpu
+# (times in this shell: in $(...) it would be a subshell's).
+cpu() {
+    times > "$dir/times"
+    cpu=$(awk 'NR == 2 { gsub(/[ms]/, " "); print $1 * 60 + $2 + $3 * 60 + $4 }' "$dir/times")
+}
+min() { awk -v t="$1" -v b="$2" 'BEGIN { print t < b ? t : b }'; }
+# best NAME COMMAND...: the best of 3 wall times of COMMAND --jobs 1 and
+# --jobs 2, alternating, and the least CPU time (user + sys) of each;
+# prints a line and leaves the ratio of the wall times in $ratio.
 best() {
     name=$1
     shift
-    b1=999999 b2=999999
+    b1=999999 b2=999999 c1=999999 c2=999999
     for rep in 1 2 3; do
         for j in 1 2; do
             rm -rf "$dir/models"
-            t0=$(now)
+            cpu
+            t0=$(now) u0=$cpu
             "$@" --jobs $j > "$dir/out$j" 2> /dev/null
             t=$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')
-            if [ $j = 1 ]; then b1=$(awk -v t="$t" -v b="$b1" 'BEGIN { print t < b ? t : b }')
-            else b2=$(awk -v t="$t" -v b="$b2" 'BEGIN { print t < b ? t : b }'); fi
+            cpu
+            u=$(awk -v a="$u0" -v b="$cpu" 'BEGIN { print b - a }')
+            if [ $j = 1 ]; then b1=$(min "$t" "$b1") c1=$(min "$u" "$c1")
+            else b2=$(min "$t" "$b2") c2=$(min "$u" "$c2"); fi
         done
         cmp -s "$dir/out1" "$dir/out2" || echo "bench_jobs: $name: --jobs 2 printed other bytes"
     done
     ratio=$(awk -v a="$b1" -v b="$b2" 'BEGIN { printf "%.2f", a / b }')
-    printf '%s: --jobs 1 %.3f s, --jobs 2 %.3f s: %.2f times faster\n' "$name" "$b1" "$b2" "$ratio"
+    printf '%s: --jobs 1 %.3f s, --jobs 2 %.3f s: %.2f times faster (CPU %.2f s and %.2f s; load %s)\n' \
+        "$name" "$b1" "$b2" "$ratio" "$c1" "$c2" "$(cut -d' ' -f1-3 /proc/loadavg)"
 }
 target() { # WHAT: met when ratio >= 1.5
     if awk -v r="$ratio" 'BEGIN { exit !(r >= 1.5) }'; then m=met; else m="NOT met"; fi
