@@ -327,7 +327,8 @@ static int has_model(const options *o, const result *r)
     return r->status == DLTCAL_OK && (o->model || o->outdir) && !(o->corners && o->model);
 }
 
-/* Image i: its model made ready (ready[i] was zeroed), or why it failed. */
+/* Image i: its model (made ready in ready[i]) said and added to b, unless
+ * b was given up (*lost), or why it failed. */
 static void stage_image(const options *o, const dltcal_view *v, calibration *cal, size_t i,
                         dltcal_file_batch *b, int *lost, model_ready *ready)
 {
@@ -477,7 +478,7 @@ static int mem_write(mem_file *m, const char *path)
     return failed;
 }
 
-/* What the threads of prepare_all share (their own ready[i] each). */
+/* What write_models' threads share (each its own ready[i]). */
 typedef struct {
     const options *o;
     const dltcal_views *views;
@@ -505,15 +506,16 @@ static int write_models(const options *o, const dltcal_views *views, calibration
     dltcal_file_batch b = {0};
     dltcal_error err = {0};
     int lost = 0, status = CLI_OK;
-    model_ready *ready = calloc(cal->nviews ? cal->nviews : 1, sizeof *ready);
-    if (!ready) {
+    const int models = o->model || o->outdir;
+    model_ready *ready = models ? calloc(cal->nviews ? cal->nviews : 1, sizeof *ready) : NULL;
+    if (models && !ready) {
         cli_error("calibrate", "out of memory");
         lost = 1;
-    } else if (o->model || o->outdir) {
+    } else if (models) {
         const ready_job job = {o, views, cal, ready};
         cli_jobs_run(o->jobs, cal->nviews, 1, prepare_one, (void *)&job, "calibrate", "models");
     }
-    for (size_t i = 0; i < cal->nviews; i++) /* ready NULL: lost already */
+    for (size_t i = 0; i < cal->nviews; i++) /* ready NULL: no models, or lost */
         stage_image(o, &views->views[i], cal, i, &b, &lost, ready);
     for (size_t i = 0; ready && i < cal->nviews; i++)
         discard_model(&ready[i]); /* those after a failure: never added */
