@@ -134,6 +134,20 @@ else
     fail "triangulate: the rows' X Y Z differ from xyzpts.csv's: $(head -3 xyzcmp)"
 fi
 
+# The rows in any order give the same table: the frames backwards (the
+# frames sorted), the points of each frame backwards (each new one put
+# in its place).
+{ head -1 tracks.vnl; tail -n +2 tracks.vnl | sort -k1,1nr -k2,2n -k3,3n; } > back.vnl
+{ head -1 tracks.vnl; tail -n +2 tracks.vnl | sort -k1,1n -k2,2nr -k3,3n; } > pback.vnl
+for f in back pback; do
+    "$dltcal" triangulate --dlt rig.csv --jobs 2 --wand 1,2,1 $f.vnl > $f.out 2> $f.err
+    if cmp -s $f.out t1/stdout && cmp -s $f.err t1/stderr; then
+        ok "triangulate: $f.vnl (the rows reordered) as tracks.vnl"
+    else
+        fail "triangulate: $f.vnl differs: $(diff $f.out t1/stdout | head -3; cat $f.err)"
+    fi
+done
+
 # 300 points a frame (blocks of one frame), every 7th point of frame 5 to
 # 30 unseen; and a middle line that is wrong: the same message and exit.
 awk 'BEGIN { srand(9); print "# frame point camera u v"

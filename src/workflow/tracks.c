@@ -3,14 +3,36 @@
 /* tracks.c: points tracked over frames by several cameras (vnlog
  * `# frame point camera u v`, or DLTdv's and Argus's xypts.csv), and what
  * triangulation makes of them (xyzpts.csv, xyzres.csv, the wand score). */
+#define _DEFAULT_SOURCE /* madvise */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "internal.h"
+
+/* Ask for huge pages under the bytes at p (malloc'ed): a big array is then
+ * touched at the cost of a page fault per 2 MiB, not per 4 KiB, which on
+ * some virtual machines is most of a parse's time. Only a hint. */
+static void huge_pages(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    const uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+    const uintptr_t b = ((uintptr_t)p + bytes) & ~(huge - 1);
+    if (p && b > a)
+        (void)madvise((void *)a, b - a, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
 
 /* One observation before the frames and points are indexed. */
 typedef struct {
@@ -117,6 +139,7 @@ static int tabulate(obs *o, size_t n, size_t ncams, dltcal_tracks *t, const char
     t->q = malloc((cells ? cells : 1) * sizeof *t->q);
     if (!t->q)
         return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+    huge_pages(t->q, cells * sizeof *t->q);
     const double nan = nan_value();
     for (size_t i = 0; i < cells; i++)
         t->q[i].u = t->q[i].v = nan;
@@ -184,6 +207,15 @@ static int read_vnlog(const char *text, size_t len, const char *name, size_t nca
                               names[k]);
     obs *o = NULL;
     size_t n = 0, cap = 0;
+    /* room for every line at once, so that the hint of huge pages holds
+     * for all of it (if that much cannot be had, it grows as it goes) */
+    size_t lines = 1;
+    for (const char *c = text; (c = memchr(c, '\n', (size_t)(text + len - c))); c++)
+        lines++;
+    if (st == DLTCAL_OK && (o = malloc(lines * sizeof *o)) != NULL) {
+        cap = lines;
+        huge_pages(o, cap * sizeof *o);
+    }
     while (st == DLTCAL_OK && (st = dltcal_vnlog_next(v, err)) == 1) {
         if (dltcal__reserve((void **)&o, &cap, n + 1, sizeof *o) != 0) {
             st = dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
