@@ -270,6 +270,37 @@ fi
 for j in 2 3 64; do
     same_as "a broken image size halfway, --jobs $j," z1 z$j
 done
+# No lock can be made (pthread_mutex_init fails, through LD_PRELOAD): the
+# calling thread does every item alone, and the batch's syncs too; the
+# same output.
+cat > nolock.c <<'EOF'
+#include <errno.h>
+#include <pthread.h>
+int pthread_mutex_init(pthread_mutex_t *m, const pthread_mutexattr_t *a)
+{
+    (void)m;
+    (void)a;
+    return EAGAIN;
+}
+EOF
+if ${CC:-cc} -shared -fPIC -o nolock.so nolock.c 2> /dev/null; then
+    rm -rf run && mkdir -p run
+    LD_PRELOAD=$PWD/nolock.so "$dltcal" calibrate --points pts.vnl --imagersize 1280 960 \
+        --jobs 3 --outliers run/outliers.vnl --residuals run/res.vnl --loo --outdir run/models \
+        --lensmodel LENSMODEL_OPENCV4 > run/stdout 2> run/stderr
+    echo $? > run/exit
+    mv run l3
+    rm -rf run && mkdir -p run
+    LD_PRELOAD=$PWD/nolock.so "$dltcal" triangulate --dlt rig.csv --jobs 3 \
+        --xyzpts run/xyzpts.csv --wand 1,2,1 tracks.vnl > run/stdout 2> run/stderr
+    echo $? > run/exit
+    mv run lt3
+    same_as "no lock: calibrate --outdir --jobs 3 on one thread" c1 l3
+    same_as "no lock: triangulate --jobs 3 on one thread" t1 lt3
+else
+    echo "SKIP jobs: no C compiler for the LD_PRELOAD library"
+fi
+
 if diff c1/stdout c2/stdout > /dev/null && [ -z "$(ls -A c1/models | grep dltcal-tmp)" ]; then
     ok "no temporary left beside the models written"
 else
