@@ -2,7 +2,7 @@
  * Copyright (c) 2026 The dltcal authors */
 /* filewrite.c: writing a file whole or not at all, through symlinks,
  * never over anything but a regular file. */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* sync_file_range */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdint.h>
@@ -143,6 +143,12 @@ int dltcal__file_stage(const char *path, const void *bytes, size_t size, int syn
                             strerror(e));
     }
     int bad = write_all(fd, bytes, size) != 0 || (sync && fsync(fd) != 0);
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+    /* not synced now (a batch syncs them all later): start the writing of
+     * the bytes, so that the sync has less to wait for (only a hint) */
+    if (!bad && !sync)
+        (void)sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+#endif
     int e = errno;
     if (close(fd) != 0 && !bad) /* closed in every case: no descriptor leaks */
         bad = 1, e = errno;

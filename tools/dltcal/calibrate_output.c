@@ -112,7 +112,7 @@ static int image_size(const options *o, const char *image, unsigned size[2])
  * batch of every model by the main thread, in the images' order
  * (finish_model), so that the messages, and which model fails first, are
  * those of one thread. */
-typedef struct {
+typedef struct model_ready {
     char *path;        /* the model's path (NULL: out of memory) */
     const char *image;
     int have;          /* image_size_quiet(): 1, 0 or -1 */
@@ -495,8 +495,22 @@ static void prepare_one(void *ctx, size_t i)
         prepare_view_model(job->o, &job->views->views[i], &job->cal->res[i], &job->ready[i]);
 }
 
+void calibrate_models_make(const options *o, calibration *cal)
+{
+    if (o->model || o->outdir)
+        cal->ready = calloc(cal->nviews ? cal->nviews : 1, sizeof *cal->ready);
+}
+
+void calibrate_prepare_model(const options *o, const dltcal_views *views, calibration *cal,
+                             size_t i)
+{
+    if (cal->ready && has_model(o, &cal->res[i]))
+        prepare_view_model(o, &views->views[i], &cal->res[i], &cal->ready[i]);
+}
+
 /* Every model, written together or not at all (dltcal_file_batch): made
- * ready --jobs at once, each in a temporary file of its own, then added to
+ * ready --jobs at once (as each image is calibrated alone, or all after a
+ * pooled calibration), each in a temporary file of its own, then added to
  * one batch in the images' order; when one cannot be, no image has its
  * model (the temporaries made ready after it are removed), and each says
  * so in the summary (io-error). Returns CLI_OK, or CLI_USAGE if the
@@ -507,11 +521,14 @@ static int write_models(const options *o, const dltcal_views *views, calibration
     dltcal_error err = {0};
     int lost = 0, status = CLI_OK;
     const int models = o->model || o->outdir;
-    model_ready *ready = models ? calloc(cal->nviews ? cal->nviews : 1, sizeof *ready) : NULL;
+    model_ready *ready = cal->ready;
+    cal->ready = NULL; /* ours now */
+    if (models && !ready)
+        ready = calloc(cal->nviews ? cal->nviews : 1, sizeof *ready);
     if (models && !ready) {
         cli_error("calibrate", "out of memory");
         lost = 1;
-    } else if (models) {
+    } else if (models && !cal->ready_done) {
         const ready_job job = {o, views, cal, ready};
         cli_jobs_run(o->jobs, cal->nviews, 1, prepare_one, (void *)&job, "calibrate", "models");
     }

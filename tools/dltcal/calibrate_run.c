@@ -44,6 +44,7 @@ void calibration_free(calibration *cal)
     free(cal->mask);
     free(cal->lv);
     free(cal->res);
+    free(cal->ready); /* emptied by calibrate_write */
     memset(cal, 0, sizeof *cal);
 }
 
@@ -148,12 +149,15 @@ static void calibrate_one(void *ctx, size_t i)
     r->method = "dlt";
     if (job->o->no_refine) {
         dlt_only(&job->views->views[i], job->o, r);
-        return;
+    } else {
+        dltcal_lens_report rep;
+        r->status = dltcal_calibrate_lens(1, &cal->lv[i], &job->opt, &r->lens, &rep);
+        r->lv = cal->lv[i];
+        memcpy(r->sigma, rep.sigma, sizeof rep.sigma);
     }
-    dltcal_lens_report rep;
-    r->status = dltcal_calibrate_lens(1, &cal->lv[i], &job->opt, &r->lens, &rep);
-    r->lv = cal->lv[i];
-    memcpy(r->sigma, rep.sigma, sizeof rep.sigma);
+    /* its model written to its temporary file now, while the other
+     * images are calibrated (said and put in place later, in order) */
+    calibrate_prepare_model(job->o, job->views, cal, i);
 }
 
 /* Each image its own camera, --jobs at once. */
@@ -161,6 +165,7 @@ static void run_each(calibration *cal, const options *o, const dltcal_views *vie
 {
     each_job job = {cal, o, views, lens_options(o)};
     cli_jobs_run(o->jobs, cal->nviews, 1, calibrate_one, &job, "calibrate", "images");
+    cal->ready_done = cal->ready != NULL;
 }
 
 void calibration_run(calibration *cal, const options *o, const dltcal_views *views)

@@ -45,6 +45,8 @@ int cmd_calibrate(int argc, char **argv)
     status = calibration_make(&cal, &views);
     if (status == CLI_OK)
         status = calibrate_outputs_ready(&o, &views);
+    if (status == CLI_OK)
+        calibrate_models_make(&o, &cal);
     if (status == CLI_OK) {
         calibration_run(&cal, &o, &views);
         status = calibrate_write(&o, &views, &cal);

@@ -49,6 +49,9 @@ typedef struct {
     result *res;
     int whole_failed;       /* a pooled calibration failed as a whole */
     int pooled;             /* one camera for every image (shared, planar) */
+    struct model_ready *ready; /* [nviews]: the models made ready (NULL:
+                                * none yet; calibrate_output.c) */
+    int ready_done;         /* each made ready as its image was calibrated */
 } calibration;
 
 /* calibrate_args.c: parse argv into o. Returns 0, CLI_USAGE (the error
@@ -72,6 +75,15 @@ void calibration_run(calibration *cal, const options *o, const dltcal_views *vie
  * path when base names repeat); --outdir is made. Returns CLI_OK or
  * CLI_USAGE (printed). */
 int calibrate_outputs_ready(options *o, const dltcal_views *views);
+
+/* calibrate_output.c: room in cal for the models of -o or --outdir, so
+ * that each image's model can be made ready (its text in a temporary file
+ * of its own, nothing printed) by calibrate_prepare_model(), on the thread
+ * that calibrated it, right after; and that. Without the room (no models,
+ * out of memory) calibrate_write() makes them ready itself. */
+void calibrate_models_make(const options *o, calibration *cal);
+void calibrate_prepare_model(const options *o, const dltcal_views *views, calibration *cal,
+                             size_t i);
 
 /* calibrate_output.c: the summary on stdout, the models, the outliers
  * file and the messages. Returns the exit status. */
