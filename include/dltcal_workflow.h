@@ -490,7 +490,9 @@ typedef struct {
 
 /* Add size bytes for path to b: path is checked as dltcal_file_write()
  * checks it and the bytes are written to ".NAME.dltcal-tmp-XXXXXX" beside
- * it, not yet synced: nothing is in place until the commit. "-" writes to
+ * it, not yet synced (on Linux their writing to the disk is begun, so that
+ * the commit's syncs have less to wait for): nothing is in place until
+ * the commit. "-" writes to
  * standard output at once. On failure the whole batch is given up (every
  * temporary removed, b emptied). Returns DLTCAL_OK, DLTCAL_EINVAL,
  * DLTCAL_ENOMEM or DLTCAL_EIO (the message names path and why). */
