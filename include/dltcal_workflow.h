@@ -490,7 +490,9 @@ typedef struct {
 
 /* Add size bytes for path to b: path is checked as dltcal_file_write()
  * checks it and the bytes are written to ".NAME.dltcal-tmp-XXXXXX" beside
- * it, not yet synced: nothing is in place until the commit. "-" writes to
+ * it, not yet synced (on Linux their writing to the disk is begun, so that
+ * the commit's syncs have less to wait for): nothing is in place until
+ * the commit. "-" writes to
  * standard output at once. On failure the whole batch is given up (every
  * temporary removed, b emptied). Returns DLTCAL_OK, DLTCAL_EINVAL,
  * DLTCAL_ENOMEM or DLTCAL_EIO (the message names path and why). */
@@ -514,6 +516,16 @@ DLTCAL_API int dltcal_file_batch_add(dltcal_file_batch *b, const char *path,
  * not survive a crash, and the status says so. Returns DLTCAL_OK, DLTCAL_ENOMEM or DLTCAL_EIO (the first
  * failing file, in the order added, named). */
 DLTCAL_API int dltcal_file_batch_commit(dltcal_file_batch *b, dltcal_error *err);
+
+/* Move every file of from to the end of b, in from's order, and empty
+ * from: nothing is written, synced or renamed. Batches filled apart (on
+ * several threads, each its own, with dltcal_file_batch_add() or
+ * dltcal_model_write_batch()) are so joined, in the order the caller
+ * chooses, and committed as one. On failure both are given up (every
+ * temporary of either removed, both emptied). Returns DLTCAL_OK,
+ * DLTCAL_EINVAL (b or from NULL, or the same batch) or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_file_batch_merge(dltcal_file_batch *b, dltcal_file_batch *from,
+                                       dltcal_error *err);
 
 /* Give up b: remove every temporary file, empty b. */
 DLTCAL_API void dltcal_file_batch_abort(dltcal_file_batch *b);

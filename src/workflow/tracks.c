@@ -3,14 +3,36 @@
 /* tracks.c: points tracked over frames by several cameras (vnlog
  * `# frame point camera u v`, or DLTdv's and Argus's xypts.csv), and what
  * triangulation makes of them (xyzpts.csv, xyzres.csv, the wand score). */
+#define _DEFAULT_SOURCE /* madvise */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "internal.h"
+
+/* Ask for huge pages under the bytes at p (malloc'ed): a big array is then
+ * touched at the cost of a page fault per 2 MiB, not per 4 KiB, which on
+ * some virtual machines is most of a parse's time. Only a hint. */
+static void huge_pages(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    const uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+    const uintptr_t b = ((uintptr_t)p + bytes) & ~(huge - 1);
+    if (p && b > a)
+        (void)madvise((void *)a, b - a, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
 
 /* One observation before the frames and points are indexed. */
 typedef struct {
@@ -28,28 +50,79 @@ static int cmp_long(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The sorted distinct values of v[n] into *out (malloc'ed), *m of them. */
+static long value_of(const obs *o, int which) { return which ? o->point : o->frame; }
+
+/* The first index of v[0..n) (sorted) whose value is >= x. */
+static size_t lower_bound(const long *v, size_t n, long x)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (v[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* The sorted distinct values into v, as they come: a value seen before or
+ * greater than all is cheap (frames in order, a few points over and
+ * over); an insertion elsewhere moves the values after it. Returns their
+ * number, or 0 when the moves exceed n (then sort instead). */
+static size_t distinct_in_order(const obs *o, size_t n, int which, long *v)
+{
+    size_t k = 0, moved = 0;
+    for (size_t i = 0; i < n; i++) {
+        const long x = value_of(&o[i], which);
+        if (k && v[k - 1] == x)
+            continue;
+        if (k == 0 || x > v[k - 1]) {
+            v[k++] = x;
+            continue;
+        }
+        const size_t at = lower_bound(v, k, x);
+        if (v[at] == x)
+            continue;
+        if ((moved += k - at) > n)
+            return 0;
+        memmove(v + at + 1, v + at, (k - at) * sizeof *v);
+        v[at] = x;
+        k++;
+    }
+    return k;
+}
+
+/* The sorted distinct values of o[n]'s frames (which 0) or points (1)
+ * into *out (malloc'ed), *m of them. */
 static int distinct(const obs *o, size_t n, int which, long **out, size_t *m)
 {
     long *v = malloc((n ? n : 1) * sizeof *v);
     if (!v)
         return DLTCAL_ENOMEM;
-    for (size_t i = 0; i < n; i++)
-        v[i] = which ? o[i].point : o[i].frame;
-    qsort(v, n, sizeof *v, cmp_long);
-    size_t k = 0;
-    for (size_t i = 0; i < n; i++)
-        if (k == 0 || v[k - 1] != v[i])
-            v[k++] = v[i];
+    size_t k = distinct_in_order(o, n, which, v);
+    if (k == 0 && n) {
+        for (size_t i = 0; i < n; i++)
+            v[i] = value_of(&o[i], which);
+        qsort(v, n, sizeof *v, cmp_long);
+        for (size_t i = 0; i < n; i++)
+            if (k == 0 || v[k - 1] != v[i])
+                v[k++] = v[i];
+    }
     *out = v;
     *m = k;
     return DLTCAL_OK;
 }
 
-static size_t index_of(const long *v, size_t n, long x)
+/* The index of x in v[0..n) (sorted, x among them); hint: the last
+ * answer, tried first, and the one after it. */
+static size_t index_of(const long *v, size_t n, long x, size_t hint)
 {
-    const long *p = bsearch(&x, v, n, sizeof *v, cmp_long);
-    return (size_t)(p - v);
+    if (hint < n && v[hint] == x)
+        return hint;
+    if (hint + 1 < n && v[hint + 1] == x)
+        return hint + 1;
+    return lower_bound(v, n, x);
 }
 
 /* The frames x points x cameras table of the observations. */
@@ -66,11 +139,14 @@ static int tabulate(obs *o, size_t n, size_t ncams, dltcal_tracks *t, const char
     t->q = malloc((cells ? cells : 1) * sizeof *t->q);
     if (!t->q)
         return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+    huge_pages(t->q, cells * sizeof *t->q);
+    const double nan = nan_value();
     for (size_t i = 0; i < cells; i++)
-        t->q[i].u = t->q[i].v = nan_value();
+        t->q[i].u = t->q[i].v = nan;
+    size_t f = 0, p = 0;
     for (size_t i = 0; i < n; i++) {
-        size_t f = index_of(t->frame, t->nframes, o[i].frame);
-        size_t p = index_of(t->point, t->npoints, o[i].point);
+        f = index_of(t->frame, t->nframes, o[i].frame, f);
+        p = index_of(t->point, t->npoints, o[i].point, p);
         dltcal_point2 *cell = &t->q[(f * t->npoints + p) * ncams + o[i].cam];
         if (cell->u == cell->u)
             return dltcal__fail(err, DLTCAL_EPARSE, name, o[i].line,
@@ -131,6 +207,15 @@ static int read_vnlog(const char *text, size_t len, const char *name, size_t nca
                               names[k]);
     obs *o = NULL;
     size_t n = 0, cap = 0;
+    /* room for every line at once, so that the hint of huge pages holds
+     * for all of it (if that much cannot be had, it grows as it goes) */
+    size_t lines = 1;
+    for (const char *c = text; (c = memchr(c, '\n', (size_t)(text + len - c))); c++)
+        lines++;
+    if (st == DLTCAL_OK && (o = malloc(lines * sizeof *o)) != NULL) {
+        cap = lines;
+        huge_pages(o, cap * sizeof *o);
+    }
     while (st == DLTCAL_OK && (st = dltcal_vnlog_next(v, err)) == 1) {
         if (dltcal__reserve((void **)&o, &cap, n + 1, sizeof *o) != 0) {
             st = dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");

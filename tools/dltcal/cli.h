@@ -66,6 +66,15 @@ const char *cli_status_word(int status);
 void cli_number(FILE *f, double x);
 void cli_short(FILE *f, double x);
 
+/* The same into buf (at least CLI_NUMBER_MAX bytes, NUL-terminated), for
+ * threads that format rows in memory; return the length. A finite x is
+ * printed with CLI_NUMBER_FMT or CLI_SHORT_FMT by all four. */
+#define CLI_NUMBER_MAX 32
+#define CLI_NUMBER_FMT "%.17g"
+#define CLI_SHORT_FMT "%.10g"
+int cli_number_text(char *buf, double x);
+int cli_short_text(char *buf, double x);
+
 /* ---------------------------------------------------------------------------
  * cli_args.c: the option loop of every subcommand, and option values.
  */
@@ -129,13 +138,17 @@ int cli_jobs_default(void);
 int cli_jobs_option(const char *sub, const char *text, int *jobs /* out */);
 
 /* One item of a cli_jobs_run: it may write only item i's own results and
- * call only reentrant functions (the core's; no printing). */
+ * call only functions safe on any thread: the core's, and the workflow's
+ * that touch only what they are given (a model written into a batch of
+ * item i's own, dltcal_file_batch_merge()d in order afterwards); it never
+ * prints: the main thread says everything, in the items' order. */
 typedef void (*cli_job)(void *ctx, size_t i);
 
 /* fn(ctx, i) for every i < n, on up to jobs threads (the calling thread
- * one of them), grain consecutive items at a time; returns when all are
- * done. what (may be NULL): the items' name for the progress line of
- * sub. */
+ * one of them; all of them if no lock or thread can be made), grain
+ * consecutive items at a time; returns when all are done. what (may be
+ * NULL): the items' name for the progress line of sub, which the calling
+ * thread alone shows. */
 void cli_jobs_run(int jobs, size_t n, size_t grain, cli_job fn, void *ctx, const char *sub,
                   const char *what);
 
