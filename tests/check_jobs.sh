@@ -283,15 +283,18 @@ int pthread_mutex_init(pthread_mutex_t *m, const pthread_mutexattr_t *a)
     return EAGAIN;
 }
 EOF
+# Under AddressSanitizer the preloaded library comes before ASan's runtime,
+# which ASan refuses unless told that the order is wanted.
+asan=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0
 if ${CC:-cc} -shared -fPIC -o nolock.so nolock.c 2> /dev/null; then
     rm -rf run && mkdir -p run
-    LD_PRELOAD=$PWD/nolock.so "$dltcal" calibrate --points pts.vnl --imagersize 1280 960 \
+    ASAN_OPTIONS=$asan LD_PRELOAD=$PWD/nolock.so "$dltcal" calibrate --points pts.vnl --imagersize 1280 960 \
         --jobs 3 --outliers run/outliers.vnl --residuals run/res.vnl --loo --outdir run/models \
         --lensmodel LENSMODEL_OPENCV4 > run/stdout 2> run/stderr
     echo $? > run/exit
     mv run l3
     rm -rf run && mkdir -p run
-    LD_PRELOAD=$PWD/nolock.so "$dltcal" triangulate --dlt rig.csv --jobs 3 \
+    ASAN_OPTIONS=$asan LD_PRELOAD=$PWD/nolock.so "$dltcal" triangulate --dlt rig.csv --jobs 3 \
         --xyzpts run/xyzpts.csv --wand 1,2,1 tracks.vnl > run/stdout 2> run/stderr
     echo $? > run/exit
     mv run lt3
