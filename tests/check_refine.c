@@ -290,6 +290,41 @@ START_TEST(test_sigmas_only_when_asked)
 }
 END_TEST
 
+/* Started at its own minimum the refinement stops after one refused step
+ * whose predicted gain is rounding, instead of raising the damping through
+ * 19 more passes over the points (found by make bench: a scene where
+ * dltcal_calibrate took 14 ms at n = 10^5 instead of 5). */
+START_TEST(test_stops_at_minimum)
+{
+    static dltcal_point3 world[300];
+    static dltcal_point2 image[300];
+    tu_rng r;
+    tu_seed(&r, 64);
+    dltcal_camera truth, cam;
+    double w, h;
+    tu_random_camera(&r, 1, &truth, &w, &h);
+    tu_points_in_view(&r, &truth, w, h, 300, world);
+    tu_project_mrcal(&truth, 300, world, image);
+    tu_add_noise(&r, 0.4, 300, image);
+    ck_assert_int_eq(dltcal_calibrate(300, world, image, NULL, &cam, NULL), DLTCAL_OK);
+    dltcal_lens_view v = {0};
+    v.n = 300;
+    v.world = world;
+    v.image = image;
+    dltcal_lens lens;
+    dltcal_lens_from_camera(&cam, &lens, &v.pose);
+    dltcal__bundle_setup setup = {DLTCAL_LENS_PINHOLE, dltcal__param_bits(4, 0), 100,
+                                  0, 0, 0, 0};
+    dltcal__bundle_info info;
+    ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
+    ck_assert_int_eq(dltcal__bundle(1, &v, &setup, lens.p, &info), DLTCAL_OK);
+    ck_assert_msg(info.evaluations <= info.iterations + 1,
+                  "%d trial costs for %d iterations", info.evaluations, info.iterations);
+    ck_assert(info.cost <= info.cost_start && info.cost >= 0);
+    ck_assert(fabs(lens.p[DLTCAL_PARAM_FX] - cam.fx) <= 1e-9 * cam.fx);
+}
+END_TEST
+
 /* The passes over the points give the same bytes on every instruction set
  * the CPU runs (the baseline, AVX2, AVX-512 clones), for every lens model,
  * with weights, outliers, a point behind the camera and a partial chunk. */
@@ -356,6 +391,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_few_steps);
     tcase_add_test(tc, test_report_of_answer);
     tcase_add_test(tc, test_sigmas_only_when_asked);
+    tcase_add_test(tc, test_stops_at_minimum);
     tcase_add_test(tc, test_clones_agree);
     suite_add_tcase(s, tc);
     return s;

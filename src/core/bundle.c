@@ -842,20 +842,27 @@ static int damp_refused(damping *d)
 /* A step from (p, the views' poses) that lowers the cost without pushing
  * a point behind its camera, at the least damping from d up (in/out):
  * trial intrinsics pt, the views' trial poses, *trial and *trial_behind
- * (out). Returns 0 if none was found. */
+ * (out); *evals (in/out) counts the trial costs. Returns 0 if none was
+ * found, or if a refused step predicted a relative gain of at most 1e-12:
+ * more damping only predicts less, and the loop stops on such a gain
+ * anyway (without this, at the minimum the damping climbed from 1e-3 to
+ * 1e16, 19 more passes over the points for nothing). */
 static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
                      const normal *ne, size_t behind, damping *d,
                      const double *p, double *pt, double *trial,
-                     size_t *trial_behind)
+                     size_t *trial_behind, int *evals)
 {
     do {
         double pred;
         if (lm_step(L, nviews, views, ne, d->mu, p, pt, &pred) == 0) {
             *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
+            ++*evals;
             if (*trial < ne->cost && *trial_behind <= behind) {
                 damp_accepted(d, (ne->cost - *trial) / pred);
                 return 1;
             }
+            if (pred <= 1e-12 * ne->cost)
+                return 0;
         }
     } while (damp_refused(d));
     return 0;
@@ -896,6 +903,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;
     info->iterations = 0;
+    info->evaluations = 0;
     for (int k = 0; k < NA; k++)
         info->sigma[k] = 0;
     if (2 * n <= (size_t)info->n_params)
@@ -914,7 +922,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
         if (flat(&L, nviews, views, &ne))
             break;
         if (!find_step(&L, nviews, views, &ne, behind, &d, p, pt, &trial,
-                       &trial_behind)) {
+                       &trial_behind, &info->evaluations)) {
             fresh = 0; /* they are of a step refused */
             break;
         }

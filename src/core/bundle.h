@@ -36,6 +36,8 @@ typedef struct {
     size_t n_behind;    /* points behind their camera at the end */
     int n_params;       /* free intrinsics + 6 per free pose */
     int iterations;
+    int evaluations;    /* trial costs computed (passes over the points
+                         * besides the linearizations) */
     double sigma_px;    /* sqrt(cost / (2 n - n_params)); inf if <= 0 dof */
     double sigma[DLTCAL_NPARAMS]; /* 1-sigma of the intrinsics (0: held) */
 } dltcal__bundle_info;
