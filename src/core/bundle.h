@@ -20,6 +20,10 @@ typedef struct {
     int round;          /* passed to progress */
     int sigmas;         /* nonzero: the sigmas too (0: info->sigma zero, the
                          * views' sigma_r, sigma_t untouched) */
+    int no_stats;       /* nonzero: the views' n_used, rms_px, max_px and
+                         * max_index are not wanted, and are left untouched
+                         * where they would cost a pass over the points
+                         * (the iterations ended on a refused step) */
 } dltcal__bundle_setup;
 
 /* The bits (1u << DLTCAL_PARAM_*) of a lens model's intrinsics, its first
@@ -43,7 +47,8 @@ typedef struct {
 } dltcal__bundle_info;
 
 /* The centre of n world points: their centroid, leaving out points more
- * than 1e3 typical spreads from the bulk (gross outliers; centre.c). */
+ * than 1e3 typical spreads from the bulk (gross outliers; distances in the
+ * largest coordinate; centre.c). */
 void dltcal__robust_centre(size_t n, const dltcal_point3 *world, double c[3]);
 
 /* The scales of a world the refinement handles: its normal matrix holds
@@ -55,7 +60,8 @@ void dltcal__robust_centre(size_t n, const dltcal_point3 *world, double c[3]);
 
 /* 1 if the world's typical spread (the median distance of its first points
  * from their median) is at most DLTCAL__WORLD_MAX and its points are not
- * all within DLTCAL__WORLD_MIN of one another (centre.c). */
+ * all within DLTCAL__WORLD_MIN of that median; distances in the largest
+ * coordinate, max(|dx|, |dy|, |dz|) (centre.c). */
 int dltcal__world_in_range(size_t n, const dltcal_point3 *world);
 
 /* Set a view's centre (dltcal__robust_centre) and move its pose

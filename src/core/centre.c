@@ -26,18 +26,19 @@ static double median_of(double *a, int m)
     return a[m / 2];
 }
 
-/* |d| without overflow: infinite only if a component is. */
-static double length3(double x, double y, double z)
+/* The distance of d from 0 in its largest coordinate, max(|x|, |y|, |z|)
+ * (the Chebyshev distance: within a factor sqrt(3) of the Euclidean one,
+ * which is all the thresholds here need, and with no division or square
+ * root: at 10^5 points the scaled Euclidean length was a fifth of
+ * dltcal_calibrate's time). */
+static double distance(double x, double y, double z)
 {
     double m = dltcal__fabs(x);
     if (dltcal__fabs(y) > m)
         m = dltcal__fabs(y);
     if (dltcal__fabs(z) > m)
         m = dltcal__fabs(z);
-    if (!(m > 0) || !dltcal__isfinite(m))
-        return m;
-    x /= m, y /= m, z /= m;
-    return m * dltcal__sqrt(x * x + y * y + z * z);
+    return m;
 }
 
 /* The start o and the typical distance r0 from it. */
@@ -51,7 +52,7 @@ static double start_of(size_t n, const dltcal_point3 *world, double o[3])
         o[k] = median_of(a, m);
     }
     for (int i = 0; i < m; i++)
-        a[i] = length3(world[i].x - o[0], world[i].y - o[1], world[i].z - o[2]);
+        a[i] = distance(world[i].x - o[0], world[i].y - o[1], world[i].z - o[2]);
     return median_of(a, m);
 }
 
@@ -68,7 +69,7 @@ void dltcal__robust_centre(size_t n, const dltcal_point3 *world, double c[3])
         all[0] += X->x;
         all[1] += X->y;
         all[2] += X->z;
-        if (length3(X->x - o[0], X->y - o[1], X->z - o[2]) <= reach) {
+        if (distance(X->x - o[0], X->y - o[1], X->z - o[2]) <= reach) {
             near[0] += X->x;
             near[1] += X->y;
             near[2] += X->z;
@@ -88,9 +89,9 @@ int dltcal__world_in_range(size_t n, const dltcal_point3 *world)
     if (n == 0)
         return 1;
     const double r0 = start_of(n, world, o);
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < n && far < DLTCAL__WORLD_MIN; i++) {
         const dltcal_point3 *X = &world[i];
-        const double d = length3(X->x - o[0], X->y - o[1], X->z - o[2]);
+        const double d = distance(X->x - o[0], X->y - o[1], X->z - o[2]);
         if (d > far)
             far = d;
     }
