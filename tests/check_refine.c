@@ -277,7 +277,7 @@ START_TEST(test_sigmas_only_when_asked)
     dltcal_lens lens;
     dltcal_lens_from_camera(&b, &lens, &v.pose);
     dltcal__bundle_setup setup = {DLTCAL_LENS_PINHOLE, dltcal__param_bits(4, 1), 5,
-                                  0, 0, 0, 0};
+                                  0, 0, 0, 0, 0};
     dltcal__bundle_info info;
     ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
     ck_assert_int_eq(dltcal__bundle(1, &v, &setup, lens.p, &info), DLTCAL_OK);
@@ -314,7 +314,7 @@ START_TEST(test_stops_at_minimum)
     dltcal_lens lens;
     dltcal_lens_from_camera(&cam, &lens, &v.pose);
     dltcal__bundle_setup setup = {DLTCAL_LENS_PINHOLE, dltcal__param_bits(4, 0), 100,
-                                  0, 0, 0, 0};
+                                  0, 0, 0, 0, 0};
     dltcal__bundle_info info;
     ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
     ck_assert_int_eq(dltcal__bundle(1, &v, &setup, lens.p, &info), DLTCAL_OK);
@@ -322,6 +322,24 @@ START_TEST(test_stops_at_minimum)
                   "%d trial costs for %d iterations", info.evaluations, info.iterations);
     ck_assert(info.cost <= info.cost_start && info.cost >= 0);
     ck_assert(fabs(lens.p[DLTCAL_PARAM_FX] - cam.fx) <= 1e-9 * cam.fx);
+    ck_assert(v.rms_px > 0 && v.max_px >= v.rms_px);
+    /* Without the statistics (dltcal_calibrate without a report) the same
+     * answer, and the pass that would restore them after the refused step
+     * is not made: they are left as they were. */
+    dltcal_lens_view v2 = {0};
+    v2.n = 300;
+    v2.world = world;
+    v2.image = image;
+    dltcal_lens lens2;
+    dltcal_lens_from_camera(&cam, &lens2, &v2.pose);
+    setup.no_stats = 1;
+    dltcal__bundle_info info2;
+    ck_assert_int_eq(dltcal__bundle_load(&v2), DLTCAL_OK);
+    ck_assert_int_eq(dltcal__bundle(1, &v2, &setup, lens2.p, &info2), DLTCAL_OK);
+    ck_assert(memcmp(lens2.p, lens.p, sizeof lens.p) == 0);
+    ck_assert(memcmp(&v2.pose, &v.pose, sizeof v.pose) == 0);
+    ck_assert(info2.cost == info.cost && info2.n_behind == info.n_behind);
+    ck_assert(v2.rms_px == 0 && v2.max_px == 0);
 }
 END_TEST
 

@@ -742,24 +742,27 @@ static void make_pmap(const dltcal__bundle_setup *setup, pmap *L)
 
 /* Write back each used view's pose and statistics; fresh: the statistics
  * in work_ are those of the final state already (the last residual pass
- * was of it), else they are computed again. */
+ * was of it), else they are computed again, if wanted (want). */
 static void finish_views(const pmap *L, size_t nviews,
-                         dltcal_lens_view *views, const double *p, int fresh)
+                         dltcal_lens_view *views, const double *p, int fresh,
+                         int want)
 {
     for (size_t j = 0; j < nviews; j++) {
         dltcal_lens_view *v = &views[j];
         if (!used(v))
             continue;
         dltcal_lens_work_ *w = &v->work_;
-        if (!fresh) {
+        if (!fresh && want) {
             view_stats s;
             dltcal__bundle_residuals(L, v, p, (const double(*)[3])w->R, w->tc, &s);
             keep_stats(w, &s);
         }
-        v->n_used = w->n_used;
-        v->rms_px = w->n_used ? dltcal__sqrt(w->cost / (double)w->n_used) : 0;
-        v->max_px = dltcal__sqrt(w->max_sq);
-        v->max_index = w->max_index;
+        if (fresh || want) {
+            v->n_used = w->n_used;
+            v->rms_px = w->n_used ? dltcal__sqrt(w->cost / (double)w->n_used) : 0;
+            v->max_px = dltcal__sqrt(w->max_sq);
+            v->max_index = w->max_index;
+        }
         double rc[3];
         dltcal__mat3_vec((const double(*)[3])w->R, w->c, rc);
         for (int i = 0; i < 3; i++) {
@@ -947,7 +950,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     info->sigma_px = dltcal__sqrt(cost / ((double)(2 * n) - (double)info->n_params));
     if (setup->sigmas)
         dltcal__bundle_sigmas(nviews, views, setup, p, info);
-    finish_views(&L, nviews, views, p, fresh);
+    finish_views(&L, nviews, views, p, fresh, !setup->no_stats);
     return DLTCAL_OK;
 }
 
@@ -1011,7 +1014,7 @@ int dltcal__bundle_clones_agree(dltcal_lens_view *v, dltcal_lensmodel model,
 #ifdef DLTCAL__CLONES
     const dltcal__bundle_setup setup = {
         model, dltcal__param_bits(dltcal_lensmodel_nparams(model), 1), 1,
-        0, 0, 0, 0};
+        0, 0, 0, 0, 0};
     pmap L;
     make_pmap(&setup, &L);
     pass_out base, o;

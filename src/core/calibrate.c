@@ -34,7 +34,9 @@ static void copy_camera(const dltcal_camera *c, dltcal_camera *out)
  * one camera, the lens refinement's machinery with the pinhole model. Its
  * frame holds the solver's (inlined under link-time optimization), not
  * the view's. The sigmas only for a report, and then by their own call: a
- * program that never asks a report does not link them. */
+ * program that never asks a report does not link them. Without a report
+ * no residual statistics either (a pass over the points when the
+ * iterations end on a refused step). */
 static DLTCAL__NOINLINE int refine_view(dltcal_lens_view *v, int free_skew,
                                         int max_iter, dltcal_camera *c,
                                         dltcal_report *report)
@@ -46,7 +48,7 @@ static DLTCAL__NOINLINE int refine_view(dltcal_lens_view *v, int free_skew,
     const dltcal__bundle_setup setup = {
         DLTCAL_LENS_PINHOLE,
         dltcal__param_bits(dltcal_lensmodel_nparams(DLTCAL_LENS_PINHOLE), free_skew),
-        max_iter, 0, 0, 0, 0};
+        max_iter, 0, 0, 0, 0, !report};
     dltcal__bundle_info info;
     int st = dltcal__bundle_load(v);
     if (st == DLTCAL_OK)

@@ -103,7 +103,7 @@ static int robust_start(dltcal_lens_view *v, const dltcal_lens_options *o,
     const dltcal__bundle_setup setup = {
         DLTCAL_LENS_PINHOLE,
         dltcal__param_bits(dltcal_lensmodel_nparams(DLTCAL_LENS_PINHOLE), o->free_skew),
-        o->max_iterations, 0, 0, 0, 0};
+        o->max_iterations, 0, 0, 0, 0, 0};
     dltcal__bundle_info info;
     for (int round = 0; round < 2; round++) {
         if ((st = dltcal__bundle_load(v)) != DLTCAL_OK ||

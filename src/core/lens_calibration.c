@@ -184,7 +184,7 @@ int dltcal__lens_solve(size_t nviews, dltcal_lens_view *views,
     const unsigned free = dltcal__param_bits(np, o->free_skew) & ~o->fixed;
     /* The sigmas once, at the end: the cut's rounds do not need them. */
     dltcal__bundle_setup setup = {o->lensmodel, free, o->max_iterations,
-                                  o->progress, o->progress_ctx, 1, 0};
+                                  o->progress, o->progress_ctx, 1, 0, 0};
     dltcal__bundle_info info;
     int st = dltcal__bundle(nviews, views, &setup, p, &info);
     const double cost_start = info.cost_start;
