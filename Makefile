@@ -310,7 +310,10 @@ $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
 # BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
-# benchmark keeps working; its figures are not the README's).
+# benchmark keeps working; its figures are not the README's), except
+# bench_jobs.sh, whose speed-ups mean something only at its full size
+# (at 400 images and 2000 frames starting the process and its threads
+# weighed: 1.22 to 1.38 times where the full size gave 1.50 to 1.65).
 BENCH_QUICK ?= 0
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
 bench:
@@ -334,8 +337,7 @@ bench:
 	@echo
 	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
 	$(BUILD)/bench-write $(BUILD)/bench-models 1000
-	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs \
-	    $(if $(filter 1,$(BENCH_QUICK)),400 2000)
+	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs
 
 $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
 	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread

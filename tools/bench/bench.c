@@ -589,6 +589,51 @@ static void refine_target(void)
     free(q);
 }
 
+/* CPU seconds per call of job over a batch of calls (the thread's clock
+ * is a system call: too coarse for one call of a few microseconds). */
+static double cpu_per_call(int job, size_t n, const dltcal_point3 *w,
+                           const dltcal_point2 *q, int batch)
+{
+    dltcal_projection P;
+    const double a = cpu_now();
+    for (int b = 0; b < batch; b++)
+        run_job(job, n, w, q, &P);
+    return (cpu_now() - a) / batch;
+}
+
+/* A speed-up target of dltcal_estimate over the full 2n x 12 dgesvd at n
+ * points, measured side by side: 9 rounds, each a batch of about 2 ms of
+ * each in turn (CPU time), the median ratio and the spread of the rounds.
+ * Its own seeded scene (the stream of the other scenes is kept). */
+static void speedup_target(size_t n, double target)
+{
+    const uint64_t kept = rng_state;
+    rng_state = 0x9e3779b97f4a7c15ull ^ n;
+    dltcal_point3 *w = malloc(sizeof *w * n);
+    dltcal_point2 *q = malloc(sizeof *q * n);
+    dltcal_camera cam;
+    make_scene(n, w, q, &cam);
+    rng_state = kept;
+    const double once = cpu_per_call(JOB_FULL, n, w, q, 3);
+    const int bf = (int)(2e-3 / once) + 1;
+    const int be = (int)(2e-3 / cpu_per_call(JOB_ESTIMATE, n, w, q, 10)) + 1;
+    double r[9];
+    for (int k = 0; k < 9; k++) {
+        const double e = cpu_per_call(JOB_ESTIMATE, n, w, q, be);
+        r[k] = cpu_per_call(JOB_FULL, n, w, q, bf) / e;
+        for (int j = k; j > 0 && r[j] < r[j - 1]; j--) {
+            const double x = r[j];
+            r[j] = r[j - 1];
+            r[j - 1] = x;
+        }
+    }
+    printf("  dltcal_estimate vs full dgesvd at n = %zu: %.1fx faster in CPU time "
+           "(median of 9 rounds side by side, %.1f-%.1fx; target >= %gx): %s\n",
+           n, r[4], r[0], r[8], target, r[4] >= target ? "met" : "NOT met");
+    free(w);
+    free(q);
+}
+
 static void huge_target(double rate)
 {
     printf("  dltcal_estimate at n = 10^6 and 10^7: %.2f billion points/s at worst "
@@ -604,7 +649,6 @@ int main(void)
         return 0;
     }
     const size_t nsizes = sizeof sizes / sizeof sizes[0];
-    double est_at_6 = 0, full_at_6 = 0, est_at_1000 = 0, full_at_1000 = 0;
     double worst_rate = 1e300;
 
     printf("dltcal %s benchmark: one core, median time per call, 0.5 px noise\n\n",
@@ -628,14 +672,6 @@ int main(void)
         printf("%8zu | %8.1f us %9.1f | %8.1f us | %8.1f us %9.1f | %7.1f | %9.1e%s\n", n,
                te * 1e6, n / te / 1e6, tc * 1e6, tf * 1e6, n / tf / 1e6, tf / te, diff,
                st == DLTCAL_OK ? "" : "  (estimate failed)");
-        if (n == 6) {
-            est_at_6 = te;
-            full_at_6 = tf;
-        }
-        if (n == 1000) {
-            est_at_1000 = te;
-            full_at_1000 = tf;
-        }
         if (n >= 100000 && n / te < worst_rate)
             worst_rate = n / te;
         free(w);
@@ -668,10 +704,8 @@ int main(void)
     double huge_rate = huge_bench();
 
     printf("\ntargets:\n");
-    printf("  dltcal_estimate vs full dgesvd at n = 6: %.1fx faster (target >= 2x): %s\n",
-           full_at_6 / est_at_6, full_at_6 / est_at_6 >= 2 ? "met" : "NOT met");
-    printf("  dltcal_estimate vs full dgesvd at n = 1000: %.1fx faster (target >= 30x): %s\n",
-           full_at_1000 / est_at_1000, full_at_1000 / est_at_1000 >= 30 ? "met" : "NOT met");
+    speedup_target(6, 2);
+    speedup_target(1000, 30);
     printf("  dltcal_estimate at n >= 10^5: %.2f billion points/s at worst "
            "(target >= 0.2, memory ceiling about 0.66): %s\n",
            worst_rate / 1e9, worst_rate >= 0.2e9 ? "met" : "NOT met");
