@@ -184,6 +184,69 @@ START_TEST(test_reduction)
 }
 END_TEST
 
+/* The distance between two unit 12-vectors, up to sign. */
+static double unit_diff(const double *a, const double *b, int stride)
+{
+    double plus = 0, minus = 0;
+    for (int k = 0; k < 12; k++) {
+        plus += (a[k] - b[k * stride]) * (a[k] - b[k * stride]);
+        minus += (a[k] + b[k * stride]) * (a[k] + b[k * stride]);
+    }
+    return sqrt(plus < minus ? plus : minus);
+}
+
+/* On thin scatters (a slab 4 to 30 % as thick as it is wide, planarity
+ * about 0.01 to 0.1) the reduction's null vector loses digits to S's
+ * condition; two steps of inverse iteration through the 12x12 root
+ * (dltcal__null_polish) bring it back to the 12x12 path's. */
+START_TEST(test_polish_thin)
+{
+    static dltcal_point3 world[200];
+    static dltcal_point2 image[200];
+    tu_rng r;
+    tu_seed(&r, 72);
+    double worst_raw = 0, worst = 0;
+    for (int trial = 0; trial < 500; trial++) {
+        dltcal_camera cam;
+        double w, h;
+        tu_random_camera(&r, trial & 1, &cam, &w, &h);
+        size_t n = 6 + tu_index(&r, 195);
+        tu_points_in_view(&r, &cam, w, h, n, world);
+        const double thin = tu_uniform(&r, 0.04, 0.3);
+        double z = 0;
+        for (size_t i = 0; i < n; i++)
+            z += world[i].z / (double)n;
+        for (size_t i = 0; i < n; i++)
+            world[i].z = z + thin * (world[i].z - z);
+        tu_project_mrcal(&cam, n, world, image);
+        tu_add_noise(&r, 0.5, n, image);
+        dltcal__norm prov, nm;
+        size_t bad;
+        dltcal__moments m;
+        ck_assert_int_eq(dltcal__prepare(n, world, image, &prov, &bad), DLTCAL_OK);
+        dltcal__moments_sum(n, world, image, &prov, &m);
+        if (!dltcal__normalize_from_moments(&prov, &m, &nm, &m)) {
+            ck_assert_int_eq(dltcal__normalize_exact(n, world, image, &nm), DLTCAL_OK);
+            dltcal__moments_sum(n, world, image, &nm, &m);
+        }
+        double sv[12], v[144], pn[12], lambda;
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        if (!dltcal__reduced_null(&m, pn, &lambda) || !(sv[10] > 4 * sv[11]))
+            continue; /* the 12x12 path's anyway */
+        worst_raw = fmax(worst_raw, unit_diff(pn, v + 11, 12));
+        ck_assert(dltcal__null_polish(&m, pn));
+        const double e = unit_diff(pn, v + 11, 12);
+        ck_assert_msg(e <= 1e-13, "scene %d (n %zu, slab %.2f): polished null vector %g off",
+                      trial, n, thin, e);
+        worst = fmax(worst, e);
+    }
+    ck_assert_msg(worst_raw > 4 * worst, "the polish did not help: %g before, %g after",
+                  worst_raw, worst);
+    printf("  thin scatters: the reduction's null vector within %.2e of the 12x12 "
+           "path's, polished %.2e\n", worst_raw, worst);
+}
+END_TEST
+
 /* An exact plane makes S singular (to rounding: whether the Cholesky of
  * S fails depends on the last bits of the sums, so the reduction may
  * still find a candidate): the reduction never proves one, and the
@@ -239,6 +302,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_configured_solver);
     tcase_add_test(tc, test_reduction);
     tcase_add_test(tc, test_reduction_declines);
+    tcase_add_test(tc, test_polish_thin);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -94,6 +94,13 @@ double dltcal__normal_bound(const dltcal__moments *m);
 int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
                          double *lambda);
 
+/* pn (in/out, unit), the reduction's null vector, moved by two steps of
+ * inverse iteration on N through its Cholesky root (dltcal__dlt_root): on
+ * thin scatters (planarity 0.01 to 0.1) the elimination through S loses
+ * digits (backward error up to 1.2e-15 |N|), the root does not (polish.c).
+ * Returns 1, or 0 (pn then of no use) when the root is singular. */
+int dltcal__null_polish(const dltcal__moments *m, double pn[12]);
+
 /* 1 when N has at most one eigenvalue below t, proved by the same
  * reduction with pn (from dltcal__reduced_null) as the direction of that
  * eigenvalue; 0 when it cannot be proved (two or more below t, t too

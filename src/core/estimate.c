@@ -36,8 +36,17 @@
  * whose condition the planarity bounds; its rounding grows with it. On thin
  * scatters (planarity 0.002 to 0.05) its backward error was measured up to
  * 1.2e-15 |N| where the 12x12 path's stays near 1e-16: below this
- * planarity the 12x12 path answers. */
+ * planarity its vector is polished (dltcal__null_polish, 0.7 us), and below
+ * PLANARITY_THIN the 12x12 path answers. Six points at random in a view
+ * are thinner than 0.1 more often than not (10 of 16 scenes); the firmware
+ * build, whose pinhole program has no room for the polish, leaves those to
+ * the 12x12 path. */
 #define REDUCED_PLANARITY 0.1
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+#define POLISH_PLANARITY REDUCED_PLANARITY
+#else
+#define POLISH_PLANARITY PLANARITY_THIN
+#endif
 
 /* What the reduced path returns when the 12x12 path must answer (no
  * status is positive). */
@@ -177,8 +186,9 @@ static int solve(size_t n, const dltcal_point3 *world,
                  int full)
 {
     double planarity = planarity_of(m), pn[12], lambda;
-    int reduced = !full && planarity >= REDUCED_PLANARITY &&
-                  dltcal__reduced_null(m, pn, &lambda);
+    int reduced = !full && planarity >= POLISH_PLANARITY &&
+                  dltcal__reduced_null(m, pn, &lambda) &&
+                  (planarity >= REDUCED_PLANARITY || dltcal__null_polish(m, pn));
     if (reduced && !report) {
         int st = solve_reduced(n, world, m, planarity, pn, lambda, out);
         if (st != FALLBACK)

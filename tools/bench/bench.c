@@ -602,23 +602,23 @@ static double cpu_per_call(int job, size_t n, const dltcal_point3 *w,
 }
 
 /* A speed-up target of dltcal_estimate over the full 2n x 12 dgesvd at n
- * points, measured side by side: 9 rounds, each a batch of about 2 ms of
- * each in turn (CPU time), the median ratio and the spread of the rounds.
- * Its own seeded scene (the stream of the other scenes is kept). */
+ * points, measured side by side in CPU time on 9 scenes of their own
+ * (seeded; the stream of the other scenes is kept): on each, a batch of
+ * about 2 ms of each in turn; the median ratio and the range over the
+ * scenes (at n = 6 the scene decides the path: 6 points at random are
+ * often a thin scatter). */
 static void speedup_target(size_t n, double target)
 {
     const uint64_t kept = rng_state;
-    rng_state = 0x9e3779b97f4a7c15ull ^ n;
     dltcal_point3 *w = malloc(sizeof *w * n);
     dltcal_point2 *q = malloc(sizeof *q * n);
-    dltcal_camera cam;
-    make_scene(n, w, q, &cam);
-    rng_state = kept;
-    const double once = cpu_per_call(JOB_FULL, n, w, q, 3);
-    const int bf = (int)(2e-3 / once) + 1;
-    const int be = (int)(2e-3 / cpu_per_call(JOB_ESTIMATE, n, w, q, 10)) + 1;
     double r[9];
     for (int k = 0; k < 9; k++) {
+        dltcal_camera cam;
+        rng_state = (0x9e3779b97f4a7c15ull ^ n) + (uint64_t)k;
+        make_scene(n, w, q, &cam);
+        const int bf = (int)(2e-3 / cpu_per_call(JOB_FULL, n, w, q, 3)) + 1;
+        const int be = (int)(2e-3 / cpu_per_call(JOB_ESTIMATE, n, w, q, 10)) + 1;
         const double e = cpu_per_call(JOB_ESTIMATE, n, w, q, be);
         r[k] = cpu_per_call(JOB_FULL, n, w, q, bf) / e;
         for (int j = k; j > 0 && r[j] < r[j - 1]; j--) {
@@ -627,8 +627,9 @@ static void speedup_target(size_t n, double target)
             r[j - 1] = x;
         }
     }
+    rng_state = kept;
     printf("  dltcal_estimate vs full dgesvd at n = %zu: %.1fx faster in CPU time "
-           "(median of 9 rounds side by side, %.1f-%.1fx; target >= %gx): %s\n",
+           "(median of 9 scenes, each side by side; %.1f-%.1fx; target >= %gx): %s\n",
            n, r[4], r[0], r[8], target, r[4] >= target ? "met" : "NOT met");
     free(w);
     free(q);
