@@ -201,6 +201,13 @@ int dltcal__dlt_finish(size_t n, const dltcal_point3 *world,
  * DLTCAL_ESOLVER. */
 int dltcal__judge_moments(const dltcal__moments *m);
 
+/* The planarity of the world points summarized by m (smallest over
+ * largest eigenvalue of their scatter; estimate.c): with exact set the
+ * report's value (the Jacobi SVD), else the value the verdict takes when no
+ * report is asked (on x86-64 from the roots of the characteristic
+ * polynomial, on the same side of every threshold as the exact one). */
+double dltcal__planarity(const dltcal__moments *m, int exact);
+
 /* The same judgement on the consensus set of a robust fit: the n points
  * with outlier[i] == 0, in their own Hartley frame (consensus.c); with
  * fewer than 6 distinct world points among them DLTCAL_ETOOFEW. */

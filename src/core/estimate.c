@@ -39,6 +39,12 @@
  * planarity the 12x12 path answers. */
 #define REDUCED_PLANARITY 0.1
 
+/* planarity_for_verdict: Newton steps allowed on each root, and how far
+ * (relatively) from a threshold its estimate must be to stand for the
+ * Jacobi SVD's value. */
+#define PLANARITY_NEWTON 64
+#define PLANARITY_MARGIN 1e-3
+
 /* What the reduced path returns when the 12x12 path must answer (no
  * status is positive). */
 #define FALLBACK 1
@@ -56,19 +62,101 @@ static int judge_spectrum(const double sv[12], double planarity)
     return DLTCAL_OK;
 }
 
-/* Smallest over largest eigenvalue of the scatter of the normalized world
- * points, from the moments with weight 1. */
-static double planarity_of(const dltcal__moments *m)
+/* The scatter of the normalized world points, from the moments with
+ * weight 1 (row-major 3x3). */
+static void scatter_of(const dltcal__moments *m, double c[9])
 {
     const double *s = m->s[0];
     double n = s[0], mx = s[1] / n, my = s[2] / n, mz = s[3] / n;
-    double c[9] = {s[4] / n - mx * mx, s[5] / n - mx * my, s[6] / n - mx * mz,
-                   s[5] / n - mx * my, s[7] / n - my * my, s[8] / n - my * mz,
-                   s[6] / n - mx * mz, s[8] / n - my * mz, s[9] / n - mz * mz};
-    double ev[3], vec[9];
+    c[0] = s[4] / n - mx * mx;
+    c[1] = c[3] = s[5] / n - mx * my;
+    c[2] = c[6] = s[6] / n - mx * mz;
+    c[4] = s[7] / n - my * my;
+    c[5] = c[7] = s[8] / n - my * mz;
+    c[8] = s[9] / n - mz * mz;
+}
+
+/* Smallest over largest eigenvalue of the scatter (the report's
+ * planarity), by the Jacobi SVD. */
+static double planarity_of(const dltcal__moments *m)
+{
+    double c[9], ev[3], vec[9];
+    scatter_of(m, c);
     if (dltcal__svd_jacobi(3, c, ev, vec) < 0 || !(ev[0] > 0))
         return 0;
     return ev[2] / ev[0];
+}
+
+/* The quick planarity is for x86-64 alone: the firmware programs have no
+ * bytes to spare for it (the Cortex-M7 pinhole program is within 32 bytes
+ * of its budget) and take planarity_of's value. */
+#if defined(__x86_64__)
+/* Newton's method on the characteristic polynomial p of the scatter,
+ * p(x) = x^3 - c2 x^2 + c1 x - c0, from x: from 0 it climbs to the
+ * smallest root (p is concave and increasing there: below the smallest
+ * root x <= c2 / 3), from the trace c2 it falls to the largest (convex and
+ * increasing). -1 if it has not settled. */
+static double cubic_root(double c2, double c1, double c0, double x)
+{
+    for (int it = 0; it < PLANARITY_NEWTON; it++) {
+        double p = ((x - c2) * x + c1) * x - c0;
+        double dp = (3 * x - 2 * c2) * x + c1;
+        double step = p / dp;
+        if (!dltcal__isfinite(step))
+            return -1;
+        x -= step;
+        if (dltcal__fabs(step) <= 1e-13 * c2)
+            return x;
+    }
+    return -1;
+}
+
+/* Which side of threshold t the planarity is on, if the Newton estimate
+ * q decides it: 1 above, -1 below, 0 too close to tell. */
+static int side_of(double q, double t)
+{
+    if (q > t * (1 + PLANARITY_MARGIN))
+        return 1;
+    if (q < t * (1 - PLANARITY_MARGIN))
+        return -1;
+    return 0;
+}
+
+/* The planarity as far as the verdict needs it (its place against
+ * REDUCED_PLANARITY and PLANARITY_THIN): the extreme eigenvalues from the
+ * roots of the characteristic polynomial (tens of operations instead of
+ * the Jacobi sweeps), or planarity_of's value when the roots are not
+ * clear of the thresholds by PLANARITY_MARGIN (their error, about
+ * sqrt(eps) of the scale at a double root, where Newton rarely settles,
+ * and eps times the scale over the gap elsewhere, is far below it). */
+static double planarity_for_verdict(const dltcal__moments *m)
+{
+    double c[9];
+    scatter_of(m, c);
+    const double a = c[0], b = c[4], d = c[8], x = c[1], y = c[2], z = c[5];
+    const double c2 = a + b + d;
+    const double c1 = a * b + a * d + b * d - x * x - y * y - z * z;
+    const double c0 = a * (b * d - z * z) - x * (x * d - z * y) +
+                      y * (x * z - b * y);
+    double lo = cubic_root(c2, c1, c0, 0), hi = cubic_root(c2, c1, c0, c2);
+    if (lo >= 0 && hi > 0 && lo <= hi) {
+        double q = lo / hi;
+        if (side_of(q, REDUCED_PLANARITY) != 0 &&
+            side_of(q, PLANARITY_THIN) != 0)
+            return q;
+    }
+    return planarity_of(m);
+}
+#else
+static double planarity_for_verdict(const dltcal__moments *m)
+{
+    return planarity_of(m);
+}
+#endif
+
+double dltcal__planarity(const dltcal__moments *m, int exact)
+{
+    return exact ? planarity_of(m) : planarity_for_verdict(m);
 }
 
 /* Turn pn to a positive determinant of its left 3x3; DLTCAL_ESINGULAR when
@@ -176,7 +264,8 @@ static int solve(size_t n, const dltcal_point3 *world,
                  dltcal__dlt *out, dltcal_report *report, int sigmas,
                  int full)
 {
-    double planarity = planarity_of(m), pn[12], lambda;
+    double planarity = report ? planarity_of(m) : planarity_for_verdict(m);
+    double pn[12], lambda;
     int reduced = !full && planarity >= REDUCED_PLANARITY &&
                   dltcal__reduced_null(m, pn, &lambda);
     if (reduced && !report) {

@@ -40,7 +40,8 @@ typedef struct {
 } elim;
 
 /* y = L^-1 b for the 4 columns of the 4x4 b. */
-static void forward4(const double l[16], double b[4][4], double y[16])
+static void forward4(const double *restrict l, double (*restrict b)[4],
+                     double *restrict y)
 {
     for (int c = 0; c < 4; c++)
         for (int i = 0; i < 4; i++) {
@@ -52,15 +53,18 @@ static void forward4(const double l[16], double b[4][4], double y[16])
 }
 
 /* G(lambda) - shift I into g; 0 when S - lambda is not positive definite
- * (then the 12x12 path decides). */
+ * (then the 12x12 path decides). With g NULL, only that test (the
+ * factor alone). */
 static int schur(double M[4][4][4], double lambda, double shift, elim *e,
-                 double g[16])
+                 double *g)
 {
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             e->l[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
     if (dltcal__cholesky(4, e->l, 0) < 0)
         return 0;
+    if (!g)
+        return 1;
     forward4(e->l, M[1], e->y);
     forward4(e->l, M[2], e->z);
     for (int i = 0; i < 4; i++)
@@ -80,13 +84,12 @@ static int schur(double M[4][4][4], double lambda, double shift, elim *e,
 static int margin_ok(double M[4][4][4], double lambda)
 {
     elim e;
-    double g[16];
-    return schur(M, 2 * lambda, 0, &e, g);
+    return schur(M, 2 * lambda, 0, &e, 0);
 }
 
 /* x = L^-T (Y q): (S - lambda)^-1 A q for Y = L^-1 A. */
-static void back4(const double l[16], const double y[16], const double q[4],
-                  double x[4])
+static void back4(const double *restrict l, const double *restrict y,
+                  const double *restrict q, double *restrict x)
 {
     for (int i = 0; i < 4; i++) {
         double s = 0;
