@@ -39,6 +39,55 @@ typedef struct {
     double l[16], y[16], z[16];
 } elim;
 
+/* On x86-64 the 4x4 kernels are written for the compiler to unroll and
+ * to take the columns side by side: the same operations in the same order
+ * as dltcal__cholesky(4, ...) and a column at a time, so the same bits.
+ * The firmware programs keep the compact loops (the Cortex-M7 pinhole
+ * program has no bytes to spare). */
+#if defined(__x86_64__)
+/* dltcal__cholesky(4, a, 0) == 0, unrolled. */
+static int cholesky4(double *restrict a)
+{
+    for (int j = 0; j < 4; j++) {
+        double d = a[j * 4 + j];
+        for (int k = 0; k < j; k++)
+            d -= a[j * 4 + k] * a[j * 4 + k];
+        if (!(d > 0))
+            return 0;
+        d = dltcal__sqrt(d);
+        a[j * 4 + j] = d;
+        for (int i = j + 1; i < 4; i++) {
+            double s = a[i * 4 + j];
+            for (int k = 0; k < j; k++)
+                s -= a[i * 4 + k] * a[j * 4 + k];
+            a[i * 4 + j] = s / d;
+        }
+    }
+    return 1;
+}
+
+/* y = L^-1 b for the 4 columns of the 4x4 b, side by side. */
+static void forward4(const double *restrict l, double (*restrict b)[4],
+                     double *restrict y)
+{
+    for (int i = 0; i < 4; i++) {
+        const double d = l[i * 4 + i];
+        double s[4];
+        for (int c = 0; c < 4; c++)
+            s[c] = b[i][c];
+        for (int k = 0; k < i; k++)
+            for (int c = 0; c < 4; c++)
+                s[c] -= l[i * 4 + k] * y[k * 4 + c];
+        for (int c = 0; c < 4; c++)
+            y[i * 4 + c] = s[c] / d;
+    }
+}
+#else
+static int cholesky4(double *a)
+{
+    return dltcal__cholesky(4, a, 0) == 0;
+}
+
 /* y = L^-1 b for the 4 columns of the 4x4 b. */
 static void forward4(const double *restrict l, double (*restrict b)[4],
                      double *restrict y)
@@ -51,6 +100,7 @@ static void forward4(const double *restrict l, double (*restrict b)[4],
             y[i * 4 + c] = s / l[i * 4 + i];
         }
 }
+#endif
 
 /* G(lambda) - shift I into g; 0 when S - lambda is not positive definite
  * (then the 12x12 path decides). With g NULL, only that test (the
@@ -61,7 +111,7 @@ static int schur(double M[4][4][4], double lambda, double shift, elim *e,
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             e->l[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
-    if (dltcal__cholesky(4, e->l, 0) < 0)
+    if (!cholesky4(e->l))
         return 0;
     if (!g)
         return 1;
@@ -269,7 +319,7 @@ DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             g[i * 4 + j] += gamma * q[i] * q[j];
-    if (dltcal__cholesky(4, g, 0) < 0)
+    if (!cholesky4(g))
         return 0;
     for (int j = 0; j < 4; j++)
         if (!(g[j * 4 + j] * g[j * 4 + j] > 64 * DBL_EPSILON * gamma))
