@@ -203,27 +203,22 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
                          (mr - 2 * cq[0] * mu - 2 * cq[1] * mv +
                           (cq[0] * cq[0] + cq[1] * cq[1]) * m1);
         }
-    /* Then the points: h' = T h with T = [a I, -a c; 0 1], M' = T M T^T. */
-    double T[4][4] = {{a, 0, 0, -a * c[0]},
-                      {0, a, 0, -a * c[1]},
-                      {0, 0, a, -a * c[2]},
-                      {0, 0, 0, 1}};
+    /* Then the points: h' = T h with T = [a I, -a c; 0 1], M' = T M T^T,
+     * with T's zeros left out: the products by zero added nothing (but the
+     * sign of a zero sum), the others are added in the same order. */
+    const double t[4] = {-a * c[0], -a * c[1], -a * c[2], 0};
     for (int w = 0; w < 4; w++) {
         double TM[4][4];
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) {
-                double s = 0;
-                for (int k = 0; k < 4; k++)
-                    s += T[i][k] * W[w][k][j];
-                TM[i][j] = s;
-            }
-        for (int i = 0; i < 4; i++)
-            for (int j = i; j < 4; j++) {
-                double s = 0;
-                for (int k = 0; k < 4; k++)
-                    s += TM[i][k] * T[j][k];
-                out->s[w][mono_of[i][j]] = s;
-            }
+        for (int j = 0; j < 4; j++) {
+            for (int i = 0; i < 3; i++)
+                TM[i][j] = a * W[w][i][j] + t[i] * W[w][3][j];
+            TM[3][j] = W[w][3][j];
+        }
+        for (int i = 0; i < 4; i++) {
+            for (int j = i; j < 3; j++)
+                out->s[w][mono_of[i][j]] = TM[i][j] * a + TM[i][3] * t[j];
+            out->s[w][mono_of[i][3]] = TM[i][3];
+        }
     }
 }
 
