@@ -284,6 +284,61 @@ START_TEST(test_passes_clones_agree)
 }
 END_TEST
 
+/* The planarity the verdict takes without a report (on x86-64 from the
+ * roots of the scatter's characteristic polynomial) is on the same side of
+ * both thresholds (0.1: the reduced path; 0.01: thin) as the report's
+ * (the Jacobi SVD), and within 1e-4 of it (a triple root, the isotropic
+ * scatter, is resolved to about eps^(1/3); simple roots far better):
+ * scatters of every shape and
+ * orientation, at the thresholds, just off them (within and outside the
+ * 1e-3 margin), with double and triple eigenvalues, and a plane. */
+START_TEST(test_planarity_verdict)
+{
+    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1};
+    static const double off[] = {0, 1e-7, -1e-7, 5e-4, -5e-4, 2e-3, -2e-3, 0.2, -0.2};
+    tu_rng r;
+    tu_seed(&r, 33);
+    int cases = 0, quick = 0;
+    for (size_t a = 0; a < sizeof at / sizeof at[0]; a++)
+        for (size_t o = 0; o < sizeof off / sizeof off[0]; o++)
+            for (int trial = 0; trial < 40; trial++) {
+                const double top = pow(10, tu_uniform(&r, -3, 3));
+                const double low = top * at[a] * (1 + off[o]);
+                const double mid = trial % 4 == 0   ? low
+                                   : trial % 4 == 1 ? top
+                                                    : tu_uniform(&r, low, top);
+                const double ev[3] = {top, mid, trial % 9 == 8 ? 0 : low};
+                double R[3][3];
+                tu_random_rotation(&r, R);
+                dltcal__moments m;
+                dltcal__moments_zero(&m);
+                m.s[0][0] = 1 + tu_index(&r, 1000);
+                static const int mono[3][3] = {{4, 5, 6}, {5, 7, 8}, {6, 8, 9}};
+                for (int i = 0; i < 3; i++)
+                    for (int j = i; j < 3; j++) {
+                        double c = 0;
+                        for (int k = 0; k < 3; k++)
+                            c += R[i][k] * ev[k] * R[j][k];
+                        m.s[0][mono[i][j]] = c * m.s[0][0];
+                    }
+                const double exact = dltcal__planarity(&m, 1), q = dltcal__planarity(&m, 0);
+                ck_assert_msg((q >= 0.1) == (exact >= 0.1) && (q >= 0.01) == (exact >= 0.01) &&
+                                  (q < 0.01) == (exact < 0.01),
+                              "ev %g %g %g: planarity %.17g, the verdict's %.17g", ev[0], ev[1],
+                              ev[2], exact, q);
+                ck_assert_msg(fabs(q - exact) <= 1e-4, "%.17g vs %.17g", q,
+                              exact);
+                quick += q != exact;
+                cases++;
+            }
+    printf("  planarity: %d scatters, the verdict's on the same side of both thresholds; "
+           "%d from the roots\n", cases, quick);
+#if defined(__x86_64__)
+    ck_assert_int_gt(quick, cases / 3);
+#endif
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -296,6 +351,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_point_order);
     tcase_add_test(tc, test_reduction_verdicts);
     tcase_add_test(tc, test_passes_clones_agree);
+    tcase_add_test(tc, test_planarity_verdict);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -92,23 +92,29 @@ static double planarity_of(const dltcal__moments *m)
  * of its budget) and take planarity_of's value. */
 #if defined(__x86_64__)
 /* Newton's method on the characteristic polynomial p of the scatter,
- * p(x) = x^3 - c2 x^2 + c1 x - c0, from x: from 0 it climbs to the
- * smallest root (p is concave and increasing there: below the smallest
- * root x <= c2 / 3), from the trace c2 it falls to the largest (convex and
- * increasing). -1 if it has not settled. */
-static double cubic_root(double c2, double c1, double c0, double x)
+ * p(x) = x^3 - c2 x^2 + c1 x - c0, for its extreme roots: from 0 it
+ * climbs to the smallest (p is concave and increasing there: below the
+ * smallest root x <= c2 / 3), from the trace c2 it falls to the largest
+ * (convex and increasing); the two side by side. 0 if they have not
+ * settled (to 1e-10 of the trace: the margin is far wider). */
+static int extreme_roots(double c2, double c1, double c0, double *lo,
+                         double *hi)
 {
+    double x = 0, y = c2;
     for (int it = 0; it < PLANARITY_NEWTON; it++) {
-        double p = ((x - c2) * x + c1) * x - c0;
-        double dp = (3 * x - 2 * c2) * x + c1;
-        double step = p / dp;
-        if (!dltcal__isfinite(step))
-            return -1;
-        x -= step;
-        if (dltcal__fabs(step) <= 1e-13 * c2)
-            return x;
+        double sx = (((x - c2) * x + c1) * x - c0) / ((3 * x - 2 * c2) * x + c1);
+        double sy = (((y - c2) * y + c1) * y - c0) / ((3 * y - 2 * c2) * y + c1);
+        if (!dltcal__isfinite(sx) || !dltcal__isfinite(sy))
+            return 0;
+        x -= sx;
+        y -= sy;
+        if (dltcal__fabs(sx) <= 1e-10 * c2 && dltcal__fabs(sy) <= 1e-10 * c2) {
+            *lo = x;
+            *hi = y;
+            return 1;
+        }
     }
-    return -1;
+    return 0;
 }
 
 /* Which side of threshold t the planarity is on, if the Newton estimate
@@ -138,8 +144,9 @@ static double planarity_for_verdict(const dltcal__moments *m)
     const double c1 = a * b + a * d + b * d - x * x - y * y - z * z;
     const double c0 = a * (b * d - z * z) - x * (x * d - z * y) +
                       y * (x * z - b * y);
-    double lo = cubic_root(c2, c1, c0, 0), hi = cubic_root(c2, c1, c0, c2);
-    if (lo >= 0 && hi > 0 && lo <= hi) {
+    double lo, hi;
+    if (extreme_roots(c2, c1, c0, &lo, &hi) && lo >= 0 && hi > 0 &&
+        lo <= hi) {
         double q = lo / hi;
         if (side_of(q, REDUCED_PLANARITY) != 0 &&
             side_of(q, PLANARITY_THIN) != 0)
