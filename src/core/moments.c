@@ -17,11 +17,13 @@ void dltcal__moments_zero(dltcal__moments *m)
 
 int dltcal__moments_finite(const dltcal__moments *m)
 {
-    double s = 0;
-    for (int w = 0; w < 4; w++)
-        for (int k = 0; k < 10; k++)
-            s += m->s[w][k] * 0; /* NaN or Inf make this NaN */
-    return s == 0;
+    /* NaN or Inf make a sum NaN; a sum per weight, side by side (one
+     * chain of 40 additions was 160 cycles of latency). */
+    double s[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 10; k++)
+        for (int w = 0; w < 4; w++)
+            s[w] += m->s[w][k] * 0;
+    return s[0] + s[1] + s[2] + s[3] == 0;
 }
 
 #if DLTCAL__MLANES == 8
