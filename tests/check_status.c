@@ -150,15 +150,16 @@ START_TEST(test_enonfinite)
     alarm(20);
     for (int b = 0; b < 3; b++) {
         for (int coord = 0; coord < 5; coord++) {
-            for (int fn = 0; fn < 2; fn++) {
+            for (int fn = 0; fn < 4; fn++) {
                 good_scene(34);
-                const size_t at = 7;
+                /* Point 0 too: the provisional frame's origin. */
+                const size_t at = fn < 2 ? 7 : 0;
                 double *slot[5] = {&world[at].x, &world[at].y, &world[at].z,
                                    &image[at].u, &image[at].v};
                 *slot[coord] = bad[b];
                 dltcal_report rep;
                 int st;
-                if (fn == 0) {
+                if (fn % 2 == 0) {
                     st = estimate_status(N, &rep);
                     ck_assert_uint_eq(rep.bad_index, at);
                 } else {

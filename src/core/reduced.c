@@ -45,6 +45,8 @@ typedef struct {
  * The firmware programs keep the compact loops (the Cortex-M7 pinhole
  * program has no bytes to spare). */
 #if defined(__x86_64__)
+#define MIRROR_G 1
+
 /* dltcal__cholesky(4, a, 0) == 0, unrolled. */
 static int cholesky4(double *restrict a)
 {
@@ -83,6 +85,8 @@ static void forward4(const double *restrict l, double (*restrict b)[4],
     }
 }
 #else
+#define MIRROR_G 0
+
 static int cholesky4(double *a)
 {
     return dltcal__cholesky(4, a, 0) == 0;
@@ -119,6 +123,12 @@ static int schur(double M[4][4][4], double lambda, double shift, elim *e,
     forward4(e->l, M[2], e->z);
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++) {
+            /* G is symmetric to the last bit (y_ki y_kj = y_kj y_ki): on
+             * x86-64 its lower triangle is the upper one mirrored. */
+            if (MIRROR_G && j < i) {
+                g[i * 4 + j] = g[j * 4 + i];
+                continue;
+            }
             double t = M[3][i][j] - (i == j) * shift;
             for (int k = 0; k < 4; k++)
                 t -= e->y[k * 4 + i] * e->y[k * 4 + j] +
