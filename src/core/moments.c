@@ -17,13 +17,13 @@ void dltcal__moments_zero(dltcal__moments *m)
 
 int dltcal__moments_finite(const dltcal__moments *m)
 {
-    /* NaN or Inf make a sum NaN; a sum per weight, side by side (one
-     * chain of 40 additions was 160 cycles of latency). */
-    double s[4] = {0, 0, 0, 0};
-    for (int k = 0; k < 10; k++)
-        for (int w = 0; w < 4; w++)
-            s[w] += m->s[w][k] * 0;
-    return s[0] + s[1] + s[2] + s[3] == 0;
+    /* x * 0 is 0 for finite x, NaN for NaN or Inf: a test each, no chain
+     * of additions (40 dependent ones were 160 cycles of latency). */
+    int ok = 1;
+    for (int w = 0; w < 4; w++)
+        for (int k = 0; k < 10; k++)
+            ok &= m->s[w][k] * 0 == 0;
+    return ok;
 }
 
 #if DLTCAL__MLANES == 8
