@@ -12,6 +12,7 @@
 #include "dltcal.h"
 #include "dlt.h"
 #include "lapack.h"
+#include "linalg.h"
 #include "testutil.h"
 
 /* The reference: dgesvd on the row-major a (a copy is decomposed). */
@@ -229,6 +230,41 @@ START_TEST(test_configured_solver)
 }
 END_TEST
 
+/* The reduction's margin test (S - 2 lambda positive definite): the bound
+ * it tries first on x86-64 never says yes where the factorization of
+ * S - 2 lambda says no, on the DLT scenes and at lambda from far below to
+ * just around half of S's smallest eigenvalue, where the factorization
+ * turns. */
+START_TEST(test_reduction_margin)
+{
+    static const double at[] = {1e-9, 1e-3, 0.1, 0.3, 0.45, 0.4999, 0.5001, 0.55, 0.9};
+    tu_rng r;
+    tu_seed(&r, 79);
+    int yes = 0, no = 0;
+    for (int trial = 0; trial < 300; trial++) {
+        dltcal__moments m;
+        scene_moments(&r, trial, &m);
+        double M[4][4][4], s[16], ev[4], vec[16];
+        dltcal__moments_blocks(&m, M);
+        memcpy(s, M[0], sizeof s);
+        ck_assert_int_ge(dltcal__svd_jacobi(4, s, ev, vec), 0);
+        for (size_t j = 0; j < sizeof at / sizeof at[0]; j++) {
+            const double lambda = at[j] * ev[3];
+            const int quick = dltcal__reduced_margin(&m, lambda, 0),
+                      exact = dltcal__reduced_margin(&m, lambda, 1);
+            ck_assert_msg(quick == exact, "scene %d, %g of S's smallest eigenvalue: %d, "
+                          "the factorization %d", trial, at[j], quick, exact);
+            yes += exact;
+            no += !exact;
+        }
+    }
+    printf("  the reduction's margin test: %d held, %d did not, as the factorization says\n",
+           yes, no);
+    ck_assert_int_gt(yes, 0);
+    ck_assert_int_gt(no, 0);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("nullspace");
@@ -239,6 +275,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_configured_solver);
     tcase_add_test(tc, test_reduction);
     tcase_add_test(tc, test_reduction_declines);
+    tcase_add_test(tc, test_reduction_margin);
     suite_add_tcase(s, tc);
     return s;
 }

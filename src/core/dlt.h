@@ -101,6 +101,14 @@ int dltcal__reduced_null(const dltcal__moments *m, double pn[12],
 int dltcal__reduced_one_below(const dltcal__moments *m, double t,
                               const double pn[12]);
 
+/* The reduction's test that S - 2 lambda is positive definite (S the
+ * moments of weight 1), given S - lambda is (else 0): as the reduction
+ * makes it (on x86-64 a bound from the factor of S - lambda first), or
+ * with factor_only set by the factorization of S - 2 lambda alone. For the
+ * test that the bound never says yes where the factorization says no. */
+int dltcal__reduced_margin(const dltcal__moments *m, double lambda,
+                           int factor_only);
+
 /* y = N x without forming N. */
 void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
                            double y[12]);

@@ -140,11 +140,51 @@ static int schur(double M[4][4][4], double lambda, double shift, elim *e,
 
 /* S - 2 lambda > 0: S - lambda is then at least as well conditioned as S
  * (its smallest eigenvalue at least half of S's), as the elimination
- * needs. */
-static int margin_ok(double M[4][4][4], double lambda)
+ * needs. l is the factor of S - lambda. */
+static int margin_ok(double M[4][4][4], double lambda, const double l[16])
 {
+#if defined(__x86_64__)
+    /* First without a factorization, on x86-64 (a chain of square roots
+     * and divisions, a tenth of the reduction's time): S - 2 lambda =
+     * L (I - lambda L^-1 L^-T) L^T is positive definite when lambda
+     * |L^-1|_F^2 < 1, and its factorization then succeeds when that holds
+     * with room (1e-3) and L's condition is far from rounding (|L|_F^2
+     * |L^-1|_F^2 < 1e8: the smallest eigenvalue of S - 2 lambda is then
+     * above 1e-11 |S|, the computed L^-1 within 1e-11 of its own). Else the
+     * factorization decides. */
+    double x[16] = {0}, f = 0, n2 = 0;
+    for (int i = 0; i < 4; i++)
+        x[i * 4 + i] = 1 / l[i * 4 + i];
+    for (int j = 0; j < 4; j++)
+        for (int i = j + 1; i < 4; i++) {
+            double s = 0;
+            for (int k = j; k < i; k++)
+                s += l[i * 4 + k] * x[k * 4 + j];
+            x[i * 4 + j] = -s * x[i * 4 + i];
+        }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j <= i; j++) {
+            f += x[i * 4 + j] * x[i * 4 + j];
+            n2 += l[i * 4 + j] * l[i * 4 + j];
+        }
+    if (lambda * f * (1 + 1e-3) < 1 && n2 * f < 1e8)
+        return 1;
+#else
+    (void)l;
+#endif
     elim e;
     return schur(M, 2 * lambda, 0, &e, 0);
+}
+
+int dltcal__reduced_margin(const dltcal__moments *m, double lambda,
+                           int factor_only)
+{
+    double M[4][4][4];
+    elim e;
+    dltcal__moments_blocks(m, M);
+    if (factor_only)
+        return schur(M, 2 * lambda, 0, &e, 0);
+    return schur(M, lambda, 0, &e, 0) && margin_ok(M, lambda, e.l);
 }
 
 /* x = L^-T (Y q): (S - lambda)^-1 A q for Y = L^-1 A. */
@@ -301,7 +341,7 @@ DLTCAL__NOINLINE int dltcal__reduced_null(const dltcal__moments *m,
         if (!schur(M, l, 0, &e, g) || !inverse4(g, l, p + 8, &mu))
             return 0;
         done = dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi &&
-               margin_ok(M, l);
+               margin_ok(M, l, e.l);
     }
     return 0;
 }
@@ -312,7 +352,7 @@ DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
     double M[4][4][4], g[16], q[4], norm = 0, gamma = t;
     elim e;
     dltcal__moments_blocks(m, M);
-    if (!margin_ok(M, t) || !schur(M, t, t, &e, g))
+    if (!schur(M, t, t, &e, g) || !margin_ok(M, t, e.l))
         return 0;
     for (int i = 0; i < 4; i++) {
         norm += pn[8 + i] * pn[8 + i];
