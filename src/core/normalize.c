@@ -99,19 +99,27 @@ int dltcal__prepare(size_t n, const dltcal_point3 *world,
         return DLTCAL_ETOOFEW;
     size_t m = n < PROVISIONAL_POINTS ? n : PROVISIONAL_POINTS;
     double w_rms, i_rms;
-    centre_spread(m, world, image, prov->wc, &w_rms, prov->ic, &i_rms);
+#if defined(__x86_64__)
     /* A coordinate that is not finite makes its sums so (no later term
-     * brings an Inf or a NaN back): only then are the points searched. */
+     * brings an Inf or a NaN back): only then are the points searched, on
+     * x86-64 (the firmware programs keep the search first: fewer bytes). */
+    centre_spread(m, world, image, prov->wc, &w_rms, prov->ic, &i_rms);
     const double sums = prov->wc[0] + prov->wc[1] + prov->wc[2] +
                         prov->ic[0] + prov->ic[1] + w_rms + i_rms;
     size_t b = dltcal__isfinite(sums) ? m
                                       : dltcal__find_nonfinite(m, world, image);
+#else
+    size_t b = dltcal__find_nonfinite(m, world, image);
+#endif
     if (b < m) {
         *bad = b;
         return DLTCAL_ENONFINITE;
     }
     if (!six_distinct(n, world))
         return DLTCAL_ETOOFEW;
+#if !defined(__x86_64__)
+    centre_spread(m, world, image, prov->wc, &w_rms, prov->ic, &i_rms);
+#endif
     /* Any scale will do for a provisional frame; a zero spread (the first
      * points all alike) takes 1. */
     prov->ws = w_rms > 0 ? 1.0 / w_rms : 1.0;
