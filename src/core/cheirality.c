@@ -14,19 +14,17 @@ DLTCAL__HOT size_t dltcal__count_behind(size_t n,
      * both count the same points. */
     const double ws = nm->ws, cx = nm->wc[0], cy = nm->wc[1], cz = nm->wc[2];
     const double a = pn[8], b = pn[9], c = pn[10], d = pn[11];
-    /* The moment sums' lanes (8 on x86-64: a full AVX-512 register, half
-     * the instructions a point of 4), a count each. */
-    double back[DLTCAL__MLANES] = {0};
+    double back[DLTCAL__LANES] = {0};
     size_t i = 0;
-    for (; i + DLTCAL__MLANES <= n; i += DLTCAL__MLANES)
-        for (size_t l = 0; l < DLTCAL__MLANES; l++) {
+    for (; i + DLTCAL__LANES <= n; i += DLTCAL__LANES)
+        for (size_t l = 0; l < DLTCAL__LANES; l++) {
             const dltcal_point3 *w = &world[i + l];
             double depth = a * (ws * (w->x - cx)) + b * (ws * (w->y - cy)) +
                            c * (ws * (w->z - cz)) + d;
             back[l] += depth > 0 ? 0.0 : 1.0;
         }
     double behind = 0;
-    for (size_t l = 0; l < DLTCAL__MLANES; l++)
+    for (size_t l = 0; l < DLTCAL__LANES; l++)
         behind += back[l];
     for (; i < n; i++) {
         double depth = a * (ws * (world[i].x - cx)) +
