@@ -339,6 +339,42 @@ START_TEST(test_planarity_verdict)
 }
 END_TEST
 
+/* The depth pass takes 8 lanes up to 2^17 points and 4 beyond (on
+ * x86-64): on both sides of the switch its count is a plain loop's and its
+ * clones agree. */
+START_TEST(test_depth_pass_sizes)
+{
+    enum { N = (1 << 17) + 4099 };
+    static dltcal_point3 w[N];
+    static dltcal_point2 q[N];
+    static const size_t sizes[] = {(1 << 17) - 1, 1 << 17, (1 << 17) + 1, N};
+    tu_rng r;
+    tu_seed(&r, 23);
+    dltcal_camera cam;
+    double wd, ht;
+    tu_random_camera(&r, 0, &cam, &wd, &ht);
+    tu_points_in_view(&r, &cam, wd, ht, N, w);
+    tu_project_mrcal(&cam, N, w, q);
+    dltcal__norm nm;
+    ck_assert_int_eq(dltcal__normalize_exact(N, w, q, &nm), DLTCAL_OK);
+    const double pn[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0.1, 0.2, 0.9, 0.05};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        const size_t n = sizes[s];
+        size_t plain = 0;
+        for (size_t i = 0; i < n; i++) {
+            const double depth = pn[8] * (nm.ws * (w[i].x - nm.wc[0])) +
+                                 pn[9] * (nm.ws * (w[i].y - nm.wc[1])) +
+                                 pn[10] * (nm.ws * (w[i].z - nm.wc[2])) + pn[11];
+            plain += !(depth > 0);
+        }
+        const size_t behind = dltcal__count_behind(n, w, &nm, pn);
+        ck_assert_msg(behind == plain && plain > n / 4 && plain < n - n / 4,
+                      "n %zu: %zu behind, a plain loop %zu", n, behind, plain);
+        ck_assert_int_ge(dltcal__count_behind_clones_agree(n, w, &nm, pn), 0);
+    }
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -352,6 +388,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_reduction_verdicts);
     tcase_add_test(tc, test_passes_clones_agree);
     tcase_add_test(tc, test_planarity_verdict);
+    tcase_add_test(tc, test_depth_pass_sizes);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -5,26 +5,33 @@
 #include "dlt.h"
 #include "chunk.h"
 
-DLTCAL__HOT size_t dltcal__count_behind(size_t n,
-                                        const dltcal_point3 *restrict world,
-                                        const dltcal__norm *restrict nm,
-                                        const double pn[12])
+/* Points up to which the pass takes DLTCAL__MLANES lanes (8 on x86-64, a
+ * full AVX-512 register: 0.4 us at 1000 points against 0.5, 41 against 53
+ * at 10^5); beyond, DLTCAL__LANES (with 8 lanes the pass ran at half
+ * speed from memory: 1.2 ms against 0.6 at 10^6). The counts are the
+ * same. */
+#define WIDE_POINTS ((size_t)1 << 17)
+
+/* The pass with lanes counts (a constant: the loops vectorize). */
+DLTCAL__INLINE size_t behind_in(size_t n, const dltcal_point3 *restrict world,
+                               const dltcal__norm *restrict nm,
+                               const double pn[12], size_t lanes)
 {
     /* The depth as the residual pass computes it (residuals.c), so that
      * both count the same points. */
     const double ws = nm->ws, cx = nm->wc[0], cy = nm->wc[1], cz = nm->wc[2];
     const double a = pn[8], b = pn[9], c = pn[10], d = pn[11];
-    double back[DLTCAL__LANES] = {0};
+    double back[DLTCAL__MLANES] = {0};
     size_t i = 0;
-    for (; i + DLTCAL__LANES <= n; i += DLTCAL__LANES)
-        for (size_t l = 0; l < DLTCAL__LANES; l++) {
+    for (; i + lanes <= n; i += lanes)
+        for (size_t l = 0; l < lanes; l++) {
             const dltcal_point3 *w = &world[i + l];
             double depth = a * (ws * (w->x - cx)) + b * (ws * (w->y - cy)) +
                            c * (ws * (w->z - cz)) + d;
             back[l] += depth > 0 ? 0.0 : 1.0;
         }
     double behind = 0;
-    for (size_t l = 0; l < DLTCAL__LANES; l++)
+    for (size_t l = 0; l < lanes; l++)
         behind += back[l];
     for (; i < n; i++) {
         double depth = a * (ws * (world[i].x - cx)) +
@@ -33,6 +40,18 @@ DLTCAL__HOT size_t dltcal__count_behind(size_t n,
         behind += depth > 0 ? 0.0 : 1.0;
     }
     return (size_t)behind;
+}
+
+DLTCAL__HOT size_t dltcal__count_behind(size_t n,
+                                        const dltcal_point3 *restrict world,
+                                        const dltcal__norm *restrict nm,
+                                        const double pn[12])
+{
+#if DLTCAL__MLANES > DLTCAL__LANES
+    if (n <= WIDE_POINTS)
+        return behind_in(n, world, nm, pn, DLTCAL__MLANES);
+#endif
+    return behind_in(n, world, nm, pn, DLTCAL__LANES);
 }
 
 /* Each clone of the pass (for the test that they agree). */

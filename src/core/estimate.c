@@ -88,8 +88,8 @@ static double planarity_of(const dltcal__moments *m)
 }
 
 /* The quick planarity is for x86-64 alone: the firmware programs have no
- * bytes to spare for it (the Cortex-M7 pinhole program is within 32 bytes
- * of its budget) and take planarity_of's value. */
+ * bytes to spare for it (the Cortex-M7 pinhole program is a few dozen
+ * bytes under its 16 KiB budget) and take planarity_of's value. */
 #if defined(__x86_64__)
 /* Newton's method on the characteristic polynomial p of the scatter,
  * p(x) = x^3 - c2 x^2 + c1 x - c0, for its extreme roots: from 0 it
