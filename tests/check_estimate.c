@@ -284,6 +284,97 @@ START_TEST(test_passes_clones_agree)
 }
 END_TEST
 
+/* The planarity the verdict takes without a report (on x86-64 from the
+ * roots of the scatter's characteristic polynomial) is on the same side of
+ * both thresholds (0.1: the reduced path; 0.01: thin) as the report's
+ * (the Jacobi SVD), and within 1e-4 of it (a triple root, the isotropic
+ * scatter, is resolved to about eps^(1/3); simple roots far better):
+ * scatters of every shape and
+ * orientation, at the thresholds, just off them (within and outside the
+ * 1e-3 margin), with double and triple eigenvalues, and a plane. */
+START_TEST(test_planarity_verdict)
+{
+    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1};
+    static const double off[] = {0, 1e-7, -1e-7, 5e-4, -5e-4, 2e-3, -2e-3, 0.2, -0.2};
+    tu_rng r;
+    tu_seed(&r, 33);
+    int cases = 0, quick = 0;
+    for (size_t a = 0; a < sizeof at / sizeof at[0]; a++)
+        for (size_t o = 0; o < sizeof off / sizeof off[0]; o++)
+            for (int trial = 0; trial < 40; trial++) {
+                const double top = pow(10, tu_uniform(&r, -3, 3));
+                const double low = top * at[a] * (1 + off[o]);
+                const double mid = trial % 4 == 0   ? low
+                                   : trial % 4 == 1 ? top
+                                                    : tu_uniform(&r, low, top);
+                const double ev[3] = {top, mid, trial % 9 == 8 ? 0 : low};
+                double R[3][3];
+                tu_random_rotation(&r, R);
+                dltcal__moments m;
+                dltcal__moments_zero(&m);
+                m.s[0][0] = 1 + tu_index(&r, 1000);
+                static const int mono[3][3] = {{4, 5, 6}, {5, 7, 8}, {6, 8, 9}};
+                for (int i = 0; i < 3; i++)
+                    for (int j = i; j < 3; j++) {
+                        double c = 0;
+                        for (int k = 0; k < 3; k++)
+                            c += R[i][k] * ev[k] * R[j][k];
+                        m.s[0][mono[i][j]] = c * m.s[0][0];
+                    }
+                const double exact = dltcal__planarity(&m, 1), q = dltcal__planarity(&m, 0);
+                ck_assert_msg((q >= 0.1) == (exact >= 0.1) && (q >= 0.01) == (exact >= 0.01) &&
+                                  (q < 0.01) == (exact < 0.01),
+                              "ev %g %g %g: planarity %.17g, the verdict's %.17g", ev[0], ev[1],
+                              ev[2], exact, q);
+                ck_assert_msg(fabs(q - exact) <= 1e-4, "%.17g vs %.17g", q,
+                              exact);
+                quick += q != exact;
+                cases++;
+            }
+    printf("  planarity: %d scatters, the verdict's on the same side of both thresholds; "
+           "%d from the roots\n", cases, quick);
+#if defined(__x86_64__)
+    ck_assert_int_gt(quick, cases / 3);
+#endif
+}
+END_TEST
+
+/* The depth pass takes 8 lanes up to 2^17 points and 4 beyond (on
+ * x86-64): on both sides of the switch its count is a plain loop's and its
+ * clones agree. */
+START_TEST(test_depth_pass_sizes)
+{
+    enum { N = (1 << 17) + 4099 };
+    static dltcal_point3 w[N];
+    static dltcal_point2 q[N];
+    static const size_t sizes[] = {(1 << 17) - 1, 1 << 17, (1 << 17) + 1, N};
+    tu_rng r;
+    tu_seed(&r, 23);
+    dltcal_camera cam;
+    double wd, ht;
+    tu_random_camera(&r, 0, &cam, &wd, &ht);
+    tu_points_in_view(&r, &cam, wd, ht, N, w);
+    tu_project_mrcal(&cam, N, w, q);
+    dltcal__norm nm;
+    ck_assert_int_eq(dltcal__normalize_exact(N, w, q, &nm), DLTCAL_OK);
+    const double pn[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0.1, 0.2, 0.9, 0.05};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        const size_t n = sizes[s];
+        size_t plain = 0;
+        for (size_t i = 0; i < n; i++) {
+            const double depth = pn[8] * (nm.ws * (w[i].x - nm.wc[0])) +
+                                 pn[9] * (nm.ws * (w[i].y - nm.wc[1])) +
+                                 pn[10] * (nm.ws * (w[i].z - nm.wc[2])) + pn[11];
+            plain += !(depth > 0);
+        }
+        const size_t behind = dltcal__count_behind(n, w, &nm, pn);
+        ck_assert_msg(behind == plain && plain > n / 4 && plain < n - n / 4,
+                      "n %zu: %zu behind, a plain loop %zu", n, behind, plain);
+        ck_assert_int_ge(dltcal__count_behind_clones_agree(n, w, &nm, pn), 0);
+    }
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("estimate");
@@ -296,6 +387,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_point_order);
     tcase_add_test(tc, test_reduction_verdicts);
     tcase_add_test(tc, test_passes_clones_agree);
+    tcase_add_test(tc, test_planarity_verdict);
+    tcase_add_test(tc, test_depth_pass_sizes);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -108,6 +108,14 @@ int dltcal__null_polish(const dltcal__moments *m, double pn[12]);
 int dltcal__reduced_one_below(const dltcal__moments *m, double t,
                               const double pn[12]);
 
+/* The reduction's test that S - 2 lambda is positive definite (S the
+ * moments of weight 1), given S - lambda is (else 0): as the reduction
+ * makes it (on x86-64 a bound from the factor of S - lambda first), or
+ * with factor_only set by the factorization of S - 2 lambda alone. For the
+ * test that the bound never says yes where the factorization says no. */
+int dltcal__reduced_margin(const dltcal__moments *m, double lambda,
+                           int factor_only);
+
 /* y = N x without forming N. */
 void dltcal__moments_apply(const dltcal__moments *m, const double x[12],
                            double y[12]);
@@ -207,6 +215,13 @@ int dltcal__dlt_finish(size_t n, const dltcal_point3 *world,
  * DLTCAL_OK, DLTCAL_ECOPLANAR, DLTCAL_EDEGENERATE, DLTCAL_ENONFINITE or
  * DLTCAL_ESOLVER. */
 int dltcal__judge_moments(const dltcal__moments *m);
+
+/* The planarity of the world points summarized by m (smallest over
+ * largest eigenvalue of their scatter; estimate.c): with exact set the
+ * report's value (the Jacobi SVD), else the value the verdict takes when no
+ * report is asked (on x86-64 from the roots of the characteristic
+ * polynomial, on the same side of every threshold as the exact one). */
+double dltcal__planarity(const dltcal__moments *m, int exact);
 
 /* The same judgement on the consensus set of a robust fit: the n points
  * with outlier[i] == 0, in their own Hartley frame (consensus.c); with

@@ -39,8 +39,62 @@ typedef struct {
     double l[16], y[16], z[16];
 } elim;
 
+/* On x86-64 the 4x4 kernels are written for the compiler to unroll and
+ * to take the columns side by side: the same operations in the same order
+ * as dltcal__cholesky(4, ...) and a column at a time, so the same bits.
+ * The firmware programs keep the compact loops (the Cortex-M7 pinhole
+ * program has no bytes to spare). */
+#if defined(__x86_64__)
+#define MIRROR_G 1
+
+/* dltcal__cholesky(4, a, 0) == 0, unrolled. */
+static int cholesky4(double *restrict a)
+{
+    for (int j = 0; j < 4; j++) {
+        double d = a[j * 4 + j];
+        for (int k = 0; k < j; k++)
+            d -= a[j * 4 + k] * a[j * 4 + k];
+        if (!(d > 0))
+            return 0;
+        d = dltcal__sqrt(d);
+        a[j * 4 + j] = d;
+        for (int i = j + 1; i < 4; i++) {
+            double s = a[i * 4 + j];
+            for (int k = 0; k < j; k++)
+                s -= a[i * 4 + k] * a[j * 4 + k];
+            a[i * 4 + j] = s / d;
+        }
+    }
+    return 1;
+}
+
+/* y = L^-1 b for the 4 columns of the 4x4 b, side by side. */
+static void forward4(const double *restrict l, double (*restrict b)[4],
+                     double *restrict y)
+{
+    for (int i = 0; i < 4; i++) {
+        const double d = l[i * 4 + i];
+        double s[4];
+        for (int c = 0; c < 4; c++)
+            s[c] = b[i][c];
+        for (int k = 0; k < i; k++)
+            for (int c = 0; c < 4; c++)
+                s[c] -= l[i * 4 + k] * y[k * 4 + c];
+        for (int c = 0; c < 4; c++)
+            y[i * 4 + c] = s[c] / d;
+    }
+}
+#else
+#define MIRROR_G 0
+
+static int cholesky4(double *a)
+{
+    return dltcal__cholesky(4, a, 0) == 0;
+}
+
 /* y = L^-1 b for the 4 columns of the 4x4 b. */
-static void forward4(const double l[16], double b[4][4], double y[16])
+static void forward4(const double *restrict l, double (*restrict b)[4],
+                     double *restrict y)
 {
     for (int c = 0; c < 4; c++)
         for (int i = 0; i < 4; i++) {
@@ -50,21 +104,31 @@ static void forward4(const double l[16], double b[4][4], double y[16])
             y[i * 4 + c] = s / l[i * 4 + i];
         }
 }
+#endif
 
 /* G(lambda) - shift I into g; 0 when S - lambda is not positive definite
- * (then the 12x12 path decides). */
+ * (then the 12x12 path decides). With g NULL, only that test (the
+ * factor alone). */
 static int schur(double M[4][4][4], double lambda, double shift, elim *e,
-                 double g[16])
+                 double *g)
 {
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             e->l[i * 4 + j] = M[0][i][j] - (i == j) * lambda;
-    if (dltcal__cholesky(4, e->l, 0) < 0)
+    if (!cholesky4(e->l))
         return 0;
+    if (!g)
+        return 1;
     forward4(e->l, M[1], e->y);
     forward4(e->l, M[2], e->z);
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++) {
+            /* G is symmetric to the last bit (y_ki y_kj = y_kj y_ki): on
+             * x86-64 its lower triangle is the upper one mirrored. */
+            if (MIRROR_G && j < i) {
+                g[i * 4 + j] = g[j * 4 + i];
+                continue;
+            }
             double t = M[3][i][j] - (i == j) * shift;
             for (int k = 0; k < 4; k++)
                 t -= e->y[k * 4 + i] * e->y[k * 4 + j] +
@@ -76,17 +140,56 @@ static int schur(double M[4][4][4], double lambda, double shift, elim *e,
 
 /* S - 2 lambda > 0: S - lambda is then at least as well conditioned as S
  * (its smallest eigenvalue at least half of S's), as the elimination
- * needs. */
-static int margin_ok(double M[4][4][4], double lambda)
+ * needs. l is the factor of S - lambda. */
+static int margin_ok(double M[4][4][4], double lambda, const double l[16])
 {
+#if defined(__x86_64__)
+    /* First without a factorization, on x86-64 (a chain of square roots
+     * and divisions, a tenth of the reduction's time): S - 2 lambda =
+     * L (I - lambda L^-1 L^-T) L^T is positive definite when lambda
+     * |L^-1|_F^2 < 1, and its factorization then succeeds when that holds
+     * with room (1e-3) and L's condition is far from rounding (|L|_F^2
+     * |L^-1|_F^2 < 1e8: the smallest eigenvalue of S - 2 lambda is then
+     * above 1e-11 |S|, the computed L^-1 within 1e-11 of its own). Else the
+     * factorization decides. */
+    double x[16] = {0}, f = 0, n2 = 0;
+    for (int i = 0; i < 4; i++)
+        x[i * 4 + i] = 1 / l[i * 4 + i];
+    for (int j = 0; j < 4; j++)
+        for (int i = j + 1; i < 4; i++) {
+            double s = 0;
+            for (int k = j; k < i; k++)
+                s += l[i * 4 + k] * x[k * 4 + j];
+            x[i * 4 + j] = -s * x[i * 4 + i];
+        }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j <= i; j++) {
+            f += x[i * 4 + j] * x[i * 4 + j];
+            n2 += l[i * 4 + j] * l[i * 4 + j];
+        }
+    if (lambda * f * (1 + 1e-3) < 1 && n2 * f < 1e8)
+        return 1;
+#else
+    (void)l;
+#endif
     elim e;
-    double g[16];
-    return schur(M, 2 * lambda, 0, &e, g);
+    return schur(M, 2 * lambda, 0, &e, 0);
+}
+
+int dltcal__reduced_margin(const dltcal__moments *m, double lambda,
+                           int factor_only)
+{
+    double M[4][4][4];
+    elim e;
+    dltcal__moments_blocks(m, M);
+    if (factor_only)
+        return schur(M, 2 * lambda, 0, &e, 0);
+    return schur(M, lambda, 0, &e, 0) && margin_ok(M, lambda, e.l);
 }
 
 /* x = L^-T (Y q): (S - lambda)^-1 A q for Y = L^-1 A. */
-static void back4(const double l[16], const double y[16], const double q[4],
-                  double x[4])
+static void back4(const double *restrict l, const double *restrict y,
+                  const double *restrict q, double *restrict x)
 {
     for (int i = 0; i < 4; i++) {
         double s = 0;
@@ -238,7 +341,7 @@ DLTCAL__NOINLINE int dltcal__reduced_null(const dltcal__moments *m,
         if (!schur(M, l, 0, &e, g) || !inverse4(g, l, p + 8, &mu))
             return 0;
         done = dltcal__fabs(step) <= 1e-14 * l + 8 * DBL_EPSILON * hi &&
-               margin_ok(M, l);
+               margin_ok(M, l, e.l);
     }
     return 0;
 }
@@ -249,7 +352,7 @@ DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
     double M[4][4][4], g[16], q[4], norm = 0, gamma = t;
     elim e;
     dltcal__moments_blocks(m, M);
-    if (!margin_ok(M, t) || !schur(M, t, t, &e, g))
+    if (!schur(M, t, t, &e, g) || !margin_ok(M, t, e.l))
         return 0;
     for (int i = 0; i < 4; i++) {
         norm += pn[8 + i] * pn[8 + i];
@@ -266,7 +369,7 @@ DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++)
             g[i * 4 + j] += gamma * q[i] * q[j];
-    if (dltcal__cholesky(4, g, 0) < 0)
+    if (!cholesky4(g))
         return 0;
     for (int j = 0; j < 4; j++)
         if (!(g[j * 4 + j] * g[j * 4 + j] > 64 * DBL_EPSILON * gamma))
