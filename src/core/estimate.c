@@ -111,8 +111,11 @@ static int extreme_roots(double c2, double c1, double c0, double *lo,
 {
     double x = 0, y = c2;
     for (int it = 0; it < PLANARITY_NEWTON; it++) {
-        double sx = (((x - c2) * x + c1) * x - c0) / ((3 * x - 2 * c2) * x + c1);
-        double sy = (((y - c2) * y + c1) * y - c0) / ((3 * y - 2 * c2) * y + c1);
+        const double dx = (3 * x - 2 * c2) * x + c1, dy = (3 * y - 2 * c2) * y + c1;
+        if (!(dx != 0) || !(dy != 0)) /* a flat p: a double root (or NaN) */
+            return 0;
+        double sx = (((x - c2) * x + c1) * x - c0) / dx;
+        double sy = (((y - c2) * y + c1) * y - c0) / dy;
         if (!dltcal__isfinite(sx) || !dltcal__isfinite(sy))
             return 0;
         x -= sx;
