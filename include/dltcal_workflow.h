@@ -43,6 +43,53 @@ typedef struct {
 } dltcal_error;
 
 /* ---------------------------------------------------------------------------
+ * Quoting: text from outside (a file's or a camera's name) written into
+ * another language, so that it stays text there. Every writer of the
+ * library and of the dltcal command quotes through these.
+ */
+
+/* The languages: X(ID, name, what dltcal_quote() writes). */
+#define DLTCAL_QUOTE_LANGS(X)                                                  \
+    X(GNUPLOT, "gnuplot",                                                      \
+      "a single-quoted gnuplot string ('...', a quote doubled), in which "     \
+      "neither backquotes nor @ are expanded; controls and bytes that are "    \
+      "not UTF-8 shown as the text \\xNN")                                     \
+    X(TERMINAL, "terminal",                                                    \
+      "the text for a terminal or a log: controls (C0, DEL, C1, U+2028, "      \
+      "U+2029, U+FEFF) and bytes that are not UTF-8 as \\xNN, a backslash "    \
+      "as \\\\; no quotes around it")                                           \
+    X(YAML, "yaml",                                                            \
+      "a double-quoted YAML scalar (\\\" \\\\ \\n \\t, other controls \\uXXXX)")  \
+    X(XML, "xml",                                                              \
+      "XML character data, for an element or a quoted attribute (& < > \" ' "  \
+      "tab, line feed and carriage return as &#N;); other C0 controls refused") \
+    X(TOML, "toml",                                                            \
+      "a TOML basic string (\\\" \\\\ \\n \\t, other controls \\uXXXX)")      \
+    X(CSV, "csv",                                                              \
+      "a CSV field (RFC 4180): in double quotes, a quote doubled, when it "    \
+      "holds a comma, a quote, a line break or a blank at either end")
+
+#define DLTCAL_QUOTE_ENUM_(id, name, what) DLTCAL_QUOTE_##id,
+typedef enum { DLTCAL_QUOTE_LANGS(DLTCAL_QUOTE_ENUM_) } dltcal_quote_lang;
+#undef DLTCAL_QUOTE_ENUM_
+
+/* s[0..len) (it may hold NUL bytes) quoted for lang into out[cap],
+ * NUL-terminated. *need (out, may be NULL): the length of the quoted text
+ * without its NUL, also when it does not fit (call with cap 0 to size
+ * out). YAML, XML, TOML and CSV need UTF-8; gnuplot and the terminal show
+ * a byte that is not as \xNN. Returns DLTCAL_OK; DLTCAL_EUNSUPPORTED when
+ * lang cannot hold s (not UTF-8, or a control XML forbids); DLTCAL_EINVAL
+ * (s NULL, out NULL with cap > 0, an unknown lang, or cap <= *need; out
+ * then holds "" if cap > 0). */
+DLTCAL_API int dltcal_quote(dltcal_quote_lang lang, const char *s, size_t len,
+                            char *out /* out: [cap] */, size_t cap,
+                            size_t *need /* out, may be NULL */);
+
+/* A language's name ("gnuplot", "yaml", ...): static; NULL for a value
+ * that is not a dltcal_quote_lang. */
+DLTCAL_API const char *dltcal_quote_lang_name(dltcal_quote_lang lang);
+
+/* ---------------------------------------------------------------------------
  * vnlog: whitespace-separated ASCII; the first line that starts with a
  * single '#' is the legend; '##' lines are comments; '-' is an empty field.
  */

@@ -62,4 +62,39 @@ check_refused "gnuplot missing" 2 "gnuplot is not installed" -- \
     env PATH=/nonexistent "$dltcal" plot residuals "$tmp/res.vnl" -o "$tmp/x.png"
 check_refused "plot what?" 2 "dltcal plot residuals FILE" -- \
     $dltcal plot corners "$tmp/res.vnl"
+# Image names reach the gnuplot script (calibrate --residuals writes the
+# images' file names): none may run a command. Each would have touched a
+# file in $tmp/pwned-* when gnuplot expanded it.
+p="$tmp/pwned"
+{ echo "# image point u v du dv error_px weight outlier"
+  for n in "a\`touch\${IFS}$p-backquote\`b" "x\";system(\"touch\${IFS}$p-system\");\"" \
+           "it's'.system('touch\${IFS}$p-quote').'" "@GPVAL_TERM" \
+           "\`touch\${IFS}$p-bare\`" "\"\`touch\${IFS}$p-dq\`\""; do
+      echo "$n 1 100 100 0.1 -0.1 0.14 1 0"; done; } > "$tmp/hostile.vnl"
+if $dltcal plot residuals "$tmp/hostile.vnl" -o "$tmp/hostile.svg" 2> "$tmp/err" &&
+        ! ls "$tmp"/pwned-* > /dev/null 2>&1 &&
+        [ "$(grep -c 'points, 0 outliers' "$tmp/hostile.svg")" -eq 6 ] &&
+        grep -q 'system(&quot;touch\|system("touch' "$tmp/hostile.svg" &&
+        grep -q "it's'.system" "$tmp/hostile.svg"; then
+    ok "image names with backquotes, quotes and system(): drawn as text, nothing run"
+else
+    fail "hostile names: $(ls "$tmp") $(cat "$tmp/err")"
+fi
+# An output path with a quote in it is quoted too.
+if $dltcal plot residuals "$tmp/res.vnl" -o "$tmp/it's \`x\`.png" 2> "$tmp/err" &&
+        [ -s "$tmp/it's \`x\`.png" ]; then
+    ok "an output named with a quote and backquotes"
+else
+    fail "quoted output: $(cat "$tmp/err")"
+fi
+# A gnuplot that draws nothing (here one that reads the script and exits 0)
+# must not leave an empty picture behind with exit 0.
+mkdir "$tmp/bin"
+printf '#!/bin/sh
+cat > /dev/null
+exit 0
+' > "$tmp/bin/gnuplot"
+chmod +x "$tmp/bin/gnuplot"
+check_refused "gnuplot that draws nothing" 2 "gnuplot drew nothing" -- \
+    env PATH="$tmp/bin:$PATH" "$dltcal" plot residuals "$tmp/res.vnl" -o "$tmp/x.png"
 exit $failed

@@ -7,6 +7,7 @@
 #define DLTCAL_WF_INTERNAL_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include "dltcal_workflow.h"
 
 #if defined(__GNUC__)
@@ -82,6 +83,10 @@ double dltcal__number(const char *s, char **end, int *fast_path);
 /* DLTCAL_OK, or DLTCAL_EPARSE "name:LINE: a NUL byte in the text" when
  * text[0..len) holds one (a NUL would end a number early, silently). */
 int dltcal__no_nul(const char *text, size_t len, const char *name, dltcal_error *err);
+
+/* The C string s quoted for lang (dltcal_quote()) onto f; nothing written
+ * when lang cannot hold it. Returns DLTCAL_OK or DLTCAL_EUNSUPPORTED. */
+int dltcal__quote_put(FILE *f, dltcal_quote_lang lang, const char *s);
 
 /* Grow *p (of *cap elements of size elem) to hold at least need elements.
  * Returns 0, or -1 when out of memory (then *p is unchanged). */

@@ -4,14 +4,32 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
 
+int cli_put_quoted(FILE *f, dltcal_quote_lang lang, const char *s)
+{
+    char small[256], *buf = small;
+    size_t need = 0;
+    int st = dltcal_quote(lang, s, strlen(s), small, sizeof small, &need);
+    if (st == DLTCAL_EINVAL && need >= sizeof small && (buf = malloc(need + 1)))
+        st = dltcal_quote(lang, s, strlen(s), buf, need + 1, &need);
+    if (st == DLTCAL_OK)
+        fputs(buf, f);
+    if (buf != small)
+        free(buf);
+    return st == DLTCAL_OK ? 0 : -1;
+}
+
+/* Messages reach a terminal: what they quote (a file's name, a camera's)
+ * may hold escape sequences or line breaks, shown as \xNN. */
 void cli_error(const char *sub, const char *fmt, ...)
 {
+    char *text = NULL;
     va_list ap;
     cli_progress_end();
     if (sub)
@@ -19,8 +37,16 @@ void cli_error(const char *sub, const char *fmt, ...)
     else
         fputs("dltcal: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    const int n = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
+    if (n >= 0 && (text = malloc((size_t)n + 1))) {
+        va_start(ap, fmt);
+        vsnprintf(text, (size_t)n + 1, fmt, ap);
+        va_end(ap);
+    }
+    if (!text || cli_put_quoted(stderr, DLTCAL_QUOTE_TERMINAL, text) != 0)
+        fputs("(a message that could not be shown: out of memory)", stderr);
+    free(text);
     fputc('\n', stderr);
 }
 

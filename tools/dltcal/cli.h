@@ -34,7 +34,12 @@ int cmd_import(int argc, char **argv);     /* cmd_import.c */
  * cli.c: messages, progress and numbers.
  */
 
-/* "dltcal <sub>: message" on stderr ("dltcal: message" for sub NULL). */
+/* s quoted for lang (dltcal_quote()) onto f. Returns 0, or -1 when lang
+ * cannot hold s or memory ran out (nothing written). */
+int cli_put_quoted(FILE *f, dltcal_quote_lang lang, const char *s);
+
+/* "dltcal <sub>: message" on stderr, the message quoted for a terminal
+ * (controls and bytes that are not UTF-8 shown as \xNN) ("dltcal: message" for sub NULL). */
 void cli_error(const char *sub, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))

@@ -120,6 +120,9 @@ static int draw_to_file(const plot_data *d, const char *term, const char *output
             st = CLI_USAGE, cli_error("plot", "cannot read gnuplot's output");
         fclose(f);
     }
+    if (st == CLI_OK && len == 0)
+        st = CLI_USAGE, cli_error("plot", "gnuplot drew nothing (its messages are above); "
+                                  "%s not written", output);
     dltcal_error err = {0};
     if (st == CLI_OK && dltcal_file_write(output, text, len, &err) != DLTCAL_OK)
         st = cli_fail("plot", &err);

@@ -131,8 +131,12 @@ static size_t vectors(FILE *f, const plot_data *d, size_t i, int outl)
 static void panel(FILE *f, const plot_data *d, size_t i)
 {
     const size_t nin = vectors(f, d, i, 0), nout = vectors(f, d, i, 1);
-    fprintf(f, "set title \"%s: %zu points, %zu outliers\" noenhanced\nplot ", d->names[i],
-            nin + nout, nout);
+    /* The name is the image's file name: quoted, it cannot become code
+     * (gnuplot runs `...` and system() in a script). */
+    fputs("set title ", f);
+    if (cli_put_quoted(f, DLTCAL_QUOTE_GNUPLOT, d->names[i]) != 0)
+        fputs("'?'", f);
+    fprintf(f, ".': %zu points, %zu outliers' noenhanced\nplot ", nin + nout, nout);
     if (nin)
         fprintf(f, "$img%zu_0 using 1:2:3:4 with vectors lc rgb 'black'%s", i,
                 nout ? ", " : "");
@@ -171,8 +175,11 @@ void plot_script(FILE *f, const plot_data *d, const char *terminal, const char *
     const size_t cols = panels < 3 ? panels : 3, rows = (panels + cols - 1) / cols;
     histogram(f, d);
     fprintf(f, "set terminal %s size %zu,%zu\n", terminal, cols * 560, rows * 440);
-    if (output)
-        fprintf(f, "set output '%s'\n", output);
+    if (output) {
+        fputs("set output ", f);
+        cli_put_quoted(f, DLTCAL_QUOTE_GNUPLOT, output);
+        fputc('\n', f);
+    }
     fprintf(f, "set multiplot layout %zu,%zu title 'residuals: vectors %.3g times "
                "their length; outliers in red'\n", rows, cols, d->scale);
     fprintf(f, "set yrange [*:*] reverse\nset size ratio -1\nunset key\n");
