@@ -184,7 +184,15 @@ DLTCAL_API const char *dltcal_version(void);
     X(DLTCAL_EOUTLIERS, -20, "too-many-outliers",                              \
       "fewer than half the points of a view agree with one camera (RANSAC's "  \
       "consensus): the data are mostly wrong (mismatched or mirrored points, " \
-      "another pixel convention) or the inlier threshold is too tight")
+      "another pixel convention) or the inlier threshold is too tight")    \
+    X(DLTCAL_EDISCONNECTED, -21, "disconnected",                               \
+      "the cameras form groups that share no observations: no common frame " \
+      "can be found for them (more views that two groups see together "       \
+      "would join them)")                                                     \
+    X(DLTCAL_EDIVERGED, -22, "diverged",                                       \
+      "the refinement did not converge (it ended at the iteration cap far "   \
+      "from a minimum, or ran away): the start is too far off or the data "   \
+      "are inconsistent; nothing it reached is an answer")
 
 #define DLTCAL_ENUM_ENTRY_(name, value, word, message) name = value,
 enum dltcal_status { DLTCAL_STATUS_LIST(DLTCAL_ENUM_ENTRY_) };
@@ -910,6 +918,208 @@ DLTCAL_API int dltcal_dlt8_from_homography(const dltcal_homography *H,
                                            double L[8] /* out */);
 DLTCAL_API int dltcal_homography_from_dlt8(const double L[8],
                                            dltcal_homography *H /* out */);
+
+/* ===========================================================================
+ * Rigs: calibrating several cameras together
+ *
+ * A rig is up to DLTCAL_RIG_MAX_CAMERAS cameras that observe the same
+ * bodies: 3D points (markers, background points), a wand (a rigid bar of
+ * known length whose two ends are seen) at each instant, or a board (a
+ * rigid target of known points, flat or not) at each instant.
+ * dltcal_rig_start() finds every camera's pose and every body from the
+ * observations and the cameras' starting intrinsics alone;
+ * dltcal_rig_refine() is the bundle adjustment: one Levenberg-Marquardt
+ * refinement of the poses, any of the intrinsics (per camera and per
+ * parameter) and the bodies, the bodies eliminated by the Schur complement
+ * one at a time, so that an iteration costs time linear in the
+ * observations and no memory per body beyond the caller's arrays. The
+ * reduced camera system lives in a caller-owned workspace of
+ * dltcal_rig_work_size() bytes. dltcal_rig_transform() moves a rig into
+ * another frame (scale, origin, axes); the alignments below find that
+ * frame from axis points, a plane, gravity or reference points.
+ *
+ * The world frame: a camera whose pose is held (fix_pose) fixes it;
+ * dltcal_rig_start() puts camera 0 at the origin looking down +z, and the
+ * scale is the wand's (wands), the board's (boards), or camera 0 to its
+ * first neighbour in the camera graph = 1 (points alone).
+ */
+
+#ifndef DLTCAL_RIG_MAX_CAMERAS
+#define DLTCAL_RIG_MAX_CAMERAS 32
+#endif
+
+/* What a body is. */
+typedef enum {
+    DLTCAL_RIG_POINT = 0, /* a 3D point: x[0..3) = X Y Z */
+    DLTCAL_RIG_WAND = 1,  /* a wand at one instant: x[0..3) its centre, x[3..6)
+                           * the unit direction from end 0 to end 1; the
+                           * ends are centre -+ (wand_length / 2) direction */
+    DLTCAL_RIG_BOARD = 2  /* a board at one instant: x[0..3) a rotation
+                           * vector, x[3..6) a translation, board to world:
+                           * X_world = R(x[0..3)) X_board + x[3..6) */
+} dltcal_rig_body_kind;
+
+/* One body: what it is, where its observations are, and where it is. */
+typedef struct {
+    /* in */
+    dltcal_rig_body_kind kind;
+    size_t first, n;      /* its observations: obs[first .. first + n) */
+    /* in (the start of dltcal_rig_refine) / out */
+    double x[6];          /* see dltcal_rig_body_kind */
+    /* out */
+    int status;           /* DLTCAL_OK, or why it took no part (too few
+                           * cameras see it, the start could not place it) */
+} dltcal_rig_body;
+
+/* One observation: camera `camera` sees mark `mark` of a body at pixel q
+ * (dltcal's pixel convention). mark: 0 for a point; 0 or 1, the end, for
+ * a wand; the index into the board's points for a board. */
+typedef struct {
+    unsigned camera;
+    unsigned mark;
+    dltcal_point2 q;
+} dltcal_rig_obs;
+
+/* One camera of the rig. Zero it, then fill the inputs. */
+typedef struct {
+    /* in / out */
+    dltcal_lens lens;     /* in: the starting intrinsics; out: the result */
+    dltcal_pose pose;     /* world to camera; in: the start of
+                           * dltcal_rig_refine (dltcal_rig_start writes
+                           * it); out: the result */
+    /* in */
+    unsigned free;        /* bits 1u << DLTCAL_PARAM_*: the intrinsics
+                           * dltcal_rig_refine estimates; 0: all held (the
+                           * intrinsics are known) */
+    int fix_pose;         /* nonzero: the pose is held (the world frame) */
+    /* out */
+    int status;           /* DLTCAL_OK, or why the camera took no part */
+    size_t n_obs;         /* its observations used (outliers left out) */
+    size_t n_outliers;    /* its observations rejected */
+    double rms_px;        /* its RMS reprojection error,
+                           * sqrt(sum(du^2 + dv^2) / n_obs) */
+    double sigma[DLTCAL_NPARAMS]; /* 1-sigma of each intrinsic (0: held) */
+    double sigma_rot[3];  /* 1-sigma of its orientation, as a small
+                           * rotation about the world's axes (rad) */
+    double sigma_centre[3]; /* 1-sigma of its centre C = -R^T t (world
+                           * unit), in the world's axes */
+    int component;        /* dltcal_rig_start: its group in the camera
+                           * graph (0, 1, ...: cameras in different groups
+                           * share nothing); 0 when connected */
+} dltcal_rig_camera_state;
+
+/* The rig: cameras, bodies and observations. The caller owns every
+ * array; nothing is kept between calls. */
+typedef struct {
+    size_t ncams;
+    dltcal_rig_camera_state *cams;   /* [ncams] */
+    size_t nbodies;
+    dltcal_rig_body *bodies;         /* [nbodies] */
+    size_t nobs;
+    const dltcal_rig_obs *obs;       /* [nobs], grouped by body */
+    const double *weight;            /* [nobs] or NULL (all 1): each
+                                      * residual times its weight */
+    unsigned char *outlier;          /* [nobs] (out): 1 for each observation
+                                      * rejected; required with
+                                      * reject_outliers, else may be NULL */
+    double wand_length;              /* wands: the distance between the
+                                      * ends (world unit) */
+    size_t nboard;
+    const dltcal_point3 *board;      /* [nboard]: boards, their points in
+                                      * the board's frame */
+} dltcal_rig;
+
+/* Options of dltcal_rig_refine(). A zeroed struct (or NULL): no outlier
+ * rejection, DLTCAL_MAX_ITER iterations. */
+typedef struct {
+    int max_iterations;     /* per round; 0: DLTCAL_MAX_ITER */
+    int reject_outliers;    /* nonzero: refine, cut every observation beyond
+                             * k_sigma of the noise, refine again while the
+                             * set changes (as dltcal_calibrate_lens) */
+    double k_sigma;         /* 0: 5 */
+    void (*progress)(void *ctx, int round, int iteration, double rms_px);
+    void *progress_ctx;     /* progress may be NULL */
+} dltcal_rig_options;
+
+/* What dltcal_rig_start() and dltcal_rig_refine() measured. */
+typedef struct {
+    size_t n_obs;           /* observations used */
+    size_t n_outliers;
+    int n_params;           /* parameters estimated (cameras and bodies) */
+    double rms_px;          /* sqrt(sum(du^2 + dv^2) / n_obs) */
+    double rms_start_px;    /* ... at the start */
+    double sigma_px;        /* the noise per coordinate the residuals show:
+                             * sqrt(cost / (2 n_obs - n_params)) */
+    int iterations, rounds;
+    int ncomponents;        /* groups of cameras (1: connected) */
+    size_t bad_camera;      /* on a camera's failure: which */
+    size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR): which */
+    size_t bad_body;        /* on a body's failure: which */
+} dltcal_rig_report;
+
+/* Find every camera's pose and every body of rig without a guess, from the
+ * cameras' starting intrinsics (rig->cams[i].lens) and the observations.
+ * Points and wands: for each pair of cameras with enough shared marks,
+ * the essential matrix by the normalized linear method on undistorted
+ * rays, the pose among its four by cheirality; a spanning tree over the
+ * cameras weighted by how well each pair is determined; the first pair's
+ * marks triangulated, the cameras added in the tree's order by resection
+ * on the marks already triangulated; wands scaled by the median of their
+ * triangulated lengths. Boards: each view's board pose from its
+ * homography (flat boards) or DLT, the cameras related through the
+ * instants they share, the same spanning tree. Camera 0 is put at the
+ * origin. Deterministic: the same input gives the same bits.
+ * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs).
+ * report (out, may be NULL). Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL        a NULL pointer, a bad index or kind, a workspace
+ *                        too small, more than DLTCAL_RIG_MAX_CAMERAS;
+ *   DLTCAL_ENONFINITE    a non-finite pixel or intrinsic;
+ *   DLTCAL_EDISCONNECTED the cameras form groups (each camera's component
+ *                        says which; report->ncomponents how many);
+ *   DLTCAL_ETOOFEW       a camera sees too few marks to be placed
+ *                        (report->bad_camera);
+ *   DLTCAL_ECOPLANAR     the marks a pair shares are all in a plane or on
+ *                        a line, and no other pair places those cameras
+ *                        (report->bad_pair);
+ *   DLTCAL_EDEGENERATE   the wand never moves in depth, or another
+ *                        configuration that does not determine the rig. */
+DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
+                                dltcal_rig_report *report /* out, may be NULL */);
+
+/* Refine rig: the poses of the cameras not fix_pose, their free
+ * intrinsics and every body, minimizing the (weighted) reprojection error
+ * over every observation not an outlier (Levenberg-Marquardt, the bodies
+ * eliminated by the Schur complement one at a time). Then each camera's
+ * statistics and the 1-sigma of its free parameters from the inverse of
+ * the reduced camera system, scaled by the fitted noise sigma_px.
+ * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs).
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL      as dltcal_rig_start, or an outlier array missing
+ *                      with opt->reject_outliers, or no camera held and no
+ *                      other gauge;
+ *   DLTCAL_ENONFINITE  a non-finite start or value met;
+ *   DLTCAL_ETOOFEW     more parameters than residuals, or a camera or body
+ *                      left with too few observations by the cut;
+ *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees them;
+ *   DLTCAL_EDIVERGED   the refinement did not converge. */
+DLTCAL_API int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
+                                 void *work, size_t work_size,
+                                 dltcal_rig_report *report /* out, may be NULL */);
+
+/* Move rig into another frame: X' = s R X + t for every body and camera
+ * (poses, centres; intrinsics unchanged; wand_length times s). R a
+ * rotation (det +1, to 1e-9), s > 0. Returns DLTCAL_OK, DLTCAL_EINVAL
+ * (NULL, R not a rotation, s not positive and finite). */
+DLTCAL_API int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
+                                    const double t[3], double s);
+
+/* The bytes of workspace dltcal_rig_start() and dltcal_rig_refine() need
+ * for a rig of ncams cameras with nfree free parameters of the cameras in
+ * all (6 per free pose plus each camera's free intrinsics: the reduced
+ * camera system is nfree x nfree) and nobs observations (the start gathers
+ * each pair's shared marks there). The exact formula is in
+ * dltcal_rig_start(3). 0 when it would overflow a size_t. */
+DLTCAL_API size_t dltcal_rig_work_size(size_t ncams, size_t nfree, size_t nobs);
 
 #ifdef __cplusplus
 }
