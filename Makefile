@@ -84,7 +84,7 @@ CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 # for firmware); src/workflow/ is libdltcal_workflow, on top of it.
 
 CORE_SRC = $(filter-out src/core/freestanding.c,$(wildcard src/core/*.c))
-WF_SRC   = $(wildcard src/workflow/*.c)
+WF_SRC   = $(wildcard src/workflow/*/*.c)
 CORE_OBJ = $(CORE_SRC:%.c=$(BUILD)/obj/%.o)
 WF_OBJ   = $(WF_SRC:%.c=$(BUILD)/obj/%.o)
 LIB_CFLAGS = $(WARN) -Iinclude -DDLTCAL_BUILD -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
@@ -110,10 +110,13 @@ $(BUILD)/obj/%.o: %.c Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(OBJ_CFLAGS) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
 
-$(CORE_OBJ) $(WF_OBJ): OBJ_CFLAGS = $(LIB_CFLAGS)
+# The workflow's files name each other's headers by sub-layer ("io/io.h").
+WF_CFLAGS = $(LIB_CFLAGS) -Isrc/workflow
+$(CORE_OBJ): OBJ_CFLAGS = $(LIB_CFLAGS)
+$(WF_OBJ): OBJ_CFLAGS = $(WF_CFLAGS)
 # mrcal-image.h needs C11 (anonymous unions), so this one file is not C99.
-$(BUILD)/obj/src/workflow/detect.o: OBJ_CFLAGS = \
-    $(subst -std=c99,-std=gnu11,$(subst -pedantic,,$(LIB_CFLAGS)))
+$(BUILD)/obj/src/workflow/image/detect.o: OBJ_CFLAGS = \
+    $(subst -std=c99,-std=gnu11,$(subst -pedantic,,$(WF_CFLAGS)))
 
 $(LIB_A): $(CORE_OBJ)
 	rm -f $@
@@ -214,28 +217,33 @@ $(BUILD)/python/dltcal/%.py: python/dltcal/%.py
 	cp $< $@
 
 # ---------------------------------------------------------------------------
-# Tests (check). Each tests/check_<module>.c is one suite; all link the
-# static libraries, so that they can reach the internal solver too.
+# Tests (check). The tests mirror the sources: the suite of src/core/F.c is
+# tests/core/check_F.c, of src/workflow/L/F.c tests/workflow/L/check_F.c,
+# of the dltcal command's subcommands tests/dltcal/ (tests/README.md has
+# the whole rule). Each check_*.c is one suite, built into the same place
+# under $(BUILD)/tests; all link the static libraries, so that they can
+# reach the internal solver too.
 
 DATA ?= ../shared/data
-TEST_CFLAGS = $(WARN) -Iinclude -Isrc/core -Itests -Itools/render \
+TEST_CFLAGS = $(WARN) -Iinclude -Isrc/core -Isrc/workflow -Itests/lib -Itools/render \
               -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) $(SAN_FLAGS) \
               -DDLTCAL_DATA='"$(DATA)"' -DDLTCAL_TESTDATA='"tests/data"' \
               -DDLTCAL_BIN='"$(DLTCAL)"'
 TEST_LIBS = $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) $(CHECK_LIBS) -lm -lpthread
-TESTS     = $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/check_*.c))
-TEST_UTIL = $(BUILD)/obj/tests/testutil.o
+TEST_SRC  = $(wildcard tests/*/check_*.c tests/*/*/check_*.c)
+TESTS     = $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+TEST_UTIL = $(BUILD)/obj/tests/lib/testutil.o
 $(TEST_UTIL) $(TESTS:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.o): OBJ_CFLAGS = $(TEST_CFLAGS)
 
-$(BUILD)/tests/check_%: $(BUILD)/obj/tests/check_%.o $(TEST_UTIL) $(WF_A) $(LIB_A)
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_UTIL) $(WF_A) $(LIB_A)
 	@mkdir -p $(@D)
 	$(LINK) $< $(TEST_UTIL) -o $@ $(TEST_LIBS)
 
 # check_summary runs dltcal (the pattern rule links only the first prerequisite).
-$(BUILD)/tests/check_summary: $(DLTCAL)
+$(BUILD)/tests/dltcal/check_summary: $(DLTCAL)
 
 # The end-to-end suite draws its images with the renderer and runs dltcal.
-$(BUILD)/tests/check_endtoend: $(BUILD)/obj/tests/check_endtoend.o $(RENDER_OBJ) \
+$(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o $(RENDER_OBJ) \
         $(TEST_UTIL) $(WF_A) $(LIB_A) $(DLTCAL)
 	@mkdir -p $(@D)
 	$(LINK) $(filter %.o,$^) -o $@ $(TEST_LIBS)
@@ -243,7 +251,7 @@ $(BUILD)/tests/check_endtoend: $(BUILD)/obj/tests/check_endtoend.o $(RENDER_OBJ)
 # make check runs the suites twice: with LAPACK, and with the built-in
 # solver that firmware uses (in $(BUILD)/nolapack). Every suite appends
 # "run N skip M NAME" to CHECK_COUNTS (the C suites through tu_run and
-# tu_need, the scripts through tests/run_counted.sh), and check ends with
+# tu_need, the scripts through tests/lib/run_counted.sh), and check ends with
 # their sum. DLTCAL_REQUIRE_DATA=1 in the environment makes a missing data
 # directory (DATA) or tool a failure instead of a SKIP.
 # Under the sanitizers the second pass leaves out the scripts about files
@@ -273,28 +281,28 @@ check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
 check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
-	    tests/run_counted.sh run_examples.sh tests/run_examples.sh $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_exports.sh tests/check_exports.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_cli.sh tests/check_cli.sh $(BUILD); fi
+	    tests/lib/run_counted.sh run_examples.sh tests/tree/run_examples.sh $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
-	    tests/run_counted.sh check_layout.sh tests/check_layout.sh $(BUILD); fi
-	@tests/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/check_mrcal_seed.py $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/check_mrcal_inputs.py $(BUILD); fi
-	@tests/run_counted.sh check_rig.py $(PYTHON) tests/check_rig.py $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_exports_formats.py $(PYTHON) tests/check_exports_formats.py $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_hostile.sh tests/check_hostile.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_plot.sh tests/check_plot.sh $(BUILD); fi
-	@tests/run_counted.sh check_calibrate_outputs.sh tests/check_calibrate_outputs.sh $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/run_counted.sh check_jobs.sh tests/check_jobs.sh $(BUILD); fi
-	@tests/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
+	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
+	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
+	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports_formats.py $(PYTHON) tests/dltcal/check_exports_formats.py $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_hostile.sh tests/dltcal/check_hostile.sh $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_plot.sh tests/dltcal/check_plot.sh $(BUILD); fi
+	@tests/lib/run_counted.sh check_calibrate_outputs.sh tests/dltcal/check_calibrate_outputs.sh $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_jobs.sh tests/dltcal/check_jobs.sh $(BUILD); fi
+	@tests/lib/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
-	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/run_counted.sh check_cmake.sh tests/check_cmake.sh $(BUILD); fi
+	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/lib/run_counted.sh check_cmake.sh tests/tree/check_cmake.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
 	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
 	@$(MAKE) --no-print-directory lint-man
 
 # The .so stubs (a page per exported function) are checked by
-# tests/check_layout.sh: mandoc calls any .so "fragile" at its warning level.
+# tests/tree/check_layout.sh: mandoc calls any .so "fragile" at its warning level.
 lint-man:
 	@for m in man/man*/*.[0-9]; do grep -q '^\.so ' $$m && continue; \
 	    mandoc -Tlint -W warning $$m || exit 1; done
@@ -331,9 +339,9 @@ bench:
 	@$(MAKE) --no-print-directory firmware-sizes
 	@tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)
 	@echo
-	@$(MAKE) --no-print-directory $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/check_numbers
+	@$(MAKE) --no-print-directory $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers
 	$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000
-	DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/check_numbers
+	DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/workflow/io/check_numbers
 	@echo
 	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
 	$(BUILD)/bench-write $(BUILD)/bench-models 1000
@@ -503,7 +511,7 @@ FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv ima
 FUZZ_SECONDS ?= 60
 FUZZ_CC    = clang
 FUZZ_FLAGS = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
-             -DDLTCAL_NO_CLONES -DDLTCAL_WITH_LAPACK=1 -Iinclude
+             -DDLTCAL_NO_CLONES -DDLTCAL_WITH_LAPACK=1 -Iinclude -Isrc/workflow
 FUZZ_OBJ   = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(CORE_SRC) $(WF_SRC))
 FUZZERS    = $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 
@@ -537,15 +545,15 @@ fuzz: $(FUZZERS)
 .SECONDARY:
 
 # ---------------------------------------------------------------------------
-# Mutation testing: each deliberate bug of tests/mutants.txt applied alone
+# Mutation testing: each deliberate bug of tests/tree/mutants.txt applied alone
 # to a scratch copy of the tree, the suites it names run; killed or
 # survived, and the score. mutants-fast: the mutants marked fast (CI).
 
 mutants: all
-	@PYTHON=$(PYTHON) MAKE="$(MAKE)" tests/mutants.sh
+	@PYTHON=$(PYTHON) MAKE="$(MAKE)" tests/tree/mutants.sh
 
 mutants-fast: all
-	@PYTHON=$(PYTHON) MAKE="$(MAKE)" tests/mutants.sh --fast
+	@PYTHON=$(PYTHON) MAKE="$(MAKE)" tests/tree/mutants.sh --fast
 
 # Header dependencies, as the compilers found them.
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -6,7 +6,7 @@
 # against BUILD's libraries. BUILT is make's PY_ALL: empty when the module
 # was not built (no python3-dev or numpy, or a sanitizer build); SANITIZE
 # make's. Prints pytest's report, then one line per test for
-# tests/run_counted.sh: "ok   python: TEST", "FAIL python: TEST" or
+# tests/lib/run_counted.sh: "ok   python: TEST", "FAIL python: TEST" or
 # "SKIP python: TEST (why)". A module that was not built, or a missing
 # pytest, is a SKIP line, and a FAIL with DLTCAL_REQUIRE_DATA=1 (as CI
 # runs); under the sanitizers (python3 is not instrumented) always a SKIP.

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
 /* session.h: the short session that opens `dltcal --help`, dltcal(1) and the
- * README (tests/run_examples.sh runs the README's and checks that the
+ * README (tests/tree/run_examples.sh runs the README's and checks that the
  * three agree). */
 #ifndef DLTCAL_SESSION_H
 #define DLTCAL_SESSION_H
