@@ -512,6 +512,17 @@ DLTCAL_API int dltcal_camera_from_lens(const dltcal_lens *lens,
                                        const dltcal_pose *pose,
                                        dltcal_camera *cam /* out */);
 
+/* --- rotations ----------------------------------------------------------- */
+
+/* Rotation matrix <-> Rodrigues vector r (the axis times the angle, in
+ * radians; mrcal's and OpenCV's rotation vectors): R = exp([r]x).
+ * dltcal_matrix_to_rodrigues() returns |r| <= pi and is accurate near 0
+ * and near pi. R is read only (it is not const-qualified because C99 does
+ * not convert double[3][3] to const double[3][3] without a warning). */
+DLTCAL_API void dltcal_rodrigues_to_matrix(const double r[3],
+                                           double R[3][3] /* out */);
+DLTCAL_API void dltcal_matrix_to_rodrigues(double R[3][3], double r[3] /* out */);
+
 /* --- names and counts ---------------------------------------------------- */
 
 /* The number of intrinsics of a lens model (4, 8, 9 or 12), or -1 for a

@@ -210,13 +210,6 @@ DLTCAL_API int dltcal_model_from_lens(dltcal_model *m, const dltcal_lens *lens,
 DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
                                     dltcal_pose *pose /* out */);
 
-/* Rotation matrix <-> Rodrigues vector (radians; |r| = the angle). R is
- * read only (it is not const-qualified because C99 does not convert
- * double[3][3] to const double[3][3] without a warning). */
-DLTCAL_API void dltcal_rodrigues_to_matrix(const double r[3],
-                                           double R[3][3]);
-DLTCAL_API void dltcal_matrix_to_rodrigues(double R[3][3], double r[3]);
-
 /* ---------------------------------------------------------------------------
  * mrcal's optimization_inputs: a flat-board calibration stored in its
  * .cameramodel the way mrcal 2.x stores its own (see dltcal-formats(5)),
@@ -382,6 +375,28 @@ DLTCAL_API int dltcal_layout_write(const dltcal_layout *l, const char *path,
 /* The layout point of (tag_id, corner), or NULL. */
 DLTCAL_API const dltcal_layout_point *
 dltcal_layout_find(const dltcal_layout *l, int tag_id, int corner);
+
+/* A flat tag board as mrcal's chessboard: the corners 0 of its tags on a
+ * regular w x h grid of one spacing, (x0, y0) the first, row-major
+ * (rows along y). */
+typedef struct {
+    int w, h;
+    double spacing, x0, y0;
+} dltcal_layout_grid;
+
+/* The grid of layout l's corners 0. Returns DLTCAL_OK, or DLTCAL_EPARSE
+ * naming why l is not such a board: a point off z = 0 (its line), fewer
+ * than 4 tags, corners 0 not on one full regular grid (how many tags and
+ * positions); DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_layout_grid_find(const dltcal_layout *l,
+                                       dltcal_layout_grid *g /* out */,
+                                       dltcal_error *err);
+
+/* The row-major index on g of the board point X (rounded to the nearest
+ * grid point), or -1 when X is off the grid by more than a tenth of its
+ * spacing or outside it. */
+DLTCAL_API long dltcal_layout_grid_cell(const dltcal_layout_grid *g,
+                                        const dltcal_point3 *X);
 
 /* ---------------------------------------------------------------------------
  * AprilTag detections.
