@@ -248,6 +248,65 @@ START_TEST(test_polish_thin)
 }
 END_TEST
 
+/* A thin scene of n points (a slab thick times as thick as it is wide)
+ * with sigma px of noise, its moments as dltcal_estimate sums them. */
+static void slab_moments(tu_rng *r, int trial, size_t n, double thick, double sigma,
+                         dltcal__moments *m)
+{
+    static dltcal_point3 world[200];
+    static dltcal_point2 image[200];
+    dltcal_camera cam;
+    double w, h;
+    tu_random_camera(r, trial & 1, &cam, &w, &h);
+    tu_points_in_view(r, &cam, w, h, n, world);
+    double z = 0;
+    for (size_t i = 0; i < n; i++)
+        z += world[i].z / (double)n;
+    for (size_t i = 0; i < n; i++)
+        world[i].z = z + thick * (world[i].z - z);
+    tu_project_mrcal(&cam, n, world, image);
+    tu_add_noise(r, sigma, n, image);
+    dltcal__norm prov, nm;
+    size_t bad;
+    ck_assert_int_eq(dltcal__prepare(n, world, image, &prov, &bad), DLTCAL_OK);
+    dltcal__moments_sum(n, world, image, &prov, m);
+    if (!dltcal__normalize_from_moments(&prov, m, &nm, m)) {
+        ck_assert_int_eq(dltcal__normalize_exact(n, world, image, &nm), DLTCAL_OK);
+        dltcal__moments_sum(n, world, image, &nm, m);
+    }
+}
+
+/* Without noise N is singular to rounding and its Cholesky root's last
+ * pivot often zero (6 points: 7 of 16 scenes), which made the polish give
+ * up and sent those scenes to the 12x12 path: it polishes them too, to
+ * the 12x12 path's vector. */
+START_TEST(test_polish_noise_free)
+{
+    tu_rng r;
+    tu_seed(&r, 74);
+    int zero_pivot = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 400; trial++) {
+        dltcal__moments m;
+        slab_moments(&r, trial, 6 + tu_index(&r, 15), tu_uniform(&r, 0.03, 0.5), 0, &m);
+        double root[144], sv[12], v[144], pn[12], lambda;
+        dltcal__dlt_root(&m, root);
+        zero_pivot += !(root[143] > 0);
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        if (!dltcal__reduced_null(&m, pn, &lambda) || !(sv[10] > 1e-6 * sv[0]))
+            continue;
+        ck_assert_msg(dltcal__null_polish(&m, pn), "scene %d: no polish (last pivot %g)",
+                      trial, root[143]);
+        const double e = unit_diff(pn, v + 11, 12);
+        ck_assert_msg(e <= 1e-13, "scene %d: polished null vector %g off", trial, e);
+        worst = fmax(worst, e);
+    }
+    ck_assert_int_gt(zero_pivot, 40);
+    printf("  noise-free thin scatters: %d of 400 with a zero last pivot, polished within "
+           "%.2e of the 12x12 path's\n", zero_pivot, worst);
+}
+END_TEST
+
 /* An exact plane makes S singular (to rounding: whether the Cholesky of
  * S fails depends on the last bits of the sums, so the reduction may
  * still find a candidate): the reduction never proves one, and the
@@ -339,6 +398,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_reduction);
     tcase_add_test(tc, test_reduction_declines);
     tcase_add_test(tc, test_polish_thin);
+    tcase_add_test(tc, test_polish_noise_free);
     tcase_add_test(tc, test_reduction_margin);
     suite_add_tcase(s, tc);
     return s;
