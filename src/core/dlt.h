@@ -108,6 +108,13 @@ int dltcal__null_polish(const dltcal__moments *m, double pn[12]);
 int dltcal__reduced_one_below(const dltcal__moments *m, double t,
                               const double pn[12]);
 
+/* 1 when N has at most three eigenvalues below t (so that its fourth
+ * smallest singular value is at least sqrt(t): the verdict's test of s9
+ * on thin scatters), proved by the reduction's congruence: S - t positive
+ * definite with the reduction's margin, and G(t) - t with a diagonal entry
+ * clear of rounding; 0 when it cannot be proved. For planarity >= 1e-4. */
+int dltcal__reduced_three_below(const dltcal__moments *m, double t);
+
 /* The reduction's test that S - 2 lambda is positive definite (S the
  * moments of weight 1), given S - lambda is (else 0): as the reduction
  * makes it (on x86-64 a bound from the factor of S - lambda first), or

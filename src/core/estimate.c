@@ -33,19 +33,24 @@
 #define PLANARITY_THIN 1e-2
 
 /* The reduction eliminates through S, the moment matrix of the points,
- * whose condition the planarity bounds; its rounding grows with it. On thin
- * scatters (planarity 0.002 to 0.05) its backward error was measured up to
- * 1.2e-15 |N| where the 12x12 path's stays near 1e-16: below this
- * planarity its vector is polished (dltcal__null_polish, 0.7 us), and below
- * PLANARITY_THIN the 12x12 path answers. Six points at random in a view
- * are thinner than 0.1 more often than not (10 of 16 scenes); the firmware
- * build, whose pinhole program has no room for the polish, leaves those to
- * the 12x12 path. */
+ * whose condition the planarity bounds (cond(S) <= 3 / planarity in the
+ * Hartley frame); its rounding grows with it. On thin scatters (planarity
+ * 0.002 to 0.05) its backward error was measured up to 1.2e-15 |N| where
+ * the 12x12 path's stays near 1e-16: below REDUCED_PLANARITY its vector is
+ * polished (dltcal__null_polish), and below POLISH_PLANARITY the
+ * 12x12 path answers. Below PLANARITY_THIN the verdict needs s9 too, which
+ * the reduction proves without the spectrum (dltcal__reduced_three_below).
+ * Six points at random in a view are thinner than 0.1 more often than not
+ * (10 of 16 scenes), thinner than 0.01 now and then (1 of 64); the
+ * firmware build, whose pinhole program has no room for the polish, leaves
+ * those to the 12x12 path. */
 #define REDUCED_PLANARITY 0.1
 #if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
 #define POLISH_PLANARITY REDUCED_PLANARITY
+#define THIN_REDUCED 0
 #else
-#define POLISH_PLANARITY PLANARITY_THIN
+#define POLISH_PLANARITY 1e-4
+#define THIN_REDUCED 1
 #endif
 
 /* planarity_for_verdict: Newton steps allowed on each root, and how far
@@ -161,7 +166,8 @@ static double planarity_for_verdict(const dltcal__moments *m)
         lo <= hi) {
         double q = lo / hi;
         if (side_of(q, REDUCED_PLANARITY) != 0 &&
-            side_of(q, PLANARITY_THIN) != 0)
+            side_of(q, PLANARITY_THIN) != 0 &&
+            side_of(q, POLISH_PLANARITY) != 0)
             return q;
     }
     return planarity_of(m);
@@ -239,19 +245,28 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
 /* judge_spectrum's verdict from the reduction (reduced.c), without the
  * 12x12 spectrum, when it is DLTCAL_OK: s10 and s11 above the floor means
  * at most one eigenvalue of the normal matrix below floor^2. The floor
- * takes s1 from its upper bound (a higher floor is the stricter test).
- * Any other verdict, and thin scatters (the test on s9 needs s9), are the
- * 12x12 path's: FALLBACK. */
+ * takes s1 from its upper bound (a higher floor is the stricter test). On
+ * thin scatters s9 above PLANE_SIGNAL s12 means at most three eigenvalues
+ * below (PLANE_SIGNAL s12)^2, asked with room for the 12x12 path's own
+ * rounding of s12. Any other verdict is the 12x12 path's: FALLBACK. */
 static int judge_reduced(const dltcal__moments *m, const double pn[12],
                          double lambda, double planarity)
 {
-    if (!(planarity >= PLANARITY_THIN))
+    if (!THIN_REDUCED && !(planarity >= PLANARITY_THIN))
         return FALLBACK;
+    const double hi = dltcal__normal_bound(m);
     double s12 = dltcal__sqrt(lambda);
-    double floor = SPECTRUM_FLOOR * dltcal__sqrt(dltcal__normal_bound(m));
+    double floor = SPECTRUM_FLOOR * dltcal__sqrt(hi);
     floor = floor > SPECTRUM_GAP * s12 ? floor : SPECTRUM_GAP * s12;
-    return dltcal__reduced_one_below(m, floor * floor, pn) ? DLTCAL_OK
-                                                            : FALLBACK;
+    if (!dltcal__reduced_one_below(m, floor * floor, pn))
+        return FALLBACK;
+    if (THIN_REDUCED && !(planarity >= PLANARITY_THIN)) {
+        const double t = PLANE_SIGNAL * PLANE_SIGNAL *
+                         (lambda * (1 + 1e-3) + 64 * DBL_EPSILON * hi);
+        if (!dltcal__reduced_three_below(m, t))
+            return FALLBACK;
+    }
+    return DLTCAL_OK;
 }
 
 /* The reduced path, taken when no report is asked, from the reduction's

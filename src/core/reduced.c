@@ -34,6 +34,10 @@
 /* Newton steps allowed before the 12x12 path takes over. */
 #define NEWTON_STEPS 12
 
+/* dltcal__reduced_three_below: how far above the rounding of G (relative
+ * to C's diagonal) a diagonal entry must stand. */
+#define THREE_BELOW_MARGIN 1e-8
+
 /* L with L L^T = S - lambda, Y = L^-1 A, Z = L^-1 B: all row-major 4x4. */
 typedef struct {
     double l[16], y[16], z[16];
@@ -375,4 +379,22 @@ DLTCAL__NOINLINE int dltcal__reduced_one_below(const dltcal__moments *m,
         if (!(g[j * 4 + j] * g[j * 4 + j] > 64 * DBL_EPSILON * gamma))
             return 0;
     return 1;
+}
+
+DLTCAL__NOINLINE int dltcal__reduced_three_below(const dltcal__moments *m,
+                                                 double t)
+{
+    double M[4][4][4], g[16];
+    elim e;
+    dltcal__moments_blocks(m, M);
+    if (!schur(M, t, t, &e, g) || !margin_ok(M, t, e.l))
+        return 0;
+    /* A diagonal entry of G(t) - t above its rounding (the elimination's
+     * error is about eps cond(S) |C|, and cond(S) <= 3 / planarity, which
+     * the caller keeps >= 1e-4): G(t) - t has a positive eigenvalue, so at
+     * most three negative ones, and N - t as many. */
+    for (int i = 0; i < 4; i++)
+        if (g[i * 4 + i] > THREE_BELOW_MARGIN * M[3][i][i])
+            return 1;
+    return 0;
 }

@@ -178,9 +178,9 @@ END_TEST
 
 /* The reduction's verdicts (no report) against the 12x12 path's on
  * scenes that reach each of them: 6 to 12 noisy points (some degenerate
- * within the noise), slabs from 0.1 % to 10 % thick (the thin ones left
- * to the 12x12 path), and a twisted cubic; tu_estimate compares statuses
- * and P. */
+ * within the noise), slabs from 0.1 % to 10 % thick (planarity 1e-6 to
+ * 1e-2: the reduction judges s9 from 1e-4, the 12x12 path below), and a
+ * twisted cubic; tu_estimate compares statuses and P. */
 START_TEST(test_reduction_verdicts)
 {
     tu_rng r;
@@ -286,7 +286,8 @@ END_TEST
 
 /* The planarity the verdict takes without a report (on x86-64 from the
  * roots of the scatter's characteristic polynomial) is on the same side of
- * both thresholds (0.1: the reduced path; 0.01: thin) as the report's
+ * the three thresholds (0.1: the reduction unpolished; 0.01: thin; 1e-4:
+ * the 12x12 path) as the report's
  * (the Jacobi SVD), and within 1e-4 of it (a triple root, the isotropic
  * scatter, is resolved to about eps^(1/3); simple roots far better):
  * scatters of every shape and
@@ -294,7 +295,7 @@ END_TEST
  * 1e-3 margin), with double and triple eigenvalues, and a plane. */
 START_TEST(test_planarity_verdict)
 {
-    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1};
+    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1, 1e-4};
     static const double off[] = {0, 1e-7, -1e-7, 5e-4, -5e-4, 2e-3, -2e-3, 0.2, -0.2};
     tu_rng r;
     tu_seed(&r, 33);
@@ -323,7 +324,7 @@ START_TEST(test_planarity_verdict)
                     }
                 const double exact = dltcal__planarity(&m, 1), q = dltcal__planarity(&m, 0);
                 ck_assert_msg((q >= 0.1) == (exact >= 0.1) && (q >= 0.01) == (exact >= 0.01) &&
-                                  (q < 0.01) == (exact < 0.01),
+                                  (q < 0.01) == (exact < 0.01) && (q >= 1e-4) == (exact >= 1e-4),
                               "ev %g %g %g: planarity %.17g, the verdict's %.17g", ev[0], ev[1],
                               ev[2], exact, q);
                 ck_assert_msg(fabs(q - exact) <= 1e-4, "%.17g vs %.17g", q,
@@ -331,7 +332,7 @@ START_TEST(test_planarity_verdict)
                 quick += q != exact;
                 cases++;
             }
-    printf("  planarity: %d scatters, the verdict's on the same side of both thresholds; "
+    printf("  planarity: %d scatters, the verdict's on the same side of the thresholds; "
            "%d from the roots\n", cases, quick);
 #if defined(__x86_64__)
     ck_assert_int_gt(quick, cases / 3);

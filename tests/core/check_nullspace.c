@@ -307,6 +307,51 @@ START_TEST(test_polish_noise_free)
 }
 END_TEST
 
+/* The reduction's proof of "at most three eigenvalues below t" (the
+ * verdict's s9 on thin scatters) against the 12x12 spectrum: never wrong,
+ * around the fourth smallest eigenvalue and at the verdict's threshold
+ * (30 s12)^2, on slabs with planarity about 1e-4 to 0.05, with and
+ * without noise; and it proves the verdict's threshold where it holds
+ * with room. */
+START_TEST(test_three_below)
+{
+    tu_rng r;
+    tu_seed(&r, 75);
+    int proved = 0, refused = 0, open_n = 0, at_verdict = 0;
+    for (int trial = 0; trial < 600; trial++) {
+        static const double sigma[3] = {0, 0.5, 5};
+        dltcal__moments m;
+        slab_moments(&r, trial, 6 + tu_index(&r, 100), pow(10, tu_uniform(&r, -2, -0.5)),
+                     sigma[trial % 3], &m);
+        double sv[12], v[144];
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        const double at[5] = {0.5 * sv[8] * sv[8], 0.99 * sv[8] * sv[8],
+                              1.01 * sv[8] * sv[8], 2 * sv[8] * sv[8],
+                              900 * sv[11] * sv[11]};
+        for (int j = 0; j < 5; j++) {
+            int below = 0;
+            for (int k = 0; k < 12; k++)
+                below += sv[k] * sv[k] < at[j];
+            const int p = dltcal__reduced_three_below(&m, at[j]);
+            ck_assert_msg(!(p && below > 3), "scene %d: %d eigenvalues below %g", trial,
+                          below, at[j]);
+            ck_assert_msg(p || !(j == 4 && sv[8] > 100 * sv[11]),
+                          "scene %d: s9/s12 %g, three below (30 s12)^2 not proved", trial,
+                          sv[8] / sv[11]);
+            proved += p;
+            at_verdict += p && j == 4;
+            refused += !p && below > 3;
+            open_n += !p && below <= 3;
+        }
+    }
+    ck_assert_int_gt(refused, 0);
+    ck_assert_int_gt(at_verdict, 250); /* the rest coplanar within the noise, or nearly */
+    printf("  at most three eigenvalues below t: proved %d times (%d of 600 at the verdict's "
+           "threshold), left open %d, refused rightly %d\n", proved, at_verdict, open_n,
+           refused);
+}
+END_TEST
+
 /* An exact plane makes S singular (to rounding: whether the Cholesky of
  * S fails depends on the last bits of the sums, so the reduction may
  * still find a candidate): the reduction never proves one, and the
@@ -399,6 +444,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_reduction_declines);
     tcase_add_test(tc, test_polish_thin);
     tcase_add_test(tc, test_polish_noise_free);
+    tcase_add_test(tc, test_three_below);
     tcase_add_test(tc, test_reduction_margin);
     suite_add_tcase(s, tc);
     return s;
