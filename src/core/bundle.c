@@ -808,26 +808,54 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
 }
 
 /* The damping: mu, and the least it may fall to after good steps: 0
- * (Gauss-Newton) until a Gauss-Newton step fails, then MU_SMALL. A failed
+ * (Gauss-Newton) until a Gauss-Newton step fails, then small. A failed
  * Gauss-Newton step restarts Levenberg-Marquardt at 1e-3, as it always
  * started before: in the near-flat valleys of LENSMODEL_OPENCV8 (its
  * numerator and denominator trade against each other) full steps overshoot
- * along the curved valley, and this path keeps the minimum found there. */
+ * along the curved valley, and this path keeps the minimum found there.
+ *
+ * The rational model (valley set) damps by Nielsen's rule instead of
+ * tenfold steps, down to MU_VALLEY: its valley's floor direction has an
+ * eigenvalue of J^T J below 1e-12 of the diagonal, so MU_SMALL held the
+ * steps along it to a damped gradient's (a crawl at a gain ratio of 1,
+ * 100 iterations and at the cap on some scenes), and tenfold decreases
+ * alternated a refused step with an accepted one where the valley curves.
+ * Measured on make bench's OPENCV8 scenes (tools/bench/bench_lens.py
+ * --seeds): fewer iterations on all but the easiest, which take a few
+ * more. The other models keep the tenfold rule (their answers to the
+ * bit). */
 typedef struct {
-    double mu, floor;
+    double mu, floor, small;
+    int valley;
 } damping;
 
 #define MU_SMALL 1e-12
+#define MU_VALLEY 1e-16
+
+/* The damping a refinement starts with: Gauss-Newton. */
+static damping damping_for(const pmap *L)
+{
+    const int valley = L->model == DLTCAL_LENS_OPENCV8;
+    const damping d = {0, 0, valley ? MU_VALLEY : MU_SMALL, valley};
+    return d;
+}
 
 /* After a step accepted with gain ratio rho (actual over predicted
  * decrease): less damping while the linear model predicts the cost well,
- * more when it does not. */
+ * more when it does not; in the valley by Nielsen's factor
+ * max(1/3, 1 - (2 rho - 1)^3). */
 static void damp_accepted(damping *d, double rho)
 {
-    if (rho > 0.75)
-        d->mu = d->mu * 0.1 < MU_SMALL ? d->floor : d->mu * 0.1;
-    else if (rho < 0.25)
-        d->mu = d->mu > 0 ? d->mu * 10 : MU_SMALL;
+    if (d->valley) {
+        const double t = 2 * rho - 1;
+        double f = 1 - t * t * t;
+        f = f < 1.0 / 3 ? 1.0 / 3 : f;
+        d->mu = d->mu * f < d->small ? d->floor : d->mu * f;
+    } else if (rho > 0.75) {
+        d->mu = d->mu * 0.1 < d->small ? d->floor : d->mu * 0.1;
+    } else if (rho < 0.25) {
+        d->mu = d->mu > 0 ? d->mu * 10 : d->small;
+    }
 }
 
 /* After a step refused. Returns 0 when the damping is beyond use. */
@@ -836,7 +864,7 @@ static int damp_refused(damping *d)
     if (d->mu > 0) {
         d->mu *= 10;
     } else {
-        d->floor = MU_SMALL;
+        d->floor = d->small;
         d->mu = 1e-3;
     }
     return d->mu < 1e16;
@@ -901,7 +929,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     make_pmap(setup, &L);
     normal ne;
     double pt[NA];
-    damping d = {0, 0};
+    damping d = damping_for(&L);
     size_t behind = 0, trial_behind;
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;
