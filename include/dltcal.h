@@ -801,7 +801,9 @@ typedef struct {
  * Returns DLTCAL_OK, or
  *   DLTCAL_EINVAL       a NULL pointer, ncams 0, a bad option, a lens
  *                       camera with an unknown lens model or fx, fy = 0;
- *   DLTCAL_ENONFINITE   an infinite pixel, a non-finite camera;
+ *   DLTCAL_ENONFINITE   an infinite pixel, a non-finite camera, or pixels
+ *                       so far off that the arithmetic overflows (a
+ *                       residual that is not finite is never ok);
  *   DLTCAL_ESINGULAR    a P camera whose left 3x3 block is singular;
  *   DLTCAL_EUNSEEN      fewer than two cameras see the point;
  *   DLTCAL_ERAYS        the rays are parallel or nearly (or every camera

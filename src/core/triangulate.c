@@ -4,10 +4,19 @@
  * cameras: a linear start from every camera's two rows in a normalised
  * system, then Gauss-Newton (damped when a step does not pay) on the
  * reprojection error, through each camera's lens model. */
+/* GCC on x86-64: -O3 for this file, as for bundle.c: at -O2 (its
+ * cheap cost model) GCC leaves the lanes' loops with selects scalar. The
+ * arithmetic is the same at any level (ISO C: no contraction into FMA). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) &&        \
+    defined(__OPTIMIZE__) && !defined(__OPTIMIZE_SIZE__)
+#pragma GCC optimize("O3", "no-trapping-math", "no-math-errno")
+#endif
+#include <float.h>
 #include "dltcal.h"
 #include "lens.h"
 #include "linalg.h"
 #include "portable.h"
+#include "triangulate.h"
 
 #define TRI_MAX_ITER 50
 #define TRI_ACCEPT 1e-9 /* a step this small (of the size) is the last */
@@ -73,13 +82,39 @@ static int centre(const dltcal_rig_camera *c, double C[3])
     return DLTCAL_OK;
 }
 
+/* The points that every camera sees, when the cameras are P cameras and at
+ * most TRI_ALL, are solved TRI_LANES at a time (a batch's points mostly
+ * are such), in the frame of all the cameras with each P moved into it:
+ * the lanes' loops vectorize (on x86-64 as many lanes as an AVX-512
+ * register holds; firmware one, for its stack). */
+#if defined(__x86_64__)
+#define TRI_ALL TRI_CACHE
+#define TRI_LANES 8
+#else
+#define TRI_ALL 4
+#define TRI_LANES 1
+#endif
+/* The firmware programs (-Os off x86-64) have no use for one lane at a
+ * time: every point there takes the general path (4 KiB less code). */
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+#define TRI_USE_LANES 0
+#else
+#define TRI_USE_LANES 1
+#endif
+
 /* What the cameras of a call have whatever the point: the centres and
  * det signs of the first TRI_CACHE cameras (the others are computed where
- * needed). */
+ * needed); with all set, the frame of every camera (c, d: their centroid
+ * and spread) and each P in it, P' = P [d I, c; 0 1], so that
+ * P' [X'; 1] = P [c + d X'; 1]. */
 typedef struct {
     double C[TRI_CACHE][3];
     double sign[TRI_CACHE];
     int status[TRI_CACHE];
+    int all;
+    double c[3], d;
+    double Pf[TRI_ALL][3][4];
+    double Cf[TRI_ALL][3]; /* the centres in the frame: (C - c) / d */
 } cam_cache;
 
 static double det_sign(const dltcal_rig_camera *c)
@@ -92,12 +127,32 @@ static double det_sign(const dltcal_rig_camera *c)
     return dltcal__det3(r0, r1, r2) > 0 ? 1 : -1;
 }
 
-static void cache_cameras(size_t ncams, const dltcal_rig_camera *cams, cam_cache *cc)
+static int make_frame(size_t ncams, const dltcal_rig_camera *cams, const cam_cache *cc,
+                      const dltcal_point2 *q, double c[3], double *d, size_t *nseen);
+
+static DLTCAL__NOINLINE void cache_cameras(size_t ncams, const dltcal_rig_camera *cams, cam_cache *cc)
 {
+    cc->all = TRI_USE_LANES && ncams <= TRI_ALL;
     for (size_t i = 0; i < ncams && i < TRI_CACHE; i++) {
         cc->status[i] = centre(&cams[i], cc->C[i]);
         cc->sign[i] = det_sign(&cams[i]);
+        cc->all &= !cams[i].has_lens;
     }
+    size_t n;
+    if (!cc->all || make_frame(ncams, cams, cc, NULL, cc->c, &cc->d, &n) != DLTCAL_OK) {
+        cc->all = 0;
+        return;
+    }
+    for (size_t i = 0; i < ncams; i++)
+        for (int r = 0; r < 3; r++) {
+            const double *m = cams[i].P.m[r];
+            for (int k = 0; k < 3; k++)
+                cc->Pf[i][r][k] = m[k] * cc->d;
+            cc->Pf[i][r][3] = m[0] * cc->c[0] + m[1] * cc->c[1] + m[2] * cc->c[2] + m[3];
+        }
+    for (size_t i = 0; i < ncams; i++)
+        for (int k = 0; k < 3; k++)
+            cc->Cf[i][k] = (cc->C[i][k] - cc->c[k]) / cc->d;
 }
 
 /* Camera i's centre, from the cache when it is there. */
@@ -257,15 +312,17 @@ typedef struct {
     const cam_cache *cc;
 } frame;
 
-static int make_frame(size_t ncams, const dltcal_rig_camera *cams,
-                      const dltcal_point2 *q, frame *f, size_t *nseen)
+/* A frame's c and d from the centres of the cameras that see the point
+ * (q NULL: of every camera). */
+static int make_frame(size_t ncams, const dltcal_rig_camera *cams, const cam_cache *cc,
+                      const dltcal_point2 *q, double c[3], double *d, size_t *nseen)
 {
     double C[3], C0[3] = {0, 0, 0}, sum[3] = {0, 0, 0}, ss = 0;
     size_t n = 0;
     for (size_t i = 0; i < ncams; i++) {
-        if (!seen(&q[i]))
+        if (q && !seen(&q[i]))
             continue;
-        int st = centre_of(f->cc, cams, i, C);
+        int st = centre_of(cc, cams, i, C);
         if (st != DLTCAL_OK)
             return st;
         for (int k = 0; k < 3; k++) {
@@ -280,12 +337,12 @@ static int make_frame(size_t ncams, const dltcal_rig_camera *cams,
         return DLTCAL_EUNSEEN;
     double mean2 = 0;
     for (int k = 0; k < 3; k++) {
-        f->c[k] = C0[k] + sum[k] / (double)n;
+        c[k] = C0[k] + sum[k] / (double)n;
         mean2 += (sum[k] / (double)n) * (sum[k] / (double)n);
     }
     const double var = ss / (double)n - mean2;
-    f->d = var > 0 ? dltcal__sqrt(var) : 0;
-    return f->d > 0 ? DLTCAL_OK : DLTCAL_ERAYS;
+    *d = var > 0 ? dltcal__sqrt(var) : 0;
+    return *d > 0 ? DLTCAL_OK : DLTCAL_ERAYS;
 }
 
 /* The linear solution: every seen camera's two rows, moved into the frame f
@@ -305,6 +362,8 @@ static int linear(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
                 rhs -= rows[r][k] * f->c[k];
             }
             const double n2 = dltcal__dot3(a, a);
+            if (!dltcal__isfinite(n2))
+                return DLTCAL_ENONFINITE; /* pixels beyond the arithmetic */
             if (!(n2 > 0))
                 continue;
             const double w = 1 / n2, wa[3] = {a[0] * w, a[1] * w, a[2] * w};
@@ -366,13 +425,18 @@ static double cost_at(size_t ncams, const dltcal_rig_camera *cams,
  * by the rate of its convergence (about the residual over the focal
  * length, 1e-3 for 1 px), which leaves a gradient below 1e-12 of
  * |J| |r|. Each trial is evaluated once, with its Jacobian; JtJ (out) is
- * J^T J at the last X evaluated (within TRI_ACCEPT of the X returned). */
+ * J^T J at the last X evaluated (within TRI_ACCEPT of the X returned),
+ * *cost_out the cost there. lanes_refine makes the same steps. */
 static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
-                  int max_iter, double scale, double X[3], int *iterations, double JtJ[9])
+                  int max_iter, double scale, double X[3], int *iterations, double JtJ[9],
+                  double *cost_out)
 {
     double Jtr[3], lambda = 0;
     double cost = cost_at(ncams, cams, q, X, JtJ, Jtr);
     int it = 0;
+    *cost_out = cost;
+    if (!dltcal__isfinite(cost))
+        return DLTCAL_ENONFINITE; /* pixels whose squares overflow */
     while (it < max_iter && cost > 0) {
         double A[9], step[3], Xt[3], JtJt[9], Jtrt[3];
         for (int k = 0; k < 9; k++)
@@ -410,6 +474,7 @@ static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
         }
     }
     *iterations = it;
+    *cost_out = cost;
     return finite_n(X, 3) ? DLTCAL_OK : DLTCAL_ENONFINITE;
 }
 
@@ -536,23 +601,44 @@ DLTCAL__INLINE double depth_of(const dltcal_rig_camera *c, const double X[3], do
     return (c->has_lens ? 1 : sign) * (m[0] * X[0] + m[1] * X[1] + m[2] * X[2] + w);
 }
 
-/* What a point's status needs (the depths, the widest pair of rays into
- * pair, J^T J invertible) and, when full, what its result reports: the residuals, the
- * ray angle, the uncertainty of X (J^T J given). Into r. */
-static int judge(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
-                 const frame *f, const double X[3], const double JtJ[9], double sigma_px,
-                 int full, dltcal_triangulation *r, double *camera_px, double pair[2])
+/* What a point's status needs: the cameras that have it behind them,
+ * the widest pair of rays (pair_angle's pair) and whether J^T J is
+ * invertible (the covariance exists). */
+typedef struct {
+    size_t n_behind, behind_camera;
+    double pair[2];
+    int invertible;
+} verdict;
+
+/* The verdict of X (world) with J^T J (world units, upper triangle). */
+static void judge_status(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
+                         const frame *f, const double X[3], const double JtJ[9], verdict *v)
+{
+    v->n_behind = v->behind_camera = 0;
+    for (size_t i = 0; i < ncams; i++) {
+        if (!seen(&q[i]))
+            continue;
+        const double sign = i < TRI_CACHE ? f->cc->sign[i] : det_sign(&cams[i]);
+        if (!(depth_of(&cams[i], X, sign) > 0) && v->n_behind++ == 0)
+            v->behind_camera = i;
+    }
+    widest_pair(ncams, cams, q, f, X, v->pair);
+    double det;
+    v->invertible = invertible(JtJ, &det, NULL);
+}
+
+/* What a result reports besides the status: the residuals (camera_px, may
+ * be NULL, too), the ray angle of the verdict's pair, the uncertainty of
+ * X from J^T J. Into r (r->ncams set). */
+static int judge_report(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
+                        const double X[3], const double JtJ[9], double sigma_px,
+                        const verdict *v, dltcal_triangulation *r, double *camera_px)
 {
     double sum = 0, max2 = 0;
     for (size_t i = 0; i < ncams; i++) {
         if (camera_px)
             camera_px[i] = nan_value();
         if (!seen(&q[i]))
-            continue;
-        const double sign = i < TRI_CACHE ? f->cc->sign[i] : det_sign(&cams[i]);
-        if (!(depth_of(&cams[i], X, sign) > 0) && r->n_behind++ == 0)
-            r->behind_camera = i;
-        if (!full)
             continue;
         double p[2];
         project(&cams[i], X, p, NULL, NULL, 1);
@@ -563,16 +649,287 @@ static int judge(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point
         if (camera_px)
             camera_px[i] = dltcal__sqrt(e2);
     }
-    widest_pair(ncams, cams, q, f, X, pair);
-    if (!full) {
-        double det;
-        return invertible(JtJ, &det, NULL) ? DLTCAL_OK : DLTCAL_ERAYS;
-    }
     r->max_px = dltcal__sqrt(max2);
     r->rms_px = dltcal__sqrt(sum / (double)r->ncams);
     r->dltdv_res_px = dltcal__sqrt(sum / (double)(2 * r->ncams - 3));
-    r->max_ray_angle_deg = pair_angle(pair);
+    r->max_ray_angle_deg = pair_angle(v->pair);
     return covariance(JtJ, sigma_px, r);
+}
+
+/* The points every camera sees, TRI_LANES at a time (see TRI_LANES):
+ * linear() and refine() lane by lane, in the frame of every camera (the
+ * cache's), with the same operations in the same order on every lane and
+ * every instruction set (the loops over the lanes hold no control flow:
+ * selects, and divisions guarded so that no lane divides by zero). */
+typedef struct {
+    size_t n;                                            /* lanes in use */
+    double u[TRI_ALL][TRI_LANES], v[TRI_ALL][TRI_LANES]; /* the pixels */
+} lanes_in;
+
+typedef struct {
+    double X[3][TRI_LANES];  /* X' */
+    double A[6][TRI_LANES];  /* J^T J at X' (00 01 02 11 12 22) */
+    double g[3][TRI_LANES];  /* J^T r */
+    double cost[TRI_LANES];
+    double ok[TRI_LANES];    /* 1, or 0 for DLTCAL_ERAYS */
+    double over[TRI_LANES];  /* 1: a row not finite (DLTCAL_ENONFINITE) */
+    double it[TRI_LANES];    /* iterations */
+    /* the verdict (judge_status's, in the frame) */
+    double behind[TRI_LANES], first[TRI_LANES], pc[TRI_LANES], pd[TRI_LANES],
+        inv[TRI_LANES];
+} lanes;
+
+/* solve3, without branches: returns 1.0 if every pivot is positive (x is
+ * then solve3's, bit for bit), else 0.0 (x finite but meaningless). */
+DLTCAL__INLINE double solve3_lane(double a0, double a1, double a2, double a4, double a5,
+                                  double a8, double b0, double b1, double b2, double *x0,
+                                  double *x1, double *x2)
+{
+    const double d0 = a0, p0 = d0 > 0 ? d0 : 1;
+    const double i0 = 1 / p0, l10 = a1 * i0, l20 = a2 * i0;
+    const double d1 = a4 - l10 * a1, p1 = d1 > 0 ? d1 : 1;
+    const double i1 = 1 / p1, l21 = (a5 - l20 * a1) * i1;
+    const double d2 = a8 - l20 * a2 - l21 * l21 * d1, p2 = d2 > 0 ? d2 : 1;
+    const double y0 = b0, y1 = b1 - l10 * y0, y2 = b2 - l20 * y0 - l21 * y1;
+    *x2 = y2 / p2;
+    *x1 = y1 * i1 - l21 * *x2;
+    *x0 = y0 * i0 - l10 * *x1 - l20 * *x2;
+    return (double)((d0 > 0) & (d1 > 0) & (d2 > 0));
+}
+
+/* cost_at on every lane at X (the lanes' X'), with J^T J and J^T r. */
+DLTCAL__INLINE void lanes_cost(const cam_cache *cc, size_t ncams, const lanes_in *px,
+                               const double (*X)[TRI_LANES], double *cost,
+                               double (*A)[TRI_LANES], double (*g)[TRI_LANES])
+{
+    for (int l = 0; l < TRI_LANES; l++) {
+        cost[l] = 0;
+        for (int k = 0; k < 6; k++)
+            A[k][l] = 0;
+        g[0][l] = g[1][l] = g[2][l] = 0;
+    }
+    for (size_t i = 0; i < ncams; i++) {
+        const double(*m)[4] = cc->Pf[i];
+        for (int l = 0; l < TRI_LANES; l++) {
+            const double x = X[0][l], y = X[1][l], z = X[2][l];
+            const double h0 = m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3];
+            const double h1 = m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3];
+            const double h2 = m[2][0] * x + m[2][1] * y + m[2][2] * z + m[2][3];
+            const double iz = 1 / (h2 != 0 ? h2 : 1) + (h2 != 0 ? 0 : dltcal__inf());
+            const double u = h0 * iz, v = h1 * iz;
+            const double J0 = (m[0][0] - u * m[2][0]) * iz, J1 = (m[0][1] - u * m[2][1]) * iz,
+                         J2 = (m[0][2] - u * m[2][2]) * iz, J3 = (m[1][0] - v * m[2][0]) * iz,
+                         J4 = (m[1][1] - v * m[2][1]) * iz, J5 = (m[1][2] - v * m[2][2]) * iz;
+            const double r0 = u - px->u[i][l], r1 = v - px->v[i][l];
+            cost[l] += r0 * r0 + r1 * r1;
+            A[0][l] += J0 * J0 + J3 * J3;
+            A[1][l] += J0 * J1 + J3 * J4;
+            A[2][l] += J0 * J2 + J3 * J5;
+            A[3][l] += J1 * J1 + J4 * J4;
+            A[4][l] += J1 * J2 + J4 * J5;
+            A[5][l] += J2 * J2 + J5 * J5;
+            g[0][l] += J0 * r0 + J3 * r1;
+            g[1][l] += J1 * r0 + J4 * r1;
+            g[2][l] += J2 * r0 + J5 * r1;
+        }
+    }
+}
+
+/* linear() on every lane, in the frame (rows from P'), into ln->X, ln->ok. */
+DLTCAL__INLINE void lanes_linear(const cam_cache *cc, size_t ncams, const lanes_in *px,
+                                 lanes *ln)
+{
+    /* the normal equations in ln->A and ln->g, for the while */
+    for (int l = 0; l < TRI_LANES; l++) {
+        for (int k = 0; k < 6; k++)
+            ln->A[k][l] = 0;
+        ln->g[0][l] = ln->g[1][l] = ln->g[2][l] = 0;
+        ln->over[l] = 0;
+    }
+    for (size_t i = 0; i < ncams; i++) {
+        const double(*m)[4] = cc->Pf[i];
+        for (int r = 0; r < 2; r++)
+            for (int l = 0; l < TRI_LANES; l++) {
+                const double w = r ? px->v[i][l] : px->u[i][l];
+                const double a0 = w * m[2][0] - m[r][0], a1 = w * m[2][1] - m[r][1],
+                             a2 = w * m[2][2] - m[r][2], rhs = -(w * m[2][3] - m[r][3]);
+                const double n2 = a0 * a0 + a1 * a1 + a2 * a2;
+                const int fin = dltcal__fabs(n2) <= DBL_MAX;
+                ln->over[l] = fin ? ln->over[l] : 1;
+                const double s = fin & (n2 > 0) ? 1 / (n2 > 0 ? n2 : 1) : 0;
+                const double wa0 = a0 * s, wa1 = a1 * s, wa2 = a2 * s;
+                ln->A[0][l] += wa0 * a0;
+                ln->A[1][l] += wa0 * a1;
+                ln->A[2][l] += wa0 * a2;
+                ln->A[3][l] += wa1 * a1;
+                ln->A[4][l] += wa1 * a2;
+                ln->A[5][l] += wa2 * a2;
+                ln->g[0][l] += wa0 * rhs;
+                ln->g[1][l] += wa1 * rhs;
+                ln->g[2][l] += wa2 * rhs;
+            }
+    }
+    for (int l = 0; l < TRI_LANES; l++) {
+        double x0, x1, x2;
+        const double ok = solve3_lane(ln->A[0][l], ln->A[1][l], ln->A[2][l], ln->A[3][l],
+                                      ln->A[4][l], ln->A[5][l], ln->g[0][l], ln->g[1][l],
+                                      ln->g[2][l], &x0, &x1, &x2);
+        const double fin = ok * (1 - ln->over[l]) *
+                           (double)((dltcal__fabs(x0) <= DBL_MAX) &
+                                    (dltcal__fabs(x1) <= DBL_MAX) &
+                                    (dltcal__fabs(x2) <= DBL_MAX));
+        ln->ok[l] = fin;
+        /* a lane that failed goes on at the frame's centre, harmlessly */
+        ln->X[0][l] = fin != 0 ? x0 : 0;
+        ln->X[1][l] = fin != 0 ? x1 : 0;
+        ln->X[2][l] = fin != 0 ? x2 : 0;
+    }
+}
+
+/* One round of refine() on every lane still active (act): the damped step,
+ * its tests, the trial's cost and its acceptance. */
+DLTCAL__INLINE void lanes_round(const cam_cache *cc, size_t ncams, int max_iter,
+                                const lanes_in *px, lanes *ln, double *act, double *lambda)
+{
+    double Xt[3][TRI_LANES], At[6][TRI_LANES], gt[3][TRI_LANES], ct[TRI_LANES];
+    double tiny[TRI_LANES];
+    const double *c = cc->c, d = cc->d;
+    for (int l = 0; l < TRI_LANES; l++) {
+        const double lm = lambda[l];
+        double s0, s1, s2;
+        const double sok = solve3_lane(ln->A[0][l] + lm * ln->A[0][l], ln->A[1][l],
+                                       ln->A[2][l], ln->A[3][l] + lm * ln->A[3][l],
+                                       ln->A[4][l], ln->A[5][l] + lm * ln->A[5][l],
+                                       ln->g[0][l], ln->g[1][l], ln->g[2][l], &s0, &s1, &s2);
+        const double a = act[l], alive = a * sok;
+        ln->ok[l] = ln->ok[l] * (1 - a * (1 - sok));
+        ln->it[l] += a;
+        const double x0 = ln->X[0][l], x1 = ln->X[1][l], x2 = ln->X[2][l];
+        /* refine()'s tests in world units: X = c + d X', a step d s */
+        const double size = dltcal__fabs(c[0] + d * x0) + dltcal__fabs(c[1] + d * x1) +
+                            dltcal__fabs(c[2] + d * x2) + d;
+        const double len = d * (dltcal__fabs(s0) + dltcal__fabs(s1) + dltcal__fabs(s2));
+        const double stop = (double)(len <= 1e-14 * size);
+        const double take = (1 - stop) * (double)((lm == 0) & (len <= TRI_ACCEPT * size));
+        const double go = alive * (1 - stop) * (1 - take);
+        /* the step taken unevaluated; the trial at the step where one
+         * goes on, else at X (harmless) */
+        ln->X[0][l] = alive * take != 0 ? x0 - s0 : x0;
+        ln->X[1][l] = alive * take != 0 ? x1 - s1 : x1;
+        ln->X[2][l] = alive * take != 0 ? x2 - s2 : x2;
+        Xt[0][l] = go != 0 ? x0 - s0 : ln->X[0][l];
+        Xt[1][l] = go != 0 ? x1 - s1 : ln->X[1][l];
+        Xt[2][l] = go != 0 ? x2 - s2 : ln->X[2][l];
+        tiny[l] = (double)((lm == 0) & (s0 * ln->g[0][l] + s1 * ln->g[1][l] +
+                                              s2 * ln->g[2][l] <=
+                                          1e-8 * ln->cost[l]));
+        act[l] = go;
+    }
+    lanes_cost(cc, ncams, px, (const double(*)[TRI_LANES])Xt, ct, At, gt);
+    for (int l = 0; l < TRI_LANES; l++) {
+        const double a = act[l], c = ct[l];
+        const double take = a * (double)((tiny[l] != 0) | ((c < ln->cost[l]) & (c - c == 0)));
+        for (int k = 0; k < 3; k++) {
+            ln->X[k][l] = take != 0 ? Xt[k][l] : ln->X[k][l];
+            ln->g[k][l] = take != 0 ? gt[k][l] : ln->g[k][l];
+        }
+        for (int k = 0; k < 6; k++)
+            ln->A[k][l] = take != 0 ? At[k][l] : ln->A[k][l];
+        ln->cost[l] = take != 0 ? c : ln->cost[l];
+        const double lm = lambda[l], down = lm * 0.1 < 1e-9 ? 0 : lm * 0.1,
+                     up = lm == 0 ? 1e-6 : lm * 10;
+        lambda[l] = take != 0 ? down : (a != 0 ? up : lm);
+        const double more = a * (double)((take != 0) | (up <= 1e12));
+        act[l] = more * (double)((ln->it[l] < max_iter) & (ln->cost[l] > 0));
+    }
+}
+
+/* judge_status on every lane, in the frame: the depths from P', the rays
+ * from the centres in the frame (cc->Cf; the pair scaled by 1 / d^2,
+ * which no test of it sees), J^T J' (d^2 J^T J: the same signs). */
+DLTCAL__INLINE void lanes_verdict(const cam_cache *cc, size_t ncams, lanes *ln)
+{
+    for (int l = 0; l < TRI_LANES; l++)
+        ln->behind[l] = ln->first[l] = 0;
+    for (size_t i = 0; i < ncams; i++) {
+        const double *m = cc->Pf[i][2], sign = cc->sign[i];
+        for (int l = 0; l < TRI_LANES; l++) {
+            const double depth =
+                sign * (m[0] * ln->X[0][l] + m[1] * ln->X[1][l] + m[2] * ln->X[2][l] + m[3]);
+            const double back = (double)!(depth > 0);
+            ln->first[l] = back * (double)(ln->behind[l] == 0) != 0 ? (double)i : ln->first[l];
+            ln->behind[l] += back;
+        }
+    }
+    /* widest_pair's choice, d c' < d' c (c = |a x b|, primes: the best so
+     * far), decided on c^2 (a square root in the loop would keep it from
+     * vectorizing: errno): by the signs of the two sides, else by their
+     * squares. The square root of the best, after. */
+    for (int l = 0; l < TRI_LANES; l++)
+        ln->pc[l] = 0, ln->pd[l] = 1, ln->inv[l] = 0;
+    for (size_t i = 0; i + 1 < ncams; i++)
+        for (size_t j = i + 1; j < ncams; j++) {
+            const double *ci = cc->Cf[i], *cj = cc->Cf[j];
+            const int first = i == 0 && j == 1; /* the first pair: no best yet */
+            for (int l = 0; l < TRI_LANES; l++) {
+                const double a[3] = {ln->X[0][l] - ci[0], ln->X[1][l] - ci[1],
+                                     ln->X[2][l] - ci[2]};
+                const double b[3] = {ln->X[0][l] - cj[0], ln->X[1][l] - cj[1],
+                                     ln->X[2][l] - cj[2]};
+                double x[3];
+                dltcal__cross3(a, b, x);
+                const double c2 = dltcal__dot3(x, x), d = dltcal__dot3(a, b);
+                const double pc2 = ln->pc[l], pd = ln->pd[l];
+                const int lneg = (d < 0) & (pc2 > 0), rneg = (pd < 0) & (c2 > 0);
+                const double l2 = d * d * pc2, r2 = pd * pd * c2;
+                const int less = (lneg & !rneg) | (!lneg & !rneg & (l2 < r2)) |
+                                 (lneg & rneg & (l2 > r2));
+                const int wider = first | less;
+                ln->pc[l] = wider ? c2 : pc2;
+                ln->pd[l] = wider ? d : pd;
+            }
+        }
+    for (int l = 0; l < TRI_LANES; l++)
+        ln->pc[l] = dltcal__sqrt(ln->pc[l]);
+    for (int l = 0; l < TRI_LANES; l++) {
+        const double a = ln->A[0][l], b = ln->A[1][l], e = ln->A[2][l], d = ln->A[3][l],
+                     f = ln->A[4][l], h = ln->A[5][l];
+        const double c00 = d * h - f * f, c01 = e * f - b * h, c02 = b * f - e * d;
+        const double det = a * c00 + b * c01 + e * c02;
+        ln->inv[l] = (double)((det > 0) & (a > 0) & (a * d - b * b > 0));
+    }
+}
+
+/* The lanes' points px: the linear solution and, unless linear, refine()'s
+ * steps, in the cache's frame, and their verdicts, into out. The work is
+ * on the stack (the compiler may then select into it lane by lane). (Not
+ * static: target_clones wants an external name; hidden. Cloned for AVX2
+ * and AVX-512.) */
+void dltcal__triangulate_lanes(const cam_cache *cc, size_t ncams, int linear, int max_iter,
+                               const lanes_in *px, lanes *out);
+DLTCAL__HOT DLTCAL__NOINLINE void dltcal__triangulate_lanes(const cam_cache *cc, size_t ncams, int linear,
+                                           int max_iter, const lanes_in *px, lanes *out)
+{
+    lanes w, *ln = &w;
+    lanes_linear(cc, ncams, px, ln);
+    lanes_cost(cc, ncams, px, (const double(*)[TRI_LANES])ln->X, ln->cost, ln->A, ln->g);
+    double act[TRI_LANES], lambda[TRI_LANES];
+    int any = 0;
+    for (int l = 0; l < TRI_LANES; l++) {
+        ln->it[l] = 0;
+        lambda[l] = 0;
+        const double c = ln->cost[l]; /* not finite: lane_end's DLTCAL_ENONFINITE */
+        act[l] = linear ? 0 : ln->ok[l] * (double)((max_iter > 0) & (c > 0) & (c - c == 0));
+        any |= act[l] != 0;
+    }
+    for (int round = 0; round < max_iter && any; round++) {
+        lanes_round(cc, ncams, max_iter, px, ln, act, lambda);
+        any = 0;
+        for (int l = 0; l < TRI_LANES; l++)
+            any |= act[l] != 0;
+    }
+    lanes_verdict(cc, ncams, ln);
+    *out = w;
 }
 
 static int check_options(const dltcal_triangulate_options *o)
@@ -605,49 +962,146 @@ static void clear(dltcal_triangulation *r, int full)
     r->iterations = 0;
 }
 
-/* One point, the options and cameras already checked. With full 0 only
- * X and the status are asked for (r is scratch): the residuals, the
- * covariance and the ray angle's value are skipped, nothing else. */
-static int triangulate_point(size_t ncams, const dltcal_rig_camera *cams,
-                             const cam_cache *cc, const dltcal_point2 *q,
-                             const dltcal_triangulate_options *opt, int full,
-                             dltcal_point3 *Xout, dltcal_triangulation *r,
-                             double *camera_px)
+/* A point's first look: DLTCAL_ENONFINITE for an infinite pixel; *all
+ * (out): every camera sees it and the call has their frame (the lanes). */
+static int point_start(size_t ncams, const cam_cache *cc, const dltcal_point2 *q, int *all)
+{
+    int st = DLTCAL_OK;
+    size_t n = 0;
+    for (size_t i = 0; i < ncams; i++) {
+        const int s = seen(&q[i]);
+        if (s && (!dltcal__isfinite(q[i].u) || !dltcal__isfinite(q[i].v)))
+            st = DLTCAL_ENONFINITE;
+        n += (size_t)s;
+    }
+    *all = TRI_USE_LANES && st == DLTCAL_OK && cc->all && n == ncams;
+    return st;
+}
+
+/* The maximum iterations opt asks. */
+static int max_iter_of(const dltcal_triangulate_options *opt)
+{
+    return opt && opt->max_iterations ? opt->max_iterations : TRI_MAX_ITER;
+}
+
+/* X (world) of a point on its own: its frame f (out), the linear start
+ * and, unless opt asks for the linear solution, refine(); J^T J at X
+ * into JtJ. A cost that is not finite (pixels so far off that their
+ * squares overflow) is DLTCAL_ENONFINITE: never a point with an infinite
+ * residual. */
+static int point_alone(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
+                       const dltcal_triangulate_options *opt, frame *f, double X[3],
+                       double JtJ[9], size_t *nseen, int *iterations)
+{
+    int st = make_frame(ncams, cams, f->cc, q, f->c, &f->d, nseen);
+    double Jtr[3], cost;
+    if (st == DLTCAL_OK)
+        st = linear(ncams, cams, q, f, X);
+    if (st == DLTCAL_OK && !(opt && opt->linear))
+        st = refine(ncams, cams, q, max_iter_of(opt), f->d, X, iterations, JtJ, &cost);
+    else if (st == DLTCAL_OK)
+        cost = cost_at(ncams, cams, q, X, JtJ, Jtr);
+    if (st == DLTCAL_OK && !dltcal__isfinite(cost))
+        st = DLTCAL_ENONFINITE;
+    return st;
+}
+
+/* What follows X (st: DLTCAL_OK so far, or the point's failure) and its
+ * verdict v: with full, the report; the status; X written (NaN unless
+ * DLTCAL_OK or DLTCAL_EBEHIND). r is scratch when full is 0. */
+static int point_end(size_t ncams, const dltcal_rig_camera *cams, const dltcal_point2 *q,
+                     const dltcal_triangulate_options *opt, int full, const double X[3],
+                     const double JtJ[9], const verdict *v, size_t nseen, int iterations,
+                     int st, dltcal_point3 *Xout, dltcal_triangulation *r, double *camera_px)
 {
     clear(r, full);
-    Xout->x = Xout->y = Xout->z = nan_value();
-    int st = DLTCAL_OK;
-    for (size_t i = 0; i < ncams && st == DLTCAL_OK; i++)
-        if (seen(&q[i]) && (!dltcal__isfinite(q[i].u) || !dltcal__isfinite(q[i].v)))
-            st = DLTCAL_ENONFINITE;
-    frame f;
-    f.cc = cc;
-    if (st == DLTCAL_OK)
-        st = make_frame(ncams, cams, q, &f, &r->ncams);
-    double X[3], JtJ[9], Jtr[3], pair[2];
-    if (st == DLTCAL_OK)
-        st = linear(ncams, cams, q, &f, X);
-    if (st == DLTCAL_OK && !(opt && opt->linear))
-        st = refine(ncams, cams, q,
-                    opt && opt->max_iterations ? opt->max_iterations : TRI_MAX_ITER, f.d,
-                    X, &r->iterations, JtJ);
-    else if (st == DLTCAL_OK)
-        cost_at(ncams, cams, q, X, JtJ, Jtr);
-    if (st == DLTCAL_OK)
-        st = judge(ncams, cams, q, &f, X, JtJ, opt && opt->sigma_px > 0 ? opt->sigma_px : 1,
-                   full, r, camera_px, pair);
+    r->ncams = nseen;
+    r->iterations = iterations;
+    if (st == DLTCAL_OK) {
+        r->n_behind = v->n_behind;
+        r->behind_camera = v->behind_camera;
+        st = v->invertible ? DLTCAL_OK : DLTCAL_ERAYS;
+        if (full)
+            st = judge_report(ncams, cams, q, X, JtJ,
+                              opt && opt->sigma_px > 0 ? opt->sigma_px : 1, v, r, camera_px);
+    }
+    for (size_t i = 0; st != DLTCAL_OK && camera_px && i < ncams; i++)
+        camera_px[i] = nan_value();
     const double min_angle =
         opt && opt->min_ray_angle_deg > 0 ? opt->min_ray_angle_deg : TRI_MIN_ANGLE_DEG;
-    if (st == DLTCAL_OK && too_parallel(pair, min_angle))
+    if (st == DLTCAL_OK && too_parallel(v->pair, min_angle))
         st = DLTCAL_ERAYS;
     if (st == DLTCAL_OK && r->n_behind)
         st = DLTCAL_EBEHIND;
-    if (st == DLTCAL_OK || st == DLTCAL_EBEHIND) {
-        Xout->x = X[0];
-        Xout->y = X[1];
-        Xout->z = X[2];
-    }
+    const int keep = st == DLTCAL_OK || st == DLTCAL_EBEHIND;
+    Xout->x = keep ? X[0] : nan_value();
+    Xout->y = keep ? X[1] : nan_value();
+    Xout->z = keep ? X[2] : nan_value();
     return r->status = st;
+}
+
+/* One point, the options and cameras already checked, on its own. */
+static DLTCAL__NOINLINE int triangulate_alone(size_t ncams, const dltcal_rig_camera *cams,
+                             const cam_cache *cc, const dltcal_point2 *q, int st,
+                             const dltcal_triangulate_options *opt, int full,
+                             dltcal_point3 *Xout, dltcal_triangulation *r, double *camera_px)
+{
+    frame f;
+    f.cc = cc;
+    double X[3] = {0, 0, 0}, JtJ[9];
+    size_t nseen = 0;
+    int iterations = 0;
+    verdict v;
+    if (st == DLTCAL_OK)
+        st = point_alone(ncams, cams, q, opt, &f, X, JtJ, &nseen, &iterations);
+    if (st == DLTCAL_OK)
+        judge_status(ncams, cams, q, &f, X, JtJ, &v);
+    return point_end(ncams, cams, q, opt, full, X, JtJ, &v, nseen, iterations, st, Xout, r,
+                     camera_px);
+}
+
+/* Lane l's point after dltcal__triangulate_lanes: X and J^T J into the
+ * world, its status. */
+static DLTCAL__NOINLINE int lane_end(size_t ncams, const dltcal_rig_camera *cams, const cam_cache *cc,
+                    const lanes *ln, int l, const dltcal_point2 *q,
+                    const dltcal_triangulate_options *opt, int full, dltcal_point3 *Xout,
+                    dltcal_triangulation *r, double *camera_px)
+{
+    double X[3], JtJ[9] = {0}, s = 1 / (cc->d * cc->d);
+    for (int k = 0; k < 3; k++)
+        X[k] = cc->c[k] + cc->d * ln->X[k][l];
+    static const int at[6] = {0, 1, 2, 4, 5, 8}; /* J' = d J in the frame */
+    for (int k = 0; k < 6; k++)
+        JtJ[at[k]] = ln->A[k][l] * s;
+    int st = ln->over[l] != 0 ? DLTCAL_ENONFINITE : ln->ok[l] != 0 ? DLTCAL_OK : DLTCAL_ERAYS;
+    if (st == DLTCAL_OK && (!finite_n(X, 3) || !dltcal__isfinite(ln->cost[l])))
+        st = DLTCAL_ENONFINITE;
+    const verdict v = {(size_t)ln->behind[l], (size_t)ln->first[l], {ln->pc[l], ln->pd[l]},
+                       ln->inv[l] != 0};
+    return point_end(ncams, cams, q, opt, full, X, JtJ, &v, ncams, (int)ln->it[l], st, Xout,
+                     r, camera_px);
+}
+
+/* The lanes' points px solved into ln; the unused lanes repeat lane 0. */
+static void solve_lanes(const cam_cache *cc, size_t ncams,
+                        const dltcal_triangulate_options *opt, lanes_in *px, lanes *ln)
+{
+    for (size_t l = px->n; l < TRI_LANES; l++)
+        for (size_t i = 0; i < ncams; i++) {
+            px->u[i][l] = px->u[i][0];
+            px->v[i][l] = px->v[i][0];
+        }
+    dltcal__triangulate_lanes(cc, ncams, opt && opt->linear, max_iter_of(opt), px, ln);
+}
+
+/* Add q to the next lane. */
+static void to_lane(size_t ncams, const dltcal_point2 *q, lanes_in *ln)
+{
+    for (size_t i = 0; i < ncams; i++) {
+        ln->u[i][ln->n] = q[i].u;
+        ln->v[i][ln->n] = q[i].v;
+    }
+    ln->n++;
 }
 
 int dltcal_triangulate(size_t ncams, const dltcal_rig_camera *cams,
@@ -667,8 +1121,64 @@ int dltcal_triangulate(size_t ncams, const dltcal_rig_camera *cams,
     }
     cam_cache cc;
     cache_cameras(ncams, cams, &cc);
-    return triangulate_point(ncams, cams, &cc, pixels, opt, result || camera_px, Xout, r,
-                             camera_px);
+    const int full = result || camera_px;
+    int all;
+    st = point_start(ncams, &cc, pixels, &all);
+    if (!all)
+        return triangulate_alone(ncams, cams, &cc, pixels, st, opt, full, Xout, r, camera_px);
+    lanes_in px;
+    lanes ln;
+    px.n = 0;
+    to_lane(ncams, pixels, &px);
+    solve_lanes(&cc, ncams, opt, &px, &ln);
+    return lane_end(ncams, cams, &cc, &ln, 0, pixels, opt, full, Xout, r, camera_px);
+}
+
+/* dltcal_triangulate_batch's points, the arguments checked: those every
+ * camera sees TRI_LANES at a time, the others on their own. Not inlined:
+ * its cache and lanes stay out of its caller's frame (firmware). */
+static DLTCAL__NOINLINE int triangulate_points(size_t ncams, const dltcal_rig_camera *cams,
+                                               size_t npoints, const dltcal_point2 *pixels,
+                                               const dltcal_triangulate_options *opt,
+                                               dltcal_point3 *X,
+                                               dltcal_triangulation *results,
+                                               size_t *nfailed)
+{
+    size_t failed = 0, idx[TRI_LANES] = {0};
+    cam_cache cc;
+    cache_cameras(ncams, cams, &cc);
+    lanes_in px;
+    lanes ln;
+    px.n = 0;
+    dltcal_triangulation scratch;
+    for (size_t i = 0; i <= npoints; i++) {
+        /* the lanes when full, and at the end */
+        if (px.n == TRI_LANES || (i == npoints && px.n > 0)) {
+            solve_lanes(&cc, ncams, opt, &px, &ln);
+            for (size_t l = 0; l < px.n; l++) {
+                const size_t k = idx[l];
+                failed += lane_end(ncams, cams, &cc, &ln, (int)l, pixels + k * ncams, opt,
+                                   results != NULL, &X[k], results ? &results[k] : &scratch,
+                                   NULL) != DLTCAL_OK;
+            }
+            px.n = 0;
+        }
+        if (i == npoints)
+            break;
+        const dltcal_point2 *q = pixels + i * ncams;
+        int all;
+        const int pst = point_start(ncams, &cc, q, &all);
+        if (all) {
+            idx[px.n] = i;
+            to_lane(ncams, q, &px);
+        } else {
+            failed += triangulate_alone(ncams, cams, &cc, q, pst, opt, results != NULL, &X[i],
+                                        results ? &results[i] : &scratch, NULL) != DLTCAL_OK;
+        }
+    }
+    if (nfailed)
+        *nfailed = failed;
+    return DLTCAL_OK;
 }
 
 int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *cams,
@@ -682,16 +1192,69 @@ int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *cams,
     int st = check_cameras(ncams, cams);
     if (st != DLTCAL_OK)
         return st;
-    size_t failed = 0;
+    return triangulate_points(ncams, cams, npoints, pixels, opt, X, results, nfailed);
+}
+
+/* Each clone of the lanes' pass (for the test that they agree). */
+#ifdef DLTCAL__CLONES
+#define CLONE_DECL_(isa, name)                                                 \
+    void lanes_##name(const cam_cache *, size_t, int, int, const lanes_in *,   \
+                      lanes *) __asm__("dltcal__triangulate_lanes." isa);
+CLONE_DECL_("default", base)
+CLONE_DECL_("arch_x86_64_v3", v3)
+CLONE_DECL_("arch_x86_64_v4", v4)
+#undef CLONE_DECL_
+
+static int same_lanes(const lanes *a, const lanes *b)
+{
+    const unsigned char *x = (const void *)a, *y = (const void *)b;
+    for (size_t i = 0; i < sizeof *a; i++)
+        if (x[i] != y[i])
+            return 0;
+    return 1;
+}
+#endif
+
+int dltcal__triangulate_clones_agree(size_t ncams, const dltcal_rig_camera *cams,
+                                     size_t npoints, const dltcal_point2 *pixels,
+                                     int linear)
+{
     cam_cache cc;
+    if (ncams == 0 || npoints == 0 || npoints > TRI_LANES ||
+        check_cameras(ncams, cams) != DLTCAL_OK)
+        return -2;
     cache_cameras(ncams, cams, &cc);
-    for (size_t i = 0; i < npoints; i++) {
-        dltcal_triangulation r;
-        failed += triangulate_point(ncams, cams, &cc, pixels + i * ncams, opt,
-                                    results != NULL, &X[i], results ? &results[i] : &r,
-                                    NULL) != DLTCAL_OK;
+    if (!cc.all)
+        return -2;
+#ifdef DLTCAL__CLONES
+    lanes_in px;
+    lanes base, o;
+    px.n = 0;
+    for (size_t i = 0; i < npoints; i++)
+        to_lane(ncams, pixels + i * ncams, &px);
+    for (size_t l = px.n; l < TRI_LANES; l++)
+        for (size_t i = 0; i < ncams; i++) {
+            px.u[i][l] = px.u[i][0];
+            px.v[i][l] = px.v[i][0];
+        }
+    lanes_base(&cc, ncams, linear, TRI_MAX_ITER, &px, &base);
+    int compared = 1;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v3")) {
+        lanes_v3(&cc, ncams, linear, TRI_MAX_ITER, &px, &o);
+        if (!same_lanes(&base, &o))
+            return -1;
+        compared++;
     }
-    if (nfailed)
-        *nfailed = failed;
-    return DLTCAL_OK;
+    if (__builtin_cpu_supports("x86-64-v4")) {
+        lanes_v4(&cc, ncams, linear, TRI_MAX_ITER, &px, &o);
+        if (!same_lanes(&base, &o))
+            return -1;
+        compared++;
+    }
+    return compared;
+#else
+    (void)pixels, (void)linear;
+    return 0;
+#endif
 }

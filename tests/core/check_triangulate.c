@@ -8,6 +8,7 @@
 
 #include "dltcal.h"
 #include "testutil.h"
+#include "triangulate.h"
 
 #define MAXC 8
 
@@ -469,6 +470,126 @@ START_TEST(test_errors)
 }
 END_TEST
 
+/* Issue 22, item 6: finite pixels so far off (1e155 to 1e308) that the
+ * squares of their residuals overflow gave DLTCAL_OK with an infinite
+ * rms. A residual that is not finite is never ok: DLTCAL_ENONFINITE, from
+ * the single call and the batch, refined and linear, for P cameras (the
+ * lanes of every camera's frame) and lens cameras, in u or v of any
+ * camera; and an ok point's rms is always finite. */
+START_TEST(test_absurd_pixels)
+{
+    static const double far[] = {1e155, 1e180, 1e200, 1e250, 1e300, 1e308, -1e308, -1e180};
+    tu_rng r;
+    tu_seed(&r, 15);
+    int refused = 0, ok = 0;
+    for (int lens = 0; lens < 2; lens++)
+        for (int linear = 0; linear < 2; linear++) {
+            dltcal_rig_camera cams[3];
+            dltcal_camera K[3];
+            for (int i = 0; i < 3; i++) {
+                if (lens && i != 1)
+                    rig_lens_camera(&r, &cams[i]);
+                else
+                    rig_P_camera(&r, &cams[i], &K[i]);
+            }
+            const dltcal_point3 X = random_point(&r);
+            dltcal_point2 good[3];
+            for (int i = 0; i < 3; i++)
+                pixel_of(&cams[i], &K[i], &X, &good[i]);
+            dltcal_triangulate_options o = {0};
+            o.linear = linear;
+            for (size_t f = 0; f < sizeof far / sizeof far[0]; f++)
+                for (int k = 0; k < 6; k++) {
+                    dltcal_point2 q[3];
+                    memcpy(q, good, sizeof q);
+                    if (k % 2)
+                        q[k / 2].v = far[f];
+                    else
+                        q[k / 2].u = far[f];
+                    dltcal_point3 got, batch[2];
+                    dltcal_triangulation res, rb[2];
+                    const int st = dltcal_triangulate(3, cams, q, &o, &got, &res, NULL);
+                    ck_assert_msg(st != DLTCAL_OK || isfinite(res.rms_px),
+                                  "lens %d linear %d pixel %g: ok with rms %g", lens, linear,
+                                  far[f], res.rms_px);
+                    ck_assert_msg(fabs(far[f]) < 1e180 || st == DLTCAL_ENONFINITE,
+                                  "lens %d linear %d pixel %g in camera %d: status %d", lens,
+                                  linear, far[f], k / 2, st);
+                    dltcal_point2 two[6];
+                    memcpy(two, good, sizeof good);
+                    memcpy(two + 3, q, sizeof q);
+                    size_t failed = 0;
+                    ck_assert_int_eq(dltcal_triangulate_batch(3, cams, 2, two, &o, batch, rb,
+                                                              &failed),
+                                     DLTCAL_OK);
+                    ck_assert_int_eq(rb[0].status, DLTCAL_OK);
+                    ck_assert_int_eq(rb[1].status, st);
+                    ck_assert_int_eq(failed, st != DLTCAL_OK);
+                    refused += st == DLTCAL_ENONFINITE;
+                    ok += st == DLTCAL_OK;
+                }
+        }
+    printf("triangulate: absurd pixels: %d refused as non-finite, %d ok (finite rms)\n",
+           refused, ok);
+    ck_assert_int_gt(refused, 100);
+}
+END_TEST
+
+/* The points every camera sees take the lanes (every camera's frame, the
+ * P cameras moved into it); the others the general path. The two agree:
+ * on 400 noisy points of rigs of 2 to 8 P cameras, refined and linear,
+ * the same status and X within 1e-11 of the rig's size, whichever path
+ * (a ninth camera that does not see the point sends it the general
+ * way). And every clone of the lanes' pass gives the same bytes. */
+START_TEST(test_lanes)
+{
+    tu_rng r;
+    tu_seed(&r, 16);
+    double worst = 0;
+    int clones = 0;
+    for (int trial = 0; trial < 400; trial++) {
+        const int nc = 2 + trial % 7, linear = trial % 2;
+        dltcal_rig_camera cams[MAXC + 1];
+        dltcal_camera K[MAXC + 1];
+        dltcal_point2 q[MAXC + 1], many[8 * MAXC];
+        for (int i = 0; i <= nc; i++)
+            rig_P_camera(&r, &cams[i], &K[i]);
+        const dltcal_point3 X = random_point(&r);
+        for (int i = 0; i < nc; i++)
+            pixel_of(&cams[i], &K[i], &X, &q[i]);
+        tu_add_noise(&r, 1.0, (size_t)nc, q);
+        q[nc].u = q[nc].v = NAN; /* the extra camera does not see it */
+        dltcal_triangulate_options o = {0};
+        o.linear = linear;
+        dltcal_point3 a, b;
+        dltcal_triangulation ra, rb;
+        const int sa = dltcal_triangulate(nc, cams, q, &o, &a, &ra, NULL);
+        const int sb = dltcal_triangulate(nc + 1, cams, q, &o, &b, &rb, NULL);
+        ck_assert_int_eq(sa, sb);
+        ck_assert_int_eq(ra.ncams, rb.ncams);
+        if (sa == DLTCAL_OK) {
+            const double e = dist(&a, &b) / 3;
+            worst = e > worst ? e : worst;
+            ck_assert(fabs(ra.rms_px - rb.rms_px) <= 1e-9 * (1 + rb.rms_px));
+        }
+        for (int p = 0; p < 8; p++) {
+            const dltcal_point3 Y = random_point(&r);
+            for (int i = 0; i < nc; i++)
+                pixel_of(&cams[i], &K[i], &Y, &many[p * nc + i]);
+        }
+        tu_add_noise(&r, 1.0, (size_t)(8 * nc), many);
+        const int agree = dltcal__triangulate_clones_agree(nc, cams, 1 + trial % 8, many,
+                                                           linear);
+        ck_assert_msg(agree >= 0, "rig %d (%d cameras): the lanes' clones differ (%d)", trial,
+                      nc, agree);
+        clones = agree;
+    }
+    printf("triangulate: the lanes and the general path within %.2g of the rig's size; "
+           "%d clones of the lanes' pass, the same bytes\n", worst, clones);
+    ck_assert(worst <= 1e-11);
+}
+END_TEST
+
 /* The batch form is the single form, point by point, bit for bit. */
 START_TEST(test_batch)
 {
@@ -530,6 +651,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_residuals);
     tcase_add_test(tc, test_sigma);
     tcase_add_test(tc, test_errors);
+    tcase_add_test(tc, test_absurd_pixels);
+    tcase_add_test(tc, test_lanes);
     tcase_add_test(tc, test_batch);
     suite_add_tcase(s, tc);
     return s;
