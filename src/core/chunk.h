@@ -37,6 +37,26 @@
 #error "DLTCAL_CHUNK must be a multiple of the lanes (DLTCAL_LANES, and 8 on x86-64)"
 #endif
 
+/* Ask for the cache lines of points [i, i + DLTCAL__CHUNK) of world and
+ * image, when they exist (a hint: no value changes). On x86-64 only: the
+ * firmware programs keep their bytes. */
+DLTCAL__INLINE void dltcal__prefetch_points(size_t i, size_t n,
+                                           const dltcal_point3 *world,
+                                           const dltcal_point2 *image)
+{
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    if (i + DLTCAL__CHUNK > n)
+        return;
+    const char *w = (const char *)&world[i], *q = (const char *)&image[i];
+    for (size_t b = 0; b < DLTCAL__CHUNK * sizeof *world; b += 64)
+        __builtin_prefetch(w + b, 0, 0);
+    for (size_t b = 0; b < DLTCAL__CHUNK * sizeof *image; b += 64)
+        __builtin_prefetch(q + b, 0, 0);
+#else
+    (void)i, (void)n, (void)world, (void)image;
+#endif
+}
+
 typedef struct {
     double x[DLTCAL__CHUNK], y[DLTCAL__CHUNK], z[DLTCAL__CHUNK];
     double u[DLTCAL__CHUNK], v[DLTCAL__CHUNK];

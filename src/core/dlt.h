@@ -58,6 +58,13 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                          const dltcal_point2 *image, const dltcal__norm *nm,
                          dltcal__moments *m);
 
+/* dltcal__moments_sum, and box (lo x y z, hi x y z: out) a box in nm's
+ * frame holding every point (x86-64 builds only: the depth pass's proof,
+ * dltcal__box_in_front). */
+void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
+                             const dltcal_point2 *image, const dltcal__norm *nm,
+                             dltcal__moments *m, double box[6]);
+
 /* How many clones of dltcal__moments_sum (the baseline, AVX2, AVX-512:
  * those the CPU runs; on x86-64 with the pass taken 4 lanes at a time, as
  * on AVX2, too) give the baseline's bytes on these points; -1 if one

@@ -184,6 +184,51 @@ double dltcal__planarity(const dltcal__moments *m, int exact)
     return exact ? planarity_of(m) : planarity_for_verdict(m);
 }
 
+/* Where the points are known to lie (x86-64): a box holding every point,
+ * in the frame bf (the frame its moments were summed in); bf NULL: no box. */
+typedef struct {
+    double box[6];
+    const dltcal__norm *bf;
+    dltcal__norm frame;
+} points_box;
+
+#if defined(__x86_64__)
+/* 1 if every point of the box is in front of pn (in the frame nm), by a
+ * margin (1e-9 of the sizes) far above the rounding of the box's move
+ * between frames and of the depth pass's own depths: then the pass would
+ * count none behind. A linear depth is least at a corner of the box. */
+static int box_in_front(const points_box *pb, const dltcal__norm *nm, const double pn[12])
+{
+    if (!pb->bf)
+        return 0;
+    const dltcal__norm *bf = pb->bf;
+    const double r = nm->ws / bf->ws;
+    double lo = pn[11], size = dltcal__fabs(pn[11]);
+    for (int k = 0; k < 3; k++) {
+        const double a = pn[8 + k] * r, shift = pn[8 + k] * nm->ws * (bf->wc[k] - nm->wc[k]);
+        const double lo_k = pb->box[k], hi_k = pb->box[3 + k];
+        lo += shift + (a > 0 ? a * lo_k : a * hi_k);
+        size += dltcal__fabs(shift) + dltcal__fabs(a) * (dltcal__fabs(lo_k) + dltcal__fabs(hi_k));
+    }
+    return lo > 1e-9 * size;
+}
+#endif
+
+/* The depth pass's verdict without a report: DLTCAL_EMIRRORED if a point
+ * is behind pn, else DLTCAL_OK; without the pass when the box proves it. */
+static int cheirality(size_t n, const dltcal_point3 *world, const dltcal__dlt *out,
+                      const points_box *pb)
+{
+#if defined(__x86_64__)
+    if (box_in_front(pb, &out->nm, out->pn))
+        return DLTCAL_OK;
+#else
+    (void)pb;
+#endif
+    return dltcal__count_behind(n, world, &out->nm, out->pn) > 0 ? DLTCAL_EMIRRORED
+                                                                 : DLTCAL_OK;
+}
+
 /* Turn pn to a positive determinant of its left 3x3; DLTCAL_ESINGULAR when
  * that 3x3 is singular. */
 static int orient(double pn[12])
@@ -207,7 +252,7 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
                                        const dltcal_point2 *image,
                                        const dltcal__moments *m,
                                        double planarity, const double *pn,
-                                       dltcal__dlt *out,
+                                       dltcal__dlt *out, const points_box *pb,
                                        dltcal_report *report, int sigmas)
 {
     double sv[12], v[144];
@@ -236,9 +281,7 @@ static DLTCAL__NOINLINE int solve_full(size_t n, const dltcal_point3 *world,
      * the residual pass (a program that asks no report links neither the
      * residual pass nor the sigmas). */
     if (!report)
-        return dltcal__count_behind(n, world, &out->nm, out->pn) > 0
-                   ? DLTCAL_EMIRRORED
-                   : DLTCAL_OK;
+        return cheirality(n, world, out, pb);
     return dltcal__dlt_finish(n, world, image, out, sv, v, report, sigmas);
 }
 
@@ -275,7 +318,8 @@ static int judge_reduced(const dltcal__moments *m, const double pn[12],
  * 12x12 path. */
 static int solve_reduced(size_t n, const dltcal_point3 *world,
                          const dltcal__moments *m, double planarity,
-                         const double pn[12], double lambda, dltcal__dlt *out)
+                         const double pn[12], double lambda, dltcal__dlt *out,
+                         const points_box *pb)
 {
     int st = judge_reduced(m, pn, lambda, planarity);
     if (st != DLTCAL_OK)
@@ -285,9 +329,7 @@ static int solve_reduced(size_t n, const dltcal_point3 *world,
     st = orient(out->pn);
     if (st != DLTCAL_OK)
         return st;
-    return dltcal__count_behind(n, world, &out->nm, out->pn) > 0
-               ? DLTCAL_EMIRRORED
-               : DLTCAL_OK;
+    return cheirality(n, world, out, pb);
 }
 
 /* From the moments on: the reduction's solution, judged without the
@@ -295,8 +337,8 @@ static int solve_reduced(size_t n, const dltcal_point3 *world,
  * the 12x12 path, which the report's spectrum and sigmas need. */
 static int solve(size_t n, const dltcal_point3 *world,
                  const dltcal_point2 *image, const dltcal__moments *m,
-                 dltcal__dlt *out, dltcal_report *report, int sigmas,
-                 int full)
+                 dltcal__dlt *out, const points_box *pb, dltcal_report *report,
+                 int sigmas, int full)
 {
     double planarity = report ? planarity_of(m) : planarity_for_verdict(m);
     double pn[12], lambda;
@@ -304,12 +346,27 @@ static int solve(size_t n, const dltcal_point3 *world,
                   dltcal__reduced_null(m, pn, &lambda) &&
                   (planarity >= REDUCED_PLANARITY || dltcal__null_polish(m, pn));
     if (reduced && !report) {
-        int st = solve_reduced(n, world, m, planarity, pn, lambda, out);
+        int st = solve_reduced(n, world, m, planarity, pn, lambda, out, pb);
         if (st != FALLBACK)
             return st;
     }
-    return solve_full(n, world, image, m, planarity, reduced ? pn : NULL, out,
+    return solve_full(n, world, image, m, planarity, reduced ? pn : NULL, out, pb,
                       report, sigmas);
+}
+
+/* The moments pass in the frame nm; on x86-64 the points' box too, into
+ * pb (in nm's frame, kept there). */
+static void sum_moments(size_t n, const dltcal_point3 *world, const dltcal_point2 *image,
+                        const dltcal__norm *nm, dltcal__moments *m, points_box *pb)
+{
+#if defined(__x86_64__)
+    dltcal__moments_sum_box(n, world, image, nm, m, pb->box);
+    pb->frame = *nm;
+    pb->bf = &pb->frame;
+#else
+    (void)pb;
+    dltcal__moments_sum(n, world, image, nm, m);
+#endif
 }
 
 /* dltcal__dlt_run, or with full set the 12x12 path alone. */
@@ -334,7 +391,9 @@ static int dlt_run(size_t n, const dltcal_point3 *world,
      * finite (to name the point) or the frame was too far off. The moments
      * are moved to the Hartley frame in place. */
     dltcal__moments m;
-    dltcal__moments_sum(n, world, image, &prov, &m);
+    points_box pb;
+    pb.bf = NULL;
+    sum_moments(n, world, image, &prov, &m, &pb);
     int finite = dltcal__moments_finite(&m);
     if (!finite) {
         bad = dltcal__find_nonfinite(n, world, image);
@@ -350,7 +409,7 @@ static int dlt_run(size_t n, const dltcal_point3 *world,
             report->bad_index = n;
         if (st != DLTCAL_OK)
             return st;
-        dltcal__moments_sum(n, world, image, &out->nm, &m);
+        sum_moments(n, world, image, &out->nm, &m, &pb);
     }
     /* Nothing non-finite may reach the SVD: dgesvd was seen to hang on Inf. */
     if (!dltcal__moments_finite(&m)) {
@@ -358,7 +417,7 @@ static int dlt_run(size_t n, const dltcal_point3 *world,
             report->bad_index = n; /* finite input, overflowing sums */
         return DLTCAL_ENONFINITE;
     }
-    return solve(n, world, image, &m, out, report, sigmas, full);
+    return solve(n, world, image, &m, out, &pb, report, sigmas, full);
 }
 
 int dltcal__dlt_run(size_t n, const dltcal_point3 *world,

@@ -26,12 +26,32 @@ int dltcal__moments_finite(const dltcal__moments *m)
     return ok;
 }
 
+/* Points ahead of the chunk being summed whose lines are asked for (x86-64:
+ * the hardware's prefetcher alone left the pass waiting for memory). */
+#define MOMENTS_AHEAD (32 * DLTCAL__CHUNK)
+
 #if DLTCAL__MLANES == 8
-/* The pass, the lanes all at once or (by4) 4 at a time. */
+/* The box of a chunk's points (its padding, zeros, included) widened into
+ * box (lo x y z, hi x y z). */
+DLTCAL__INLINE void chunk_box(const dltcal__chunk *restrict c, double *restrict box)
+{
+    for (int i = 0; i < DLTCAL__CHUNK; i++) {
+        const double x = c->x[i], y = c->y[i], z = c->z[i];
+        box[0] = x < box[0] ? x : box[0];
+        box[1] = y < box[1] ? y : box[1];
+        box[2] = z < box[2] ? z : box[2];
+        box[3] = x > box[3] ? x : box[3];
+        box[4] = y > box[4] ? y : box[4];
+        box[5] = z > box[5] ? z : box[5];
+    }
+}
+
+/* The pass, the lanes all at once or (by4) 4 at a time; with box (may be
+ * NULL) the box of the points in nm's frame too. */
 DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
                                 const dltcal_point2 *restrict image,
                                 const dltcal__norm *restrict nm, int by4,
-                                dltcal__moments *restrict m)
+                                dltcal__moments *restrict m, double *restrict box)
 #else
 /* The pass itself (with fewer lanes, taken all at once). */
 DLTCAL__HOT void dltcal__moments_sum(size_t n,
@@ -43,6 +63,9 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
 {
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
+#if DLTCAL__MLANES == 8
+    double bx[6] = {0, 0, 0, 0, 0, 0};
+#endif
     /* Blocks bound the rounding error of the sums: each lane's total
      * receives n / DLTCAL_BLOCK partial sums instead of n / DLTCAL__MLANES
      * terms. With several lanes, the lanes keep their own totals and are
@@ -61,11 +84,14 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
          * partial one padded with zeros): half the code. */
         for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
             dltcal__chunk c;
+            dltcal__prefetch_points(i + MOMENTS_AHEAD, n, world, image);
             if (end - i >= DLTCAL__CHUNK) /* the constant lets it vectorize */
                 dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
             else
                 dltcal__chunk_load(&c, i, end - i, world, image, nm);
 #if DLTCAL__MLANES == 8
+            if (box)
+                chunk_box(&c, bx);
             if (by4)
                 dltcal__chunk_moments_by4(&c, 1, &lanes);
             else
@@ -81,6 +107,10 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
 #if DLTCAL__MLANES > 1
     dltcal__lanes_add_to(&total, m);
 #endif
+#if DLTCAL__MLANES == 8
+    for (int k = 0; box && k < 6; k++)
+        box[k] = bx[k];
+#endif
 }
 
 #if DLTCAL__MLANES == 8
@@ -91,23 +121,25 @@ DLTCAL__HOT void dltcal__moments_sum_wide(size_t n,
                                           const dltcal_point3 *restrict world,
                                           const dltcal_point2 *restrict image,
                                           const dltcal__norm *restrict nm,
-                                          dltcal__moments *restrict m)
+                                          dltcal__moments *restrict m,
+                                          double *restrict box)
 {
-    moments_pass(n, world, image, nm, 0, m);
+    moments_pass(n, world, image, nm, 0, m, box);
 }
 
 DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
                                          const dltcal_point3 *restrict world,
                                          const dltcal_point2 *restrict image,
                                          const dltcal__norm *restrict nm,
-                                         dltcal__moments *restrict m)
+                                         dltcal__moments *restrict m,
+                                         double *restrict box)
 {
-    moments_pass(n, world, image, nm, 1, m);
+    moments_pass(n, world, image, nm, 1, m, box);
 }
 
-void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
-                         const dltcal_point2 *image, const dltcal__norm *nm,
-                         dltcal__moments *m)
+void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
+                             const dltcal_point2 *image, const dltcal__norm *nm,
+                             dltcal__moments *m, double box[6])
 {
     int avx2_only = 0; /* where the AVX2 clone runs */
 #ifdef DLTCAL__CLONES
@@ -116,9 +148,16 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                 !__builtin_cpu_supports("x86-64-v4");
 #endif
     if (avx2_only)
-        dltcal__moments_sum_by4(n, world, image, nm, m);
+        dltcal__moments_sum_by4(n, world, image, nm, m, box);
     else
-        dltcal__moments_sum_wide(n, world, image, nm, m);
+        dltcal__moments_sum_wide(n, world, image, nm, m, box);
+}
+
+void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
+                         const dltcal_point2 *image, const dltcal__norm *nm,
+                         dltcal__moments *m)
+{
+    dltcal__moments_sum_box(n, world, image, nm, m, 0);
 }
 #endif
 
@@ -228,7 +267,7 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
 #if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
 #define CLONE_DECL_(isa, name)                                                 \
     void sum_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
-                    const dltcal__norm *, dltcal__moments *)                   \
+                    const dltcal__norm *, dltcal__moments *, double *)         \
         __asm__("dltcal__moments_sum_wide." isa);
 CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
@@ -236,7 +275,7 @@ CLONE_DECL_("arch_x86_64_v4", v4)
 #undef CLONE_DECL_
 #define CLONE_DECL_(isa, name)                                                 \
     void by4_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
-                    const dltcal__norm *, dltcal__moments *)                   \
+                    const dltcal__norm *, dltcal__moments *, double *)         \
         __asm__("dltcal__moments_sum_by4." isa);
 CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
@@ -260,7 +299,7 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
 {
 #if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
     typedef void (*sum_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
-                           const dltcal__norm *, dltcal__moments *);
+                           const dltcal__norm *, dltcal__moments *, double *);
     /* Each clone with the instruction set it needs (0, 3: v3, 4: v4). */
     static const struct {
         sum_fn f;
@@ -268,7 +307,8 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
     } clones[] = {{sum_v3, 3},   {sum_v4, 4},   {by4_base, 0},
                   {by4_v3, 3},   {by4_v4, 4}};
     dltcal__moments base, o;
-    sum_base(n, world, image, nm, &base);
+    double box[6], bo[6];
+    sum_base(n, world, image, nm, &base, box);
     int compared = 1;
     __builtin_cpu_init();
     const int v3 = __builtin_cpu_supports("x86-64-v3"),
@@ -276,7 +316,10 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
     for (size_t k = 0; k < sizeof clones / sizeof clones[0]; k++) {
         if ((clones[k].isa == 3 && !v3) || (clones[k].isa == 4 && !v4))
             continue;
-        clones[k].f(n, world, image, nm, &o);
+        clones[k].f(n, world, image, nm, &o, bo);
+        for (int b = 0; b < 6; b++)
+            if (!(bo[b] == box[b]))
+                return -1;
         if (!same_moments(&base, &o))
             return -1;
         compared++;

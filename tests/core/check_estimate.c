@@ -340,6 +340,54 @@ START_TEST(test_planarity_verdict)
 }
 END_TEST
 
+/* Without a report the cheirality of most views is proved from a box of
+ * the points (on x86-64), not by the depth pass: a box with a point behind
+ * the camera, or just in front of its centre, never passes for one in
+ * front. Noise-free views with 1 to 3 points moved along their rays to
+ * behind the centre (the same pixels) are mirrored; moved to 1e-9 to 1e-3
+ * of their depth in front of it, ok; both as the 12x12 path says
+ * (tu_estimate). */
+START_TEST(test_cheirality_box)
+{
+    tu_rng r;
+    tu_seed(&r, 34);
+    int mirrored = 0, ok = 0;
+    for (int trial = 0; trial < 600; trial++) {
+        dltcal_camera cam;
+        double w, h;
+        tu_random_camera(&r, trial & 1, &cam, &w, &h);
+        const size_t n = 7 + tu_index(&r, NMAX - 7);
+        tu_points_in_view(&r, &cam, w, h, n, world);
+        tu_project_mrcal(&cam, n, world, image);
+        double C[3];
+        for (int k = 0; k < 3; k++)
+            C[k] = -(cam.R[0][k] * cam.t[0] + cam.R[1][k] * cam.t[1] + cam.R[2][k] * cam.t[2]);
+        const int behind = trial % 2 == 0;
+        const size_t moved = 1 + tu_index(&r, 3), first = tu_index(&r, n - 3);
+        for (size_t j = 0; j < moved; j++) { /* distinct points */
+            dltcal_point3 *X = &world[first + j];
+            const double t = behind ? -tu_uniform(&r, 0.1, 1) : pow(10, tu_uniform(&r, -9, -3));
+            X->x = C[0] + t * (X->x - C[0]);
+            X->y = C[1] + t * (X->y - C[1]);
+            X->z = C[2] + t * (X->z - C[2]);
+        }
+        dltcal_projection P;
+        const int st = tu_estimate(n, world, image, &P, NULL);
+        if (behind)
+            ck_assert_msg(st == DLTCAL_EMIRRORED || st == DLTCAL_EDEGENERATE ||
+                              st == DLTCAL_ECOPLANAR,
+                          "trial %d (n %zu): %zu points behind the camera, status %d", trial,
+                          n, moved, st);
+        mirrored += st == DLTCAL_EMIRRORED;
+        ok += st == DLTCAL_OK;
+    }
+    printf("  points moved behind the camera or next to its centre: %d mirrored, %d ok\n",
+           mirrored, ok);
+    ck_assert_int_gt(mirrored, 250);
+    ck_assert_int_gt(ok, 250);
+}
+END_TEST
+
 /* The depth pass takes 8 lanes up to 2^17 points and 4 beyond (on
  * x86-64): on both sides of the switch its count is a plain loop's and its
  * clones agree. */
@@ -390,6 +438,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_passes_clones_agree);
     tcase_add_test(tc, test_planarity_verdict);
     tcase_add_test(tc, test_depth_pass_sizes);
+    tcase_add_test(tc, test_cheirality_box);
     suite_add_tcase(s, tc);
     return s;
 }
