@@ -470,7 +470,7 @@ START_TEST(test_errors)
 }
 END_TEST
 
-/* Issue 22, item 6: finite pixels so far off (1e155 to 1e308) that the
+/* Issue 22, item 6: finite pixels so far off (1e154 to 1e308) that the
  * squares of their residuals overflow gave DLTCAL_OK with an infinite
  * rms. A residual that is not finite is never ok: DLTCAL_ENONFINITE, from
  * the single call and the batch, refined and linear, for P cameras (the
@@ -478,7 +478,8 @@ END_TEST
  * camera; and an ok point's rms is always finite. */
 START_TEST(test_absurd_pixels)
 {
-    static const double far[] = {1e155, 1e180, 1e200, 1e250, 1e300, 1e308, -1e308, -1e180};
+    static const double far[] = {1e154,  1.2e154, 1.4e154, 2e154, 1e155, 1e180,
+                                 1e200,  1e250,   1e300,   1e308, -1e308, -1.4e154};
     tu_rng r;
     tu_seed(&r, 15);
     int refused = 0, ok = 0;
