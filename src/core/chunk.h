@@ -38,8 +38,9 @@
 #endif
 
 /* Ask for the cache lines of points [i, i + DLTCAL__CHUNK) of world and
- * image, when they exist (a hint: no value changes). On x86-64 only: the
- * firmware programs keep their bytes. */
+ * image, when they exist (a hint: no value changes; non-temporal, as the
+ * points are read once). On x86-64 only: the firmware programs keep their
+ * bytes. */
 DLTCAL__INLINE void dltcal__prefetch_points(size_t i, size_t n,
                                            const dltcal_point3 *world,
                                            const dltcal_point2 *image)

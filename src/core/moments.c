@@ -27,27 +27,33 @@ int dltcal__moments_finite(const dltcal__moments *m)
 }
 
 /* Points ahead of the chunk being summed whose lines are asked for (x86-64:
- * the hardware's prefetcher alone left the pass waiting for memory). */
-#define MOMENTS_AHEAD (32 * DLTCAL__CHUNK)
+ * the hardware's prefetcher alone left the pass waiting for memory).
+ * Measured at 10^7 points (bench's huge-n table, alternating builds): 4 to
+ * 16 chunks ahead alike, 32 and more slower. */
+#define MOMENTS_AHEAD (8 * DLTCAL__CHUNK)
 
 #if DLTCAL__MLANES == 8
 /* The box of a chunk's points (its padding, zeros, included) widened into
- * box (lo x y z, hi x y z). */
-DLTCAL__INLINE void chunk_box(const dltcal__chunk *restrict c, double *restrict box)
+ * the lanes' boxes b[6][lane] (lo x y z, hi x y z): lane by lane, as the
+ * sums, so that the selects vectorize (one running box would be a chain). */
+DLTCAL__INLINE void chunk_box(const dltcal__chunk *restrict c,
+                              double (*restrict b)[DLTCAL__MLANES])
 {
-    for (int i = 0; i < DLTCAL__CHUNK; i++) {
-        const double x = c->x[i], y = c->y[i], z = c->z[i];
-        box[0] = x < box[0] ? x : box[0];
-        box[1] = y < box[1] ? y : box[1];
-        box[2] = z < box[2] ? z : box[2];
-        box[3] = x > box[3] ? x : box[3];
-        box[4] = y > box[4] ? y : box[4];
-        box[5] = z > box[5] ? z : box[5];
-    }
+    for (int i = 0; i < DLTCAL__CHUNK; i += DLTCAL__MLANES)
+        for (int l = 0; l < DLTCAL__MLANES; l++) {
+            const double x = c->x[i + l], y = c->y[i + l], z = c->z[i + l];
+            b[0][l] = x < b[0][l] ? x : b[0][l];
+            b[1][l] = y < b[1][l] ? y : b[1][l];
+            b[2][l] = z < b[2][l] ? z : b[2][l];
+            b[3][l] = x > b[3][l] ? x : b[3][l];
+            b[4][l] = y > b[4][l] ? y : b[4][l];
+            b[5][l] = z > b[5][l] ? z : b[5][l];
+        }
 }
 
 /* The pass, the lanes all at once or (by4) 4 at a time; with box (may be
- * NULL) the box of the points in nm's frame too. */
+ * NULL: a constant where it is called, as by4) the box of the points in
+ * nm's frame too. */
 DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
                                 const dltcal_point2 *restrict image,
                                 const dltcal__norm *restrict nm, int by4,
@@ -64,7 +70,7 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
     dltcal__moments_zero(m);
     m->s[0][0] = (double)n;
 #if DLTCAL__MLANES == 8
-    double bx[6] = {0, 0, 0, 0, 0, 0};
+    double bx[6][DLTCAL__MLANES] = {{0}};
 #endif
     /* Blocks bound the rounding error of the sums: each lane's total
      * receives n / DLTCAL_BLOCK partial sums instead of n / DLTCAL__MLANES
@@ -108,8 +114,12 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
     dltcal__lanes_add_to(&total, m);
 #endif
 #if DLTCAL__MLANES == 8
-    for (int k = 0; box && k < 6; k++)
-        box[k] = bx[k];
+    for (int k = 0; box && k < 6; k++) {
+        double e = bx[k][0];
+        for (int l = 1; l < DLTCAL__MLANES; l++)
+            e = k < 3 ? (bx[k][l] < e ? bx[k][l] : e) : (bx[k][l] > e ? bx[k][l] : e);
+        box[k] = e;
+    }
 #endif
 }
 
@@ -124,7 +134,10 @@ DLTCAL__HOT void dltcal__moments_sum_wide(size_t n,
                                           dltcal__moments *restrict m,
                                           double *restrict box)
 {
-    moments_pass(n, world, image, nm, 0, m, box);
+    if (box)
+        moments_pass(n, world, image, nm, 0, m, box);
+    else
+        moments_pass(n, world, image, nm, 0, m, 0);
 }
 
 DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
@@ -134,7 +147,10 @@ DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
                                          dltcal__moments *restrict m,
                                          double *restrict box)
 {
-    moments_pass(n, world, image, nm, 1, m, box);
+    if (box)
+        moments_pass(n, world, image, nm, 1, m, box);
+    else
+        moments_pass(n, world, image, nm, 1, m, 0);
 }
 
 void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
