@@ -6,10 +6,9 @@
 #include "chunk.h"
 
 /* Points up to which the pass takes DLTCAL__MLANES lanes (8 on x86-64, a
- * full AVX-512 register: 0.4 us at 1000 points against 0.5, 41 against 53
- * at 10^5); beyond, DLTCAL__LANES (with 8 lanes the pass ran at half
- * speed from memory: 1.2 ms against 0.6 at 10^6). The counts are the
- * same. */
+ * full AVX-512 register: faster in the caches); beyond, DLTCAL__LANES (with
+ * 8 lanes the pass ran at half the speed from memory). Measured with
+ * make bench's huge-n table (build/bench); the counts are the same. */
 #define WIDE_POINTS ((size_t)1 << 17)
 
 /* The pass with lanes counts (a constant: the loops vectorize). */

@@ -21,10 +21,10 @@
 
 /* The lanes of the moment sums (dltcal__lanes). On x86-64 as many as an
  * AVX-512 register holds: with 4, GCC's AVX-512 clone summed in 256-bit
- * vectors, and the 39 additions a point, on two adders, took 1.5 ns of
- * the pass's 2.5 a point (in the cache); with 8, 0.85 of 1.8. The AVX2
- * clone cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps
- * them in memory: 1.6 times slower), so where it runs the moments pass
+ * vectors, and the 39 additions a point, on two adders, were most of the
+ * pass's time (in the cache; make bench's huge-n table). The AVX2 clone
+ * cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps them in
+ * memory, slower), so where it runs the moments pass
  * takes them 4 at a time (dltcal__chunk_moments_by4; the weighted residual
  * pass, residuals.c, does not). The sums are the same either way.
  * Firmware keeps DLTCAL_LANES (stack). */

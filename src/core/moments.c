@@ -18,7 +18,7 @@ void dltcal__moments_zero(dltcal__moments *m)
 int dltcal__moments_finite(const dltcal__moments *m)
 {
     /* x * 0 is 0 for finite x, NaN for NaN or Inf: a test each, no chain
-     * of additions (40 dependent ones were 160 cycles of latency). */
+     * of 40 dependent additions (whose latency a call at n = 6 felt). */
     int ok = 1;
     for (int w = 0; w < 4; w++)
         for (int k = 0; k < 10; k++)
@@ -27,9 +27,9 @@ int dltcal__moments_finite(const dltcal__moments *m)
 }
 
 /* Points ahead of the chunk being summed whose lines are asked for (x86-64:
- * the hardware's prefetcher alone left the pass waiting for memory).
- * Measured at 10^7 points (bench's huge-n table, alternating builds): 4 to
- * 16 chunks ahead alike, 32 and more slower. */
+ * the hardware's prefetcher alone left the pass waiting for memory). With
+ * make bench's huge-n table at 10^7 points (alternating builds), 4 to 16
+ * chunks ahead were alike, 32 and more slower. */
 #define MOMENTS_AHEAD (8 * DLTCAL__CHUNK)
 
 #if DLTCAL__MLANES == 8
