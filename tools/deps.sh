@@ -7,8 +7,8 @@
 #   tools/deps.sh [firmware|bench|deb]          check, install if root
 #   tools/deps.sh --list [firmware|bench|deb]   print the package list
 # "firmware" adds the cross compilers and the emulators that make firmware
-# needs; "bench" adds those and OpenCV's Python module, which make bench
-# runs beside dltcal and mrcal; "deb" adds what dpkg-buildpackage and lintian
+# needs; "bench" adds those and OpenCV's and SciPy's Python modules, which
+# make bench runs beside dltcal and mrcal; "deb" adds what dpkg-buildpackage and lintian
 # need to build and check the Debian packages (debian/).
 set -eu
 
@@ -21,7 +21,7 @@ qemu-system-arm qemu-system-misc"
 
 list=false
 [ "${1:-}" = "--list" ] && { list=true; shift; }
-BENCH="python3-opencv"
+BENCH="python3-opencv python3-scipy"
 DEB="debhelper dh-python dpkg-dev lintian"
 [ "${1:-}" = "firmware" ] && PACKAGES="$PACKAGES $FIRMWARE"
 [ "${1:-}" = "bench" ] && PACKAGES="$PACKAGES $FIRMWARE $BENCH"

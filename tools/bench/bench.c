@@ -15,7 +15,10 @@
  *     costs (the moments, the depth pass; the residual pass a report
  *     adds), and the fixed cost of the solve: the 4x4 reduction against
  *     the 12x12 path.
- * Nothing here is a pass/fail test: the machines are shared and noisy. */
+ * Every time is CPU time; the peers are timed at their defaults and
+ * matched (see speedup_target). Nothing here is a pass/fail test: the
+ * machines are shared and noisy; make bench writes what this prints into
+ * FIGURES.md. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <pthread.h>
@@ -33,10 +36,14 @@
 
 #include "lapack.h" /* the dgesvd_ prototype (src/) */
 
+/* Seconds of CPU this thread has used: every time here is CPU time (the
+ * machine is shared; waiting for a core is not work, and a call of tens
+ * of milliseconds is often descheduled under load). Calls shorter than
+ * its resolution are timed in batches. */
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -50,8 +57,18 @@ static double uniform(double lo, double hi)
     return lo + (hi - lo) * ((double)(rng_state >> 11) * 0x1.0p-53);
 }
 
+static void make_scene_noise(size_t n, dltcal_point3 *world, dltcal_point2 *image,
+                             dltcal_camera *cam, double noise);
+
 static void make_scene(size_t n, dltcal_point3 *world, dltcal_point2 *image,
                        dltcal_camera *cam)
+{
+    make_scene_noise(n, world, image, cam, 1);
+}
+
+/* A scene with noise times 0.5 px of noise (0: none). */
+static void make_scene_noise(size_t n, dltcal_point3 *world, dltcal_point2 *image,
+                             dltcal_camera *cam, double noise)
 {
     memset(cam, 0, sizeof *cam);
     cam->fx = 1400;
@@ -76,15 +93,26 @@ static void make_scene(size_t n, dltcal_point3 *world, dltcal_point2 *image,
     }
     dltcal_project_world(cam, n, world, image);
     for (size_t i = 0; i < n; i++) { /* 0.5 px of noise */
-        image[i].u += uniform(-0.866, 0.866);
-        image[i].v += uniform(-0.866, 0.866);
+        const double du = uniform(-0.866, 0.866), dv = uniform(-0.866, 0.866);
+        image[i].u += noise * du;
+        image[i].v += noise * dv;
     }
 }
 
+/* The straightforward DLT's buffers, when the caller keeps them (the
+ * "matched" peer: what a program calling dgesvd in a loop would do, the
+ * workspace asked for once): A (2n x 12), work, lwork. NULL: allocated and
+ * the workspace queried on every call (dgesvd's own way, the "defaults"). */
+typedef struct {
+    double *A, *work;
+    int lwork;
+} full_ws;
+
 /* The straightforward DLT: normalize, build the 2n x 12 matrix, dgesvd,
  * denormalize. Returns 0 or -1. */
-static int full_dlt(size_t n, const dltcal_point3 *world,
-                    const dltcal_point2 *image, dltcal_projection *P)
+static int full_dlt_ws(size_t n, const dltcal_point3 *world,
+                       const dltcal_point2 *image, dltcal_projection *P,
+                       const full_ws *ws_kept)
 {
     double c[5] = {0}, sw = 0, si = 0;
     for (size_t i = 0; i < n; i++) {
@@ -104,7 +132,7 @@ static int full_dlt(size_t n, const dltcal_point3 *world,
     }
     double ws = sqrt(3.0) / sqrt(sw / (double)n), is = sqrt(2.0) / sqrt(si / (double)n);
     int m = (int)(2 * n), cols = 12, info = 0, one = 1;
-    double *A = malloc(sizeof(double) * (size_t)m * 12);
+    double *A = ws_kept ? ws_kept->A : malloc(sizeof(double) * (size_t)m * 12);
     if (!A)
         return -1;
     for (size_t i = 0; i < n; i++) { /* column-major */
@@ -122,18 +150,26 @@ static int full_dlt(size_t n, const dltcal_point3 *world,
     }
     double s[12], vt[144], u_unused[1], wq;
     int lwork = -1;
-    dgesvd_("N", "A", &m, &cols, A, &m, s, u_unused, &one, vt, &cols, &wq, &lwork,
-            &info, 1, 1);
-    lwork = (int)wq;
-    double *work = malloc(sizeof(double) * (size_t)lwork);
-    if (!work) {
-        free(A);
-        return -1;
+    double *work;
+    if (ws_kept) {
+        lwork = ws_kept->lwork;
+        work = ws_kept->work;
+    } else {
+        dgesvd_("N", "A", &m, &cols, A, &m, s, u_unused, &one, vt, &cols, &wq, &lwork,
+                &info, 1, 1);
+        lwork = (int)wq;
+        work = malloc(sizeof(double) * (size_t)lwork);
+        if (!work) {
+            free(A);
+            return -1;
+        }
     }
     dgesvd_("N", "A", &m, &cols, A, &m, s, u_unused, &one, vt, &cols, work, &lwork,
             &info, 1, 1);
-    free(work);
-    free(A);
+    if (!ws_kept) {
+        free(work);
+        free(A);
+    }
     if (info != 0)
         return -1;
     double pn[12];
@@ -156,6 +192,33 @@ static int full_dlt(size_t n, const dltcal_point3 *world,
     return 0;
 }
 
+static int full_dlt(size_t n, const dltcal_point3 *world, const dltcal_point2 *image,
+                    dltcal_projection *P)
+{
+    return full_dlt_ws(n, world, image, P, NULL);
+}
+
+/* The buffers of full_dlt_ws for n points, the workspace queried once. */
+static int full_ws_make(size_t n, full_ws *ws)
+{
+    int m = (int)(2 * n), cols = 12, info = 0, one = 1, lwork = -1;
+    double s[12], vt[144], u_unused[1], wq;
+    ws->A = malloc(sizeof(double) * (size_t)m * 12);
+    if (!ws->A)
+        return -1;
+    dgesvd_("N", "A", &m, &cols, ws->A, &m, s, u_unused, &one, vt, &cols, &wq, &lwork,
+            &info, 1, 1);
+    ws->lwork = (int)wq;
+    ws->work = malloc(sizeof(double) * (size_t)ws->lwork);
+    return ws->work ? 0 : -1;
+}
+
+static void full_ws_free(full_ws *ws)
+{
+    free(ws->A);
+    free(ws->work);
+}
+
 /* The largest difference of two projections, after scaling both to a unit
  * third row with a positive determinant; relative to the largest entry. */
 static double proj_diff(const dltcal_projection *a, const dltcal_projection *b)
@@ -176,7 +239,10 @@ static double proj_diff(const dltcal_projection *a, const dltcal_projection *b)
     return d / m;
 }
 
-enum { JOB_ESTIMATE, JOB_CALIBRATE, JOB_FULL };
+enum { JOB_ESTIMATE, JOB_CALIBRATE, JOB_FULL, JOB_FULL_KEPT };
+
+/* JOB_FULL_KEPT's buffers (full_ws_make for the n at hand). */
+static full_ws kept_ws;
 
 static int run_job(int job, size_t n, const dltcal_point3 *w,
                    const dltcal_point2 *q, dltcal_projection *P)
@@ -190,6 +256,8 @@ static int run_job(int job, size_t n, const dltcal_point3 *w,
         dltcal_compose(&cam, P);
         return st;
     }
+    case JOB_FULL_KEPT:
+        return full_dlt_ws(n, w, q, P, &kept_ws);
     default:
         return full_dlt(n, w, q, P);
     }
@@ -432,36 +500,57 @@ static void human(double bytes, char *out, size_t len)
         snprintf(out, len, "%.1f MiB", bytes / (1024 * 1024));
 }
 
-/* Seconds of CPU this thread has used (other processes' load does not
- * count, only what it takes from the caches and the memory bus). */
-static double thread_cpu(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* best = min(best, the CPU seconds of stmt). */
 #define BEST_OF(best, stmt)                                                  \
     do {                                                                     \
-        double a_ = thread_cpu();                                            \
+        double a_ = now();                                                   \
         stmt;                                                                \
-        double t_ = thread_cpu() - a_;                                       \
+        double t_ = now() - a_;                                              \
         (best) = t_ < (best) ? t_ : (best);                                  \
     } while (0)
 
+/* The memory floor of a pass over the input: every double of world and
+ * image read once and summed (eight independent sums: no arithmetic limit
+ * near the memory's). */
+static double read_sum(const double *a, size_t m)
+{
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0;
+    size_t i = 0;
+    for (; i + 8 <= m; i += 8) {
+        s0 += a[i];
+        s1 += a[i + 1];
+        s2 += a[i + 2];
+        s3 += a[i + 3];
+        s4 += a[i + 4];
+        s5 += a[i + 5];
+        s6 += a[i + 6];
+        s7 += a[i + 7];
+    }
+    for (; i < m; i++)
+        s0 += a[i];
+    return s0 + s1 + s2 + s3 + s4 + s5 + s6 + s7;
+}
+
+static double read_floor(size_t n, const dltcal_point3 *w, const dltcal_point2 *q)
+{
+    return read_sum((const double *)w, 3 * n) + read_sum((const double *)q, 2 * n);
+}
+
 /* dltcal_estimate at 10^5, 10^6 and 10^7 points, and its passes one by
- * one: the least CPU time of 7 rounds, each round timing the call and
- * every pass once (alternating, so that a burst of load on the machine
- * hits them all alike). Returns the worst rate (points per second) at
- * 10^6 and 10^7. */
-static double huge_bench(void)
+ * one: the least CPU time of 7 rounds, each round timing the call, every
+ * pass once and the memory floor (read_floor: alternating, so that a
+ * burst of load on the machine hits them all alike). Returns the worst
+ * rate (points per second) at 10^6 and 10^7; *ratio10 (out) the call's
+ * time over the floor's at 10^7. */
+static double huge_bench(double *ratio10)
 {
     static const size_t sizes[] = {100000, 1000000, 10000000};
     double worst = 1e300;
-    printf("\ndltcal_estimate at huge n (least CPU time of 7 rounds), and its passes:\n");
-    printf("%9s | %9s %7s | %9s %9s %9s | %9s\n", "n", "estimate", "Gpt/s",
-           "moments", "depth", "rest", "residuals");
+    *ratio10 = NAN;
+    printf("\ndltcal_estimate at huge n (least CPU time of 7 rounds), its passes, and the "
+           "memory floor\n(every byte of the input read once: 40 bytes a point):\n");
+    printf("%9s | %9s %7s | %9s %9s %9s | %9s | %9s %6s\n", "n", "estimate", "Gpt/s",
+           "moments", "depth", "rest", "residuals", "floor", "ratio");
     for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
         size_t n = sizes[s];
         dltcal_point3 *w = malloc(sizeof *w * n);
@@ -479,24 +568,30 @@ static double huge_bench(void)
         dltcal__moments m;
         dltcal__residuals res;
         dltcal__dlt dlt;
-        double te = 1e300, tm = 1e300, td = 1e300, tr = 1e300;
+        double te = 1e300, tm = 1e300, td = 1e300, tr = 1e300, tf = 1e300;
         int st = dltcal__dlt_run(n, w, q, &dlt, NULL, 0);
         nm = dlt.nm;
         volatile size_t behind = 0;
+        volatile double sink = 0;
         for (int round = 0; round < 7; round++) {
             BEST_OF(te, dltcal_estimate(n, w, q, &P, NULL));
             BEST_OF(tm, dltcal__moments_sum(n, w, q, &nm, &m));
             BEST_OF(td, behind += dltcal__count_behind(n, w, &nm, dlt.pn));
             BEST_OF(tr, dltcal__residuals_sum(n, w, q, &nm, dlt.pn, &res, NULL));
+            BEST_OF(tf, sink += read_floor(n, w, q));
         }
-        printf("%9zu | %6.2f ms %7.3f | %6.2f ms %6.2f ms %6.2f ms | %6.2f ms%s\n", n,
-               te * 1e3, n / te / 1e9, tm * 1e3, td * 1e3, (te - tm - td) * 1e3, tr * 1e3,
-               st == DLTCAL_OK ? "" : "  (failed)");
+        printf("%9zu | %6.2f ms %7.3f | %6.2f ms %6.2f ms %6.2f ms | %6.2f ms | %6.2f ms %6.2f%s\n",
+               n, te * 1e3, n / te / 1e9, tm * 1e3, td * 1e3, (te - tm) * 1e3, tr * 1e3,
+               tf * 1e3, te / tf, st == DLTCAL_OK ? "" : "  (failed)");
         if (n >= 1000000)
             worst = n / te < worst ? n / te : worst;
+        if (n == 10000000)
+            *ratio10 = te / tf;
         free(w);
         free(q);
     }
+    printf("(rest: the call less its moments pass; the depth pass runs only where the box "
+           "of the points does not prove them in front)\n");
     return worst;
 }
 
@@ -529,15 +624,7 @@ static void solve_bench(void)
            (t2 - t1) / REPS * 1e6, (t2 - t1) / (t1 - t0));
 }
 
-/* CPU seconds of this thread: on a machine shared with other jobs a call
- * of tens of milliseconds is often descheduled (measured: 10^5 points, 13 ms
- * of CPU, 108 ms of wall clock at a load of 7 on 2 cores). */
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#define cpu_now now
 
 /* The median CPU time of reps calls of job. */
 static double cpu_time_job(int job, size_t n, const dltcal_point3 *w,
@@ -601,58 +688,104 @@ static double cpu_per_call(int job, size_t n, const dltcal_point3 *w,
     return (cpu_now() - a) / batch;
 }
 
-/* A speed-up target of dltcal_estimate over the full 2n x 12 dgesvd at n
- * points, measured side by side in CPU time on 9 scenes of their own
- * (seeded; the stream of the other scenes is kept): on each, a batch of
- * about 2 ms of each in turn; the median ratio and the range over the
- * scenes (at n = 6 the scene decides the path: 6 points at random are
- * often a thin scatter). */
-static void speedup_target(size_t n, double target)
+static void sort_up(double *r, int k)
 {
-    const uint64_t kept = rng_state;
-    dltcal_point3 *w = malloc(sizeof *w * n);
-    dltcal_point2 *q = malloc(sizeof *q * n);
-    double r[9];
-    for (int k = 0; k < 9; k++) {
-        dltcal_camera cam;
-        rng_state = (0x9e3779b97f4a7c15ull ^ n) + (uint64_t)k;
-        make_scene(n, w, q, &cam);
-        const int bf = (int)(2e-3 / cpu_per_call(JOB_FULL, n, w, q, 3)) + 1;
-        const int be = (int)(2e-3 / cpu_per_call(JOB_ESTIMATE, n, w, q, 10)) + 1;
-        const double e = cpu_per_call(JOB_ESTIMATE, n, w, q, be);
-        r[k] = cpu_per_call(JOB_FULL, n, w, q, bf) / e;
-        for (int j = k; j > 0 && r[j] < r[j - 1]; j--) {
+    for (int i = 1; i < k; i++)
+        for (int j = i; j > 0 && r[j] < r[j - 1]; j--) {
             const double x = r[j];
             r[j] = r[j - 1];
             r[j - 1] = x;
         }
-    }
-    rng_state = kept;
-    printf("  dltcal_estimate vs full dgesvd at n = %zu: %.1fx faster in CPU time "
-           "(median of 9 scenes, each side by side; %.1f-%.1fx; target >= %gx): %s\n",
-           n, r[4], r[0], r[8], target, r[4] >= target ? "met" : "NOT met");
-    free(w);
-    free(q);
 }
 
-static void huge_target(double rate)
+/* A speed-up target of dltcal_estimate over the full 2n x 12 dgesvd at n
+ * points, measured side by side in CPU time on `scenes` scenes of their
+ * own (seeded; the stream of the other scenes is kept), noise times 0.5 px
+ * of noise (0: none): on each, 3 rounds alternating a batch of about 1 ms
+ * of each method, the least per call of each. The peer at its defaults
+ * (dgesvd's workspace queried and the buffers allocated per call, as a
+ * caller of LAPACK does) and matched (both once, outside the timed
+ * region: only the build of the matrix and the solve timed). Prints the
+ * worst, median and best ratio over the scenes for both, how many scenes
+ * are below the target, and the rounds' spread (the largest ratio of a
+ * method's slowest round to its fastest, over the scenes); the target is
+ * on every scene (worst) or the median (all 0), against the matched peer. */
+static void speedup_target(size_t n, int scenes, double noise, double target, int all)
+{
+    const uint64_t kept = rng_state;
+    dltcal_point3 *w = malloc(sizeof *w * n);
+    dltcal_point2 *q = malloc(sizeof *q * n);
+    double *rd = malloc(sizeof *rd * (size_t)scenes), *rk = malloc(sizeof *rk * (size_t)scenes);
+    double spread = 1;
+    if (!w || !q || !rd || !rk || full_ws_make(n, &kept_ws) != 0) {
+        printf("  (no memory)\n");
+        return;
+    }
+    for (int k = 0; k < scenes; k++) {
+        dltcal_camera cam;
+        rng_state = (0x9e3779b97f4a7c15ull ^ n) + (uint64_t)k + (noise == 0 ? 7777 : 0);
+        make_scene_noise(n, w, q, &cam, noise);
+        const int be = (int)(1e-3 / cpu_per_call(JOB_ESTIMATE, n, w, q, 10)) + 1;
+        const int bf = (int)(1e-3 / cpu_per_call(JOB_FULL, n, w, q, 3)) + 1;
+        const int bk = (int)(1e-3 / cpu_per_call(JOB_FULL_KEPT, n, w, q, 3)) + 1;
+        double t[3][2] = {{1e300, 0}, {1e300, 0}, {1e300, 0}};
+        for (int round = 0; round < 3; round++) {
+            const double e = cpu_per_call(JOB_ESTIMATE, n, w, q, be);
+            const double f = cpu_per_call(JOB_FULL, n, w, q, bf);
+            const double g = cpu_per_call(JOB_FULL_KEPT, n, w, q, bk);
+            const double x[3] = {e, f, g};
+            for (int j = 0; j < 3; j++) {
+                t[j][0] = fmin(t[j][0], x[j]);
+                t[j][1] = fmax(t[j][1], x[j]);
+            }
+        }
+        for (int j = 0; j < 3; j++)
+            spread = fmax(spread, t[j][1] / t[j][0]);
+        rd[k] = t[1][0] / t[0][0];
+        rk[k] = t[2][0] / t[0][0];
+    }
+    full_ws_free(&kept_ws);
+    rng_state = kept;
+    int below = 0;
+    for (int k = 0; k < scenes; k++)
+        below += rk[k] < target;
+    sort_up(rd, scenes);
+    sort_up(rk, scenes);
+    const double got = all ? rk[0] : rk[scenes / 2];
+    printf("  dltcal_estimate vs full dgesvd at n = %zu, %s, %d scenes: %.1fx worst, %.1fx "
+           "median, %.1fx best (defaults: %.1fx, %.1fx, %.1fx); %d below %gx; rounds within "
+           "%.2f; target >= %gx on %s scene (matched): %s\n",
+           n, noise == 0 ? "noise-free" : "0.5 px", scenes, rk[0], rk[scenes / 2],
+           rk[scenes - 1], rd[0], rd[scenes / 2], rd[scenes - 1], below, target, spread,
+           target, all ? "every" : "the median", got >= target ? "met" : "NOT met");
+    free(w);
+    free(q);
+    free(rd);
+    free(rk);
+}
+
+static void huge_target(double rate, double ratio10)
 {
     printf("  dltcal_estimate at n = 10^6 and 10^7: %.2f billion points/s at worst "
-           "(target >= 0.2): %s\n", rate / 1e9, rate >= 0.2e9 ? "met" : "NOT met");
+           "(target >= 0.4): %s\n", rate / 1e9, rate >= 0.4e9 ? "met" : "NOT met");
+    printf("  dltcal_estimate at n = 10^7 from memory: %.2f times the memory floor "
+           "(target <= 2): %s\n", ratio10, ratio10 <= 2 ? "met" : "NOT met");
 }
 
 int main(void)
 {
     static const size_t sizes[] = {6, 100, 1000, 10000, 100000, 1000000};
+    double ratio10;
     if (getenv("DLTCAL_BENCH_HUGE")) { /* only the huge-n table and its target */
-        double rate = huge_bench();
-        huge_target(rate);
+        double rate = huge_bench(&ratio10);
+        huge_target(rate, ratio10);
         return 0;
     }
+    const int quick = getenv("DLTCAL_BENCH_QUICK") && !strcmp(getenv("DLTCAL_BENCH_QUICK"), "1");
     const size_t nsizes = sizeof sizes / sizeof sizes[0];
     double worst_rate = 1e300;
 
-    printf("dltcal %s benchmark: one core, median time per call, 0.5 px noise\n\n",
+    printf("dltcal %s benchmark: one core, median CPU time per call, 0.5 px noise\n\n",
            dltcal_version());
     printf("%8s | %11s %9s | %11s | %11s %9s | %7s | %9s\n", "n", "estimate",
            "Mpt/s", "calibrate", "full dgesvd", "Mpt/s", "full/est", "|dP|/|P|");
@@ -702,15 +835,20 @@ int main(void)
 
     solver_bench();
     solve_bench();
-    double huge_rate = huge_bench();
+    double huge_rate = huge_bench(&ratio10);
 
     printf("\ntargets:\n");
-    speedup_target(6, 2);
-    speedup_target(1000, 30);
+    const int scenes = quick ? 16 : 64;
+    for (int noise = 0; noise < 2; noise++) {
+        speedup_target(6, scenes, noise, 2, 1);
+        speedup_target(8, scenes, noise, 2, 1);
+        speedup_target(20, scenes, noise, 2, 1);
+    }
+    speedup_target(1000, 9, 1, 30, 0);
     printf("  dltcal_estimate at n >= 10^5: %.2f billion points/s at worst "
-           "(target >= 0.2, memory ceiling about 0.66): %s\n",
+           "(target >= 0.2): %s\n",
            worst_rate / 1e9, worst_rate >= 0.2e9 ? "met" : "NOT met");
-    huge_target(huge_rate);
+    huge_target(huge_rate, ratio10);
     refine_target();
     return 0;
 }

@@ -15,6 +15,7 @@
  *   start fx fy cx cy                the start dltcal derives (DLT means)
  *   pose j r00 .. r22 t0 t1 t2      each view's start pose (its DLT)
  *   time SECONDS                    the best of REPEATS full calibrations
+ *                                   (CPU time)
  *   result p0 .. p(np-1)            the calibrated intrinsics, %.17g
  *   rms PX iterations N
  */
@@ -25,10 +26,12 @@
 
 #include "dltcal.h"
 
+/* CPU seconds of the process (the machine is shared: waiting for a core
+ * is not work; bench-lens runs on one thread). */
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
