@@ -318,34 +318,39 @@ $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
 # BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
-# benchmark keeps working; its figures are not the README's), except
+# benchmark keeps working; its figures are not the ones to quote), except
 # bench_jobs.sh, whose speed-ups mean something only at its full size
 # (at 400 images and 2000 frames starting the process and its threads
-# weighed: 1.22 to 1.38 times where the full size gave 1.50 to 1.65).
+# weighed). make bench writes its figures into FIGURES.md (its own
+# section; tools/bench/figures.py), BENCH_QUICK=1 into a copy in $(BUILD).
 BENCH_QUICK ?= 0
+BENCH_LOG = $(BUILD)/bench-log
+BENCH_FIGURES = $(if $(filter 1,$(BENCH_QUICK)),$(BUILD)/FIGURES.md,FIGURES.md)
+BENCH_RUN = tools/bench/run.sh $(BENCH_LOG)
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
 bench:
 	@tools/deps.sh bench
-	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens
-	$(BUILD)/bench
+	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens $(BUILD)/bench-triangulate \
+	    $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers $(BUILD)/bench-write
+	@$(PYTHON) tools/bench/figures.py start $(BENCH_LOG)
+	@if [ "$(BENCH_FIGURES)" != FIGURES.md ] && [ -f FIGURES.md ]; then cp FIGURES.md $(BENCH_FIGURES); fi
+	$(BENCH_RUN) 10-dlt $(BUILD)/bench
 	@echo
-	$(PYTHON) tools/bench/bench_lens.py $(BUILD)
+	$(BENCH_RUN) 20-lens $(PYTHON) tools/bench/bench_lens.py $(BUILD)
 	@echo
-	@if [ -n "$(PY_ALL)" ]; then LD_LIBRARY_PATH=$(BUILD) $(PYTHON) tools/bench/bench_python.py $(BUILD); fi
+	@if [ -n "$(PY_ALL)" ]; then LD_LIBRARY_PATH=$(BUILD) $(BENCH_RUN) 30-python $(PYTHON) tools/bench/bench_python.py $(BUILD); fi
 	@echo
-	@$(MAKE) --no-print-directory $(BUILD)/bench-triangulate
-	$(PYTHON) tools/bench/bench_triangulate.py $(BUILD)
+	$(BENCH_RUN) 40-triangulate $(PYTHON) tools/bench/bench_triangulate.py $(BUILD)
 	@echo
-	@$(MAKE) --no-print-directory firmware-sizes
-	@tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)
+	$(BENCH_RUN) 50-firmware sh -c '$(MAKE) --no-print-directory firmware-sizes && \
+	    tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)'
 	@echo
-	@$(MAKE) --no-print-directory $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers
-	$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000
-	DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/workflow/io/check_numbers
+	$(BENCH_RUN) 60-parse sh -c '$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000 && \
+	    DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/workflow/io/check_numbers'
 	@echo
-	@$(MAKE) --no-print-directory $(BUILD)/bench-write $(DLTCAL)
-	$(BUILD)/bench-write $(BUILD)/bench-models 1000
-	tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs
+	$(BENCH_RUN) 70-write sh -c '$(BUILD)/bench-write $(BUILD)/bench-models 1000 && \
+	    tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs'
+	@$(PYTHON) tools/bench/figures.py write $(BENCH_LOG) $(BENCH_FIGURES)
 
 $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
 	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread
