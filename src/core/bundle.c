@@ -814,19 +814,21 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
  * numerator and denominator trade against each other) full steps overshoot
  * along the curved valley, and this path keeps the minimum found there.
  *
- * The rational model (valley set) damps by Nielsen's rule instead of
- * tenfold steps, down to MU_VALLEY: its valley's floor direction has an
+ * The rational model (valley set) goes down tenfold only until its first
+ * refused step; from there it damps by Nielsen's rule (a factor
+ * max(1/3, 1 - (2 rho - 1)^3) after a step accepted with gain ratio rho,
+ * nu times after one refused, nu doubling while they are, 2 again after
+ * one accepted), down to MU_VALLEY: its valley's floor direction has an
  * eigenvalue of J^T J below 1e-12 of the diagonal, so MU_SMALL held the
- * steps along it to a damped gradient's (a crawl at a gain ratio of 1,
- * 100 iterations and at the cap on some scenes), and tenfold decreases
- * alternated a refused step with an accepted one where the valley curves.
- * Measured on make bench's OPENCV8 scenes (tools/bench/bench_lens.py
- * --seeds): fewer iterations on all but the easiest, which take a few
- * more. The other models keep the tenfold rule (their answers to the
- * bit). */
+ * steps along it to a damped gradient's (a crawl at a gain ratio of 1, to
+ * the cap on some scenes), and tenfold steps alternated a refused step
+ * with an accepted one where the valley curves. Measured on make bench's
+ * OPENCV8 scenes (tools/bench/bench_lens.py, its 16 scenes of seeds 1-4):
+ * fewer iterations on every scene but one. The other models keep the
+ * tenfold rule (their answers to the bit). */
 typedef struct {
-    double mu, floor, small;
-    int valley;
+    double mu, floor, small, nu;
+    int valley, refused;
 } damping;
 
 #define MU_SMALL 1e-12
@@ -836,21 +838,22 @@ typedef struct {
 static damping damping_for(const pmap *L)
 {
     const int valley = L->model == DLTCAL_LENS_OPENCV8;
-    const damping d = {0, 0, valley ? MU_VALLEY : MU_SMALL, valley};
+    const damping d = {0, 0, valley ? MU_VALLEY : MU_SMALL, 2, valley, 0};
     return d;
 }
 
 /* After a step accepted with gain ratio rho (actual over predicted
  * decrease): less damping while the linear model predicts the cost well,
- * more when it does not; in the valley by Nielsen's factor
- * max(1/3, 1 - (2 rho - 1)^3). */
+ * more when it does not; in the valley after its first refused step by
+ * Nielsen's factor. */
 static void damp_accepted(damping *d, double rho)
 {
-    if (d->valley) {
+    if (d->valley && d->refused) {
         const double t = 2 * rho - 1;
         double f = 1 - t * t * t;
         f = f < 1.0 / 3 ? 1.0 / 3 : f;
         d->mu = d->mu * f < d->small ? d->floor : d->mu * f;
+        d->nu = 2;
     } else if (rho > 0.75) {
         d->mu = d->mu * 0.1 < d->small ? d->floor : d->mu * 0.1;
     } else if (rho < 0.25) {
@@ -861,7 +864,11 @@ static void damp_accepted(damping *d, double rho)
 /* After a step refused. Returns 0 when the damping is beyond use. */
 static int damp_refused(damping *d)
 {
-    if (d->mu > 0) {
+    if (d->mu > 0 && d->valley) {
+        d->refused = 1;
+        d->mu *= d->nu;
+        d->nu *= 2;
+    } else if (d->mu > 0) {
         d->mu *= 10;
     } else {
         d->floor = d->small;
