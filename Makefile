@@ -13,6 +13,7 @@
 #   make check SANITIZE=1   the same under ASan + UBSan, in build/asan
 #   make check SANITIZE=thread   under ThreadSanitizer, in build/tsan
 #   make bench      the benchmark (and the firmware sizes)
+#   make coverage   line and branch coverage of src/ by the suites (gcovr)
 #   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
 #   make demo       the rendered-rig demo; make fuzz: each parser fuzzed
 #   make install    PREFIX (default /usr/local), LIBDIR and DESTDIR honoured;
@@ -75,7 +76,7 @@ endif
 WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm -lpthread
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 
-.PHONY: all deps check check-run bench install clean lint-man demo FORCE \
+.PHONY: all deps check check-run bench coverage install clean lint-man demo FORCE \
         firmware firmware-build firmware-sizes fuzz fuzz-replay mutants mutants-fast \
         python
 
@@ -307,6 +308,24 @@ lint-man:
 	@for m in man/man*/*.[0-9]; do grep -q '^\.so ' $$m && continue; \
 	    mandoc -Tlint -W warning $$m || exit 1; done
 	@echo "man pages: mandoc -Tlint clean"
+
+# ---------------------------------------------------------------------------
+# Coverage: the suites of check-run (the LAPACK pass) on a build with
+# --coverage in build/coverage, then gcovr's line and branch figures per
+# file into build/coverage/coverage.txt and FIGURES.md
+# (tests/tree/coverage.sh); it fails when a file of src/ is not reached.
+# --coverage goes in as SAN_FLAGS, which reach every compile and link of
+# the tree, the documentation's examples and the CMake example included.
+# Atomic counters: the threaded suites (--jobs, check_threads) otherwise
+# leave negative branch counts that gcov cannot parse.
+# -O1: at -O0 the Monte Carlo suites run several times slower.
+
+coverage: deps
+	@rm -rf build/coverage
+	@$(MAKE) --no-print-directory check-run BUILD=build/coverage \
+	    CFLAGS="-O1 -g" SAN_FLAGS="--coverage -fprofile-update=atomic" LDFLAGS="--coverage" \
+	    CHECK_COUNTS=$(abspath build)/coverage-counts.txt
+	@tests/tree/coverage.sh build/coverage
 
 # ---------------------------------------------------------------------------
 # Benchmark
