@@ -33,6 +33,34 @@ void dltcal__rot_update(double R[3][3], const double d[3])
             R[i][j] = out[i][j];
 }
 
+#define PI 3.14159265358979323846
+
+/* atan2(y, x) for x, y >= 0, not both 0. */
+static double angle_of(double y, double x)
+{
+    const int swapped = y > x; /* atan2(y, x) = pi/2 - atan2(x, y) */
+    double t = swapped ? x / y : y / x, sum = 0;
+    int halvings = 0;
+    while (t > 0.1) {
+        t = t / (1 + dltcal__sqrt(1 + t * t));
+        halvings++;
+    }
+    double term = t, t2 = t * t;
+    for (int k = 1; k < 40 && dltcal__fabs(term) > 1e-18 * t; k += 2) {
+        sum += term / k;
+        term *= -t2;
+    }
+    sum *= (double)(1 << halvings);
+    return swapped ? PI / 2 - sum : sum;
+}
+
+double dltcal__atan2(double y, double x)
+{
+    if (y == 0)
+        return x < 0 ? PI : 0;
+    return x >= 0 ? angle_of(y, x) : PI - angle_of(y, -x);
+}
+
 /* The dot product of columns p and q of the n x n row-major a. */
 static double col_dot(size_t n, const double *a, size_t p, size_t q)
 {

@@ -66,6 +66,11 @@ void dltcal__quat_to_rot(double w, double x, double y, double z,
  * rotation, with angle 2 atan(|d|/2). */
 void dltcal__rot_update(double R[3][3], const double d[3]);
 
+/* atan2(y, x) in radians, [0, pi], for y >= 0 and any x, without libm:
+ * the argument brought below 0.1 by halving the angle, then the series.
+ * Accurate at every angle (unlike acos of a cosine); 0 or pi for y = 0. */
+double dltcal__atan2(double y, double x);
+
 /* Singular value decomposition of a square n x n matrix by one-sided
  * (Hestenes) Jacobi rotations: A = U diag(sv) V^T.
  * a[n*n] (in, destroyed): row-major; on return its columns are U diag(sv).

@@ -8,6 +8,7 @@
 #include "lens.h"
 #include "linalg.h"
 #include "portable.h"
+#include "rig_geometry.h"
 
 #define TRI_MAX_ITER 50
 #define TRI_ACCEPT 1e-9 /* a step this small (of the size) is the last */
@@ -195,36 +196,6 @@ DLTCAL__INLINE void add_jtj(double A[9], const double J[6])
     A[8] += J[2] * J[2] + J[5] * J[5];
 }
 
-/* The undistorted normalized point (x, y) (z = 1) whose pixel is q, by
- * Newton's method on the lens model (it starts at the pinhole's answer). */
-static void undistort(const dltcal_lens *L, const dltcal_point2 *q, double xy[2])
-{
-    const double *p = L->p;
-    const double yd = (q->v - p[DLTCAL_PARAM_CY]) / p[DLTCAL_PARAM_FY];
-    const double xd = (q->u - p[DLTCAL_PARAM_CX] - p[DLTCAL_PARAM_SKEW] * yd) /
-                      p[DLTCAL_PARAM_FX];
-    double unit[DLTCAL_MAX_INTRINSICS] = {1, 1, 0, 0};
-    const int np = dltcal_lensmodel_nparams(L->lensmodel);
-    for (int i = 4; i < np; i++)
-        unit[i] = p[i];
-    xy[0] = xd;
-    xy[1] = yd;
-    for (int it = 0; it < 20 && np > 4; it++) {
-        double d[2], J[6];
-        dltcal__lens_point(np, unit, xy[0], xy[1], 1, d, J, NULL);
-        const double e0 = d[0] - xd, e1 = d[1] - yd;
-        const double det = J[0] * J[4] - J[1] * J[3];
-        if (!(det != 0) || !dltcal__isfinite(det))
-            return;
-        const double s0 = (J[4] * e0 - J[1] * e1) / det, s1 = (J[0] * e1 - J[3] * e0) / det;
-        xy[0] -= s0;
-        xy[1] -= s1;
-        if (dltcal__fabs(s0) + dltcal__fabs(s1) <= 1e-16 * (1 + dltcal__fabs(xy[0]) +
-                                                            dltcal__fabs(xy[1])))
-            return;
-    }
-}
-
 /* Camera c's two rows of the linear system on the homogeneous world point:
  * rows[0] . [X 1] = 0 and rows[1] . [X 1] = 0. */
 static void linear_rows(const dltcal_rig_camera *c, const dltcal_point2 *q,
@@ -232,7 +203,12 @@ static void linear_rows(const dltcal_rig_camera *c, const dltcal_point2 *q,
 {
     double m[3][4], uv[2] = {q->u, q->v};
     if (c->has_lens) {
-        undistort(&c->lens, q, uv);
+        /* A failed inversion still gives a start (the last iterate): the
+         * refinement goes through the lens model. */
+        dltcal_point2 x;
+        (void)dltcal__undistort(&c->lens, q, &x);
+        uv[0] = x.u;
+        uv[1] = x.v;
         for (int r = 0; r < 3; r++) {
             for (int k = 0; k < 3; k++)
                 m[r][k] = c->pose.R[r][k];
@@ -413,26 +389,6 @@ static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
     return finite_n(X, 3) ? DLTCAL_OK : DLTCAL_ENONFINITE;
 }
 
-/* atan2(y, x) for x, y >= 0, not both 0, without libm: the argument
- * brought below 0.1 by halving the angle, then the series. */
-static double angle_of(double y, double x)
-{
-    const int swapped = y > x; /* atan2(y, x) = pi/2 - atan2(x, y) */
-    double t = swapped ? x / y : y / x, sum = 0;
-    int halvings = 0;
-    while (t > 0.1) {
-        t = t / (1 + dltcal__sqrt(1 + t * t));
-        halvings++;
-    }
-    double term = t, t2 = t * t;
-    for (int k = 1; k < 40 && dltcal__fabs(term) > 1e-18 * t; k += 2) {
-        sum += term / k;
-        term *= -t2;
-    }
-    sum *= (double)(1 << halvings);
-    return swapped ? PI / 2 - sum : sum;
-}
-
 /* The ray from camera i's centre to X (not normalised) into u; 0 if it
  * has none. */
 static int ray(const dltcal_rig_camera *cams, size_t i, const frame *f, const double X[3],
@@ -478,10 +434,9 @@ static void widest_pair(size_t ncams, const dltcal_rig_camera *cams,
  * angle (unlike acos of the cosine). */
 static double pair_angle(const double pair[2])
 {
-    const double c = pair[0], d = pair[1];
-    if (c == 0)
-        return d < 0 ? 180 : 0;
-    return (d >= 0 ? angle_of(c, d) : PI - angle_of(c, -d)) * 180 / PI;
+    if (pair[0] == 0)
+        return pair[1] < 0 ? 180 : 0;
+    return dltcal__atan2(pair[0], pair[1]) * 180 / PI;
 }
 
 /* Whether the pair's angle is below min_deg; the angle is computed only
