@@ -549,6 +549,155 @@ START_TEST(test_resect_errors)
 }
 END_TEST
 
+/* --- against the textbook methods, on stored draws ------------------------ */
+
+/* tests/data/essential (make_reference.py): noisy two-view draws with the
+ * poses of Hartley and Zisserman's normalized 8-point algorithm (numpy,
+ * with cv2.recoverPose), OpenCV's findEssentialMat (RANSAC and LMedS) and
+ * a two-view bundle adjustment; one-view draws with OpenCV's EPnP and
+ * iterative solvePnP. */
+#define REF_PAIRS 2000
+#define REF_POSES 40
+#define REF_VIEWS 800
+#define REF_RESECTS 30
+
+static int cmp_double(const void *a, const void *b);
+
+static double median_of(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Row r's pose at column c: a rotation vector, then t. */
+static void pose_at(const double *row, int c, dltcal_pose *p)
+{
+    dltcal_rodrigues_to_matrix(row + c, p->R);
+    for (int k = 0; k < 3; k++)
+        p->t[k] = row[c + 3 + k];
+}
+
+START_TEST(test_reference_pose)
+{
+    static double pairs[REF_PAIRS * 5], poses[REF_POSES * 33];
+    static dltcal_point2 x1[MAXN], x2[MAXN];
+    const size_t np = tu_read_table(DLTCAL_TESTDATA "/essential/pairs.txt", 5, pairs, REF_PAIRS);
+    const size_t nd = tu_read_table(DLTCAL_TESTDATA "/essential/poses.txt", 33, poses, REF_POSES);
+    ck_assert_uint_eq(nd, REF_POSES);
+    /* errors |R^T R' - I| and |t - t'| against the truth: dltcal, numpy8,
+     * cvransac, cvlmeds, gold */
+    static double eR[5][REF_POSES], et[5][REF_POSES];
+    size_t used = 0, named = 0, row = 0;
+    double worst_same = 0, named_err[REF_POSES], least_named = 1;
+    for (size_t d = 0; d < nd; d++) {
+        const double *ref = &poses[33 * d];
+        size_t n = 0;
+        for (; row < np && pairs[5 * row] == (double)d; row++, n++) {
+            x1[n].u = pairs[5 * row + 1], x1[n].v = pairs[5 * row + 2];
+            x2[n].u = pairs[5 * row + 3], x2[n].v = pairs[5 * row + 4];
+        }
+        ck_assert_uint_eq(n, (size_t)ref[1]);
+        dltcal_pose p, truth, other;
+        dltcal__two_view info;
+        const int st = dltcal__relative_pose(n, x1, x2, &p, &info);
+        /* 12 noisy correspondences may be named rather than risked */
+        /* 12 noisy correspondences may be named rather than risked: where
+         * they barely determine the pose (below: numpy's 8-point errs there) */
+        pose_at(ref, 3, &truth);
+        if (st != DLTCAL_OK && n == 12 && (st == DLTCAL_ECOPLANAR || st == DLTCAL_EDEGENERATE)) {
+            pose_at(ref, 9, &other);
+            named_err[named++] = rot_err(other.R, truth.R);
+            continue;
+        }
+        ck_assert_int_eq(st, DLTCAL_OK);
+        eR[0][used] = rot_err(p.R, truth.R);
+        et[0][used] = dir_err(p.t, truth.t);
+        for (int m = 1; m < 5; m++) {
+            pose_at(ref, 3 + 6 * m, &other);
+            eR[m][used] = rot_err(other.R, truth.R);
+            et[m][used] = dir_err(other.t, truth.t);
+        }
+        /* the same algorithm as numpy8: the same pose to its rounding */
+        pose_at(ref, 9, &other);
+        const double same = rot_err(p.R, other.R) + dir_err(p.t, other.t);
+        worst_same = same > worst_same ? same : worst_same;
+        used++;
+    }
+    ck_assert_uint_eq(row, np);
+    ck_assert(used >= 30);
+    double mR[5], mt[5];
+    for (int m = 0; m < 5; m++) {
+        mR[m] = median_of(eR[m], used);
+        mt[m] = median_of(et[m], used);
+    }
+    for (size_t k = 0; k < named; k++)
+        least_named = named_err[k] < least_named ? named_err[k] : least_named;
+    fprintf(stderr,
+            "essential: %zu stored draws: median |R^T R' - I| dltcal %.4f, "
+            "numpy 8-point %.4f, OpenCV RANSAC %.4f, LMedS %.4f, bundle adjustment %.4f; "
+            "t %.4f %.4f %.4f %.4f %.4f; dltcal - numpy8 <= %.2g; %zu named (numpy8 "
+            "errs >= %.3f there)\n",
+            used, mR[0], mR[1], mR[2], mR[3], mR[4], mt[0], mt[1], mt[2], mt[3], mt[4],
+            worst_same, named, least_named);
+    ck_assert(named == 0 || least_named >= 2 * mR[1]);
+    ck_assert(worst_same <= 1e-8);
+    ck_assert(mR[0] <= mR[2] && mR[0] <= mR[3]);
+    ck_assert(mt[0] <= mt[2] && mt[0] <= mt[3]);
+    ck_assert(mR[0] <= 3 * mR[4] && mt[0] <= 3 * mt[4]);
+}
+END_TEST
+
+START_TEST(test_reference_resect)
+{
+    static double views[REF_VIEWS * 6], ref[REF_RESECTS * 21];
+    static dltcal_point3 X[MAXN];
+    static dltcal_point2 x[MAXN];
+    const size_t nv = tu_read_table(DLTCAL_TESTDATA "/essential/views.txt", 6, views, REF_VIEWS);
+    const size_t nd = tu_read_table(DLTCAL_TESTDATA "/essential/resect.txt", 21, ref,
+                                    REF_RESECTS);
+    ck_assert_uint_eq(nd, REF_RESECTS);
+    static double eR[3][REF_RESECTS], et[3][REF_RESECTS];
+    size_t row = 0;
+    double worst_it = 0; /* dltcal against OpenCV's iterative solvePnP */
+    for (size_t d = 0; d < nd; d++) {
+        const double *r = &ref[21 * d];
+        size_t n = 0;
+        for (; row < nv && views[6 * row] == (double)d; row++, n++) {
+            X[n].x = views[6 * row + 1], X[n].y = views[6 * row + 2], X[n].z = views[6 * row + 3];
+            x[n].u = views[6 * row + 4], x[n].v = views[6 * row + 5];
+        }
+        ck_assert_uint_eq(n, (size_t)r[1]);
+        dltcal_pose p, truth;
+        ck_assert_int_eq(dltcal__resect(n, X, x, &p), DLTCAL_OK);
+        pose_at(r, 3, &truth);
+        eR[0][d] = pose_err(&p, &truth, &et[0][d]);
+        for (int m = 1; m < 3; m++) {
+            dltcal_pose o;
+            pose_at(r, 3 + 6 * m, &o);
+            eR[m][d] = pose_err(&o, &truth, &et[m][d]);
+        }
+        dltcal_pose it;
+        pose_at(r, 15, &it);
+        double et_it;
+        const double d_it = pose_err(&p, &it, &et_it) + et_it;
+        worst_it = d_it > worst_it ? d_it : worst_it;
+    }
+    ck_assert_uint_eq(row, nv);
+    double mR[3], mt[3];
+    for (int m = 0; m < 3; m++) {
+        mR[m] = median_of(eR[m], nd);
+        mt[m] = median_of(et[m], nd);
+    }
+    fprintf(stderr,
+            "essential: resection, median |R^T R' - I| dltcal %.4f, EPnP %.4f, iterative "
+            "%.4f; |t - t'| / |t| %.4f %.4f %.4f; dltcal - iterative <= %.2g\n",
+            mR[0], mR[1], mR[2], mt[0], mt[1], mt[2], worst_it);
+    /* both minimize the rays' reprojection error: the same minimum */
+    ck_assert(worst_it <= 1e-6);
+    ck_assert(mR[0] <= mR[1] && mt[0] <= mt[1]);
+}
+END_TEST
+
 /* --- order statistics ------------------------------------------------------- */
 
 static double from_array(const void *ctx, size_t i)
@@ -624,6 +773,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_resect_exact);
     tcase_add_test(tc, test_resect_noisy);
     tcase_add_test(tc, test_resect_errors);
+    tcase_add_test(tc, test_reference_pose);
+    tcase_add_test(tc, test_reference_resect);
     tcase_add_test(tc, test_select);
     suite_add_tcase(s, tc);
     return s;

@@ -14,6 +14,12 @@
  * largest) they are taken as coplanar (the DLT would need 6). */
 #define LINE_RATIO 1e-12
 #define THIN_RATIO 1e-2
+/* The polish: at most POLISH_ITER Levenberg-Marquardt steps on the rays'
+ * reprojection error over the pose; a step below POLISH_STOP (radians and
+ * the rig's unit over its size) is the last. */
+#define POLISH_ITER 20
+#define POLISH_STOP 1e-13
+
 /* The homography's second smallest singular value over its largest: below
  * this H is not determined. Rays whose scatter (second over largest
  * eigenvalue, in their Hartley frame) is below RAY_LINE_RATIO are on a
@@ -200,6 +206,116 @@ static int plane_pose(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
     return 2 * behind > n ? DLTCAL_EMIRRORED : DLTCAL_OK;
 }
 
+/* The cost sum |x_i - proj(R (X_i - c) + t)|^2 over the points in front
+ * (*front, out, counts them), and (JtJ not NULL) its normal equations over
+ * (small rotation d, t): c_cam = Rot(d) R (X - c) + t,
+ * d c_cam / d(d, t) = [-[p]x | I], p = R (X - c). */
+static double pose_cost(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
+                        const double c[3], double R[3][3], const double t[3],
+                        double JtJ[36], double Jtr[6], size_t *front)
+{
+    double cost = 0;
+    *front = 0;
+    if (JtJ)
+        for (int k = 0; k < 36; k++)
+            JtJ[k] = k < 6 ? (Jtr[k] = 0) : 0;
+    for (size_t i = 0; i < n; i++) {
+        const double d[3] = {X[i].x - c[0], X[i].y - c[1], X[i].z - c[2]};
+        double p[3];
+        dltcal__mat3_vec((const double(*)[3])R, d, p);
+        const double q[3] = {p[0] + t[0], p[1] + t[1], p[2] + t[2]};
+        if (!(q[2] > 0))
+            continue;
+        ++*front;
+        const double iz = 1 / q[2], u = q[0] * iz, v = q[1] * iz;
+        const double r[2] = {u - x[i].u, v - x[i].v};
+        cost += r[0] * r[0] + r[1] * r[1];
+        if (!JtJ)
+            continue;
+        /* d(u, v)/d q = [iz 0 -u iz; 0 iz -v iz], times [-[p]x | I] */
+        const double a[3] = {iz, 0, -u * iz}, b[3] = {0, iz, -v * iz};
+        double J[2][6];
+        const double *rows[2] = {a, b};
+        for (int k = 0; k < 2; k++) {
+            const double *g = rows[k];
+            J[k][0] = p[1] * g[2] - p[2] * g[1]; /* -g . (p x e_j) = (p x g)_j */
+            J[k][1] = p[2] * g[0] - p[0] * g[2];
+            J[k][2] = p[0] * g[1] - p[1] * g[0];
+            J[k][3] = g[0], J[k][4] = g[1], J[k][5] = g[2];
+        }
+        for (int j = 0; j < 6; j++) {
+            Jtr[j] += J[0][j] * r[0] + J[1][j] * r[1];
+            for (int k = 0; k <= j; k++)
+                JtJ[6 * j + k] += J[0][j] * J[0][k] + J[1][j] * J[1][k];
+        }
+    }
+    return cost;
+}
+
+/* Levenberg-Marquardt on the pose from the linear answer, in the frame
+ * centred on the points (c): a step is kept only when it lowers the cost
+ * and puts no point behind the camera that was in front (leaving a point
+ * out of the cost must not pay), so the polish never ends worse than its
+ * start. */
+static void polish(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
+                   const double c[3], double size, dltcal_pose *pose)
+{
+    double R[3][3], t[3], JtJ[36], Jtr[6], lambda = 1e-6;
+    for (int r = 0; r < 3; r++) {
+        for (int k = 0; k < 3; k++)
+            R[r][k] = pose->R[r][k];
+        t[r] = pose->t[r] + dltcal__dot3(pose->R[r], c);
+    }
+    size_t front, ft;
+    double cost = pose_cost(n, X, x, c, R, t, JtJ, Jtr, &front);
+    for (int it = 0; it < POLISH_ITER && cost > 0; it++) {
+        double A[36], step[6];
+        for (int j = 0; j < 6; j++)
+            for (int k = 0; k < 6; k++)
+                A[6 * j + k] = j >= k ? JtJ[6 * j + k] : JtJ[6 * k + j];
+        for (int j = 0; j < 6; j++)
+            A[7 * j] *= 1 + lambda;
+        if (dltcal__cholesky(6, A, 0) != 0)
+            break;
+        dltcal__cholesky_solve(6, A, Jtr, step);
+        double Rt[3][3], tt[3], JtJt[36], Jtrt[6];
+        const double d[3] = {-step[0], -step[1], -step[2]};
+        for (int r = 0; r < 3; r++) {
+            for (int k = 0; k < 3; k++)
+                Rt[r][k] = R[r][k];
+            tt[r] = t[r] - step[3 + r];
+        }
+        dltcal__rot_update(Rt, d);
+        const double ct = pose_cost(n, X, x, c, Rt, tt, JtJt, Jtrt, &ft);
+        if (!(ct < cost) || !dltcal__isfinite(ct) || ft < front) {
+            if ((lambda *= 10) > 1e6)
+                break;
+            continue;
+        }
+        for (int r = 0; r < 3; r++) {
+            for (int k = 0; k < 3; k++)
+                R[r][k] = Rt[r][k];
+            t[r] = tt[r];
+        }
+        for (int k = 0; k < 36; k++)
+            JtJ[k] = JtJt[k];
+        for (int k = 0; k < 6; k++)
+            Jtr[k] = Jtrt[k];
+        cost = ct;
+        lambda = lambda * 0.1 < 1e-12 ? 1e-12 : lambda * 0.1;
+        double len = 0;
+        for (int k = 0; k < 6; k++)
+            len += dltcal__fabs(step[k]) * (k < 3 ? 1 : 1 / size);
+        if (len <= POLISH_STOP)
+            break;
+    }
+    for (int r = 0; r < 3; r++) {
+        for (int k = 0; k < 3; k++)
+            pose->R[r][k] = R[r][k];
+        pose->t[r] = t[r] - dltcal__dot3(R[r], c);
+    }
+}
+
 /* *to = *from, without a call to memcpy (freestanding builds). */
 static void copy_pose(const dltcal_pose *from, dltcal_pose *to)
 {
@@ -210,8 +326,9 @@ static void copy_pose(const dltcal_pose *from, dltcal_pose *to)
     }
 }
 
-int dltcal__resect(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
-                   dltcal_pose *pose)
+/* The linear answer, and the points' scatter (s, out). */
+static int linear_resect(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
+                         dltcal_pose *pose, scatter *sc)
 {
     if (!X || !x || !pose)
         return DLTCAL_EINVAL;
@@ -220,10 +337,10 @@ int dltcal__resect(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
     for (size_t i = 0; i < n; i++)
         if (!dltcal__isfinite(x[i].u) || !dltcal__isfinite(x[i].v))
             return DLTCAL_ENONFINITE;
-    scatter s;
-    int st = scatter_of(n, X, &s);
+    int st = scatter_of(n, X, sc);
     if (st != DLTCAL_OK)
         return st;
+    const scatter s = *sc;
     const int thin = s.ev[2] <= THIN_RATIO * s.ev[0];
     if (n >= 6) {
         dltcal_pose p;
@@ -239,5 +356,15 @@ int dltcal__resect(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
     st = plane_pose(n, X, x, &s, &p);
     if (st == DLTCAL_OK)
         copy_pose(&p, pose);
+    return st;
+}
+
+int dltcal__resect(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
+                   dltcal_pose *pose)
+{
+    scatter s;
+    const int st = linear_resect(n, X, x, pose, &s);
+    if (st == DLTCAL_OK)
+        polish(n, X, x, s.c, dltcal__sqrt(s.ev[0] + s.ev[1] + s.ev[2] + 1e-300), pose);
     return st;
 }

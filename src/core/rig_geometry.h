@@ -88,7 +88,13 @@ int dltcal__relative_pose(size_t n, const dltcal_point2 *x1, const dltcal_point2
  * scatter is thinner than 1e-2, through the plane's homography instead:
  * the points in the least-squares plane's frame, the homography by the
  * normalized linear method (rows rotated into a 9x9 triangle), the pose
- * from it (Zhang's, the nearest rotation). pose is written on success.
+ * from it (Zhang's, the nearest rotation). Then Levenberg-Marquardt on
+ * the rays' reprojection error over the six pose parameters (at most 20
+ * steps of O(n), each kept only when it lowers the error and puts no
+ * point behind the camera): the linear answer has 11 degrees of freedom
+ * and was measured at 3 to 10 times EPnP's error with 6 points; polished
+ * it is OpenCV's iterative solvePnP to 1e-9 (check_essential). pose is
+ * written on success.
  * Returns DLTCAL_OK, or DLTCAL_EINVAL (a NULL pointer), DLTCAL_ETOOFEW
  * (n < 4, or n < 6 and the points not coplanar, or fewer than 6 distinct
  * points off a plane), DLTCAL_ENONFINITE, DLTCAL_ECOPLANAR (the points
