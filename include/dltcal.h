@@ -42,7 +42,9 @@
  *                           dltcal_calibrate_planar()
  *   Rigs                    dltcal_rig_camera, dltcal_triangulate();
  *                           pixel conventions and other tools' DLT
- *                           coefficients
+ *                           coefficients; calibrating several cameras
+ *                           together; scale, origin and axes
+ *                           (dltcal_align_*(), dltcal_rig_wand_lengths())
  */
 #ifndef DLTCAL_H
 #define DLTCAL_H
@@ -1120,6 +1122,163 @@ DLTCAL_API int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
  * each pair's shared marks there). The exact formula is in
  * dltcal_rig_start(3). 0 when it would overflow a size_t. */
 DLTCAL_API size_t dltcal_rig_work_size(size_t ncams, size_t nfree, size_t nobs);
+
+/* ===========================================================================
+ * Rigs: scale, origin and axes
+ *
+ * A rig comes out of dltcal_rig_start() in camera 0's frame. These find
+ * the change of frame X' = s R X + t that puts it in the lab's, from
+ * reference points of known coordinates (a similarity fit), 1 to 4 axis
+ * points, points on the floor, or a falling object's track;
+ * dltcal_rig_transform() applies it. Every frame found is right-handed:
+ * data that need a reflection (a y-up pixel file read as y-down, a
+ * left-handed survey) are DLTCAL_EMIRRORED, never a reflection returned.
+ * dltcal_rig_wand_lengths() measures the wand with the final cameras, for
+ * the scale and for the wand score.
+ */
+
+/* A change of frame, X' = s R X + t, and how well the data fitted it. */
+typedef struct {
+    double s;          /* scale, > 0 (1 where the function fits none) */
+    double R[3][3];    /* rotation, det +1: its rows are the new axes in
+                        * the old frame */
+    double t[3];       /* translation, in the new frame's unit */
+    size_t n;          /* points used */
+    double rms;        /* RMS residual (each function says of what), in
+                        * the new frame's unit */
+    double max;        /* the largest residual */
+    size_t max_index;  /* the point it belongs to */
+    double angle_deg;  /* dltcal_align_axes: how far the axis points are
+                        * from a right-angled frame (degrees); 0 for the
+                        * others */
+} dltcal_alignment;
+
+/* The similarity that best maps from[i] onto to[i] (Umeyama's least
+ * squares): to[i] ~ s R from[i] + t over n >= 3 point pairs, e.g. the
+ * rig's triangulated reference markers (from) and their surveyed
+ * coordinates (to). weight[n] (may be NULL: all 1): each pair's weight,
+ * >= 0; pairs of weight 0 take no part. a (out): the fit; its residuals
+ * are |to[i] - (s R from[i] + t)|, rms = sqrt(sum w r^2 / sum w), max
+ * over the pairs of positive weight. Points on a plane cannot tell a
+ * rotation from the reflection through that plane: they get the
+ * rotation. Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, a negative or non-finite weight;
+ *   DLTCAL_ETOOFEW      fewer than 3 pairs of positive weight;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate (of a pair that counts);
+ *   DLTCAL_EDEGENERATE  either set on a line or in one point, exactly or
+ *                       within the residual (the rotation about the line
+ *                       is not determined);
+ *   DLTCAL_EMIRRORED    the best fit is a reflection: the rotation's RMS
+ *                       residual is more than twice the reflection's (a
+ *                       mirrored frame: fix the convention, never the
+ *                       fit). a holds the rotation's fit. */
+DLTCAL_API int dltcal_align_similarity(size_t n, const dltcal_point3 *from,
+                                       const dltcal_point3 *to,
+                                       const double *weight /* may be NULL */,
+                                       dltcal_alignment *a /* out */);
+
+/* The frame of 1 to 4 axis points (easyWand's and Argus's): axis[0] the
+ * origin; axis[1] a point on the +x axis; axis[2] a point on the +y side
+ * of the x axis, in the x-y plane; axis[3] a point on the +z side of the
+ * x-y plane. x = axis[1] - axis[0]; y the part of axis[2] - axis[0] at
+ * right angles to x; z = x cross y (right-handed); with axis[3] the side
+ * of z is checked, not chosen. With fewer points the rest of the frame
+ * keeps the old one's as nearly as it can: 1 point moves the origin only;
+ * 2 points keep the old y axis as near as possible (the old z when the
+ * old y is within 6 degrees of x). s = 1; t = -R axis[0];
+ * a->angle_deg: the largest of |90 - the angle of x and axis[2] -
+ * axis[0]| and the angle of z and axis[3] - axis[0] (0 with 1 or 2
+ * points); rms and max are 0. Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, n = 0 or n > 4;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate;
+ *   DLTCAL_EDEGENERATE  axis[1] at the origin, axis[2] on the x axis, or
+ *                       axis[3] in the x-y plane;
+ *   DLTCAL_EMIRRORED    axis[3] on the -z side: the axis points (or the
+ *                       rig) are mirrored. */
+DLTCAL_API int dltcal_align_axes(size_t n, const dltcal_point3 *axis,
+                                 dltcal_alignment *a /* out */);
+
+/* The frame of points on a plane (the floor): the least-squares plane
+ * through n >= 3 points, z its normal turned towards the side of the
+ * plane where most of the ncentres >= 1 camera centres are (on a tie,
+ * where their signed distances sum positive), the origin at the points'
+ * centroid, x the old x axis laid into the plane (the old y where the old
+ * x is within 6 degrees of the normal), y = z cross x. s = 1; the
+ * residuals are the points' distances from the plane. Returns DLTCAL_OK,
+ * or
+ *   DLTCAL_EINVAL       a NULL pointer, ncentres = 0;
+ *   DLTCAL_ETOOFEW      n < 3;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate;
+ *   DLTCAL_EDEGENERATE  the points on a line or in one point (no plane),
+ *                       or the cameras' signed distances sum to 0 (the
+ *                       side is not determined). */
+DLTCAL_API int dltcal_align_plane(size_t n, const dltcal_point3 *points,
+                                  size_t ncentres, const dltcal_point3 *centres,
+                                  dltcal_alignment *a /* out */);
+
+/* The frame of gravity: the track of a falling (thrown, swinging free)
+ * object, positions track[i] at times time[i] (seconds: frame / fps), a
+ * least-squares parabola X(t) = p + v t + g t^2 / 2 in each coordinate;
+ * z = -g / |g| (up), x the old x axis laid at right angles to it (the old
+ * y where the old x is within 6 degrees of g), y = z cross x; s = 1,
+ * t = 0 (the origin stays). A position with a NaN coordinate is a frame
+ * where the object was not seen: it is left out. The residuals are the
+ * positions' distances from the parabola. g (out, may be NULL): |g| in
+ * the rig's unit per s^2 (9.81 for metres: a check of the scale);
+ * sigma_g (out, may be NULL): its 1-sigma from the residuals. Returns
+ * DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer;
+ *   DLTCAL_ETOOFEW      fewer than 4 positions seen at distinct times: too
+ *                       short a track for a parabola and its residual;
+ *   DLTCAL_ENONFINITE   an infinite coordinate, a non-finite time;
+ *   DLTCAL_EDEGENERATE  the track does not accelerate: |g| not above 5
+ *                       times its sigma (or at rounding level). */
+DLTCAL_API int dltcal_align_gravity(size_t n, const double *time,
+                                    const dltcal_point3 *track,
+                                    dltcal_alignment *a /* out */,
+                                    double *g /* out, may be NULL */,
+                                    double *sigma_g /* out, may be NULL */);
+
+/* The wand's lengths as the final cameras measure them. */
+typedef struct {
+    size_t n;            /* wand instants with both ends triangulated */
+    size_t n_failed;     /* wand instants with an end not triangulated */
+    double mean, sd;     /* of the lengths (world unit; sd with n - 1) */
+    double median, min, max;
+    double score_pct;    /* 100 sd / mean: easyWand's and Argus's wand
+                          * score */
+    double scale;        /* rig->wand_length / median (0 when wand_length
+                          * is 0): the factor that gives the rig the wand's
+                          * length (dltcal_rig_transform); one runaway
+                          * instant does not move it, as it moves the
+                          * mean */
+} dltcal_rig_wand_stats;
+
+/* Measure the wand of rig with its cameras as they are: each body of kind
+ * DLTCAL_RIG_WAND has its two ends (marks 0 and 1) triangulated again from
+ * their pixels (dltcal_triangulate with opt, may be NULL; observations
+ * marked in rig->outlier, when it is not NULL, left out), never taken from
+ * the bodies' x (points the optimizer was told the length of would give a
+ * meaningless score).
+ * cams[rig->ncams] (out): the rig's cameras as dltcal_triangulate takes
+ *   them (lens cameras: rig->cams[k].lens and pose), written first; the
+ *   caller may triangulate more with them.
+ * lengths[rig->nbodies] (out): each wand instant's length, NaN for the
+ *   other bodies and for an instant with an end not triangulated.
+ * stats (out). The median is found without storage beyond lengths.
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, ncams 0 or above
+ *                       DLTCAL_RIG_MAX_CAMERAS, a body's observations
+ *                       outside obs, a camera index out of range, a wand
+ *                       mark not 0 or 1, an end seen twice by one camera,
+ *                       a lens camera dltcal_triangulate refuses;
+ *   DLTCAL_ENONFINITE   a non-finite camera, an infinite pixel;
+ *   DLTCAL_ETOOFEW      no wand instant with both ends triangulated. */
+DLTCAL_API int dltcal_rig_wand_lengths(const dltcal_rig *rig,
+                                       dltcal_rig_camera *cams /* out */,
+                                       const dltcal_triangulate_options *opt,
+                                       double *lengths /* out */,
+                                       dltcal_rig_wand_stats *stats /* out */);
 
 #ifdef __cplusplus
 }

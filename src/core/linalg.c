@@ -61,6 +61,37 @@ double dltcal__atan2(double y, double x)
     return x >= 0 ? angle_of(y, x) : PI - angle_of(y, -x);
 }
 
+int dltcal__scatter(size_t n, const dltcal_point3 *p, double c[3], double axes[3][3],
+                    double ev[3])
+{
+    double sum[3] = {0, 0, 0}, C[9] = {0}, V[9];
+    for (size_t i = 0; i < n; i++) {
+        if (!dltcal__isfinite(p[i].x) || !dltcal__isfinite(p[i].y) ||
+            !dltcal__isfinite(p[i].z))
+            return DLTCAL_ENONFINITE;
+        sum[0] += p[i].x, sum[1] += p[i].y, sum[2] += p[i].z;
+    }
+    for (int k = 0; k < 3; k++)
+        c[k] = sum[k] / (double)n;
+    for (size_t i = 0; i < n; i++) {
+        const double d[3] = {p[i].x - c[0], p[i].y - c[1], p[i].z - c[2]};
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                C[3 * a + b] += d[a] * d[b];
+    }
+    for (int k = 0; k < 9; k++)
+        if (!dltcal__isfinite(C[k]))
+            return DLTCAL_ENONFINITE;
+    /* C is symmetric positive semidefinite: its SVD is its eigensystem.
+     * (A 3x3 settles in a few sweeps; the answer is taken as it is.) */
+    (void)dltcal__svd_jacobi(3, C, ev, V);
+    for (int k = 0; k < 3; k++)
+        for (int j = 0; j < 3; j++)
+            axes[k][j] = V[3 * j + k];
+    dltcal__cross3(axes[0], axes[1], axes[2]);
+    return DLTCAL_OK;
+}
+
 /* The dot product of columns p and q of the n x n row-major a. */
 static double col_dot(size_t n, const double *a, size_t p, size_t q)
 {

@@ -9,6 +9,7 @@
 #define DLTCAL_LINALG_H
 
 #include <stddef.h>
+#include "dltcal.h"
 #include "portable.h"
 
 static inline double dltcal__dot3(const double a[3], const double b[3])
@@ -70,6 +71,13 @@ void dltcal__rot_update(double R[3][3], const double d[3]);
  * the argument brought below 0.1 by halving the angle, then the series.
  * Accurate at every angle (unlike acos of a cosine); 0 or pi for y = 0. */
 double dltcal__atan2(double y, double x);
+
+/* The scatter of n points: their centroid c, the eigenvalues ev of
+ * sum (X - c)(X - c)^T (decreasing) and its eigenvectors as the rows of
+ * axes, a right-handed frame (axes[2] = axes[0] x axes[1]). Returns
+ * DLTCAL_OK or DLTCAL_ENONFINITE (a coordinate, or the sums). */
+int dltcal__scatter(size_t n, const dltcal_point3 *p, double c[3], double axes[3][3],
+                    double ev[3]);
 
 /* Singular value decomposition of a square n x n matrix by one-sided
  * (Hestenes) Jacobi rotations: A = U diag(sv) V^T.

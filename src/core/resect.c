@@ -28,42 +28,17 @@
 #define H_FLOOR 1e-9
 #define RAY_LINE_RATIO 1e-8
 
-/* The points' centroid and the axes of their scatter: B's columns, the
- * eigenvectors by decreasing eigenvalue ev, B a rotation. */
+/* The points' centroid and the axes of their scatter: B's rows, the
+ * eigenvectors by decreasing eigenvalue ev, a right-handed frame. */
 typedef struct {
     double c[3], B[3][3], ev[3];
 } scatter;
 
 static int scatter_of(size_t n, const dltcal_point3 *X, scatter *s)
 {
-    double sum[3] = {0, 0, 0};
-    for (size_t i = 0; i < n; i++) {
-        if (!dltcal__isfinite(X[i].x) || !dltcal__isfinite(X[i].y) ||
-            !dltcal__isfinite(X[i].z))
-            return DLTCAL_ENONFINITE;
-        sum[0] += X[i].x, sum[1] += X[i].y, sum[2] += X[i].z;
-    }
-    for (int k = 0; k < 3; k++)
-        s->c[k] = sum[k] / (double)n;
-    double C[9] = {0}, V[9];
-    for (size_t i = 0; i < n; i++) {
-        const double d[3] = {X[i].x - s->c[0], X[i].y - s->c[1], X[i].z - s->c[2]};
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                C[3 * a + b] += d[a] * d[b];
-    }
-    for (int k = 0; k < 9; k++)
-        if (!dltcal__isfinite(C[k]))
-            return DLTCAL_ENONFINITE;
-    /* C is symmetric positive semidefinite: its SVD is its eigensystem. */
-    if (dltcal__svd_jacobi(3, C, s->ev, V) < 0)
-        return DLTCAL_ESOLVER;
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++)
-            s->B[a][b] = V[3 * a + b];
-    if (dltcal__det3(s->B[0], s->B[1], s->B[2]) < 0)
-        for (int a = 0; a < 3; a++)
-            s->B[a][2] = -s->B[a][2];
+    const int st = dltcal__scatter(n, X, s->c, s->B, s->ev);
+    if (st != DLTCAL_OK)
+        return st;
     return s->ev[1] > LINE_RATIO * s->ev[0] ? DLTCAL_OK : DLTCAL_ECOPLANAR;
 }
 
@@ -115,12 +90,12 @@ static int dlt_pose(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
     return DLTCAL_OK;
 }
 
-/* Point i in the plane's frame, scaled by w: w (B^T (X - c)), z dropped. */
+/* Point i in the plane's frame, scaled by w: w (B (X - c)), z dropped. */
 static void in_plane(const scatter *s, const dltcal_point3 *X, double w, double p[3])
 {
     const double d[3] = {X->x - s->c[0], X->y - s->c[1], X->z - s->c[2]};
-    p[0] = w * (s->B[0][0] * d[0] + s->B[1][0] * d[1] + s->B[2][0] * d[2]);
-    p[1] = w * (s->B[0][1] * d[0] + s->B[1][1] * d[1] + s->B[2][1] * d[2]);
+    p[0] = w * dltcal__dot3(s->B[0], d);
+    p[1] = w * dltcal__dot3(s->B[1], d);
     p[2] = 1;
 }
 
@@ -188,11 +163,11 @@ static int plane_pose(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
     const double K[5] = {1, 1, 0, 0, 0};
     dltcal_pose pp;
     dltcal__pose_from_homography(H, K, &pp);
-    /* x_cam = Rp B^T (X - c) + tp. */
+    /* x_cam = Rp B (X - c) + tp. */
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++)
-            pose->R[r][c] = pp.R[r][0] * s->B[c][0] + pp.R[r][1] * s->B[c][1] +
-                            pp.R[r][2] * s->B[c][2];
+            pose->R[r][c] = pp.R[r][0] * s->B[0][c] + pp.R[r][1] * s->B[1][c] +
+                            pp.R[r][2] * s->B[2][c];
     for (int r = 0; r < 3; r++)
         pose->t[r] = pp.t[r] - dltcal__dot3(pose->R[r], s->c);
     size_t behind = 0;
