@@ -170,6 +170,16 @@ START_TEST(test_undistort_failures)
     q.v = 480;
     ck_assert_int_eq(dltcal__undistort(&L, &q, &x), DLTCAL_ENONFINITE);
     ck_assert(isfinite(x.u) || isnan(x.u)); /* written */
+    /* Newton settles on a preimage past the fold (a strong OPENCV8 lens, a
+     * pixel far out, found by search): converged, but no inverse */
+    static const double p8[12] = {1000, 1000, 640, 480, -1.07146, 0.724212, 0.0488642,
+                                  -0.0266429, -0.0537712, 0.321376, -0.0206097, 0.00419501};
+    dltcal_lens L8;
+    lens_of(&L8, DLTCAL_LENS_OPENCV8, p8, 12, 0);
+    const dltcal_point2 far = {862.193413, -494.275819};
+    ck_assert_int_eq(dltcal__undistort(&L8, &far, &x), DLTCAL_ENONFINITE);
+    const dltcal_point2 back = pixel_of(&L8, x.u, x.v);
+    ck_assert(fabs(back.u - far.u) + fabs(back.v - far.v) <= 1e-9); /* it is a preimage */
     /* inside the fold it inverts */
     q.u = 640 + 1000 * 0.5;
     ck_assert_int_eq(dltcal__undistort(&L, &q, &x), DLTCAL_OK);
