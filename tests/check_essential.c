@@ -490,8 +490,10 @@ START_TEST(test_resect_exact)
         worst_R = eR > worst_R ? eR : worst_R;
         worst_t = et > worst_t ? et : worst_t;
     }
-    ck_assert(worst_R <= 2e-11);
-    ck_assert(worst_t <= 5e-11);
+    fprintf(stderr, "essential: resection, noise-free worst |R^T R - I| %.3g, |t - t0| / |t0| "
+            "%.3g\n", worst_R, worst_t);
+    ck_assert(worst_R <= 1e-12);
+    ck_assert(worst_t <= 1e-12);
 }
 END_TEST
 

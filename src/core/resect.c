@@ -16,9 +16,11 @@
 #define THIN_RATIO 1e-2
 /* The polish: at most POLISH_ITER Levenberg-Marquardt steps on the rays'
  * reprojection error over the pose; a step below POLISH_STOP (radians and
- * the rig's unit over its size) is the last. */
+ * the rig's unit over its size) is the last, and so is one that predicts
+ * a gain below POLISH_GAIN of the cost. */
 #define POLISH_ITER 20
 #define POLISH_STOP 1e-13
+#define POLISH_GAIN 1e-12
 
 /* The homography's second smallest singular value over its largest: below
  * this H is not determined. Rays whose scatter (second over largest
@@ -261,6 +263,13 @@ static void polish(size_t n, const dltcal_point3 *X, const dltcal_point2 *x,
             tt[r] = t[r] - step[3 + r];
         }
         dltcal__rot_update(Rt, d);
+        /* A Gauss-Newton step that predicts a gain at the cost's rounding
+         * is the end: the cost cannot see it. */
+        double gain = 0;
+        for (int k = 0; k < 6; k++)
+            gain += step[k] * Jtr[k];
+        if (!(gain > POLISH_GAIN * cost))
+            break;
         const double ct = pose_cost(n, X, x, c, Rt, tt, JtJt, Jtrt, &ft);
         if (!(ct < cost) || !dltcal__isfinite(ct) || ft < front) {
             if ((lambda *= 10) > 1e6)

@@ -64,7 +64,7 @@ static int wand_stats(size_t nbodies, const double *lengths, size_t failed,
         if (dltcal__isfinite(lengths[i]))
             ss += (lengths[i] - w->mean) * (lengths[i] - w->mean);
     w->sd = w->n > 1 ? dltcal__sqrt(ss / (double)(w->n - 1)) : 0;
-    w->score_pct = 100 * w->sd / w->mean;
+    w->score_pct = w->mean > 0 ? 100 * w->sd / w->mean : 0;
     const int st = dltcal__median(nbodies, length_at, lengths, &w->median, NULL);
     w->scale = wand_length > 0 && w->median > 0 ? wand_length / w->median : 0;
     return st;
