@@ -27,6 +27,7 @@
 #pragma GCC optimize("O3")
 #endif
 #include "bundle.h"
+#include "damping.h"
 #include "lens.h"
 #include "linalg.h"
 #include "portable.h"
@@ -57,33 +58,7 @@ typedef struct {
 DLTCAL__INLINE void project_point(int np, const double *p, const double xc[3],
                                   int jac, pt_eval *e)
 {
-    double q[2], dqdp[6], dqdi[2 * 12];
-    dltcal__lens_point(np, p, xc[0], xc[1], xc[2], q, jac ? dqdp : 0,
-                       jac ? dqdi : 0);
-    /* The skew acts on the distorted normalized y. */
-    const double s = p[DLTCAL_PARAM_SKEW];
-    const double fy = p[DLTCAL_PARAM_FY];
-    /* 0 for fy = 0, without a division under a condition (lens.h). */
-    const double fs = fy != 0 ? fy : 1, f1 = fy != 0;
-    const double yd = (q[1] - p[DLTCAL_PARAM_CY]) / fs * f1;
-    e->q[0] = q[0] + s * yd;
-    e->q[1] = q[1];
-    if (!jac)
-        return;
-    const double sf = s / fs * f1;
-    for (int k = 0; k < 3; k++) {
-        e->dp[0][k] = dqdp[k] + sf * dqdp[3 + k];
-        e->dp[1][k] = dqdp[3 + k];
-    }
-    for (int k = 0; k < NA; k++)
-        e->di[0][k] = e->di[1][k] = 0;
-    for (int k = 0; k < np; k++) {
-        e->di[0][k] = dqdi[k];
-        e->di[1][k] = dqdi[np + k];
-    }
-    for (int k = 4; k < np; k++)
-        e->di[0][k] += sf * e->di[1][k];
-    e->di[0][DLTCAL_PARAM_SKEW] = yd;
+    dltcal__lens_pixel(np, p, xc, jac, e->q, e->dp, e->di);
 }
 
 /* World point X (given relative to the centre c as d) into the camera:
@@ -807,41 +782,6 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
     }
 }
 
-/* The damping: mu, and the least it may fall to after good steps: 0
- * (Gauss-Newton) until a Gauss-Newton step fails, then MU_SMALL. A failed
- * Gauss-Newton step restarts Levenberg-Marquardt at 1e-3, as it always
- * started before: in the near-flat valleys of LENSMODEL_OPENCV8 (its
- * numerator and denominator trade against each other) full steps overshoot
- * along the curved valley, and this path keeps the minimum found there. */
-typedef struct {
-    double mu, floor;
-} damping;
-
-#define MU_SMALL 1e-12
-
-/* After a step accepted with gain ratio rho (actual over predicted
- * decrease): less damping while the linear model predicts the cost well,
- * more when it does not. */
-static void damp_accepted(damping *d, double rho)
-{
-    if (rho > 0.75)
-        d->mu = d->mu * 0.1 < MU_SMALL ? d->floor : d->mu * 0.1;
-    else if (rho < 0.25)
-        d->mu = d->mu > 0 ? d->mu * 10 : MU_SMALL;
-}
-
-/* After a step refused. Returns 0 when the damping is beyond use. */
-static int damp_refused(damping *d)
-{
-    if (d->mu > 0) {
-        d->mu *= 10;
-    } else {
-        d->floor = MU_SMALL;
-        d->mu = 1e-3;
-    }
-    return d->mu < 1e16;
-}
-
 /* A step from (p, the views' poses) that lowers the cost without pushing
  * a point behind its camera, at the least damping from d up (in/out):
  * trial intrinsics pt, the views' trial poses, *trial and *trial_behind
@@ -851,7 +791,7 @@ static int damp_refused(damping *d)
  * anyway (without this, at the minimum the damping climbed from 1e-3 to
  * 1e16, 19 more passes over the points for nothing). */
 static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
-                     const normal *ne, size_t behind, damping *d,
+                     const normal *ne, size_t behind, dltcal__damping *d,
                      const double *p, double *pt, double *trial,
                      size_t *trial_behind, int *evals)
 {
@@ -861,13 +801,13 @@ static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
             *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
             ++*evals;
             if (*trial < ne->cost && *trial_behind <= behind) {
-                damp_accepted(d, (ne->cost - *trial) / pred);
+                dltcal__damp_accepted(d, (ne->cost - *trial) / pred);
                 return 1;
             }
             if (pred <= 1e-12 * ne->cost)
                 return 0;
         }
-    } while (damp_refused(d));
+    } while (dltcal__damp_refused(d));
     return 0;
 }
 
@@ -901,7 +841,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     make_pmap(setup, &L);
     normal ne;
     double pt[NA];
-    damping d = {0, 0};
+    dltcal__damping d = {0, 0};
     size_t behind = 0, trial_behind;
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* lens.h: one point through a lens model (mrcal's OpenCV family), inline
- * so that the refinement's loops get it without a call.
+/* lens.h: one point through a lens model (mrcal's OpenCV family), and
+ * through it and the skew, inline so that the refinements' loops (bundle.c,
+ * rig_schur.c) get it without a call.
  * Internal header; never installed. */
 #ifndef DLTCAL_LENS_H
 #define DLTCAL_LENS_H
@@ -88,6 +89,46 @@ DLTCAL__INLINE void dltcal__lens_point(int np, const double *in, double X,
             dv[11] = fy * y * c * r6;
         }
     }
+}
+
+/* The pixel q (out) of the camera-frame point xc through the intrinsics
+ * p[DLTCAL_NPARAMS] of a lens model of np intrinsics, the skew included
+ * (u = fx xd + skew yd + cx, dltcal_lens), and with jac its Jacobians:
+ * dp (out) d(u, v) / d(xc), di (out) d(u, v) / d(p), every one of the 13
+ * parameters (0 for those the model lacks). Without jac, dp and di are not
+ * written. */
+DLTCAL__INLINE void dltcal__lens_pixel(int np, const double *p,
+                                       const double xc[3], int jac,
+                                       double q[2], double dp[2][3],
+                                       double di[2][DLTCAL_NPARAMS])
+{
+    double q0[2], dqdp[6], dqdi[2 * 12];
+    dltcal__lens_point(np, p, xc[0], xc[1], xc[2], q0, jac ? dqdp : 0,
+                       jac ? dqdi : 0);
+    /* The skew acts on the distorted normalized y. */
+    const double s = p[DLTCAL_PARAM_SKEW];
+    const double fy = p[DLTCAL_PARAM_FY];
+    /* 0 for fy = 0, without a division under a condition (lens.h). */
+    const double fs = fy != 0 ? fy : 1, f1 = fy != 0;
+    const double yd = (q0[1] - p[DLTCAL_PARAM_CY]) / fs * f1;
+    q[0] = q0[0] + s * yd;
+    q[1] = q0[1];
+    if (!jac)
+        return;
+    const double sf = s / fs * f1;
+    for (int k = 0; k < 3; k++) {
+        dp[0][k] = dqdp[k] + sf * dqdp[3 + k];
+        dp[1][k] = dqdp[3 + k];
+    }
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        di[0][k] = di[1][k] = 0;
+    for (int k = 0; k < np; k++) {
+        di[0][k] = dqdi[k];
+        di[1][k] = dqdi[np + k];
+    }
+    for (int k = 4; k < np; k++)
+        di[0][k] += sf * di[1][k];
+    di[0][DLTCAL_PARAM_SKEW] = yd;
 }
 
 #endif

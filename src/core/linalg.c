@@ -33,6 +33,93 @@ void dltcal__rot_update(double R[3][3], const double d[3])
             R[i][j] = out[i][j];
 }
 
+#define PI 3.14159265358979323846
+
+/* The argument brought below 0.1 by halving the angle, then the series. */
+double dltcal__atan2_pos(double y, double x)
+{
+    const int swapped = y > x; /* atan2(y, x) = pi/2 - atan2(x, y) */
+    double t = swapped ? x / y : y / x, sum = 0;
+    int halvings = 0;
+    while (t > 0.1) {
+        t = t / (1 + dltcal__sqrt(1 + t * t));
+        halvings++;
+    }
+    double term = t, t2 = t * t;
+    for (int k = 1; k < 40 && dltcal__fabs(term) > 1e-18 * t; k += 2) {
+        sum += term / k;
+        term *= -t2;
+    }
+    sum *= (double)(1 << halvings);
+    return swapped ? PI / 2 - sum : sum;
+}
+
+/* sin and cos of h, |h| <= pi / 2: the series at h / 2 (below 0.8, where
+ * they converge fast), then the double angle. */
+static void sincos_half(double h, double *s, double *c)
+{
+    const double a = 0.5 * h, a2 = a * a;
+    double sa = 0, ca = 0, ts = a, tc = 1;
+    for (int k = 1; k < 40; k += 2) {
+        sa += ts;
+        ca += tc;
+        if (dltcal__fabs(ts) <= 1e-18 && dltcal__fabs(tc) <= 1e-18)
+            break;
+        tc *= -a2 / (double)(k * (k + 1));       /* a^(k+1) / (k+1)! */
+        ts *= -a2 / (double)((k + 1) * (k + 2)); /* a^(k+2) / (k+2)! */
+    }
+    *s = 2 * sa * ca;
+    *c = (ca - sa) * (ca + sa);
+}
+
+void dltcal__rotvec_to_matrix(const double r[3], double R[3][3])
+{
+    const double theta = dltcal__sqrt(dltcal__dot3(r, r));
+    const double turns = theta / (2 * PI);
+    if (!(theta > 0) || !(turns < 4503599627370496.0)) { /* 2^52 */
+        dltcal__quat_to_rot(1, 0, 0, 0, R);
+        return;
+    }
+    /* The angle into [-pi, pi] about the same axis. */
+    const double a = theta - 2 * PI * (double)(long long)(turns + 0.5);
+    double s, c;
+    sincos_half(0.5 * a, &s, &c);
+    const double k = s / theta; /* sin(a / 2) per unit of r */
+    dltcal__quat_to_rot(c, k * r[0], k * r[1], k * r[2], R);
+}
+
+void dltcal__matrix_to_rotvec(const double R[3][3], double r[3])
+{
+    const double tr = R[0][0] + R[1][1] + R[2][2];
+    double q[4]; /* w x y z, times 4 times the largest of them */
+    int big = 0;
+    for (int i = 0; i < 3; i++)
+        if (R[i][i] > (big ? R[big - 1][big - 1] : tr))
+            big = i + 1;
+    if (big == 0) {
+        q[0] = 1 + tr;
+        q[1] = R[2][1] - R[1][2];
+        q[2] = R[0][2] - R[2][0];
+        q[3] = R[1][0] - R[0][1];
+    } else {
+        const int i = big - 1, j = (i + 1) % 3, k = (i + 2) % 3;
+        q[0] = R[k][j] - R[j][k];
+        q[1 + i] = 1 + R[i][i] - R[j][j] - R[k][k];
+        q[1 + j] = R[i][j] + R[j][i];
+        q[1 + k] = R[i][k] + R[k][i];
+    }
+    const double sign = q[0] < 0 ? -1 : 1; /* w >= 0: the angle in [0, pi] */
+    const double v = dltcal__sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double w = sign * q[0];
+    if (!(v > 0)) {
+        r[0] = r[1] = r[2] = 0;
+        return;
+    }
+    const double f = 2 * dltcal__atan2_pos(v, w) / v * sign;
+    for (int m = 0; m < 3; m++)
+        r[m] = f * q[1 + m];
+}
+
 /* The dot product of columns p and q of the n x n row-major a. */
 static double col_dot(size_t n, const double *a, size_t p, size_t q)
 {

@@ -66,6 +66,18 @@ void dltcal__quat_to_rot(double w, double x, double y, double z,
  * rotation, with angle 2 atan(|d|/2). */
 void dltcal__rot_update(double R[3][3], const double d[3]);
 
+/* atan2(y, x) for x, y >= 0, not both 0, without libm (radians). */
+double dltcal__atan2_pos(double y, double x);
+
+/* The rotation matrix of the rotation vector r (axis times angle, radians;
+ * Rodrigues'), without libm: sine and cosine by their series. An angle
+ * beyond 2^52 turns is taken as 0 (nothing of it is left in a double). */
+void dltcal__rotvec_to_matrix(const double r[3], double R[3][3]);
+
+/* The rotation vector (angle in [0, pi]) of the rotation matrix R, through
+ * its unit quaternion (Shepperd's choice of the largest component). */
+void dltcal__matrix_to_rotvec(const double R[3][3], double r[3]);
+
 /* Singular value decomposition of a square n x n matrix by one-sided
  * (Hestenes) Jacobi rotations: A = U diag(sv) V^T.
  * a[n*n] (in, destroyed): row-major; on return its columns are U diag(sv).

@@ -413,26 +413,6 @@ static int refine(size_t ncams, const dltcal_rig_camera *cams, const dltcal_poin
     return finite_n(X, 3) ? DLTCAL_OK : DLTCAL_ENONFINITE;
 }
 
-/* atan2(y, x) for x, y >= 0, not both 0, without libm: the argument
- * brought below 0.1 by halving the angle, then the series. */
-static double angle_of(double y, double x)
-{
-    const int swapped = y > x; /* atan2(y, x) = pi/2 - atan2(x, y) */
-    double t = swapped ? x / y : y / x, sum = 0;
-    int halvings = 0;
-    while (t > 0.1) {
-        t = t / (1 + dltcal__sqrt(1 + t * t));
-        halvings++;
-    }
-    double term = t, t2 = t * t;
-    for (int k = 1; k < 40 && dltcal__fabs(term) > 1e-18 * t; k += 2) {
-        sum += term / k;
-        term *= -t2;
-    }
-    sum *= (double)(1 << halvings);
-    return swapped ? PI / 2 - sum : sum;
-}
-
 /* The ray from camera i's centre to X (not normalised) into u; 0 if it
  * has none. */
 static int ray(const dltcal_rig_camera *cams, size_t i, const frame *f, const double X[3],
@@ -481,7 +461,7 @@ static double pair_angle(const double pair[2])
     const double c = pair[0], d = pair[1];
     if (c == 0)
         return d < 0 ? 180 : 0;
-    return (d >= 0 ? angle_of(c, d) : PI - angle_of(c, -d)) * 180 / PI;
+    return (d >= 0 ? dltcal__atan2_pos(c, d) : PI - dltcal__atan2_pos(c, -d)) * 180 / PI;
 }
 
 /* Whether the pair's angle is below min_deg; the angle is computed only
