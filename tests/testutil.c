@@ -190,6 +190,296 @@ double tu_camera_err(const dltcal_camera *a, const dltcal_camera *b)
     return e;
 }
 
+/* --- rigs ---------------------------------------------------------------- */
+
+#define RIG_W 1280
+#define RIG_H 960
+#define BOARD_NX 10
+#define BOARD_NY 8
+
+void tu_rotvec_matrix(const double r[3], double R[3][3])
+{
+    const double th = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    const double a = th > 0 ? sin(th) / th : 1;
+    const double b = th > 0 ? (1 - cos(th)) / (th * th) : 0.5;
+    const double K[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double k2 = 0;
+            for (int m = 0; m < 3; m++)
+                k2 += K[i][m] * K[m][j];
+            R[i][j] = (i == j) + a * K[i][j] + b * k2;
+        }
+}
+
+/* A camera at C looking at target, the world's -z up in its image (y
+ * down), rolled by roll radians. */
+static void rig_look_at(const double C[3], const double target[3], double roll,
+                        dltcal_pose *pose)
+{
+    double z[3], x[3], y[3];
+    for (int k = 0; k < 3; k++)
+        z[k] = target[k] - C[k];
+    double n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    for (int k = 0; k < 3; k++)
+        z[k] /= n;
+    const double up[3] = {0, 0, 1};
+    x[0] = z[1] * up[2] - z[2] * up[1];
+    x[1] = z[2] * up[0] - z[0] * up[2];
+    x[2] = z[0] * up[1] - z[1] * up[0];
+    n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    for (int k = 0; k < 3; k++)
+        x[k] /= n;
+    y[0] = z[1] * x[2] - z[2] * x[1];
+    y[1] = z[2] * x[0] - z[0] * x[2];
+    y[2] = z[0] * x[1] - z[1] * x[0];
+    const double c = cos(roll), s = sin(roll);
+    for (int k = 0; k < 3; k++) {
+        pose->R[0][k] = c * x[k] + s * y[k];
+        pose->R[1][k] = -s * x[k] + c * y[k];
+        pose->R[2][k] = z[k];
+    }
+    for (int i = 0; i < 3; i++)
+        pose->t[i] = -(pose->R[i][0] * C[0] + pose->R[i][1] * C[1] +
+                       pose->R[i][2] * C[2]);
+}
+
+static void rig_lens(tu_rng *r, const tu_rig_spec *spec, dltcal_lens *l)
+{
+    memset(l, 0, sizeof *l);
+    l->lensmodel = spec->model;
+    double *p = l->p;
+    p[DLTCAL_PARAM_FX] = tu_uniform(r, 900, 1400);
+    p[DLTCAL_PARAM_FY] = p[DLTCAL_PARAM_FX] * tu_uniform(r, 0.97, 1.03);
+    p[DLTCAL_PARAM_CX] = tu_uniform(r, 600, 680);
+    p[DLTCAL_PARAM_CY] = tu_uniform(r, 440, 520);
+    const int np = dltcal_lensmodel_nparams(spec->model);
+    if (np > 4) {
+        p[DLTCAL_PARAM_K1] = tu_uniform(r, -0.25, 0.05);
+        p[DLTCAL_PARAM_K2] = tu_uniform(r, -0.05, 0.08);
+        p[DLTCAL_PARAM_P1] = tu_uniform(r, -0.002, 0.002);
+        p[DLTCAL_PARAM_P2] = tu_uniform(r, -0.002, 0.002);
+    }
+    if (np > 8)
+        p[DLTCAL_PARAM_K3] = tu_uniform(r, -0.01, 0.01);
+    if (spec->skew)
+        p[DLTCAL_PARAM_SKEW] = tu_uniform(r, -4, 4);
+}
+
+int tu_rig_project(const dltcal_rig_camera_state *c, const double X[3],
+                   dltcal_point2 *q)
+{
+    static const mrcal_lensmodel_type_t mtype[4] = {
+        MRCAL_LENSMODEL_PINHOLE, MRCAL_LENSMODEL_OPENCV4, MRCAL_LENSMODEL_OPENCV5,
+        MRCAL_LENSMODEL_OPENCV8};
+    const mrcal_lensmodel_t lm = {.type = mtype[c->lens.lensmodel]};
+    double y[3];
+    for (int k = 0; k < 3; k++)
+        y[k] = c->pose.R[k][0] * X[0] + c->pose.R[k][1] * X[1] +
+               c->pose.R[k][2] * X[2] + c->pose.t[k];
+    if (!(y[2] > 0))
+        return 0;
+    mrcal_point3_t p = {.x = y[0], .y = y[1], .z = y[2]};
+    mrcal_point2_t m;
+    if (!mrcal_project(&m, NULL, NULL, &p, 1, &lm, c->lens.p)) {
+        fprintf(stderr, "mrcal_project failed\n");
+        abort();
+    }
+    /* The skew: u = fx xd + skew yd + cx, yd = (v - cy) / fy. */
+    const double *l = c->lens.p;
+    q->u = m.x + l[DLTCAL_PARAM_SKEW] * (m.y - l[DLTCAL_PARAM_CY]) / l[DLTCAL_PARAM_FY];
+    q->v = m.y;
+    return 1;
+}
+
+static void rig_cameras(tu_rng *r, const tu_rig_spec *spec, tu_rig *t)
+{
+    const size_t n = spec->ncams;
+    const double phase = tu_uniform(r, 0, 6.283185307179586);
+    for (size_t k = 0; k < n; k++) {
+        dltcal_rig_camera_state *c = &t->truth[k];
+        memset(c, 0, sizeof *c);
+        rig_lens(r, spec, &c->lens);
+        double C[3], target[3];
+        if (spec->kind == TU_RIG_BOARDS) {
+            /* Side by side on a line 1.2 m per 4 cameras wide, looking at
+             * a point 3 m ahead, from heights of -0.3 to 0.3 m. */
+            const double span = 0.3 * (double)(n < 4 ? 4 : n);
+            C[0] = n > 1 ? -span / 2 + span * (double)k / (double)(n - 1) : 0;
+            C[1] = tu_uniform(r, -0.3, 0.3);
+            C[2] = tu_uniform(r, -0.2, 0.2);
+            target[0] = tu_uniform(r, -0.2, 0.2);
+            target[1] = 3;
+            target[2] = tu_uniform(r, -0.2, 0.2);
+        } else {
+            const double a = phase + 6.283185307179586 * (double)k / (double)n +
+                             tu_uniform(r, -0.2, 0.2);
+            const double e = tu_uniform(r, 0.15, 0.6), d = tu_uniform(r, 3.5, 4.5);
+            C[0] = d * cos(e) * cos(a);
+            C[1] = d * cos(e) * sin(a);
+            C[2] = d * sin(e);
+            for (int i = 0; i < 3; i++)
+                target[i] = tu_uniform(r, -0.15, 0.15);
+        }
+        rig_look_at(C, target, tu_uniform(r, -0.1, 0.1), &c->pose);
+    }
+}
+
+/* Body b's state at random. */
+static void rig_body(tu_rng *r, const tu_rig_spec *spec, size_t b,
+                     dltcal_rig_body *B)
+{
+    memset(B, 0, sizeof *B);
+    if (spec->kind == TU_RIG_BOARDS) {
+        B->kind = DLTCAL_RIG_BOARD;
+        /* Facing the cameras (its z along the world's +y), tilted up to
+         * 35 degrees, turned in its plane, 2 to 4 m ahead. */
+        double Rb[3][3], Rt[3][3], R0[3][3] = {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}};
+        double tilt[3] = {tu_uniform(r, -0.6, 0.6), tu_uniform(r, -0.6, 0.6),
+                          tu_uniform(r, -0.5, 0.5)};
+        tu_rotvec_matrix(tilt, Rt);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                Rb[i][j] = 0;
+                for (int k = 0; k < 3; k++)
+                    Rb[i][j] += R0[i][k] * Rt[k][j];
+            }
+        /* Its rotation vector, from the quaternion. */
+        double w = 0.5 * sqrt(fmax(0, 1 + Rb[0][0] + Rb[1][1] + Rb[2][2]));
+        double v[3] = {(Rb[2][1] - Rb[1][2]) / (4 * w), (Rb[0][2] - Rb[2][0]) / (4 * w),
+                       (Rb[1][0] - Rb[0][1]) / (4 * w)};
+        double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        double ang = 2 * atan2(s, w);
+        double c[3] = {BOARD_NX * TU_RIG_BOARD_PITCH / 2, BOARD_NY * TU_RIG_BOARD_PITCH / 2, 0};
+        const double T[3] = {tu_uniform(r, -0.6, 0.6), tu_uniform(r, 2, 4),
+                             tu_uniform(r, -0.4, 0.4)};
+        for (int i = 0; i < 3; i++) {
+            B->x[i] = s > 0 ? v[i] / s * ang : 0;
+            /* the board's centre at T */
+            B->x[3 + i] = T[i] - (Rb[i][0] * c[0] + Rb[i][1] * c[1]);
+        }
+    } else if (spec->kind == TU_RIG_WAND && b < spec->nbodies) {
+        B->kind = DLTCAL_RIG_WAND;
+        double d[3], n = 0;
+        for (int i = 0; i < 3; i++) {
+            B->x[i] = tu_uniform(r, -0.6, 0.6);
+            d[i] = tu_normal(r);
+            n += d[i] * d[i];
+        }
+        for (int i = 0; i < 3; i++)
+            B->x[3 + i] = d[i] / sqrt(n);
+    } else {
+        B->kind = DLTCAL_RIG_POINT;
+        for (int i = 0; i < 3; i++)
+            B->x[i] = tu_uniform(r, -1, 1);
+    }
+}
+
+/* The world point of mark m of body B (the truth). */
+static void rig_mark_point(const tu_rig *t, const dltcal_rig_body *B, size_t m,
+                           double X[3])
+{
+    if (B->kind == DLTCAL_RIG_POINT) {
+        for (int i = 0; i < 3; i++)
+            X[i] = B->x[i];
+    } else if (B->kind == DLTCAL_RIG_WAND) {
+        const double s = (m ? 0.5 : -0.5) * TU_RIG_WAND_LENGTH;
+        for (int i = 0; i < 3; i++)
+            X[i] = B->x[i] + s * B->x[3 + i];
+    } else {
+        double R[3][3];
+        const dltcal_point3 *p = &t->board[m];
+        tu_rotvec_matrix(B->x, R);
+        for (int i = 0; i < 3; i++)
+            X[i] = R[i][0] * p->x + R[i][1] * p->y + R[i][2] * p->z + B->x[3 + i];
+    }
+}
+
+void tu_rig_make(tu_rng *r, const tu_rig_spec *spec, tu_rig *t)
+{
+    memset(t, 0, sizeof *t);
+    const size_t nb = spec->nbodies + (spec->kind == TU_RIG_WAND ? spec->npoints : 0);
+    const size_t marks = spec->kind == TU_RIG_BOARDS ? BOARD_NX * BOARD_NY
+                         : spec->kind == TU_RIG_WAND ? 2 : 1;
+    const size_t cap = nb * marks * spec->ncams;
+    t->truth = calloc(spec->ncams, sizeof *t->truth);
+    t->truth_bodies = calloc(nb, sizeof *t->truth_bodies);
+    t->rig.cams = calloc(spec->ncams, sizeof *t->rig.cams);
+    t->rig.bodies = calloc(nb, sizeof *t->rig.bodies);
+    t->obs = calloc(cap + 1, sizeof *t->obs);
+    t->exact = calloc(cap + 1, sizeof *t->exact);
+    t->outlier = calloc(cap + 1, 1);
+    t->board = calloc(BOARD_NX * BOARD_NY, sizeof *t->board);
+    for (int j = 0; j < BOARD_NY; j++)
+        for (int i = 0; i < BOARD_NX; i++)
+            t->board[j * BOARD_NX + i] =
+                (dltcal_point3){i * TU_RIG_BOARD_PITCH, j * TU_RIG_BOARD_PITCH, 0};
+    rig_cameras(r, spec, t);
+    size_t n = 0;
+    for (size_t b = 0; b < nb; b++) {
+        dltcal_rig_body *B = &t->truth_bodies[b];
+        rig_body(r, spec, b, B);
+        B->first = n;
+        const size_t nm = B->kind == DLTCAL_RIG_POINT ? 1 : marks;
+        for (size_t k = 0; k < spec->ncams; k++)
+            for (size_t m = 0; m < nm; m++) {
+                double X[3];
+                dltcal_point2 q;
+                rig_mark_point(t, B, m, X);
+                if (!tu_rig_project(&t->truth[k], X, &q) || q.u < 0 ||
+                    q.u > RIG_W - 1 || q.v < 0 || q.v > RIG_H - 1)
+                    continue;
+                t->obs[n] = (dltcal_rig_obs){(unsigned)k, (unsigned)m, q};
+                t->exact[n++] = q;
+            }
+        B->n = n - B->first;
+    }
+    t->rig.ncams = spec->ncams;
+    t->rig.nbodies = nb;
+    t->rig.nobs = n;
+    t->rig.obs = t->obs;
+    t->rig.wand_length = TU_RIG_WAND_LENGTH;
+    t->rig.nboard = BOARD_NX * BOARD_NY;
+    t->rig.board = t->board;
+    t->rig.outlier = t->outlier;
+    tu_rig_reset(t);
+}
+
+void tu_rig_noise(tu_rng *r, tu_rig *t, double sigma)
+{
+    for (size_t i = 0; i < t->rig.nobs; i++) {
+        t->obs[i].q.u = t->exact[i].u + sigma * tu_normal(r);
+        t->obs[i].q.v = t->exact[i].v + sigma * tu_normal(r);
+    }
+}
+
+void tu_rig_reset(tu_rig *t)
+{
+    for (size_t k = 0; k < t->rig.ncams; k++) {
+        dltcal_rig_camera_state *c = &t->rig.cams[k];
+        const unsigned free = c->free;
+        const int fix = c->fix_pose;
+        *c = t->truth[k];
+        c->free = free;
+        c->fix_pose = fix;
+    }
+    for (size_t b = 0; b < t->rig.nbodies; b++)
+        t->rig.bodies[b] = t->truth_bodies[b];
+}
+
+void tu_rig_free(tu_rig *t)
+{
+    free(t->truth);
+    free(t->truth_bodies);
+    free(t->rig.cams);
+    free(t->rig.bodies);
+    free(t->obs);
+    free(t->exact);
+    free(t->outlier);
+    free(t->board);
+    memset(t, 0, sizeof *t);
+}
+
 static const char *data_root(void)
 {
     const char *env = getenv("DLTCAL_DATA");

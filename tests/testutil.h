@@ -63,6 +63,63 @@ double tu_vec_rel(const double a[3], const double b[3]);
  * t relative to |t|, and R as tu_rot_err: one number for "same camera". */
 double tu_camera_err(const dltcal_camera *a, const dltcal_camera *b);
 
+/* --- rigs: synthetic multi-camera rigs, projected through mrcal ---------- */
+
+/* What a synthetic rig observes. */
+typedef enum {
+    TU_RIG_POINTS, /* 3D points in a 2 m cube, cameras around it */
+    TU_RIG_WAND,   /* a wand (TU_RIG_WAND_LENGTH) at each instant, plus
+                    * background points; cameras around */
+    TU_RIG_BOARDS  /* a flat 10 x 8 board (TU_RIG_BOARD_PITCH) at each
+                    * instant; cameras side by side in front of it */
+} tu_rig_kind;
+
+#define TU_RIG_WAND_LENGTH 0.8
+#define TU_RIG_BOARD_PITCH 0.08
+
+typedef struct {
+    tu_rig_kind kind;
+    size_t ncams;
+    size_t nbodies;     /* points, wand instants or board instants */
+    size_t npoints;     /* TU_RIG_WAND: background points after the wands */
+    dltcal_lensmodel model;
+    int skew;           /* nonzero: every camera has a skew of a few px */
+} tu_rig_spec;
+
+/* A rig drawn at random, its observations the pixels through
+ * mrcal_project (the skew added as the shear of the camera point, as
+ * tu_project_mrcal): rig.cams and rig.bodies hold the truth (fix_pose and
+ * free 0), rig.obs the noise-free pixels (exact[] too), grouped by body,
+ * every mark that projects inside the 1280 x 960 image. Everything is
+ * allocated; tu_rig_free releases it. */
+typedef struct {
+    dltcal_rig rig;
+    dltcal_rig_camera_state *truth; /* [ncams] */
+    dltcal_rig_body *truth_bodies;  /* [nbodies] */
+    dltcal_rig_obs *obs;            /* rig.obs, writable */
+    dltcal_point2 *exact;           /* [nobs] */
+    dltcal_point3 *board;           /* [nboard] */
+    unsigned char *outlier;         /* [nobs], rig.outlier */
+} tu_rig;
+
+void tu_rig_make(tu_rng *r, const tu_rig_spec *spec, tu_rig *t);
+
+/* The observations set back to exact[] plus N(0, sigma^2) per coordinate. */
+void tu_rig_noise(tu_rng *r, tu_rig *t, double sigma);
+
+/* rig.cams and rig.bodies set back to the truth (fix_pose, free kept). */
+void tu_rig_reset(tu_rig *t);
+
+void tu_rig_free(tu_rig *t);
+
+/* The pixel of world point X through camera c by mrcal_project. Returns 0
+ * when the point is behind the camera. */
+int tu_rig_project(const dltcal_rig_camera_state *c, const double X[3],
+                   dltcal_point2 *q);
+
+/* R of a rotation vector (Rodrigues' formula with libm). */
+void tu_rotvec_matrix(const double r[3], double R[3][3]);
+
 /* The data directory (../shared/data): the environment's DLTCAL_DATA if
  * set, else the one compiled in (-DDLTCAL_DATA). NULL if it does not exist.
  * Suites that need it call tu_need before adding their tests. */

@@ -1,0 +1,157 @@
+/* SPDX-License-Identifier: BSD-2-Clause
+ * Copyright (c) 2026 The dltcal authors */
+/* rig.h: what the rig's start and refinement share: the workspace and its
+ * layout, each camera's state in it, a body's geometry (its marks' world
+ * points and their derivatives), the checks of a rig, the passes of the
+ * refinement. Internal header; never installed.
+ *
+ * The refinement's unknowns, per camera whose pose is free: a rotation
+ * increment w (R <- Rot(w) R, left-multiplied: in the camera's axes) and
+ * the centre C (x_cam = R (X - C)); per camera, its free intrinsics; per
+ * body, a point's X (3), a wand's centre and two angles of its direction
+ * (5), a board's rotation increment (in the world's axes) and translation
+ * (6). Cameras' unknowns form the reduced system, each camera a block in
+ * the order [free intrinsics, w, C]. */
+#ifndef DLTCAL_RIG_H
+#define DLTCAL_RIG_H
+
+#include "dltcal.h"
+
+#define DLTCAL__RIG_NB 6                    /* most unknowns of a body */
+#define DLTCAL__RIG_NC (DLTCAL_NPARAMS + 6) /* most unknowns of a camera */
+/* The workspace: doubles per camera (its state), per observation (a
+ * body's trial state at its first observation; the start's rays and
+ * marks), and the alignment slack, in bytes. */
+#define DLTCAL__RIG_CAM_DOUBLES 256
+#define DLTCAL__RIG_OBS_DOUBLES 10
+#define DLTCAL__RIG_ALIGN 64
+
+/* The cameras a body's mask holds. */
+#if DLTCAL_RIG_MAX_CAMERAS > 64
+#error "DLTCAL_RIG_MAX_CAMERAS is at most 64"
+#endif
+typedef unsigned long long dltcal__rig_mask;
+
+/* A camera while the rig is refined (in the workspace). */
+typedef struct {
+    double R[3][3], C[3], p[DLTCAL_NPARAMS];    /* the state */
+    double Rt[3][3], Ct[3], pt[DLTCAL_NPARAMS]; /* the state tried */
+    double basis[3][3];  /* C moves by basis[.][0..ncentre) times its unknowns */
+    double W[DLTCAL__RIG_NC][DLTCAL__RIG_NB]; /* the body at hand's block of
+                          * J^T J (camera x body), then W L^-T */
+    double cost;         /* statistics of the last residual pass: weighted */
+    size_t n_used, n_behind;
+    size_t off;          /* its first row in the reduced system */
+    size_t stamp;        /* 1 + the body whose block W holds */
+    int np;              /* its lens model's intrinsics */
+    int nfi, fi[DLTCAL_NPARAMS]; /* its free intrinsics, by index */
+    int posed;           /* 1: the pose is free */
+    int ncentre;         /* unknowns of C: 3, or 2 for the camera that holds
+                          * the scale */
+    int nc;              /* its unknowns: nfi + (posed ? 3 + ncentre : 0) */
+} dltcal__rig_cam;
+
+/* A body's geometry at a state. */
+typedef struct {
+    int kind, nb;        /* dltcal_rig_body_kind, its unknowns */
+    double x[6];         /* as dltcal_rig_body.x (a wand's direction unit) */
+    double R[3][3];      /* a board's rotation */
+    double e[2][3];      /* a wand: the directions its two angles move d */
+    double half;         /* a wand: half its length */
+} dltcal__rig_geom;
+
+/* The refinement's working state: pointers into the caller's workspace. */
+typedef struct {
+    dltcal_rig *rig;
+    dltcal__rig_cam *cam;    /* [ncams] */
+    size_t nfree;            /* rows of the reduced system */
+    double *S;               /* [nfree * nfree], row-major: the reduced
+                              * system (its lower triangle), then its factor */
+    double *g, *d, *b, *h;   /* [nfree] each: the cameras' part of J^T r, the
+                              * diagonal of their block of J^T J, the right
+                              * side of the reduced system, the step */
+    double *obs;             /* [nobs * DLTCAL__RIG_OBS_DOUBLES] */
+    size_t nobs_cap;         /* observations the workspace was laid out for */
+    double mu;               /* the damping of the pass at hand */
+    int notflat;             /* a pass's verdict: some gradient is not zero to
+                              * working precision */
+    double cost;             /* the cost the flatness is judged against */
+} dltcal__rig_ws;
+
+/* --- rig_common.c -------------------------------------------------------- */
+
+/* The workspace split for ncams cameras, nfree rows and nobs observations.
+ * Returns DLTCAL_OK, or DLTCAL_EINVAL (NULL, too small). */
+int dltcal__rig_layout(void *work, size_t work_size, size_t ncams,
+                       size_t nfree, size_t nobs, dltcal__rig_ws *ws);
+
+/* The checks both calls make: pointers, counts, indices, kinds, marks,
+ * lens models, the bodies' ranges in order; then every pixel and weight
+ * and every camera's intrinsics finite. report->bad_camera / bad_body name
+ * the culprit. Returns DLTCAL_OK, DLTCAL_EINVAL or DLTCAL_ENONFINITE. */
+int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *report);
+
+/* 1 if observation i takes part: not an outlier, weight above 0. */
+int dltcal__rig_obs_used(const dltcal_rig *rig, size_t i);
+
+/* The weight of observation i (1 without weights). */
+double dltcal__rig_weight(const dltcal_rig *rig, size_t i);
+
+/* The unknowns of a body of kind k: 3, 5 or 6. */
+int dltcal__rig_body_unknowns(int kind);
+
+/* The geometry of a body of kind kind at state x (wand_length its length
+ * for a wand). Returns 0, or -1 if the state is not finite (or a wand's
+ * direction is 0). */
+int dltcal__rig_geom_of(int kind, const double x[6], double wand_length,
+                        dltcal__rig_geom *g);
+
+/* Two unit vectors orthogonal to the unit vector d and to each other: d
+ * crossed with the axis d is least along, then d x e[0]. */
+void dltcal__rig_tangents(const double d[3], double e[2][3]);
+
+/* The world point X of mark m of the body of geometry g (board: the rig's
+ * board points), and with dX (may be NULL) dX/d(unknowns), 3 x nb. */
+void dltcal__rig_mark(const dltcal__rig_geom *g, unsigned m,
+                      const dltcal_point3 *board, double X[3],
+                      double dX[3][DLTCAL__RIG_NB]);
+
+/* The state x' (out) of a body of geometry g moved by its unknowns' step
+ * dx[nb]. */
+void dltcal__rig_body_move(const dltcal__rig_geom *g, const double *dx,
+                           double x[6]);
+
+/* --- rig_schur.c --------------------------------------------------------- */
+
+/* The reduced camera system at the current state, damped by ws->mu: S's
+ * lower triangle, b, g, d, and ws->notflat. Returns 0, or -1 when a body's
+ * block is not positive definite at this damping. */
+int dltcal__rig_reduce(dltcal__rig_ws *ws);
+
+/* The trial state of the step h (ws->h, the cameras'): each camera's
+ * trial state, each body's (in ws->obs at its first observation); the
+ * trial cost and the observations behind their cameras (out), the decrease
+ * the linear model predicts (out). Returns 0, or -1 (a body's block not
+ * positive definite). */
+int dltcal__rig_trial(dltcal__rig_ws *ws, double *cost, size_t *behind,
+                      double *pred);
+
+/* The cost (weighted squared errors, px^2) of the current state and the
+ * observations behind their cameras; each camera's statistics into its
+ * cost, n_used, n_behind. */
+double dltcal__rig_cost(dltcal__rig_ws *ws, size_t *behind);
+
+/* Mark as outliers the observations of the bodies taking part whose error
+ * is above limit (or that are behind their camera), clear the others.
+ * Returns how many marks changed. */
+size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit);
+
+/* --- rig_sigma.c --------------------------------------------------------- */
+
+/* Each camera's sigmas (sigma, sigma_rot, sigma_centre) at the current
+ * state for the noise variance var (px^2 per coordinate): the diagonal
+ * blocks of the inverse of the undamped reduced system. Infinite where it
+ * is singular. */
+void dltcal__rig_sigmas(dltcal__rig_ws *ws, double var);
+
+#endif

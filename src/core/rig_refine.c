@@ -1,0 +1,486 @@
+/* SPDX-License-Identifier: BSD-2-Clause
+ * Copyright (c) 2026 The dltcal authors */
+/* rig_refine.c: dltcal_rig_refine, the rig's bundle adjustment: the
+ * cameras loaded into the workspace with the gauge, Levenberg-Marquardt on
+ * the reduced camera system (rig_schur.c) with the lens calibration's
+ * damping (damping.h), the outlier cut as dltcal_calibrate_lens makes it,
+ * the verdicts (diverged, mirrored), the statistics and the sigmas
+ * (rig_sigma.c).
+ *
+ * The gauge: the cameras held (fix_pose) fix the frame. Points alone (no
+ * wand nor board takes part) leave the scale free unless two cameras are
+ * held: then the camera not held farthest from the first one held keeps
+ * the component of its centre along the line between them (its centre
+ * moves in the plane across that line), so that the reduced system is not
+ * singular and the sigmas are those of that gauge. */
+#include "rig.h"
+#include "damping.h"
+#include "linalg.h"
+#include "portable.h"
+
+#define MAX_CUT_ROUNDS 10
+#define CUT_FLOOR_PX 1e-6 /* the cut never goes below: noise-free data keep all */
+#define FAR_GAIN 1e-6     /* a relative decrease left this large: not a minimum */
+
+/* What a round of the refinement did. */
+typedef struct {
+    double cost_start, cost;
+    size_t n, behind;        /* observations used, and behind their cameras */
+    int n_params, iterations;
+    int diverged;            /* DLTCAL_EDIVERGED's verdict */
+} round_info;
+
+static int popcount(dltcal__rig_mask m)
+{
+    int n = 0;
+    for (; m; m &= m - 1)
+        n++;
+    return n;
+}
+
+/* The options with their defaults. Returns 0 or -1 (invalid). */
+static int resolve(const dltcal_rig_options *opt, const dltcal_rig *rig,
+                   dltcal_rig_options *o)
+{
+    const dltcal_rig_options zero = {0};
+    *o = opt ? *opt : zero;
+    if (o->max_iterations < 0 || !(o->k_sigma >= 0) ||
+        !(o->k_sigma < dltcal__inf()) || (o->reject_outliers && !rig->outlier))
+        return -1;
+    if (!o->max_iterations)
+        o->max_iterations = DLTCAL_MAX_ITER;
+    if (o->k_sigma == 0)
+        o->k_sigma = 5;
+    return 0;
+}
+
+/* Camera k's state from the rig: R, C = -R' t, its intrinsics and which
+ * of them are free. Returns DLTCAL_OK or DLTCAL_ENONFINITE. */
+static int load_camera(const dltcal_rig_camera_state *s, dltcal__rig_cam *c)
+{
+    double f = 0;
+    c->np = dltcal_lensmodel_nparams(s->lens.lensmodel);
+    c->nfi = 0;
+    for (int a = 0; a < DLTCAL_NPARAMS; a++) {
+        c->p[a] = s->lens.p[a];
+        if ((s->free >> a & 1u) && (a < c->np || a == DLTCAL_PARAM_SKEW))
+            c->fi[c->nfi++] = a;
+    }
+    for (int i = 0; i < 3; i++) {
+        c->C[i] = 0;
+        for (int j = 0; j < 3; j++) {
+            c->R[i][j] = s->pose.R[i][j];
+            c->basis[i][j] = i == j;
+            c->C[i] -= s->pose.R[j][i] * s->pose.t[j];
+            f += s->pose.R[i][j] * 0;
+        }
+        f += c->C[i] * 0;
+    }
+    c->posed = !s->fix_pose;
+    c->ncentre = 3;
+    c->nc = c->nfi + (c->posed ? 6 : 0);
+    return f == 0 ? DLTCAL_OK : DLTCAL_ENONFINITE;
+}
+
+/* Whether body B's used observations determine it: a point seen by two
+ * cameras, a wand with each end seen and one of them by two cameras, a
+ * board with more residuals than unknowns. */
+static int body_seen(const dltcal_rig *rig, const dltcal_rig_body *B)
+{
+    dltcal__rig_mask m[2] = {0, 0};
+    size_t used = 0;
+    for (size_t i = B->first; i < B->first + B->n; i++) {
+        if (!dltcal__rig_obs_used(rig, i))
+            continue;
+        used++;
+        if (B->kind != DLTCAL_RIG_BOARD)
+            m[rig->obs[i].mark] |= (dltcal__rig_mask)1 << rig->obs[i].camera;
+    }
+    if (B->kind == DLTCAL_RIG_POINT)
+        return popcount(m[0]) >= 2;
+    if (B->kind == DLTCAL_RIG_WAND)
+        return m[0] && m[1] && (popcount(m[0]) >= 2 || popcount(m[1]) >= 2);
+    return used >= 4;
+}
+
+/* The bodies that take part: those the caller left DLTCAL_OK that are
+ * still determined (the others get DLTCAL_EUNSEEN); then each camera with
+ * unknowns needs more residuals than unknowns. Counts into info. */
+static int take_part(dltcal__rig_ws *ws, round_info *info,
+                     dltcal_rig_report *rep)
+{
+    dltcal_rig *rig = ws->rig;
+    size_t n = 0;
+    int np = (int)ws->nfree;
+    for (size_t k = 0; k < rig->ncams; k++)
+        ws->cam[k].n_used = 0;
+    for (size_t b = 0; b < rig->nbodies; b++) {
+        dltcal_rig_body *B = &rig->bodies[b];
+        if (B->status != DLTCAL_OK)
+            continue;
+        if (!body_seen(rig, B)) {
+            B->status = DLTCAL_EUNSEEN;
+            continue;
+        }
+        np += dltcal__rig_body_unknowns((int)B->kind);
+        for (size_t i = B->first; i < B->first + B->n; i++)
+            if (dltcal__rig_obs_used(rig, i)) {
+                ws->cam[rig->obs[i].camera].n_used++;
+                n++;
+            }
+    }
+    for (size_t k = 0; k < rig->ncams; k++) {
+        const dltcal__rig_cam *c = &ws->cam[k];
+        if (c->nc > 0 && 2 * c->n_used <= (size_t)c->nc) {
+            rep->bad_camera = k;
+            rig->cams[k].status = DLTCAL_ETOOFEW;
+            return DLTCAL_ETOOFEW;
+        }
+    }
+    info->n = n;
+    info->n_params = np;
+    return 2 * n > (size_t)np ? DLTCAL_OK : DLTCAL_ETOOFEW;
+}
+
+/* Points alone and fewer than two cameras held: the camera not held
+ * farthest from the first held keeps its distance along that line. */
+static void scale_gauge(dltcal__rig_ws *ws)
+{
+    const dltcal_rig *rig = ws->rig;
+    size_t held = 0, first = 0, far = rig->ncams;
+    double best = 0;
+    for (size_t b = 0; b < rig->nbodies; b++)
+        if (rig->bodies[b].status == DLTCAL_OK &&
+            rig->bodies[b].kind != DLTCAL_RIG_POINT)
+            return; /* a wand's length or a board fixes the scale */
+    for (size_t k = rig->ncams; k-- > 0;)
+        if (!ws->cam[k].posed) {
+            held++;
+            first = k;
+        }
+    if (held != 1)
+        return;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        double d[3];
+        for (int i = 0; i < 3; i++)
+            d[i] = ws->cam[k].C[i] - ws->cam[first].C[i];
+        const double s = dltcal__dot3(d, d);
+        if (ws->cam[k].posed && s > best)
+            best = s, far = k;
+    }
+    if (far == rig->ncams)
+        return;
+    dltcal__rig_cam *c = &ws->cam[far];
+    double u[3], e[2][3];
+    for (int i = 0; i < 3; i++)
+        u[i] = (c->C[i] - ws->cam[first].C[i]) / dltcal__sqrt(best);
+    dltcal__rig_tangents(u, e);
+    for (int i = 0; i < 3; i++) {
+        c->basis[i][0] = e[0][i];
+        c->basis[i][1] = e[1][i];
+        c->basis[i][2] = u[i];
+    }
+    c->ncentre = 2;
+    c->nc--;
+}
+
+/* The rows of the reduced system: each camera's block after the last. */
+static size_t place_blocks(dltcal__rig_ws *ws)
+{
+    size_t off = 0;
+    for (size_t k = 0; k < ws->rig->ncams; k++) {
+        ws->cam[k].off = off;
+        off += (size_t)ws->cam[k].nc;
+    }
+    return off;
+}
+
+/* The trial state becomes the state: cameras, then each body's (kept at
+ * its first observation). */
+static void accept(dltcal__rig_ws *ws)
+{
+    dltcal_rig *rig = ws->rig;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        dltcal__rig_cam *c = &ws->cam[k];
+        for (int i = 0; i < 3; i++) {
+            c->C[i] = c->Ct[i];
+            for (int j = 0; j < 3; j++)
+                c->R[i][j] = c->Rt[i][j];
+        }
+        for (int a = 0; a < DLTCAL_NPARAMS; a++)
+            c->p[a] = c->pt[a];
+    }
+    for (size_t b = 0; b < rig->nbodies; b++) {
+        dltcal_rig_body *B = &rig->bodies[b];
+        const double *x = ws->obs + B->first * DLTCAL__RIG_OBS_DOUBLES;
+        if (B->status == DLTCAL_OK)
+            for (int k = 0; k < 6; k++)
+                B->x[k] = x[k];
+    }
+}
+
+/* The step at the damping d, solved and tried. Returns 1 (found: *trial,
+ * *tbehind), 0 (none: the data are fit), -1 (none, though the linear
+ * model predicted a decrease: not at a minimum). */
+static int find_step(dltcal__rig_ws *ws, dltcal__damping *d, double cost,
+                     size_t behind, double *trial, size_t *tbehind)
+{
+    const size_t n = ws->nfree;
+    double pred0 = -1;
+    int first = 1;
+    ws->cost = cost;
+    do {
+        double pred;
+        ws->mu = d->mu;
+        const int lin = dltcal__rig_reduce(ws);
+        if (lin == 0 && first && !ws->notflat)
+            return 0;
+        first = 0;
+        if (lin != 0 || (n > 0 && dltcal__cholesky(n, ws->S, 0) != 0))
+            continue;
+        if (n > 0)
+            dltcal__cholesky_solve(n, ws->S, ws->b, ws->h);
+        if (dltcal__rig_trial(ws, trial, tbehind, &pred) != 0)
+            continue;
+        if (pred0 < 0)
+            pred0 = pred;
+        if (*trial < cost && *tbehind <= behind) {
+            dltcal__damp_accepted(d, (cost - *trial) / pred);
+            return 1;
+        }
+        if (pred <= 1e-12 * cost)
+            return 0;
+    } while (dltcal__damp_refused(d));
+    return pred0 >= 0 && pred0 <= FAR_GAIN * cost ? 0 : -1;
+}
+
+/* A cost so small that what is left is rounding: per coordinate 1e-13 of
+ * the largest focal length (as bundle.c judges it). */
+static int negligible(const dltcal__rig_ws *ws, double cost, size_t n)
+{
+    double f = 0;
+    for (size_t k = 0; k < ws->rig->ncams; k++) {
+        const double *p = ws->cam[k].p;
+        const double s = dltcal__fabs(p[DLTCAL_PARAM_FX]) + dltcal__fabs(p[DLTCAL_PARAM_FY]);
+        f = s > f ? s : f;
+    }
+    f *= 1e-13;
+    return cost <= (double)n * f * f;
+}
+
+/* One refinement from the current state. */
+static int lm_round(dltcal__rig_ws *ws, const dltcal_rig_options *o,
+                    int round, round_info *info)
+{
+    dltcal__damping d = {0, 0};
+    size_t behind;
+    double cost = dltcal__rig_cost(ws, &behind);
+    if (!dltcal__isfinite(cost))
+        return DLTCAL_ENONFINITE;
+    info->cost_start = cost;
+    info->iterations = 0;
+    info->diverged = 0;
+    double gain = 0;
+    int it, at_minimum = 0;
+    for (it = 0; it < o->max_iterations && !at_minimum; it++) {
+        double trial;
+        size_t tbehind;
+        if (negligible(ws, cost, info->n)) {
+            at_minimum = 1;
+            break;
+        }
+        const int found = find_step(ws, &d, cost, behind, &trial, &tbehind);
+        if (found <= 0) {
+            info->diverged = found < 0;
+            at_minimum = 1;
+            break;
+        }
+        accept(ws);
+        gain = cost - trial;
+        cost = trial;
+        behind = tbehind;
+        info->iterations = it + 1;
+        if (o->progress)
+            o->progress(o->progress_ctx, round, it + 1,
+                        dltcal__sqrt(cost / (double)info->n));
+        at_minimum = gain <= 1e-12 * cost;
+    }
+    if (!at_minimum && gain > FAR_GAIN * cost)
+        info->diverged = 1; /* the cap, still far from a minimum */
+    info->cost = cost;
+    info->behind = behind;
+    return DLTCAL_OK;
+}
+
+static double sigma_px(const round_info *info)
+{
+    return dltcal__sqrt(info->cost /
+                        ((double)(2 * info->n) - (double)info->n_params));
+}
+
+/* The cut: mark what is beyond k sigma, refine again while the marks
+ * change. */
+static int cut(dltcal__rig_ws *ws, const dltcal_rig_options *o,
+               round_info *info, dltcal_rig_report *rep)
+{
+    for (int r = 0; r < MAX_CUT_ROUNDS; r++) {
+        double limit = o->k_sigma * sigma_px(info);
+        if (!(limit > CUT_FLOOR_PX))
+            limit = CUT_FLOOR_PX;
+        if (dltcal__rig_classify(ws, limit) == 0)
+            break;
+        int st = take_part(ws, info, rep);
+        if (st == DLTCAL_OK)
+            st = lm_round(ws, o, rep->rounds + 1, info);
+        if (st != DLTCAL_OK)
+            return st;
+        rep->rounds++;
+        rep->iterations += info->iterations;
+        if (info->diverged)
+            break;
+    }
+    return DLTCAL_OK;
+}
+
+/* The cameras' state back into the rig, with their statistics. */
+static void store(dltcal__rig_ws *ws)
+{
+    dltcal_rig *rig = ws->rig;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        const dltcal__rig_cam *c = &ws->cam[k];
+        dltcal_rig_camera_state *s = &rig->cams[k];
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++)
+                s->pose.R[i][j] = c->R[i][j];
+            s->pose.t[i] = -dltcal__dot3(c->R[i], c->C);
+        }
+        for (int a = 0; a < DLTCAL_NPARAMS; a++)
+            s->lens.p[a] = c->p[a];
+        s->n_obs = c->n_used;
+        s->rms_px = c->n_used ? dltcal__sqrt(c->cost / (double)c->n_used) : 0;
+        s->n_outliers = 0;
+    }
+    for (size_t i = 0; rig->outlier && i < rig->nobs; i++)
+        rig->cams[rig->obs[i].camera].n_outliers += rig->outlier[i] != 0;
+}
+
+/* The result's verdicts: intrinsics that ran away, marks behind. */
+static int verdict(const dltcal__rig_ws *ws, const round_info *info)
+{
+    for (size_t k = 0; k < ws->rig->ncams; k++) {
+        const double *p = ws->cam[k].p;
+        if (!(p[DLTCAL_PARAM_FX] > 0 && p[DLTCAL_PARAM_FY] > 0) ||
+            !dltcal__isfinite(p[DLTCAL_PARAM_FX] + p[DLTCAL_PARAM_FY]))
+            return DLTCAL_EDIVERGED;
+    }
+    if (info->diverged)
+        return DLTCAL_EDIVERGED;
+    return info->behind > 0 ? DLTCAL_EMIRRORED : DLTCAL_OK;
+}
+
+/* The statistics, the sigmas, the cameras written; the verdict. */
+static int finish(dltcal__rig_ws *ws, round_info *info,
+                  dltcal_rig_report *rep)
+{
+    const double cost = dltcal__rig_cost(ws, &info->behind);
+    rep->n_obs = info->n;
+    rep->n_params = info->n_params;
+    rep->rms_px = info->n ? dltcal__sqrt(cost / (double)info->n) : 0;
+    rep->sigma_px = sigma_px(info);
+    dltcal__rig_sigmas(ws, rep->sigma_px * rep->sigma_px);
+    store(ws);
+    for (size_t k = 0; k < ws->rig->ncams; k++)
+        rep->n_outliers += ws->rig->cams[k].n_outliers;
+    return verdict(ws, info);
+}
+
+/* Every camera loaded, the gauge set, the blocks placed, the bodies that
+ * take part counted. */
+static int setup(dltcal__rig_ws *ws, round_info *info, dltcal_rig_report *rep)
+{
+    dltcal_rig *rig = ws->rig;
+    int held = 0;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        rig->cams[k].status = DLTCAL_OK;
+        rig->cams[k].component = 0;
+        if (load_camera(&rig->cams[k], &ws->cam[k]) != DLTCAL_OK) {
+            rep->bad_camera = k;
+            return DLTCAL_ENONFINITE;
+        }
+        held |= !ws->cam[k].posed;
+    }
+    if (!held)
+        return DLTCAL_EINVAL; /* no gauge */
+    for (size_t b = 0; b < rig->nbodies; b++) {
+        dltcal__rig_geom g;
+        const dltcal_rig_body *B = &rig->bodies[b];
+        if (B->status == DLTCAL_OK &&
+            dltcal__rig_geom_of((int)B->kind, B->x, rig->wand_length, &g) != 0) {
+            rep->bad_body = b;
+            return DLTCAL_ENONFINITE;
+        }
+    }
+    int st = take_part(ws, info, rep);
+    if (st != DLTCAL_OK)
+        return st;
+    scale_gauge(ws);
+    ws->nfree = place_blocks(ws);
+    return take_part(ws, info, rep);
+}
+
+/* The rows of the reduced system at most: 6 per free pose and each
+ * camera's free intrinsics. */
+static size_t nfree_bound(const dltcal_rig *rig)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        const dltcal_rig_camera_state *s = &rig->cams[k];
+        const int np = dltcal_lensmodel_nparams(s->lens.lensmodel);
+        n += s->fix_pose ? 0 : 6;
+        for (int a = 0; a < DLTCAL_NPARAMS; a++)
+            n += (s->free >> a & 1u) && (a < np || a == DLTCAL_PARAM_SKEW);
+    }
+    return n;
+}
+
+static int refine(dltcal_rig *rig, const dltcal_rig_options *opt, void *work,
+                  size_t work_size, dltcal_rig_report *rep)
+{
+    dltcal_rig_options o;
+    dltcal__rig_ws ws;
+    round_info info = {0};
+    int st = dltcal__rig_check(rig, rep);
+    if (st != DLTCAL_OK)
+        return st;
+    if (resolve(opt, rig, &o) != 0 ||
+        dltcal__rig_layout(work, work_size, rig->ncams, nfree_bound(rig),
+                           rig->nobs, &ws) != DLTCAL_OK)
+        return DLTCAL_EINVAL;
+    ws.rig = rig;
+    for (size_t i = 0; rig->outlier && i < rig->nobs; i++)
+        rig->outlier[i] = 0;
+    if ((st = setup(&ws, &info, rep)) != DLTCAL_OK)
+        return st;
+    st = lm_round(&ws, &o, 1, &info);
+    rep->rms_start_px = dltcal__sqrt(info.cost_start / (double)info.n);
+    rep->rounds = 1;
+    rep->iterations = info.iterations;
+    if (st == DLTCAL_OK && o.reject_outliers && !info.diverged)
+        st = cut(&ws, &o, &info, rep);
+    if (st != DLTCAL_OK) {
+        store(&ws); /* the state reached, consistent with the bodies' */
+        return st;
+    }
+    return finish(&ws, &info, rep);
+}
+
+int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
+                      void *work, size_t work_size, dltcal_rig_report *report)
+{
+    dltcal_rig_report rep = {0};
+    rep.ncomponents = 1;
+    const int st = refine(rig, opt, work, work_size, &rep);
+    if (report)
+        *report = rep;
+    return st;
+}
