@@ -434,9 +434,9 @@ void tu_rig_make(tu_rng *r, const tu_rig_spec *spec, tu_rig *t)
             }
         B->n = n - B->first;
     }
-    t->rig.ncams = spec->ncams;
-    t->rig.nbodies = nb;
-    t->rig.nobs = n;
+    t->rig.ncams = t->ncams = spec->ncams;
+    t->rig.nbodies = t->nbodies = nb;
+    t->rig.nobs = t->nobs = n;
     t->rig.obs = t->obs;
     t->rig.wand_length = TU_RIG_WAND_LENGTH;
     t->rig.nboard = BOARD_NX * BOARD_NY;
@@ -447,7 +447,7 @@ void tu_rig_make(tu_rng *r, const tu_rig_spec *spec, tu_rig *t)
 
 void tu_rig_noise(tu_rng *r, tu_rig *t, double sigma)
 {
-    for (size_t i = 0; i < t->rig.nobs; i++) {
+    for (size_t i = 0; i < t->nobs; i++) {
         t->obs[i].q.u = t->exact[i].u + sigma * tu_normal(r);
         t->obs[i].q.v = t->exact[i].v + sigma * tu_normal(r);
     }
@@ -455,7 +455,7 @@ void tu_rig_noise(tu_rng *r, tu_rig *t, double sigma)
 
 void tu_rig_reset(tu_rig *t)
 {
-    for (size_t k = 0; k < t->rig.ncams; k++) {
+    for (size_t k = 0; k < t->ncams; k++) {
         dltcal_rig_camera_state *c = &t->rig.cams[k];
         const unsigned free = c->free;
         const int fix = c->fix_pose;
@@ -463,7 +463,7 @@ void tu_rig_reset(tu_rig *t)
         c->free = free;
         c->fix_pose = fix;
     }
-    for (size_t b = 0; b < t->rig.nbodies; b++)
+    for (size_t b = 0; b < t->nbodies; b++)
         t->rig.bodies[b] = t->truth_bodies[b];
 }
 

@@ -100,6 +100,7 @@ typedef struct {
     dltcal_point2 *exact;           /* [nobs] */
     dltcal_point3 *board;           /* [nboard] */
     unsigned char *outlier;         /* [nobs], rig.outlier */
+    size_t ncams, nbodies, nobs;    /* as made (a test may change rig's) */
 } tu_rig;
 
 void tu_rig_make(tu_rng *r, const tu_rig_spec *spec, tu_rig *t);
