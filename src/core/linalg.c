@@ -35,8 +35,8 @@ void dltcal__rot_update(double R[3][3], const double d[3])
 
 #define PI 3.14159265358979323846
 
-/* The argument brought below 0.1 by halving the angle, then the series. */
-double dltcal__atan2_pos(double y, double x)
+/* atan2(y, x) for x, y >= 0, not both 0. */
+static double angle_of(double y, double x)
 {
     const int swapped = y > x; /* atan2(y, x) = pi/2 - atan2(x, y) */
     double t = swapped ? x / y : y / x, sum = 0;
@@ -52,6 +52,13 @@ double dltcal__atan2_pos(double y, double x)
     }
     sum *= (double)(1 << halvings);
     return swapped ? PI / 2 - sum : sum;
+}
+
+double dltcal__atan2(double y, double x)
+{
+    if (y == 0)
+        return x < 0 ? PI : 0;
+    return x >= 0 ? angle_of(y, x) : PI - angle_of(y, -x);
 }
 
 /* sin and cos of h, |h| <= pi / 2: the series at h / 2 (below 0.8, where
@@ -115,7 +122,7 @@ void dltcal__matrix_to_rotvec(const double R[3][3], double r[3])
         r[0] = r[1] = r[2] = 0;
         return;
     }
-    const double f = 2 * dltcal__atan2_pos(v, w) / v * sign;
+    const double f = 2 * dltcal__atan2(v, w) / v * sign;
     for (int m = 0; m < 3; m++)
         r[m] = f * q[1 + m];
 }

@@ -66,9 +66,6 @@ void dltcal__quat_to_rot(double w, double x, double y, double z,
  * rotation, with angle 2 atan(|d|/2). */
 void dltcal__rot_update(double R[3][3], const double d[3]);
 
-/* atan2(y, x) for x, y >= 0, not both 0, without libm (radians). */
-double dltcal__atan2_pos(double y, double x);
-
 /* The rotation matrix of the rotation vector r (axis times angle, radians;
  * Rodrigues'), without libm: sine and cosine by their series. An angle
  * beyond 2^52 turns is taken as 0 (nothing of it is left in a double). */
@@ -77,6 +74,11 @@ void dltcal__rotvec_to_matrix(const double r[3], double R[3][3]);
 /* The rotation vector (angle in [0, pi]) of the rotation matrix R, through
  * its unit quaternion (Shepperd's choice of the largest component). */
 void dltcal__matrix_to_rotvec(const double R[3][3], double r[3]);
+
+/* atan2(y, x) in radians, [0, pi], for y >= 0 and any x, without libm:
+ * the argument brought below 0.1 by halving the angle, then the series.
+ * Accurate at every angle (unlike acos of a cosine); 0 or pi for y = 0. */
+double dltcal__atan2(double y, double x);
 
 /* Singular value decomposition of a square n x n matrix by one-sided
  * (Hestenes) Jacobi rotations: A = U diag(sv) V^T.
