@@ -95,11 +95,10 @@ void dltcal__rotvec_to_matrix(const double r[3], double R[3][3])
     dltcal__quat_to_rot(c, k * r[0], k * r[1], k * r[2], R);
 }
 
-void dltcal__matrix_to_rotvec(const double R[3][3], double r[3])
+void dltcal__matrix_to_quat(const double R[3][3], double q[4])
 {
     const double tr = R[0][0] + R[1][1] + R[2][2];
-    double q[4]; /* w x y z, times 4 times the largest of them */
-    int big = 0;
+    int big = 0; /* w x y z, each times 4 times the largest of them */
     for (int i = 0; i < 3; i++)
         if (R[i][i] > (big ? R[big - 1][big - 1] : tr))
             big = i + 1;
@@ -115,14 +114,22 @@ void dltcal__matrix_to_rotvec(const double R[3][3], double r[3])
         q[1 + j] = R[i][j] + R[j][i];
         q[1 + k] = R[i][k] + R[k][i];
     }
-    const double sign = q[0] < 0 ? -1 : 1; /* w >= 0: the angle in [0, pi] */
+    const double n = dltcal__sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double f = (q[0] < 0 ? -1 : 1) / n; /* w >= 0 */
+    for (int m = 0; m < 4; m++)
+        q[m] *= f;
+}
+
+void dltcal__matrix_to_rotvec(const double R[3][3], double r[3])
+{
+    double q[4];
+    dltcal__matrix_to_quat(R, q);
     const double v = dltcal__sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    const double w = sign * q[0];
     if (!(v > 0)) {
         r[0] = r[1] = r[2] = 0;
         return;
     }
-    const double f = 2 * dltcal__atan2(v, w) / v * sign;
+    const double f = 2 * dltcal__atan2(v, q[0]) / v;
     for (int m = 0; m < 3; m++)
         r[m] = f * q[1 + m];
 }

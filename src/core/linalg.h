@@ -71,8 +71,12 @@ void dltcal__rot_update(double R[3][3], const double d[3]);
  * beyond 2^52 turns is taken as 0 (nothing of it is left in a double). */
 void dltcal__rotvec_to_matrix(const double r[3], double R[3][3]);
 
+/* The unit quaternion q = (w, x, y, z), w >= 0, of the rotation matrix R
+ * (Shepperd's: from the largest of the four). */
+void dltcal__matrix_to_quat(const double R[3][3], double q[4]);
+
 /* The rotation vector (angle in [0, pi]) of the rotation matrix R, through
- * its unit quaternion (Shepperd's choice of the largest component). */
+ * its unit quaternion. */
 void dltcal__matrix_to_rotvec(const double R[3][3], double r[3]);
 
 /* atan2(y, x) in radians, [0, pi], for y >= 0 and any x, without libm:

@@ -254,8 +254,11 @@ static int find_step(dltcal__rig_ws *ws, dltcal__damping *d, double cost,
     return pred0 >= 0 && pred0 <= FAR_GAIN * cost ? 0 : -1;
 }
 
-/* A cost so small that what is left is rounding: per coordinate 1e-13 of
- * the largest focal length (as bundle.c judges it). */
+/* A cost so small that what is left is rounding: per coordinate 1e-15 of
+ * the largest focal length (2e-12 px at 1000 px; pixels of a few thousand
+ * are rounded to 5e-13). bundle.c stops at 1e-13: a rig's distortion
+ * terms, seen only in the middle of the images, move the pixels so little
+ * that at 1e-10 px k3 was still 4e-9 off. */
 static int negligible(const dltcal__rig_ws *ws, double cost, size_t n)
 {
     double f = 0;
@@ -264,7 +267,7 @@ static int negligible(const dltcal__rig_ws *ws, double cost, size_t n)
         const double s = dltcal__fabs(p[DLTCAL_PARAM_FX]) + dltcal__fabs(p[DLTCAL_PARAM_FY]);
         f = s > f ? s : f;
     }
-    f *= 1e-13;
+    f *= 1e-15;
     return cost <= (double)n * f * f;
 }
 
