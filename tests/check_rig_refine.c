@@ -15,7 +15,8 @@
 #include "dltcal.h"
 #include "testutil.h"
 
-/* The workspace for t's rig, as its cameras are set. */
+/* The workspace for t's rig, as its cameras are set, for the start too
+ * (which counts 6 per camera). */
 static void *workspace(const tu_rig *t, size_t *size)
 {
     size_t nfree = 0;
@@ -25,6 +26,8 @@ static void *workspace(const tu_rig *t, size_t *size)
         for (int a = 0; a < DLTCAL_NPARAMS; a++)
             nfree += (c->free >> a & 1u) != 0;
     }
+    if (nfree < 6 * t->rig.ncams)
+        nfree = 6 * t->rig.ncams;
     *size = dltcal_rig_work_size(t->rig.ncams, nfree, t->rig.nobs);
     void *w = malloc(*size);
     ck_assert_ptr_nonnull(w);
@@ -148,7 +151,7 @@ static void exact_case(uint64_t seed, tu_rig_kind kind, size_t ncams,
                        dltcal_lensmodel model, int free_intr, int skew)
 {
     const tu_rig_spec spec = {kind, ncams, kind == TU_RIG_BOARDS ? 12 : 60,
-                              kind == TU_RIG_WAND ? 30 : 0, model, skew};
+                              kind == TU_RIG_WAND ? 30 : 0, model, skew, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, seed + 1000);
@@ -287,6 +290,8 @@ static void mc_judge(const tu_rig *t, const mc_stats *m, const char *what,
             if (m->s[k][i] == 0)
                 continue;
             const double r = sqrt(m->e2[k][i] / m->n) / (m->s[k][i] / m->n);
+            if (getenv("DLTCAL_RIG_VERBOSE"))
+                printf("  camera %zu %s %d: %.3f\n", k, i < 3 ? "rotation" : "centre", i % 3, r);
             worst_r = farther(worst_r, r);
             pooled += r * r;
             nr++;
@@ -295,6 +300,8 @@ static void mc_judge(const tu_rig *t, const mc_stats *m, const char *what,
             if (!(m->intr_s[k][p] > 0))
                 continue;
             const double r = sqrt(m->intr_e2[k][p] / m->n) / (m->intr_s[k][p] / m->n);
+            if (getenv("DLTCAL_RIG_VERBOSE"))
+                printf("  camera %zu %s: %.3f\n", k, dltcal_param_name(p), r);
             worst_r = farther(worst_r, r);
             pooled += r * r;
             nr++;
@@ -340,8 +347,23 @@ static gauge scale_gauge_of(const tu_rig *t, const dltcal_rig_camera_state *star
     return g;
 }
 
-/* Monte Carlo over the noise of one rig: each draw refined from the truth
- * perturbed by ~3 mm and mrad. */
+/* No guess: the poses of the cameras not held and every body zeroed (the
+ * held cameras keep their poses: the world's frame, the truth's). */
+static void forget(tu_rig *t)
+{
+    for (size_t k = 0; k < t->rig.ncams; k++) {
+        dltcal_rig_camera_state *c = &t->rig.cams[k];
+        if (c->fix_pose)
+            continue;
+        memset(&c->pose, 0, sizeof c->pose);
+        c->pose.R[0][0] = c->pose.R[1][1] = c->pose.R[2][2] = 1;
+    }
+    for (size_t b = 0; b < t->rig.nbodies; b++)
+        memset(t->rig.bodies[b].x, 0, sizeof t->rig.bodies[b].x);
+}
+
+/* Monte Carlo over the noise of one rig: each draw from dltcal_rig_start
+ * (no guess; the intrinsics start at the truth), then refined. */
 static void monte_carlo(uint64_t seed, const tu_rig_spec *spec, int free_intr,
                         size_t held, int ndraws, double tol_each, const char *what)
 {
@@ -357,9 +379,10 @@ static void monte_carlo(uint64_t seed, const tu_rig_spec *spec, int free_intr,
     for (int d = 0; d < ndraws; d++) {
         tu_rig_reset(&t);
         tu_rig_noise(&r, &t, 0.25);
-        perturb(&r, &t, 0.003);
-        memcpy(start, t.rig.cams, t.rig.ncams * sizeof start[0]);
+        forget(&t);
         dltcal_rig_report rep;
+        ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rep), DLTCAL_OK);
+        memcpy(start, t.rig.cams, t.rig.ncams * sizeof start[0]);
         ck_assert_int_eq(dltcal_rig_refine(&t.rig, NULL, w, size, &rep), DLTCAL_OK);
         const gauge g = spec->kind == TU_RIG_POINTS && held == 1
                             ? scale_gauge_of(&t, start) : no_gauge;
@@ -370,19 +393,24 @@ static void monte_carlo(uint64_t seed, const tu_rig_spec *spec, int free_intr,
     tu_rig_free(&t);
 }
 
-/* The sigmas honest within 10 % per parameter: 800 draws make the
- * standard error of a spread 2.5 %. */
+/* The sigmas honest within 10 % per parameter: 1600 draws make the
+ * standard error of a spread 1.8 % (10 % is 5.6 of it: the worst of 54
+ * correlated sigmas was 1.090 with 800 draws, 1.027 with 4000). */
+/* The wand's centres over a 2 m cube: over 1.2 m only (the wand in the
+ * middle fifth of the images) the free distortion is so weakly seen that
+ * 0.25 px is beyond the linear regime, and the spread came out 5 % above
+ * the first-order sigma (1 % at 0.02 px, 25-44 % at 1 px). */
 START_TEST(test_sigmas_wand)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 4, 60, 40, DLTCAL_LENS_OPENCV5, 0};
-    monte_carlo(11, &spec, 1, 1, draws(800), 0.1, "wand + points, 4 OPENCV5 cameras");
+    const tu_rig_spec spec = {TU_RIG_WAND, 4, 60, 40, DLTCAL_LENS_OPENCV5, 0, 1};
+    monte_carlo(11, &spec, 1, 1, draws(1600), 0.1, "wand + points, 4 OPENCV5 cameras");
 }
 END_TEST
 
 START_TEST(test_sigmas_boards)
 {
-    const tu_rig_spec spec = {TU_RIG_BOARDS, 3, 15, 0, DLTCAL_LENS_PINHOLE, 0};
-    monte_carlo(12, &spec, 1, 1, draws(800), 0.1, "boards, 3 pinhole cameras");
+    const tu_rig_spec spec = {TU_RIG_BOARDS, 3, 15, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    monte_carlo(12, &spec, 1, 1, draws(1600), 0.1, "boards, 3 pinhole cameras");
 }
 END_TEST
 
@@ -391,8 +419,8 @@ END_TEST
  * gauge. */
 START_TEST(test_sigmas_points_scale)
 {
-    const tu_rig_spec spec = {TU_RIG_POINTS, 5, 80, 0, DLTCAL_LENS_PINHOLE, 0};
-    monte_carlo(13, &spec, 0, 1, draws(800), 0.1, "points, 5 cameras, the scale held");
+    const tu_rig_spec spec = {TU_RIG_POINTS, 5, 80, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    monte_carlo(13, &spec, 0, 1, draws(1600), 0.1, "points, 5 cameras, the scale held");
 }
 END_TEST
 
@@ -400,7 +428,7 @@ END_TEST
  * 0 by the gauge. */
 START_TEST(test_exact_points_scale)
 {
-    const tu_rig_spec spec = {TU_RIG_POINTS, 6, 60, 0, DLTCAL_LENS_OPENCV5, 0};
+    const tu_rig_spec spec = {TU_RIG_POINTS, 6, 60, 0, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 14);
@@ -438,7 +466,7 @@ END_TEST
  * found, no good one is cut, and the result is the clean fit's. */
 START_TEST(test_outliers)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 21);
@@ -495,7 +523,7 @@ END_TEST
  * to the bit, their sigmas 0. */
 START_TEST(test_known_intrinsics)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 4, 50, 30, DLTCAL_LENS_OPENCV5, 1};
+    const tu_rig_spec spec = {TU_RIG_WAND, 4, 50, 30, DLTCAL_LENS_OPENCV5, 1, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 22);
@@ -536,7 +564,7 @@ END_TEST
 /* Two runs from the same input give the same bits. */
 START_TEST(test_deterministic)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 5, 60, 30, DLTCAL_LENS_OPENCV5, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 5, 60, 30, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 26);
@@ -571,7 +599,7 @@ END_TEST
  * observation out. */
 START_TEST(test_weights)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 4, 40, 20, DLTCAL_LENS_PINHOLE, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 4, 40, 20, DLTCAL_LENS_PINHOLE, 0, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 27);
@@ -652,7 +680,7 @@ END_TEST
 /* Every status of dltcal_rig_refine, provoked, with its detail. */
 START_TEST(test_status_einval)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_PINHOLE, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_PINHOLE, 0, 0};
     tu_rig t;
     make(31, &spec, 1, &t);
     size_t size;
@@ -734,7 +762,7 @@ START_TEST(test_status_einval)
     tu_rig_free(&t);
     free(w);
     /* Boards without the board's points. */
-    const tu_rig_spec bs = {TU_RIG_BOARDS, 2, 3, 0, DLTCAL_LENS_PINHOLE, 0};
+    const tu_rig_spec bs = {TU_RIG_BOARDS, 2, 3, 0, DLTCAL_LENS_PINHOLE, 0, 0};
     make(32, &bs, 0, &t);
     w = workspace(&t, &size);
     g = &t.rig;
@@ -751,7 +779,7 @@ END_TEST
 
 START_TEST(test_status_nonfinite)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_OPENCV5, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
     make(33, &spec, 1, &t);
     size_t size;
@@ -791,7 +819,7 @@ END_TEST
  * residuals; a body seen once is left out, not an error. */
 START_TEST(test_status_toofew)
 {
-    const tu_rig_spec spec = {TU_RIG_POINTS, 3, 30, 0, DLTCAL_LENS_PINHOLE, 0};
+    const tu_rig_spec spec = {TU_RIG_POINTS, 3, 30, 0, DLTCAL_LENS_PINHOLE, 0, 0};
     tu_rig t;
     make(34, &spec, 1, &t);
     size_t size;
@@ -837,7 +865,7 @@ END_TEST
  * it, and no step can bring them back. */
 START_TEST(test_status_mirrored)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_PINHOLE, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_PINHOLE, 0, 0};
     tu_rig t;
     make(35, &spec, 0, &t);
     t.rig.cams[1].fix_pose = 1;
@@ -862,7 +890,7 @@ END_TEST
 /* Diverged: stopped at the cap far from the minimum. */
 START_TEST(test_status_diverged)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 4, 40, 10, DLTCAL_LENS_OPENCV5, 0};
+    const tu_rig_spec spec = {TU_RIG_WAND, 4, 40, 10, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
     tu_rng r;
     tu_seed(&r, 36);
@@ -890,7 +918,7 @@ START_TEST(test_cost_linear)
     double per_obs[3];
     for (int s = 0; s < 3; s++) {
         const tu_rig_spec spec = {TU_RIG_WAND, 4, sizes[s] / 2, sizes[s] / 4 + 1,
-                                  DLTCAL_LENS_OPENCV5, 0};
+                                  DLTCAL_LENS_OPENCV5, 0, 0};
         tu_rig t;
         tu_rng r;
         tu_seed(&r, 37);

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "dltcal.h"
@@ -42,7 +43,7 @@ static void *workspace(const dltcal_rig *rig, size_t *size)
  * intrinsics the truth's, or perturbed (fx, fy by a few %, the centre by
  * tens of px, no distortion) when free. */
 static void no_guess(tu_rng *r, tu_rig *t, unsigned free)
-{
+{ /* r may be NULL when free is 0 */
     for (size_t k = 0; k < t->rig.ncams; k++) {
         dltcal_rig_camera_state *c = &t->rig.cams[k];
         memset(&c->pose, 0, sizeof c->pose);
@@ -170,19 +171,6 @@ static double start_error(const tu_rig *t, const frame *f)
     return e;
 }
 
-/* Start, then refine (every intrinsic of the model free, or none). */
-static int start_and_refine(tu_rig *t, const dltcal_rig_options *o,
-                            dltcal_rig_report *rs, dltcal_rig_report *rr)
-{
-    size_t size;
-    void *w = workspace(&t->rig, &size);
-    int st = dltcal_rig_start(&t->rig, w, size, rs);
-    if (st == DLTCAL_OK)
-        st = dltcal_rig_refine(&t->rig, o, w, size, rr);
-    free(w);
-    return st;
-}
-
 static unsigned model_bits(dltcal_lensmodel m)
 {
     return (1u << dltcal_lensmodel_nparams(m)) - 1;
@@ -199,7 +187,7 @@ static void exact_rigs(tu_rig_kind kind, dltcal_lensmodel model, unsigned bits,
     for (size_t nc = ncams_lo; nc <= ncams_hi; nc++)
         for (int seed = 0; seed < seeds; seed++) {
             const tu_rig_spec spec = {kind, nc, kind == TU_RIG_BOARDS ? 10 : 60,
-                                      kind == TU_RIG_WAND ? 30 : 0, model, 0};
+                                      kind == TU_RIG_WAND ? 30 : 0, model, 0, 0};
             tu_rig t;
             tu_rng r;
             tu_seed(&r, 1000 * (uint64_t)kind + 100 * nc + (uint64_t)seed + 7 * model);
@@ -279,6 +267,433 @@ START_TEST(test_exact_16)
 }
 END_TEST
 
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The start's error of camera poses only: the worst rotation (rad) and
+ * centre (relative to the rig's size) against the truth in its frame. */
+static double pose_error(const tu_rig *t)
+{
+    const frame f = truth_frame(t);
+    double e = 0, C0[3], size = 0;
+    centre_of(&t->truth[0].pose, C0);
+    for (size_t k = 1; k < t->rig.ncams; k++) {
+        double C[3], d = 0;
+        centre_of(&t->truth[k].pose, C);
+        for (int i = 0; i < 3; i++)
+            d += (C[i] - C0[i]) * (C[i] - C0[i]);
+        size = worst(size, f.s * sqrt(d));
+    }
+    for (size_t k = 0; k < t->rig.ncams; k++) {
+        const dltcal_rig_camera_state *a = &t->rig.cams[k], *b = &t->truth[k];
+        double Ca[3], Ct[3], Cb[3];
+        centre_of(&a->pose, Ca);
+        centre_of(&b->pose, Ct);
+        frame_point(&f, Ct, Cb);
+        for (int i = 0; i < 3; i++) {
+            e = worst(e, fabs(Ca[i] - Cb[i]) / size);
+            for (int j = 0; j < 3; j++) {
+                double Rw = 0;
+                for (int m = 0; m < 3; m++)
+                    Rw += b->pose.R[i][m] * f.Q[j][m];
+                e = worst(e, fabs(a->pose.R[i][j] - Rw));
+            }
+        }
+    }
+    return e;
+}
+
+/* Which pair weight gives the best starts: rigs of 6 to 8 cameras that
+ * each see part of a 5 m cube of points (pairs share from a handful to
+ * all of their marks, at parallaxes of a few to 90 degrees), 0.5 px of
+ * noise; the start's worst camera error for each weight, median and 90th
+ * percentile over the rigs, and how many refinements from it converge. */
+START_TEST(test_tree_weights)
+{
+    enum { RIGS = 96 };
+    static const char *name[3] = {"shared marks", "marks x parallax", "spectrum s8/s1"};
+    static double err[3][RIGS];
+    int ok[3] = {0, 0, 0};
+    for (int kind = 0; kind < 3; kind++)
+        for (int n = 0; n < RIGS; n++) {
+            const tu_rig_spec spec = {TU_RIG_POINTS, 6 + (size_t)(n % 3), 150, 0,
+                                      DLTCAL_LENS_PINHOLE, 0, 2.5};
+            tu_rig t;
+            tu_rng r;
+            tu_seed(&r, 5000 + (uint64_t)n);
+            tu_rig_make(&r, &spec, &t);
+            tu_rig_noise(&r, &t, 0.5);
+            no_guess(&r, &t, 0);
+            size_t size;
+            void *w = workspace(&t.rig, &size);
+            dltcal_rig_report rep;
+            const int st = dltcal__rig_start_weighted(&t.rig, w, size, &rep, kind);
+            err[kind][n] = st == DLTCAL_OK ? pose_error(&t) : INFINITY;
+            ok[kind] += st == DLTCAL_OK &&
+                        dltcal_rig_refine(&t.rig, NULL, w, size, &rep) == DLTCAL_OK;
+            free(w);
+            tu_rig_free(&t);
+        }
+    double med[3];
+    for (int kind = 0; kind < 3; kind++) {
+        qsort(err[kind], RIGS, sizeof err[kind][0], cmp_double);
+        med[kind] = err[kind][RIGS / 2];
+        printf("rig start, tree weighed by %s: the worst camera's error median %.3g, "
+               "90th percentile %.3g, worst %.3g; %d of %d refined\n", name[kind],
+               med[kind], err[kind][RIGS * 9 / 10], err[kind][RIGS - 1], ok[kind], RIGS);
+    }
+    /* the start's weight (DLTCAL__RIG_WEIGHT_PARALLAX) is the best */
+    ck_assert(med[DLTCAL__RIG_WEIGHT_PARALLAX] <= med[0] && med[DLTCAL__RIG_WEIGHT_PARALLAX] <= med[2]);
+    ck_assert_int_eq(ok[DLTCAL__RIG_WEIGHT_PARALLAX], RIGS);
+}
+END_TEST
+
+/* A rig made for a status test: spec's, no guess, intrinsics known. */
+static void status_rig(uint64_t seed, const tu_rig_spec *spec, tu_rig *t)
+{
+    tu_rng r;
+    tu_seed(&r, seed);
+    tu_rig_make(&r, spec, t);
+    no_guess(&r, t, 0);
+}
+
+static int start_status(tu_rig *t, dltcal_rig_report *rep)
+{
+    size_t size;
+    void *w = workspace(&t->rig, &size);
+    const int st = dltcal_rig_start(&t->rig, w, size, rep);
+    free(w);
+    return st;
+}
+
+/* Cameras 0 and 1 see the first half of the bodies, 2 and 3 the rest. */
+static int halves(void *ctx, size_t body, const dltcal_rig_obs *o)
+{
+    const size_t half = *(const size_t *)ctx;
+    return (body < half) == (o->camera < 2);
+}
+
+/* Two groups that share nothing: each camera's group named. */
+START_TEST(test_disconnected)
+{
+    static const tu_rig_spec specs[3] = {
+        {TU_RIG_POINTS, 4, 80, 0, DLTCAL_LENS_PINHOLE, 0, 0},
+        {TU_RIG_WAND, 4, 60, 20, DLTCAL_LENS_PINHOLE, 0, 0},
+        {TU_RIG_BOARDS, 4, 12, 0, DLTCAL_LENS_PINHOLE, 0, 0}};
+    for (int k = 0; k < 3; k++) {
+        tu_rig t;
+        status_rig(40 + (uint64_t)k, &specs[k], &t);
+        size_t half = specs[k].nbodies / 2;
+        tu_rig_keep(&t, halves, &half);
+        no_guess(NULL, &t, 0);
+        dltcal_rig_report rep;
+        ck_assert_int_eq(start_status(&t, &rep), DLTCAL_EDISCONNECTED);
+        ck_assert_int_eq(rep.ncomponents, 2);
+        ck_assert_int_eq(t.rig.cams[0].component, 0);
+        ck_assert_int_eq(t.rig.cams[1].component, 0);
+        ck_assert_int_eq(t.rig.cams[2].component, 1);
+        ck_assert_int_eq(t.rig.cams[3].component, 1);
+        printf("rig start: kind %d, cameras {0, 1} and {2, 3} apart: %s, components "
+               "%d %d %d %d\n", specs[k].kind, dltcal_status_name(DLTCAL_EDISCONNECTED),
+               t.rig.cams[0].component, t.rig.cams[1].component,
+               t.rig.cams[2].component, t.rig.cams[3].component);
+        tu_rig_free(&t);
+    }
+}
+END_TEST
+
+/* Camera 2 keeps only its first few marks. */
+static int few(void *ctx, size_t body, const dltcal_rig_obs *o)
+{
+    (void)body;
+    size_t *left = ctx;
+    if (o->camera != 2)
+        return 1;
+    return *left > 0 ? (--*left, 1) : 0;
+}
+
+/* A camera that sees too few marks: named. */
+START_TEST(test_toofew_camera)
+{
+    static const tu_rig_spec specs[2] = {
+        {TU_RIG_POINTS, 4, 60, 0, DLTCAL_LENS_PINHOLE, 0, 0},
+        {TU_RIG_BOARDS, 3, 8, 0, DLTCAL_LENS_PINHOLE, 0, 0}};
+    for (int k = 0; k < 2; k++) {
+        tu_rig t;
+        status_rig(50 + (uint64_t)k, &specs[k], &t);
+        size_t left = 3;
+        tu_rig_keep(&t, few, &left);
+        no_guess(NULL, &t, 0);
+        dltcal_rig_report rep;
+        ck_assert_int_eq(start_status(&t, &rep), DLTCAL_ETOOFEW);
+        ck_assert_uint_eq(rep.bad_camera, 2);
+        tu_rig_free(&t);
+    }
+}
+END_TEST
+
+/* Every point on the plane z = 0, two cameras: the pair is named. With a
+ * third camera that sees points off the plane, the rig is placed. */
+START_TEST(test_coplanar_pair)
+{
+    const tu_rig_spec spec = {TU_RIG_POINTS, 2, 60, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(60, &spec, &t);
+    for (size_t b = 0; b < t.nbodies; b++)
+        t.truth_bodies[b].x[2] = 0;
+    tu_rig_reproject(&t);
+    no_guess(NULL, &t, 0);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(start_status(&t, &rep), DLTCAL_ECOPLANAR);
+    ck_assert_uint_eq(rep.bad_pair[0], 0);
+    ck_assert_uint_eq(rep.bad_pair[1], 1);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* A wand that never moves in depth (its ends on the plane z = 0, seen from
+ * above): the wand named, not the scene. */
+START_TEST(test_wand_without_depth)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 60, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(61, &spec, &t);
+    for (size_t b = 0; b < t.nbodies; b++) {
+        double *x = t.truth_bodies[b].x, n;
+        x[2] = x[5] = 0;
+        n = sqrt(x[3] * x[3] + x[4] * x[4]);
+        x[3] /= n;
+        x[4] /= n;
+    }
+    tu_rig_reproject(&t);
+    no_guess(NULL, &t, 0);
+    dltcal_rig_report rep;
+    const int st = start_status(&t, &rep);
+    printf("rig start: a wand in one plane: %s, pair %zu-%zu\n", dltcal_status_name(st),
+           rep.bad_pair[0], rep.bad_pair[1]);
+    ck_assert_int_eq(st, DLTCAL_EDEGENERATE);
+    ck_assert(rep.bad_pair[0] < rep.bad_pair[1] && rep.bad_pair[1] < 3);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* Bad arguments and non-finite input. */
+START_TEST(test_start_invalid)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 10, DLTCAL_LENS_OPENCV5, 0, 0};
+    tu_rig t;
+    status_rig(62, &spec, &t);
+    const size_t need = dltcal_rig_work_size(3, 18, t.rig.nobs);
+    void *w = malloc(need);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_rig_start(NULL, w, need, &rep), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, NULL, need, &rep), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need - 1, &rep), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, dltcal_rig_work_size(3, 17, t.rig.nobs), NULL),
+                     DLTCAL_EINVAL);
+    t.rig.obs = NULL;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_EINVAL);
+    t.rig.obs = t.obs;
+    t.obs[3].q.u = NAN;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_ENONFINITE);
+    ck_assert_uint_eq(rep.bad_body, 0);
+    t.obs[3].q = t.exact[3];
+    t.rig.cams[1].lens.p[DLTCAL_PARAM_CX] = INFINITY;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_ENONFINITE);
+    ck_assert_uint_eq(rep.bad_camera, 1);
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* The same input twice: the same bits, boards and points. */
+START_TEST(test_start_deterministic)
+{
+    static const tu_rig_spec specs[2] = {
+        {TU_RIG_WAND, 6, 60, 30, DLTCAL_LENS_OPENCV5, 0, 0},
+        {TU_RIG_BOARDS, 5, 12, 0, DLTCAL_LENS_OPENCV5, 0, 0}};
+    for (int k = 0; k < 2; k++) {
+        tu_rig t;
+        tu_rng r;
+        status_rig(63 + (uint64_t)k, &specs[k], &t);
+        tu_seed(&r, 70);
+        tu_rig_noise(&r, &t, 0.3);
+        const size_t nb = t.rig.nbodies, nc = t.rig.ncams;
+        dltcal_rig_camera_state *c0 = malloc(nc * sizeof *c0), *c1 = malloc(nc * sizeof *c1);
+        dltcal_rig_body *b0 = malloc(nb * sizeof *b0), *b1 = malloc(nb * sizeof *b1);
+        memcpy(c0, t.rig.cams, nc * sizeof *c0);
+        memcpy(b0, t.rig.bodies, nb * sizeof *b0);
+        dltcal_rig_report ra, rb;
+        ck_assert_int_eq(start_status(&t, &ra), DLTCAL_OK);
+        memcpy(c1, t.rig.cams, nc * sizeof *c1);
+        memcpy(b1, t.rig.bodies, nb * sizeof *b1);
+        memcpy(t.rig.cams, c0, nc * sizeof *c0);
+        memcpy(t.rig.bodies, b0, nb * sizeof *b0);
+        ck_assert_int_eq(start_status(&t, &rb), DLTCAL_OK);
+        ck_assert(memcmp(c1, t.rig.cams, nc * sizeof *c1) == 0);
+        ck_assert(memcmp(b1, t.rig.bodies, nb * sizeof *b1) == 0);
+        ck_assert(memcmp(&ra, &rb, sizeof ra) == 0);
+        free(c0);
+        free(c1);
+        free(b0);
+        free(b1);
+        tu_rig_free(&t);
+    }
+}
+END_TEST
+
+/* One wand end runs away: its observations in cameras 1 and 2 made those
+ * of the point 3 times as far from camera 0 along its ray (consistent with
+ * every epipolar geometry, so only its triangulated length is wrong). The
+ * median keeps the scale exact; the mean of the lengths would not. */
+START_TEST(test_wand_runaway)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 40, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(64, &spec, &t);
+    const dltcal_rig_body *B = &t.truth_bodies[0];
+    while (B->n < 6) /* a wand all three cameras see */
+        B++;
+    double C0[3], X[3], Y[3];
+    centre_of(&t.truth[0].pose, C0);
+    for (int i = 0; i < 3; i++) {
+        X[i] = B->x[i] + 0.5 * TU_RIG_WAND_LENGTH * B->x[3 + i];
+        Y[i] = C0[i] + 3 * (X[i] - C0[i]);
+    }
+    int moved = 0;
+    for (size_t i = B->first; i < B->first + B->n; i++)
+        if (t.obs[i].camera > 0 && t.obs[i].mark == 1)
+            moved += tu_rig_project(&t.truth[t.obs[i].camera], Y, &t.obs[i].q);
+    ck_assert_int_eq(moved, 2);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(start_status(&t, &rep), DLTCAL_OK);
+    double Ca[3], Cb[3], Ta[3], Tb[3], da = 0, dt = 0;
+    centre_of(&t.rig.cams[0].pose, Ca);
+    centre_of(&t.rig.cams[2].pose, Cb);
+    centre_of(&t.truth[0].pose, Ta);
+    centre_of(&t.truth[2].pose, Tb);
+    for (int i = 0; i < 3; i++) {
+        da += (Ca[i] - Cb[i]) * (Ca[i] - Cb[i]);
+        dt += (Ta[i] - Tb[i]) * (Ta[i] - Tb[i]);
+    }
+    const double e = fabs(sqrt(da / dt) - 1);
+    double run = 0;
+    for (int i = 0; i < 3; i++) {
+        const double d = Y[i] - (B->x[i] - 0.5 * TU_RIG_WAND_LENGTH * B->x[3 + i]);
+        run += d * d;
+    }
+    run = sqrt(run);
+    printf("rig start: one wand's length %.2f m for %.2f: the scale %.3g off (a mean of "
+           "the %zu lengths: %.3g)\n", run, TU_RIG_WAND_LENGTH, e, t.nbodies,
+           (run - TU_RIG_WAND_LENGTH) / (double)t.nbodies / TU_RIG_WAND_LENGTH);
+    ck_assert(e <= 1e-9);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* Two cameras held (their poses given: the world's frame and, for points
+ * alone, its scale): the start keeps them, and the refinement goes back to
+ * the truth itself. */
+START_TEST(test_held_cameras)
+{
+    const tu_rig_spec spec = {TU_RIG_POINTS, 5, 80, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(65, &spec, &t);
+    t.rig.cams[1] = t.truth[1];
+    t.rig.cams[3] = t.truth[3];
+    t.rig.cams[0].fix_pose = 0;
+    t.rig.cams[1].fix_pose = t.rig.cams[3].fix_pose = 1;
+    size_t size;
+    void *w = workspace(&t.rig, &size);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rep), DLTCAL_OK);
+    ck_assert(memcmp(&t.rig.cams[1].pose, &t.truth[1].pose, sizeof(dltcal_pose)) == 0);
+    ck_assert(memcmp(&t.rig.cams[3].pose, &t.truth[3].pose, sizeof(dltcal_pose)) == 0);
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, NULL, w, size, &rep), DLTCAL_OK);
+    double e = 0;
+    for (size_t k = 0; k < t.rig.ncams; k++) {
+        double Ca[3], Cb[3];
+        centre_of(&t.rig.cams[k].pose, Ca);
+        centre_of(&t.truth[k].pose, Cb);
+        for (int i = 0; i < 3; i++)
+            e = worst(e, fabs(Ca[i] - Cb[i]));
+    }
+    for (size_t b = 0; b < t.rig.nbodies; b++)
+        for (int i = 0; i < 3; i++)
+            e = worst(e, fabs(t.rig.bodies[b].x[i] - t.truth_bodies[b].x[i]));
+    printf("rig start + refine, cameras 1 and 3 held at their poses: error %.3g\n", e);
+    ck_assert(e <= 1e-9);
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* dltcal_rig_transform: X' = s R X + t; the pixels the rig predicts do not
+ * change; the wand's length scales. */
+START_TEST(test_transform)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 20, 10, DLTCAL_LENS_OPENCV5, 0, 0};
+    tu_rig t;
+    status_rig(66, &spec, &t);
+    tu_rig_reset(&t); /* the truth */
+    double R[3][3], tr[3] = {1.5, -2, 0.25};
+    const double rv[3] = {0.3, -0.2, 1.1};
+    tu_rotvec_matrix(rv, R);
+    const double s = 1000; /* m to mm */
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, s), DLTCAL_OK);
+    ck_assert(fabs(t.rig.wand_length - 1000 * TU_RIG_WAND_LENGTH) <= 1e-9);
+    size_t size;
+    void *w = workspace(&t.rig, &size);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, NULL, w, size, &rep), DLTCAL_OK);
+    ck_assert(rep.rms_start_px <= 1e-9); /* the same pixels */
+    double C[3], Ct[3], X[3];
+    centre_of(&t.rig.cams[2].pose, C);
+    centre_of(&t.truth[2].pose, Ct);
+    for (int i = 0; i < 3; i++)
+        X[i] = s * (R[i][0] * Ct[0] + R[i][1] * Ct[1] + R[i][2] * Ct[2]) + tr[i];
+    for (int i = 0; i < 3; i++)
+        ck_assert(fabs(C[i] - X[i]) <= 1e-9 * s);
+    /* not a rotation, a bad scale; boards keep their unit */
+    double M[3][3];
+    memcpy(M, R, sizeof M);
+    M[0][0] += 1e-6;
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])M, tr, 1), DLTCAL_EINVAL);
+    for (int j = 0; j < 3; j++)
+        M[0][j] = -R[0][j]; /* det -1 */
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])M, tr, 1), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, 0), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, NAN), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_transform(NULL, (const double(*)[3])R, tr, 1), DLTCAL_EINVAL);
+    free(w);
+    tu_rig_free(&t);
+    const tu_rig_spec bs = {TU_RIG_BOARDS, 2, 3, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    status_rig(67, &bs, &t);
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, 2), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, 1), DLTCAL_OK);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* The workspace's formula, as dltcal_rig_start(3) states it, and its
+ * overflow. */
+START_TEST(test_work_size)
+{
+    for (size_t nc = 1; nc <= 32; nc += 7)
+        for (size_t nf = 0; nf <= 600; nf += 97)
+            for (size_t no = 0; no <= 100000; no += 33333)
+                ck_assert_uint_eq(dltcal_rig_work_size(nc, nf, no),
+                                  8 * (256 * nc + nf * nf + 4 * nf + 10 * no) + 64);
+    ck_assert_uint_eq(dltcal_rig_work_size(2, (size_t)1 << 40, 10), 0);
+    ck_assert_uint_eq(dltcal_rig_work_size(2, 10, SIZE_MAX / 8), 0);
+    ck_assert_uint_eq(dltcal_rig_work_size(SIZE_MAX, 10, 10), 0);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("rig_start");
@@ -291,6 +706,17 @@ static Suite *suite(void)
     tcase_add_test(tc, test_exact_boards);
     tcase_add_test(tc, test_exact_boards_known);
     tcase_add_test(tc, test_exact_16);
+    tcase_add_test(tc, test_tree_weights);
+    tcase_add_test(tc, test_disconnected);
+    tcase_add_test(tc, test_toofew_camera);
+    tcase_add_test(tc, test_coplanar_pair);
+    tcase_add_test(tc, test_wand_without_depth);
+    tcase_add_test(tc, test_start_invalid);
+    tcase_add_test(tc, test_start_deterministic);
+    tcase_add_test(tc, test_wand_runaway);
+    tcase_add_test(tc, test_held_cameras);
+    tcase_add_test(tc, test_transform);
+    tcase_add_test(tc, test_work_size);
     suite_add_tcase(s, tc);
     return s;
 }

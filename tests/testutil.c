@@ -361,8 +361,9 @@ static void rig_body(tu_rng *r, const tu_rig_spec *spec, size_t b,
     } else if (spec->kind == TU_RIG_WAND && b < spec->nbodies) {
         B->kind = DLTCAL_RIG_WAND;
         double d[3], n = 0;
+        const double h = spec->scene > 0 ? spec->scene : 0.6;
         for (int i = 0; i < 3; i++) {
-            B->x[i] = tu_uniform(r, -0.6, 0.6);
+            B->x[i] = tu_uniform(r, -h, h);
             d[i] = tu_normal(r);
             n += d[i] * d[i];
         }
@@ -371,7 +372,8 @@ static void rig_body(tu_rng *r, const tu_rig_spec *spec, size_t b,
     } else {
         B->kind = DLTCAL_RIG_POINT;
         for (int i = 0; i < 3; i++)
-            B->x[i] = tu_uniform(r, -1, 1);
+            B->x[i] = spec->scene > 0 ? tu_uniform(r, -spec->scene, spec->scene)
+                                      : tu_uniform(r, -1, 1);
     }
 }
 
@@ -465,6 +467,38 @@ void tu_rig_reset(tu_rig *t)
     }
     for (size_t b = 0; b < t->nbodies; b++)
         t->rig.bodies[b] = t->truth_bodies[b];
+}
+
+void tu_rig_keep(tu_rig *t, int (*keep)(void *ctx, size_t body, const dltcal_rig_obs *o),
+                 void *ctx)
+{
+    size_t n = 0;
+    for (size_t b = 0; b < t->nbodies; b++) {
+        dltcal_rig_body *B = &t->truth_bodies[b];
+        const size_t first = n;
+        for (size_t i = B->first; i < B->first + B->n; i++)
+            if (keep(ctx, b, &t->obs[i])) {
+                t->obs[n] = t->obs[i];
+                t->exact[n++] = t->exact[i];
+            }
+        B->first = first;
+        B->n = n - first;
+    }
+    t->rig.nobs = t->nobs = n;
+    tu_rig_reset(t);
+}
+
+void tu_rig_reproject(tu_rig *t)
+{
+    for (size_t b = 0; b < t->nbodies; b++) {
+        const dltcal_rig_body *B = &t->truth_bodies[b];
+        for (size_t i = B->first; i < B->first + B->n; i++) {
+            double X[3];
+            rig_mark_point(t, B, t->obs[i].mark, X);
+            tu_rig_project(&t->truth[t->obs[i].camera], X, &t->exact[i]);
+            t->obs[i].q = t->exact[i];
+        }
+    }
 }
 
 void tu_rig_free(tu_rig *t)

@@ -84,6 +84,9 @@ typedef struct {
     size_t npoints;     /* TU_RIG_WAND: background points after the wands */
     dltcal_lensmodel model;
     int skew;           /* nonzero: every camera has a skew of a few px */
+    double scene;       /* the half side (m) of the cube of the points
+                         * (0: 1) and of the wand's centres (0: 0.6);
+                         * beyond 1.5 m cameras see parts of it */
 } tu_rig_spec;
 
 /* A rig drawn at random, its observations the pixels through
@@ -112,6 +115,15 @@ void tu_rig_noise(tu_rng *r, tu_rig *t, double sigma);
 void tu_rig_reset(tu_rig *t);
 
 void tu_rig_free(tu_rig *t);
+
+/* Keep only the observations keep(ctx, body, observation) says yes to
+ * (the arrays compacted, the bodies' ranges moved). */
+void tu_rig_keep(tu_rig *t, int (*keep)(void *ctx, size_t body, const dltcal_rig_obs *o),
+                 void *ctx);
+
+/* Every observation's pixel made again from the truth (after a test moved
+ * the truth's bodies); noise-free. */
+void tu_rig_reproject(tu_rig *t);
 
 /* The pixel of world point X through camera c by mrcal_project. Returns 0
  * when the point is behind the camera. */

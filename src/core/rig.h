@@ -129,8 +129,9 @@ typedef struct {
     double R[3][3], C[3], p[DLTCAL_NPARAMS];    /* the state */
     double Rt[3][3], Ct[3], pt[DLTCAL_NPARAMS]; /* the state tried */
     double basis[3][3];  /* C moves by basis[.][0..ncentre) times its unknowns */
-    double W[DLTCAL__RIG_NC][DLTCAL__RIG_NB]; /* the body at hand's block of
-                          * J^T J (camera x body), then W L^-T */
+    double W[DLTCAL__RIG_NB][DLTCAL__RIG_NC]; /* the body at hand's block of
+                          * J^T J, transposed (body x camera unknowns),
+                          * then L^-1 W' */
     double cost;         /* statistics of the last residual pass: weighted */
     size_t n_used, n_behind;
     size_t off;          /* its first row in the reduced system */
@@ -220,8 +221,8 @@ void dltcal__rig_body_move(const dltcal__rig_geom *g, const double *dx,
  * block is not positive definite at this damping. */
 int dltcal__rig_reduce(dltcal__rig_ws *ws);
 
-/* The trial state of the step h (ws->h, the cameras'): each camera's
- * trial state, each body's (in ws->obs at its first observation); the
+/* The trial state of the step h (ws->h, the cameras', whose trial states
+ * the caller has set): each body's (in ws->obs at its first observation); the
  * trial cost and the observations behind their cameras (out), the decrease
  * the linear model predicts (out). Returns 0, or -1 (a body's block not
  * positive definite). */

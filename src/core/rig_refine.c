@@ -219,6 +219,30 @@ static void accept(dltcal__rig_ws *ws)
     }
 }
 
+/* Each camera's trial state: its current one moved by its part of h. */
+static void cameras_tried(dltcal__rig_ws *ws)
+{
+    for (size_t k = 0; k < ws->rig->ncams; k++) {
+        dltcal__rig_cam *c = &ws->cam[k];
+        const double *h = ws->h + c->off;
+        for (int i = 0; i < 3; i++) {
+            c->Ct[i] = c->C[i];
+            for (int j = 0; j < 3; j++)
+                c->Rt[i][j] = c->R[i][j];
+        }
+        for (int a = 0; a < DLTCAL_NPARAMS; a++)
+            c->pt[a] = c->p[a];
+        for (int a = 0; a < c->nfi; a++)
+            c->pt[c->fi[a]] += h[a];
+        if (!c->posed)
+            continue;
+        dltcal__rot_update(c->Rt, h + c->nfi);
+        for (int m = 0; m < c->ncentre; m++)
+            for (int i = 0; i < 3; i++)
+                c->Ct[i] += c->basis[i][m] * h[c->nfi + 3 + m];
+    }
+}
+
 /* The step at the damping d, solved and tried. Returns 1 (found: *trial,
  * *tbehind), 0 (none: the data are fit), -1 (none, though the linear
  * model predicted a decrease: not at a minimum). */
@@ -240,6 +264,7 @@ static int find_step(dltcal__rig_ws *ws, dltcal__damping *d, double cost,
             continue;
         if (n > 0)
             dltcal__cholesky_solve(n, ws->S, ws->b, ws->h);
+        cameras_tried(ws);
         if (dltcal__rig_trial(ws, trial, tbehind, &pred) != 0)
             continue;
         if (pred0 < 0)

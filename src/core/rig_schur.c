@@ -17,6 +17,13 @@
  * linearizes each body again to find its step from the cameras'
  *     dx_b = -(V_b + mu diag(V_b))^-1 (g_b + sum_k W_bk' dc_k),
  * (W_bk' dc_k summed observation by observation: J_b' (J_c dc)). */
+/* GCC on x86-64: -O3 for this file, as for bundle.c: the products of the
+ * Schur complement's blocks vectorize (the same arithmetic at any level:
+ * ISO C mode contracts nothing into FMA). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) &&        \
+    defined(__OPTIMIZE__) && !defined(__OPTIMIZE_SIZE__)
+#pragma GCC optimize("O3")
+#endif
 #include "rig.h"
 #include "lens.h"
 #include "linalg.h"
@@ -111,8 +118,11 @@ static void add_camera(dltcal__rig_ws *ws, dltcal__rig_cam *c, int nb,
             row[k] += j0 * e->Jc[0][k] + j1 * e->Jc[1][k];
         ws->d[o + (size_t)a] += j0 * j0 + j1 * j1;
         ws->g[o + (size_t)a] += j0 * e->r[0] + j1 * e->r[1];
-        for (int j = 0; j < nb; j++)
-            c->W[a][j] += j0 * e->Jb[0][j] + j1 * e->Jb[1][j];
+    }
+    for (int j = 0; j < nb; j++) {
+        const double b0 = e->Jb[0][j], b1 = e->Jb[1][j];
+        for (int a = 0; a < c->nc; a++)
+            c->W[j][a] += b0 * e->Jc[0][a] + b1 * e->Jc[1][a];
     }
 }
 
@@ -134,9 +144,9 @@ static void touch(dltcal__rig_cam *c, size_t k, size_t bi, body_lin *L)
     if (c->stamp == bi + 1 || c->nc == 0)
         return;
     c->stamp = bi + 1;
-    for (int a = 0; a < c->nc; a++)
-        for (int j = 0; j < NB; j++)
-            c->W[a][j] = 0;
+    for (int j = 0; j < NB; j++)
+        for (int a = 0; a < c->nc; a++)
+            c->W[j][a] = 0;
     L->touched[L->ntouched++] = (unsigned char)k;
 }
 
@@ -205,13 +215,46 @@ static int body_flat(const body_lin *L, double cost)
     return 1;
 }
 
+/* W <- L^-1 W for the lower factor l (nb x nb) and the nc columns of W
+ * (the camera's block, transposed): the rows in turn, each a combination
+ * of the rows above it. */
+static void forward_block(int nb, const double *l, int nc, double W[NB][NC])
+{
+    for (int i = 0; i < nb; i++) {
+        for (int k = 0; k < i; k++) {
+            const double f = l[i * nb + k];
+            for (int a = 0; a < nc; a++)
+                W[i][a] -= f * W[k][a];
+        }
+        const double d = l[i * nb + i];
+        for (int a = 0; a < nc; a++)
+            W[i][a] /= d;
+    }
+}
+
+/* S_kl -= Z_k' Z_l for the blocks of cameras ck, cl (Z = L^-1 W'), the
+ * lower triangle only. */
+static void schur_block(dltcal__rig_ws *ws, int nb, const dltcal__rig_cam *ck,
+                        const dltcal__rig_cam *cl)
+{
+    const size_t n = ws->nfree;
+    for (int a = 0; a < ck->nc; a++) {
+        double *row = ws->S + (ck->off + (size_t)a) * n + cl->off;
+        const int last = cl == ck ? a + 1 : cl->nc;
+        for (int j = 0; j < nb; j++) {
+            const double z = ck->W[j][a];
+            for (int k = 0; k < last; k++)
+                row[k] -= z * cl->W[j][k];
+        }
+    }
+}
+
 /* The body's share of the reduced system: each touched camera's W turned
- * into Z = W L^-T, then S_kl -= Z_k Z_l', b_k += Z_k L^-1 g_b. */
+ * into Z = L^-1 W', then S_kl -= Z_k' Z_l, b_k += Z_k' L^-1 g_b. */
 static DLTCAL__NOINLINE int schur_body(dltcal__rig_ws *ws, body_lin *L)
 {
     double l[NB * NB], gz[NB];
     const int nb = L->nb;
-    const size_t n = ws->nfree;
     if (body_factor(L, ws->mu, l) != 0)
         return -1;
     for (int j = 0; j < nb; j++)
@@ -219,30 +262,18 @@ static DLTCAL__NOINLINE int schur_body(dltcal__rig_ws *ws, body_lin *L)
     forward(nb, l, gz);
     for (int t = 0; t < L->ntouched; t++) {
         dltcal__rig_cam *c = &ws->cam[L->touched[t]];
-        for (int a = 0; a < c->nc; a++) {
-            forward(nb, l, c->W[a]);
-            double s = 0;
-            for (int j = 0; j < nb; j++)
-                s += c->W[a][j] * gz[j];
-            ws->b[c->off + (size_t)a] += s;
-        }
+        forward_block(nb, l, c->nc, c->W);
+        double *b = ws->b + c->off;
+        for (int j = 0; j < nb; j++)
+            for (int a = 0; a < c->nc; a++)
+                b[a] += c->W[j][a] * gz[j];
     }
     for (int t = 0; t < L->ntouched; t++) {
         const dltcal__rig_cam *ck = &ws->cam[L->touched[t]];
         for (int u = 0; u < L->ntouched; u++) {
             const dltcal__rig_cam *cl = &ws->cam[L->touched[u]];
-            if (cl->off > ck->off)
-                continue; /* the lower triangle only */
-            for (int a = 0; a < ck->nc; a++) {
-                double *row = ws->S + (ck->off + (size_t)a) * n + cl->off;
-                const int last = cl == ck ? a + 1 : cl->nc;
-                for (int k = 0; k < last; k++) {
-                    double s = 0;
-                    for (int j = 0; j < nb; j++)
-                        s += ck->W[a][j] * cl->W[k][j];
-                    row[k] -= s;
-                }
-            }
+            if (cl->off <= ck->off)
+                schur_block(ws, nb, ck, cl);
         }
     }
     return 0;
@@ -281,30 +312,6 @@ int dltcal__rig_reduce(dltcal__rig_ws *ws)
         ws->S[i * n + i] += ws->mu * ws->d[i];
     }
     return 0;
-}
-
-/* Each camera's trial state: its current one moved by its part of h. */
-static void cameras_tried(dltcal__rig_ws *ws)
-{
-    for (size_t k = 0; k < ws->rig->ncams; k++) {
-        dltcal__rig_cam *c = &ws->cam[k];
-        const double *h = ws->h + c->off;
-        for (int i = 0; i < 3; i++) {
-            c->Ct[i] = c->C[i];
-            for (int j = 0; j < 3; j++)
-                c->Rt[i][j] = c->R[i][j];
-        }
-        for (int a = 0; a < DLTCAL_NPARAMS; a++)
-            c->pt[a] = c->p[a];
-        for (int a = 0; a < c->nfi; a++)
-            c->pt[c->fi[a]] += h[a];
-        if (!c->posed)
-            continue;
-        dltcal__rot_update(c->Rt, h + c->nfi);
-        for (int m = 0; m < c->ncentre; m++)
-            for (int i = 0; i < 3; i++)
-                c->Ct[i] += c->basis[i][m] * h[c->nfi + 3 + m];
-    }
 }
 
 /* The cost of body bi's observations at geometry g through the cameras'
@@ -364,7 +371,6 @@ int dltcal__rig_trial(dltcal__rig_ws *ws, double *cost, size_t *behind,
 {
     const dltcal_rig *rig = ws->rig;
     double pr = 0;
-    cameras_tried(ws);
     for (size_t i = 0; i < ws->nfree; i++)
         pr += -ws->g[i] * ws->h[i] + ws->mu * ws->d[i] * ws->h[i] * ws->h[i];
     *cost = 0;
