@@ -935,40 +935,61 @@ DLTCAL_API int dltcal_homography_from_dlt8(const double L[8],
  * observations and no memory per body beyond the caller's arrays. The
  * reduced camera system lives in a caller-owned workspace of
  * dltcal_rig_work_size() bytes. dltcal_rig_transform() moves a rig into
- * another frame (scale, origin, axes); the alignments below find that
- * frame from axis points, a plane, gravity or reference points.
+ * another frame (scale, origin, axes), such as one an alignment to axis
+ * points, a plane, gravity or reference points has found.
  *
- * The world frame: a camera whose pose is held (fix_pose) fixes it;
- * dltcal_rig_start() puts camera 0 at the origin looking down +z, and the
- * scale is the wand's (wands), the board's (boards), or camera 0 to its
- * first neighbour in the camera graph = 1 (points alone).
+ * The world frame: the cameras whose pose is held (fix_pose) fix it, and
+ * dltcal_rig_refine() needs one. dltcal_rig_start() builds the rig in the
+ * frame of its reference camera, the first camera held (its pose kept as
+ * given) or else camera 0 (put at the origin, its axes the world's). The
+ * unit is the wand's (wand_length), the board's (the unit of board[]), or,
+ * for points alone, the distance between the first two cameras held as
+ * given, else 1 from the reference camera to the camera it forms the
+ * best-determined pair with. dltcal_rig_refine() keeps that unit for
+ * points alone by a gauge (see there).
+ *
+ * Residuals are weighted (each times its weight): every cost, RMS and
+ * sigma_px below is of the weighted errors.
  */
 
 #ifndef DLTCAL_RIG_MAX_CAMERAS
-#define DLTCAL_RIG_MAX_CAMERAS 32
+#define DLTCAL_RIG_MAX_CAMERAS 32 /* at most 64 */
 #endif
 
 /* What a body is. */
 typedef enum {
-    DLTCAL_RIG_POINT = 0, /* a 3D point: x[0..3) = X Y Z */
+    DLTCAL_RIG_POINT = 0, /* a 3D point: x[0..3) = X Y Z; mark 0 */
     DLTCAL_RIG_WAND = 1,  /* a wand at one instant: x[0..3) its centre, x[3..6)
                            * the unit direction from end 0 to end 1; the
-                           * ends are centre -+ (wand_length / 2) direction */
+                           * ends (marks 0 and 1) are centre -+
+                           * (wand_length / 2) direction. The length is
+                           * fixed: 5 unknowns */
     DLTCAL_RIG_BOARD = 2  /* a board at one instant: x[0..3) a rotation
-                           * vector, x[3..6) a translation, board to world:
-                           * X_world = R(x[0..3)) X_board + x[3..6) */
+                           * vector (axis times angle, rad), x[3..6) a
+                           * translation, board to world:
+                           * X_world = R(x[0..3)) X_board + x[3..6); mark
+                           * m is the point board[m] */
 } dltcal_rig_body_kind;
 
 /* One body: what it is, where its observations are, and where it is. */
 typedef struct {
     /* in */
     dltcal_rig_body_kind kind;
-    size_t first, n;      /* its observations: obs[first .. first + n) */
+    size_t first, n;      /* its observations: obs[first .. first + n); the
+                           * bodies' ranges in the bodies' order, disjoint
+                           * (first >= the previous body's first + n) */
     /* in (the start of dltcal_rig_refine) / out */
-    double x[6];          /* see dltcal_rig_body_kind */
-    /* out */
-    int status;           /* DLTCAL_OK, or why it took no part (too few
-                           * cameras see it, the start could not place it) */
+    double x[6];          /* see dltcal_rig_body_kind (a point's x[3..6)
+                           * unused) */
+    /* in (dltcal_rig_refine) / out */
+    int status;           /* DLTCAL_OK: the body takes part. Else why it
+                           * does not: DLTCAL_EUNSEEN (too few cameras see
+                           * it to place or determine it; x is then NaN
+                           * after dltcal_rig_start). dltcal_rig_start sets
+                           * every body's; dltcal_rig_refine refines the
+                           * bodies whose status is DLTCAL_OK (a zeroed body
+                           * is) and sets DLTCAL_EUNSEEN on those its
+                           * observations no longer determine */
 } dltcal_rig_body;
 
 /* One observation: camera `camera` sees mark `mark` of a body at pixel q
@@ -983,50 +1004,63 @@ typedef struct {
 /* One camera of the rig. Zero it, then fill the inputs. */
 typedef struct {
     /* in / out */
-    dltcal_lens lens;     /* in: the starting intrinsics; out: the result */
+    dltcal_lens lens;     /* in: the starting intrinsics (fx, fy > 0; any
+                           * lens model; the skew at DLTCAL_PARAM_SKEW);
+                           * out: the result */
     dltcal_pose pose;     /* world to camera; in: the start of
                            * dltcal_rig_refine (dltcal_rig_start writes
-                           * it); out: the result */
+                           * it), or the held pose; out: the result */
     /* in */
     unsigned free;        /* bits 1u << DLTCAL_PARAM_*: the intrinsics
-                           * dltcal_rig_refine estimates; 0: all held (the
-                           * intrinsics are known) */
+                           * dltcal_rig_refine estimates (bits the lens
+                           * model lacks are ignored; the skew's counts);
+                           * 0: all held (the intrinsics are known) */
     int fix_pose;         /* nonzero: the pose is held (the world frame) */
     /* out */
-    int status;           /* DLTCAL_OK, or why the camera took no part */
+    int status;           /* DLTCAL_OK, or why the camera failed the call
+                           * (DLTCAL_ETOOFEW: too few observations) */
     size_t n_obs;         /* its observations used (outliers left out) */
     size_t n_outliers;    /* its observations rejected */
     double rms_px;        /* its RMS reprojection error,
                            * sqrt(sum(du^2 + dv^2) / n_obs) */
     double sigma[DLTCAL_NPARAMS]; /* 1-sigma of each intrinsic (0: held) */
     double sigma_rot[3];  /* 1-sigma of its orientation, as a small
-                           * rotation about the world's axes (rad) */
+                           * rotation about the world's axes (rad):
+                           * R = R_true Rot(e), e ~ sigma_rot; 0 if held */
     double sigma_centre[3]; /* 1-sigma of its centre C = -R^T t (world
-                           * unit), in the world's axes */
+                           * unit), in the world's axes; 0 if held (and
+                           * along the held line, see dltcal_rig_refine) */
     int component;        /* dltcal_rig_start: its group in the camera
-                           * graph (0, 1, ...: cameras in different groups
-                           * share nothing); 0 when connected */
+                           * graph (0 for camera 0's, then 1, 2, ... by
+                           * each group's lowest camera: cameras of
+                           * different groups cannot be related); 0 when
+                           * connected */
 } dltcal_rig_camera_state;
 
 /* The rig: cameras, bodies and observations. The caller owns every
  * array; nothing is kept between calls. */
 typedef struct {
-    size_t ncams;
+    size_t ncams;                    /* 1 .. DLTCAL_RIG_MAX_CAMERAS */
     dltcal_rig_camera_state *cams;   /* [ncams] */
     size_t nbodies;
     dltcal_rig_body *bodies;         /* [nbodies] */
     size_t nobs;
     const dltcal_rig_obs *obs;       /* [nobs], grouped by body */
     const double *weight;            /* [nobs] or NULL (all 1): each
-                                      * residual times its weight */
+                                      * residual times its weight (>= 0,
+                                      * finite; 0 leaves the observation
+                                      * out) */
     unsigned char *outlier;          /* [nobs] (out): 1 for each observation
-                                      * rejected; required with
-                                      * reject_outliers, else may be NULL */
+                                      * rejected by dltcal_rig_refine's cut,
+                                      * else 0 (cleared at its start);
+                                      * required with reject_outliers, else
+                                      * may be NULL */
     double wand_length;              /* wands: the distance between the
-                                      * ends (world unit) */
+                                      * ends (world unit, > 0) */
     size_t nboard;
     const dltcal_point3 *board;      /* [nboard]: boards, their points in
-                                      * the board's frame */
+                                      * the board's frame (a flat board:
+                                      * z = 0 for every point) */
 } dltcal_rig;
 
 /* Options of dltcal_rig_refine(). A zeroed struct (or NULL): no outlier
@@ -1037,88 +1071,195 @@ typedef struct {
                              * k_sigma of the noise, refine again while the
                              * set changes (as dltcal_calibrate_lens) */
     double k_sigma;         /* 0: 5 */
+    /* May be NULL. Called after every accepted step with the round (1,
+     * then one per change of the outlier marks), the step and the RMS so
+     * far (px). It must not touch the rig. */
     void (*progress)(void *ctx, int round, int iteration, double rms_px);
-    void *progress_ctx;     /* progress may be NULL */
+    void *progress_ctx;
 } dltcal_rig_options;
 
-/* What dltcal_rig_start() and dltcal_rig_refine() measured. */
+/* What dltcal_rig_start() and dltcal_rig_refine() measured. Zeroed, then
+ * filled as far as the call got, on failure too. */
 typedef struct {
     size_t n_obs;           /* observations used */
     size_t n_outliers;
-    int n_params;           /* parameters estimated (cameras and bodies) */
+    int n_params;           /* unknowns estimated (cameras and bodies) */
     double rms_px;          /* sqrt(sum(du^2 + dv^2) / n_obs) */
-    double rms_start_px;    /* ... at the start */
+    double rms_start_px;    /* ... at the start (dltcal_rig_start: of its
+                             * result, the same as rms_px) */
     double sigma_px;        /* the noise per coordinate the residuals show:
                              * sqrt(cost / (2 n_obs - n_params)) */
-    int iterations, rounds;
+    int iterations, rounds; /* Levenberg-Marquardt steps, all rounds; the
+                             * refinements run (1 without the cut) */
     int ncomponents;        /* groups of cameras (1: connected) */
     size_t bad_camera;      /* on a camera's failure: which */
-    size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR): which */
+    size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR,
+                             * DLTCAL_EDEGENERATE of a pair): which, lower
+                             * first */
     size_t bad_body;        /* on a body's failure: which */
 } dltcal_rig_report;
 
 /* Find every camera's pose and every body of rig without a guess, from the
  * cameras' starting intrinsics (rig->cams[i].lens) and the observations.
- * Points and wands: for each pair of cameras with enough shared marks,
- * the essential matrix by the normalized linear method on undistorted
- * rays, the pose among its four by cheirality; a spanning tree over the
- * cameras weighted by how well each pair is determined; the first pair's
- * marks triangulated, the cameras added in the tree's order by resection
- * on the marks already triangulated; wands scaled by the median of their
- * triangulated lengths. Boards: each view's board pose from its
- * homography (flat boards) or DLT, the cameras related through the
- * instants they share, the same spanning tree. Camera 0 is put at the
- * origin. Deterministic: the same input gives the same bits.
- * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs).
- * report (out, may be NULL). Returns DLTCAL_OK, or
- *   DLTCAL_EINVAL        a NULL pointer, a bad index or kind, a workspace
- *                        too small, more than DLTCAL_RIG_MAX_CAMERAS;
- *   DLTCAL_ENONFINITE    a non-finite pixel or intrinsic;
- *   DLTCAL_EDISCONNECTED the cameras form groups (each camera's component
- *                        says which; report->ncomponents how many);
- *   DLTCAL_ETOOFEW       a camera sees too few marks to be placed
- *                        (report->bad_camera);
+ *
+ * Every observation is undistorted into its ray with its camera's
+ * starting intrinsics. Points and wands: for each pair of cameras that
+ * shares at least 8 marks, the essential matrix by the normalized linear
+ * method on the rays, the pose among its four by cheirality; a maximum
+ * spanning tree over the cameras, each pair weighted by its shared marks
+ * times the median angle between their rays (measured the best of three
+ * weights; ties to the lower cameras), grown from its heaviest pair: that
+ * pair's marks triangulated with a unit baseline, then each camera in the
+ * tree's order resected on the marks triangulated so far (or, where that
+ * fails, posed along its tree edge, the baseline scaled by the median
+ * depth ratio of the marks the pair shares), the marks triangulated again
+ * after each. Wands: the scale from the median of the wands' triangulated
+ * lengths (one runaway end cannot move it). Boards: each view's board
+ * pose (a camera's observations of one board, at least 4 marks) by
+ * calibrated resection on its rays (a flat board through its homography,
+ * a 3D target by the DLT), two cameras related by the component-wise
+ * median of the relative poses of the instants they share, the same tree
+ * weighted by those instants, each board posed from the camera that sees
+ * most of its marks. Points and wands among boards are triangulated from
+ * the cameras the boards place. The frame and unit: see the banner above;
+ * the poses of cameras held are kept as given. Every body's status is set
+ * (DLTCAL_EUNSEEN, x NaN, for those not placed: a point or a wand end seen
+ * by fewer than two cameras, a board by none with 4 marks). fix_pose, free
+ * and the lenses are not changed. Deterministic: the same input gives the
+ * same bits.
+ *
+ * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs)
+ *   bytes, any alignment; the caller owns it; its contents are scratch.
+ * report (out, may be NULL).
+ *
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL        a NULL pointer, ncams 0 or above
+ *                        DLTCAL_RIG_MAX_CAMERAS, a camera index, mark or
+ *                        kind out of range, bodies' ranges out of order
+ *                        or beyond nobs, a lens model unknown, fx or fy
+ *                        not positive, a bit of free beyond the
+ *                        parameters, wands without a positive length,
+ *                        boards without board points, a weight negative
+ *                        or not finite, the workspace too small
+ *                        (report->bad_body, bad_camera say where);
+ *   DLTCAL_ENONFINITE    a non-finite pixel (report->bad_body) or
+ *                        intrinsic (report->bad_camera);
+ *   DLTCAL_EDISCONNECTED the cameras form groups that cannot be related
+ *                        (points, wands: pairs sharing 8 marks, or a
+ *                        camera that sees 6 marks two cameras of a group
+ *                        see; boards: a shared instant): each camera's
+ *                        component says which, report->ncomponents how
+ *                        many;
+ *   DLTCAL_ETOOFEW       a camera sees too few marks to be placed (fewer
+ *                        than 6 that another camera sees; no view of a
+ *                        board with 4 marks; no pair nor resection places
+ *                        it): report->bad_camera;
  *   DLTCAL_ECOPLANAR     the marks a pair shares are all in a plane or on
- *                        a line, and no other pair places those cameras
- *                        (report->bad_pair);
- *   DLTCAL_EDEGENERATE   the wand never moves in depth, or another
- *                        configuration that does not determine the rig. */
+ *                        a line, and no other pair nor a resection places
+ *                        those cameras (report->bad_pair);
+ *   DLTCAL_EDEGENERATE   the same for a pair whose shared marks are wand
+ *                        ends alone: the wand never moved in depth
+ *                        (report->bad_pair); or the wands' median length
+ *                        is 0;
+ *   DLTCAL_EMIRRORED     the marks of a pair (report->bad_pair) are behind
+ *                        the cameras in every solution (a mirrored pixel
+ *                        convention), and nothing else places them.
+ * On failure the cameras' poses and the bodies are unspecified. */
 DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
                                 dltcal_rig_report *report /* out, may be NULL */);
 
 /* Refine rig: the poses of the cameras not fix_pose, their free
- * intrinsics and every body, minimizing the (weighted) reprojection error
- * over every observation not an outlier (Levenberg-Marquardt, the bodies
- * eliminated by the Schur complement one at a time). Then each camera's
- * statistics and the 1-sigma of its free parameters from the inverse of
- * the reduced camera system, scaled by the fitted noise sigma_px.
- * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs).
+ * intrinsics and every body taking part (status DLTCAL_OK), minimizing
+ * the weighted reprojection error over every observation not an outlier.
+ *
+ * Levenberg-Marquardt on the reduced camera system: the bodies eliminated
+ * by the Schur complement one at a time (a pass costs time linear in the
+ * observations, times the square of the cameras that see one body), the
+ * system dense in work, the damping of dltcal_calibrate_lens (Gauss-
+ * Newton until a step fails). A step that puts more marks behind their
+ * cameras is refused. The unknowns: per camera not held, a rotation
+ * (left-multiplied, in its axes) and its centre; its free intrinsics; a
+ * point's X, a wand's centre and direction (2 angles; its length fixed),
+ * a board's rotation and translation. Bodies a body's observations no
+ * longer determine (a point or both wand ends seen by fewer than 2
+ * cameras, a board with fewer than 4 observations) are left out with
+ * DLTCAL_EUNSEEN.
+ *
+ * The gauge: the cameras held fix the frame, and at least one must be.
+ * Points alone (no wand nor board takes part) with a single camera held
+ * leave the scale free: the camera not held farthest from the held one
+ * keeps the component of its centre along the line between them as it
+ * was (its centre moves in the plane across that line; its sigma_centre
+ * along the line is then 0). Hold two cameras to fix the scale yourself.
+ * With every intrinsic free and points alone, cameras are determined up
+ * to a projective map unless there are 8 of them (zero skew is one
+ * constraint each): hold the principal points, or use a wand or boards.
+ *
+ * With opt->reject_outliers: refine, mark every observation whose error
+ * is beyond k_sigma sigma_px (never below 1e-6 px, so that noise-free
+ * data keep every one) or behind its camera, refine again while the marks
+ * change (at most 10 rounds); a good observation is cut with probability
+ * exp(-k^2/2) (3.7e-6 for k = 5). rig->outlier says which.
+ *
+ * Then each camera's statistics and the 1-sigma of its free parameters
+ * from the inverse of the undamped reduced camera system (the marginal
+ * covariance of the cameras' unknowns, the bodies' uncertainty in it),
+ * scaled by the fitted noise sigma_px: first order, honest while the
+ * noise keeps the problem linear (checked by Monte Carlo to 10 % at
+ * 0.25 px).
+ *
+ * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs)
+ *   bytes, nfree = 6 per camera not held plus each camera's free
+ *   intrinsics that its lens model has (the skew counts); the caller owns
+ *   it; its contents are scratch.
+ * opt (may be NULL), report (out, may be NULL).
+ *
  * Returns DLTCAL_OK, or
- *   DLTCAL_EINVAL      as dltcal_rig_start, or an outlier array missing
- *                      with opt->reject_outliers, or no camera held and no
- *                      other gauge;
- *   DLTCAL_ENONFINITE  a non-finite start or value met;
- *   DLTCAL_ETOOFEW     more parameters than residuals, or a camera or body
- *                      left with too few observations by the cut;
- *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees them;
- *   DLTCAL_EDIVERGED   the refinement did not converge. */
+ *   DLTCAL_EINVAL      as dltcal_rig_start, or a bad option (negative
+ *                      max_iterations, k_sigma negative or not finite), an
+ *                      outlier array missing with opt->reject_outliers, no
+ *                      camera held;
+ *   DLTCAL_ENONFINITE  a non-finite pixel, intrinsic, pose
+ *                      (report->bad_camera) or body state of a body taking
+ *                      part (report->bad_body; a wand's direction 0 too),
+ *                      or a non-finite cost met;
+ *   DLTCAL_ETOOFEW     a camera with unknowns left with no more residuals
+ *                      than unknowns (report->bad_camera, its status), or
+ *                      no more residuals than unknowns in all;
+ *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees
+ *                      them (a pose held wrongly, a mirrored convention);
+ *   DLTCAL_EDIVERGED   the refinement did not converge: the iteration cap
+ *                      reached while a step still gained more than 1e-6
+ *                      of the cost, no step found although the linear
+ *                      model predicted such a gain, or a focal length run
+ *                      to 0 or infinity.
+ * On DLTCAL_EINVAL and the input's DLTCAL_ENONFINITE nothing is written;
+ * on the others, rig holds the state the refinement reached (an answer
+ * only on DLTCAL_OK). */
 DLTCAL_API int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
                                  void *work, size_t work_size,
                                  dltcal_rig_report *report /* out, may be NULL */);
 
 /* Move rig into another frame: X' = s R X + t for every body and camera
- * (poses, centres; intrinsics unchanged; wand_length times s). R a
- * rotation (det +1, to 1e-9), s > 0. Returns DLTCAL_OK, DLTCAL_EINVAL
- * (NULL, R not a rotation, s not positive and finite). */
+ * (poses: R' = R_cam R^T, t' = s t_cam - R' t; centres C' = s R C + t;
+ * wands' directions rotated; boards' poses composed; intrinsics
+ * unchanged; wand_length times s; sigma_centre times s, the sigmas still
+ * about the old axes). R a rotation (R R^T = I to 1e-9, det +1), s > 0
+ * and finite, t finite. A rig with boards keeps the board's unit: s must
+ * be 1 (scale the board's points instead). Returns DLTCAL_OK, or
+ * DLTCAL_EINVAL (a NULL pointer, R not a rotation, s or t bad, s not 1
+ * with boards; nothing is changed). */
 DLTCAL_API int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
                                     const double t[3], double s);
 
 /* The bytes of workspace dltcal_rig_start() and dltcal_rig_refine() need
- * for a rig of ncams cameras with nfree free parameters of the cameras in
- * all (6 per free pose plus each camera's free intrinsics: the reduced
- * camera system is nfree x nfree) and nobs observations (the start gathers
- * each pair's shared marks there). The exact formula is in
- * dltcal_rig_start(3). 0 when it would overflow a size_t. */
+ * for a rig of ncams cameras, nfree rows of the reduced camera system (6
+ * per camera not held plus each camera's free intrinsics; the start asks
+ * 6 ncams) and nobs observations:
+ *     8 (256 ncams + nfree^2 + 4 nfree + 10 nobs) + 64
+ * (per camera its state, the reduced system and four vectors, per
+ * observation the rays, marks and trial states, and the alignment). 0 when
+ * it would overflow a size_t. */
 DLTCAL_API size_t dltcal_rig_work_size(size_t ncams, size_t nfree, size_t nobs);
 
 #ifdef __cplusplus

@@ -374,6 +374,67 @@ START_TEST(test_elapack)
 }
 END_TEST
 
+/* Rigs: cameras {0, 1} and {2, 3} that see different points. */
+static int rig_halves(void *ctx, size_t body, const dltcal_rig_obs *o)
+{
+    (void)ctx;
+    return (body < 30) == (o->camera < 2);
+}
+
+static void *rig_work(const dltcal_rig *rig, size_t *size)
+{
+    *size = dltcal_rig_work_size(rig->ncams, 13 * rig->ncams + 6 * rig->ncams, rig->nobs);
+    void *w = malloc(*size);
+    ck_assert_ptr_nonnull(w);
+    return w;
+}
+
+START_TEST(test_edisconnected)
+{
+    const tu_rig_spec spec = {TU_RIG_POINTS, 4, 60, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    tu_rng r;
+    tu_seed(&r, 90);
+    tu_rig_make(&r, &spec, &t);
+    tu_rig_keep(&t, rig_halves, NULL);
+    size_t size;
+    void *w = rig_work(&t.rig, &size);
+    dltcal_rig_report rep;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rep), DLTCAL_EDISCONNECTED);
+    ck_assert_int_eq(rep.ncomponents, 2);
+    ck_assert_int_eq(t.rig.cams[1].component, 0);
+    ck_assert_int_eq(t.rig.cams[2].component, 1);
+    ck_assert_str_eq(dltcal_status_name(DLTCAL_EDISCONNECTED), "disconnected");
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* One iteration from a start 5 cm and 0.05 rad off: the cap, far from the
+ * minimum. */
+START_TEST(test_ediverged)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 40, 10, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    tu_rng r;
+    tu_seed(&r, 91);
+    tu_rig_make(&r, &spec, &t);
+    t.rig.cams[0].fix_pose = 1;
+    for (size_t k = 1; k < 3; k++)
+        for (int i = 0; i < 3; i++)
+            t.rig.cams[k].pose.t[i] += 0.05 * tu_normal(&r);
+    size_t size;
+    void *w = rig_work(&t.rig, &size);
+    dltcal_rig_options o = {0};
+    o.max_iterations = 1;
+    dltcal_rig_report rep;
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, &o, w, size, &rep), DLTCAL_EDIVERGED);
+    ck_assert_str_eq(dltcal_status_name(DLTCAL_EDIVERGED), "diverged");
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
 START_TEST(test_strerror)
 {
 #define CODE_(name, value, word, message) name,
@@ -418,6 +479,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_emirrored);
     tcase_add_test(tc, test_noise_flips_are_errors);
     tcase_add_test(tc, test_elapack);
+    tcase_add_test(tc, test_edisconnected);
+    tcase_add_test(tc, test_ediverged);
     tcase_add_test(tc, test_strerror);
     suite_add_tcase(s, tc);
     return s;

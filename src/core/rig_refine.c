@@ -55,10 +55,9 @@ static int resolve(const dltcal_rig_options *opt, const dltcal_rig *rig,
 }
 
 /* Camera k's state from the rig: R, C = -R' t, its intrinsics and which
- * of them are free. Returns DLTCAL_OK or DLTCAL_ENONFINITE. */
-static int load_camera(const dltcal_rig_camera_state *s, dltcal__rig_cam *c)
+ * of them are free. */
+static void load_camera(const dltcal_rig_camera_state *s, dltcal__rig_cam *c)
 {
-    double f = 0;
     c->np = dltcal_lensmodel_nparams(s->lens.lensmodel);
     c->nfi = 0;
     for (int a = 0; a < DLTCAL_NPARAMS; a++) {
@@ -72,14 +71,11 @@ static int load_camera(const dltcal_rig_camera_state *s, dltcal__rig_cam *c)
             c->R[i][j] = s->pose.R[i][j];
             c->basis[i][j] = i == j;
             c->C[i] -= s->pose.R[j][i] * s->pose.t[j];
-            f += s->pose.R[i][j] * 0;
         }
-        f += c->C[i] * 0;
     }
     c->posed = !s->fix_pose;
     c->ncentre = 3;
     c->nc = c->nfi + (c->posed ? 6 : 0);
-    return f == 0 ? DLTCAL_OK : DLTCAL_ENONFINITE;
 }
 
 /* Whether body B's used observations determine it: a point seen by two
@@ -422,23 +418,26 @@ static int finish(dltcal__rig_ws *ws, round_info *info,
     return verdict(ws, info);
 }
 
-/* Every camera loaded, the gauge set, the blocks placed, the bodies that
- * take part counted. */
-static int setup(dltcal__rig_ws *ws, round_info *info, dltcal_rig_report *rep)
+/* What the refinement needs of the input beyond dltcal__rig_check: finite
+ * poses, a camera held, finite states of the bodies taking part. Nothing
+ * is written but the report. */
+static int precheck(const dltcal_rig *rig, dltcal_rig_report *rep)
 {
-    dltcal_rig *rig = ws->rig;
     int held = 0;
     for (size_t k = 0; k < rig->ncams; k++) {
-        rig->cams[k].status = DLTCAL_OK;
-        rig->cams[k].component = 0;
-        if (load_camera(&rig->cams[k], &ws->cam[k]) != DLTCAL_OK) {
+        const dltcal_pose *p = &rig->cams[k].pose;
+        double f = 0;
+        for (int i = 0; i < 3; i++) {
+            f += p->t[i] * 0;
+            for (int j = 0; j < 3; j++)
+                f += p->R[i][j] * 0;
+        }
+        if (f != 0) {
             rep->bad_camera = k;
             return DLTCAL_ENONFINITE;
         }
-        held |= !ws->cam[k].posed;
+        held |= rig->cams[k].fix_pose != 0;
     }
-    if (!held)
-        return DLTCAL_EINVAL; /* no gauge */
     for (size_t b = 0; b < rig->nbodies; b++) {
         dltcal__rig_geom g;
         const dltcal_rig_body *B = &rig->bodies[b];
@@ -447,6 +446,19 @@ static int setup(dltcal__rig_ws *ws, round_info *info, dltcal_rig_report *rep)
             rep->bad_body = b;
             return DLTCAL_ENONFINITE;
         }
+    }
+    return held ? DLTCAL_OK : DLTCAL_EINVAL; /* no gauge */
+}
+
+/* Every camera loaded, the gauge set, the blocks placed, the bodies that
+ * take part counted. */
+static int setup(dltcal__rig_ws *ws, round_info *info, dltcal_rig_report *rep)
+{
+    dltcal_rig *rig = ws->rig;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        rig->cams[k].status = DLTCAL_OK;
+        rig->cams[k].component = 0;
+        load_camera(&rig->cams[k], &ws->cam[k]);
     }
     int st = take_part(ws, info, rep);
     if (st != DLTCAL_OK)
@@ -478,6 +490,8 @@ static int refine(dltcal_rig *rig, const dltcal_rig_options *opt, void *work,
     dltcal__rig_ws ws;
     round_info info = {0};
     int st = dltcal__rig_check(rig, rep);
+    if (st == DLTCAL_OK)
+        st = precheck(rig, rep);
     if (st != DLTCAL_OK)
         return st;
     if (resolve(opt, rig, &o) != 0 ||
