@@ -966,10 +966,15 @@ static Suite *suite(void)
     tcase_add_test(tc, test_status_mirrored);
     tcase_add_test(tc, test_status_diverged);
     tcase_add_test(tc, test_cost_linear);
-    tcase_add_test(tc, test_sigmas_wand);
-    tcase_add_test(tc, test_sigmas_boards);
-    tcase_add_test(tc, test_sigmas_points_scale);
     suite_add_tcase(s, tc);
+    /* The Monte Carlo: 22 s of CPU here, several times that under the
+     * sanitizers on a loaded machine (the timeout is wall-clock). */
+    TCase *mc = tcase_create("sigmas");
+    tcase_set_timeout(mc, 900);
+    tcase_add_test(mc, test_sigmas_wand);
+    tcase_add_test(mc, test_sigmas_boards);
+    tcase_add_test(mc, test_sigmas_points_scale);
+    suite_add_tcase(s, mc);
     return s;
 }
 
