@@ -694,6 +694,73 @@ START_TEST(test_work_size)
 }
 END_TEST
 
+/* A rigid 3D target instead of a flat board (its points on three planes
+ * 4 cm apart): each view through the DLT on the rays, back to 1e-9. */
+START_TEST(test_exact_target3d)
+{
+    const tu_rig_spec spec = {TU_RIG_BOARDS, 4, 10, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(68, &spec, &t);
+    for (size_t m = 0; m < t.rig.nboard; m++)
+        t.board[m].z = 0.04 * (double)(m % 3);
+    tu_rig_reproject(&t);
+    size_t size;
+    void *w = workspace(&t.rig, &size);
+    dltcal_rig_report rs, rr;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rs), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, NULL, w, size, &rr), DLTCAL_OK);
+    const frame f = truth_frame(&t);
+    const double e = start_error(&t, &f);
+    printf("rig start + refine, a 3D target: start rms %.3g px, error %.3g\n", rs.rms_px, e);
+    ck_assert(e <= 1e-9);
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
+/* Planted outliers (2 % of the observations 10 to 50 px off) through the
+ * start (no robust estimator there) and the refinement's cut: all found. */
+START_TEST(test_outliers_from_start)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0, 0};
+    tu_rig t;
+    tu_rng r;
+    tu_seed(&r, 69);
+    tu_rig_make(&r, &spec, &t);
+    no_guess(&r, &t, model_bits(DLTCAL_LENS_OPENCV5));
+    tu_rig_noise(&r, &t, 0.25);
+    unsigned char *planted = calloc(t.rig.nobs, 1);
+    size_t np = 0, found = 0, wrong = 0;
+    for (size_t i = 0; i < t.rig.nobs; i++)
+        if (tu_uniform(&r, 0, 1) < 0.02) {
+            const double a = tu_uniform(&r, 0, 2 * M_PI), d = tu_uniform(&r, 10, 50);
+            t.obs[i].q.u += d * cos(a);
+            t.obs[i].q.v += d * sin(a);
+            planted[i] = 1;
+            np++;
+        }
+    size_t size;
+    void *w = workspace(&t.rig, &size);
+    dltcal_rig_options o = {0};
+    o.reject_outliers = 1;
+    dltcal_rig_report rs, rr;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rs), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, &o, w, size, &rr), DLTCAL_OK);
+    for (size_t i = 0; i < t.rig.nobs; i++) {
+        found += planted[i] && t.outlier[i];
+        wrong += !planted[i] && t.outlier[i];
+    }
+    printf("rig start + refine: %zu outliers planted in %zu, start rms %.2f px; %zu found, "
+           "%zu good ones cut, rms %.3f px after %d rounds\n", np, t.rig.nobs, rs.rms_px,
+           found, wrong, rr.rms_px, rr.rounds);
+    ck_assert_uint_eq(found, np);
+    ck_assert_uint_le(wrong, 2);
+    free(planted);
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("rig_start");
@@ -717,6 +784,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_held_cameras);
     tcase_add_test(tc, test_transform);
     tcase_add_test(tc, test_work_size);
+    tcase_add_test(tc, test_exact_target3d);
+    tcase_add_test(tc, test_outliers_from_start);
     suite_add_tcase(s, tc);
     return s;
 }
