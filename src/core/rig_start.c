@@ -25,6 +25,10 @@
  * test_tree_weights). */
 #define START_WEIGHT DLTCAL__RIG_WEIGHT_PARALLAX
 
+/* The pair table fits the reduced system's area of the start's layout:
+ * (6 n)^2 doubles hold n (n - 1) / 2 pairs of up to 72 doubles. */
+typedef char dltcal__rig_pairs_fit[sizeof(dltcal__rig_pair) <= 72 * sizeof(double) ? 1 : -1];
+
 static double nan_value(void)
 {
     return dltcal__inf() - dltcal__inf();
