@@ -67,6 +67,19 @@ void dltcal__quat_to_rot(double w, double x, double y, double z,
  * rotation, with angle 2 atan(|d|/2). */
 void dltcal__rot_update(double R[3][3], const double d[3]);
 
+/* The rotation matrix of the rotation vector r (axis times angle, radians;
+ * Rodrigues'), without libm: sine and cosine by their series. An angle
+ * beyond 2^52 turns is taken as 0 (nothing of it is left in a double). */
+void dltcal__rotvec_to_matrix(const double r[3], double R[3][3]);
+
+/* The unit quaternion q = (w, x, y, z), w >= 0, of the rotation matrix R
+ * (Shepperd's: from the largest of the four). */
+void dltcal__matrix_to_quat(const double R[3][3], double q[4]);
+
+/* The rotation vector (angle in [0, pi]) of the rotation matrix R, through
+ * its unit quaternion. */
+void dltcal__matrix_to_rotvec(const double R[3][3], double r[3]);
+
 /* atan2(y, x) in radians, [0, pi], for y >= 0 and any x, without libm:
  * the argument brought below 0.1 by halving the angle, then the series.
  * Accurate at every angle (unlike acos of a cosine); 0 or pi for y = 0. */
