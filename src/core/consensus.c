@@ -7,27 +7,6 @@
 #include "dlt.h"
 #include "portable.h"
 
-/* 1 if the points kept hold 6 distinct world points; *kept their count. */
-static int six_distinct_kept(size_t n, const dltcal_point3 *world,
-                             const unsigned char *out, size_t *kept)
-{
-    dltcal_point3 seen[6];
-    int count = 0;
-    *kept = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (out[i])
-            continue;
-        ++*kept;
-        int fresh = count < 6;
-        for (int k = 0; k < count && fresh; k++)
-            fresh = !(seen[k].x == world[i].x && seen[k].y == world[i].y &&
-                      seen[k].z == world[i].z);
-        if (fresh)
-            seen[count++] = world[i];
-    }
-    return count == 6;
-}
-
 /* The Hartley frame of the points kept (centroid about the first point
  * kept, then the RMS distances), as dltcal__normalize_exact makes it for
  * all points. Returns DLTCAL_OK, DLTCAL_ETOOFEW (no world spread),
@@ -96,9 +75,11 @@ int dltcal__consensus_judgement(size_t n, const dltcal_point3 *world,
                                 const dltcal_point2 *image,
                                 const unsigned char *outlier)
 {
-    size_t kept, first = 0;
-    if (!six_distinct_kept(n, world, outlier, &kept))
+    if (!dltcal__six_distinct(n, world, outlier))
         return DLTCAL_ETOOFEW;
+    size_t kept = 0, first = 0;
+    for (size_t i = 0; i < n; i++)
+        kept += !outlier[i];
     while (outlier[first])
         first++;
     dltcal__norm nm;

@@ -39,6 +39,11 @@ int dltcal__prepare(size_t n, const dltcal_point3 *world,
 size_t dltcal__find_nonfinite(size_t n, const dltcal_point3 *world,
                               const dltcal_point2 *image);
 
+/* 1 if the points not marked in out[n] (NULL: all points) hold at least
+ * 6 distinct world points; stops at the sixth. */
+int dltcal__six_distinct(size_t n, const dltcal_point3 *world,
+                         const unsigned char *out);
+
 /* The Hartley normalization by two exact passes over all points.
  * Returns DLTCAL_OK, DLTCAL_ETOOFEW (no spread), DLTCAL_EDEGENERATE (all
  * pixels alike) or DLTCAL_ENONFINITE (overflow). */

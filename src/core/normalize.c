@@ -41,13 +41,13 @@ size_t dltcal__find_nonfinite(size_t n, const dltcal_point3 *world,
     return n;
 }
 
-/* Are there at least 6 distinct world points? Stops at the sixth. */
-static int six_distinct(size_t n, const dltcal_point3 *world)
+int dltcal__six_distinct(size_t n, const dltcal_point3 *world,
+                         const unsigned char *out)
 {
     dltcal_point3 seen[6];
     int count = 0;
     for (size_t i = 0; i < n && count < 6; i++) {
-        int fresh = 1;
+        int fresh = !(out && out[i]);
         for (int k = 0; k < count && fresh; k++)
             fresh = !(seen[k].x == world[i].x && seen[k].y == world[i].y &&
                       seen[k].z == world[i].z);
@@ -115,7 +115,7 @@ int dltcal__prepare(size_t n, const dltcal_point3 *world,
         *bad = b;
         return DLTCAL_ENONFINITE;
     }
-    if (!six_distinct(n, world))
+    if (!dltcal__six_distinct(n, world, 0))
         return DLTCAL_ETOOFEW;
 #if !defined(__x86_64__)
     centre_spread(m, world, image, prov->wc, &w_rms, prov->ic, &i_rms);
