@@ -124,68 +124,61 @@ static int robust_start(dltcal_lens_view *v, const dltcal_lens_options *o,
     return DLTCAL_OK;
 }
 
-/* The start of one view: its pinhole camera (cam) and pose. */
+/* The start of one view: its pinhole camera and pose; the camera's
+ * intrinsics, weighted by the view's points, added to acc (fx fy cx cy
+ * and the skew at their indices, the weight at DLTCAL_NPARAMS). */
 static int view_start(dltcal_lens_view *v, const dltcal_lens_options *o,
-                      uint64_t *rng, dltcal_camera *cam,
-                      dltcal_lens_report *rep)
+                      uint64_t *rng, dltcal_lens_report *rep, double *acc)
 {
+    dltcal_camera cam;
     int st = dltcal__lens_check_view(v, o, 6);
     if (st != DLTCAL_OK)
         return st;
     if (o->reject_outliers) {
         int samples = 0;
-        st = robust_start(v, o, rng, cam, &samples, &rep->iterations);
+        st = robust_start(v, o, rng, &cam, &samples, &rep->iterations);
         rep->ransac_iterations += samples;
     } else {
         dltcal__dlt dlt;
         st = dltcal__dlt_run(v->n, v->world, v->image, &dlt, 0, 0);
         if (st == DLTCAL_OK)
-            st = dltcal__camera_of(&dlt.nm, dlt.pn, cam);
+            st = dltcal__camera_of(&dlt.nm, dlt.pn, &cam);
         if (st == DLTCAL_OK)
-            set_pose(v, cam);
+            set_pose(v, &cam);
     }
     if (st == DLTCAL_OK)
         st = dltcal__bundle_load(v);
-    return st;
+    if (st != DLTCAL_OK)
+        return st;
+    const double w = (double)v->n;
+    acc[DLTCAL_PARAM_FX] += w * cam.fx;
+    acc[DLTCAL_PARAM_FY] += w * cam.fy;
+    acc[DLTCAL_PARAM_CX] += w * cam.cx;
+    acc[DLTCAL_PARAM_CY] += w * cam.cy;
+    acc[DLTCAL_PARAM_SKEW] += o->free_skew ? w * cam.skew : 0;
+    acc[DLTCAL_NPARAMS] += w;
+    return DLTCAL_OK;
+}
+
+/* The intrinsics' start: the caller's, or the views' weighted mean. */
+static int mean_start(size_t nviews, dltcal_lens_view *views,
+                      const dltcal_lens_options *o, const double *acc,
+                      int first_bad, double *p)
+{
+    (void)nviews;
+    (void)views;
+    const double weight = acc[DLTCAL_NPARAMS];
+    if (weight == 0)
+        return first_bad != DLTCAL_OK ? first_bad : DLTCAL_ETOOFEW;
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        p[k] = o->start ? o->start->p[k] : acc[k] / weight;
+    return DLTCAL_OK;
 }
 
 int dltcal_calibrate_lens(size_t nviews, dltcal_lens_view *views,
                           const dltcal_lens_options *opt, dltcal_lens *lens,
                           dltcal_lens_report *report)
 {
-    dltcal_lens_report rep = {0};
-    dltcal_lens_options o;
-    int st = dltcal__lens_begin(nviews, views, opt, lens, &o);
-    uint64_t rng = o.seed;
-
-    /* Each view's start; the intrinsics' start is their weighted mean. */
-    double p[DLTCAL_NPARAMS] = {0}, weight = 0;
-    int first_bad = DLTCAL_OK;
-    for (size_t j = 0; st == DLTCAL_OK && j < nviews; j++) {
-        dltcal_lens_view *v = &views[j];
-        dltcal_camera cam;
-        const int vs = view_start(v, &o, &rng, &cam, &rep);
-        if (vs != DLTCAL_OK) {
-            if (dltcal__lens_failed(v, j, vs, &o, &first_bad, &rep))
-                st = vs;
-            continue;
-        }
-        const double w = (double)v->n;
-        p[DLTCAL_PARAM_FX] += w * cam.fx;
-        p[DLTCAL_PARAM_FY] += w * cam.fy;
-        p[DLTCAL_PARAM_CX] += w * cam.cx;
-        p[DLTCAL_PARAM_CY] += w * cam.cy;
-        p[DLTCAL_PARAM_SKEW] += o.free_skew ? w * cam.skew : 0;
-        weight += w;
-    }
-    if (st == DLTCAL_OK && weight == 0)
-        st = first_bad != DLTCAL_OK ? first_bad : DLTCAL_ETOOFEW;
-    if (st == DLTCAL_OK) {
-        for (int k = 0; k < DLTCAL_NPARAMS; k++)
-            p[k] = o.start ? o.start->p[k] : p[k] / weight;
-        st = dltcal__lens_solve(nviews, views, &o, p, lens, &rep);
-    }
-    if (report)
-        *report = rep;
-    return st;
+    return dltcal__lens_calibrate(nviews, views, opt, view_start, mean_start,
+                                  lens, report);
 }

@@ -12,8 +12,8 @@
 /* A view's homography, into v->work_.H: by RANSAC over 4-point samples
  * with outlier rejection (its mask then marks the outliers), else from all
  * points. */
-static int planar_start(dltcal_lens_view *v, const dltcal_lens_options *o,
-                        uint64_t *rng, int *samples)
+static int homography_start(dltcal_lens_view *v, const dltcal_lens_options *o,
+                            uint64_t *rng, int *samples)
 {
     int st = dltcal__lens_check_view(v, o, 4);
     if (st != DLTCAL_OK)
@@ -44,39 +44,41 @@ static int planar_start(dltcal_lens_view *v, const dltcal_lens_options *o,
     return DLTCAL_OK;
 }
 
-int dltcal_calibrate_planar(size_t nviews, dltcal_lens_view *views,
-                            const dltcal_lens_options *opt, dltcal_lens *lens,
-                            dltcal_lens_report *report)
+/* A view's start for the common frame: its homography (the pose comes
+ * once K is known). */
+static int planar_start(dltcal_lens_view *v, const dltcal_lens_options *o,
+                        uint64_t *rng, dltcal_lens_report *rep, double *acc)
 {
-    dltcal_lens_report rep = {0};
-    dltcal_lens_options o;
-    int st = dltcal__lens_begin(nviews, views, opt, lens, &o);
-    uint64_t rng = o.seed;
-    int first_bad = DLTCAL_OK;
-    for (size_t j = 0; st == DLTCAL_OK && j < nviews; j++) {
-        int samples = 0;
-        const int vs = planar_start(&views[j], &o, &rng, &samples);
-        rep.ransac_iterations += samples;
-        if (vs != DLTCAL_OK && dltcal__lens_failed(&views[j], j, vs, &o,
-                                                   &first_bad, &rep))
-            st = vs;
-    }
-    /* K by Zhang's closed form (or the caller's start), the poses from
-     * the homographies, then k1 and k2 by the linear fit. */
-    double p[DLTCAL_NPARAMS] = {0}, K[5];
-    if (st == DLTCAL_OK && o.start) {
+    (void)acc;
+    int samples = 0;
+    const int st = homography_start(v, o, rng, &samples);
+    rep->ransac_iterations += samples;
+    return st;
+}
+
+/* The intrinsics' start: K by Zhang's closed form (or the caller's start),
+ * the poses from the homographies, then k1 and k2 by the linear fit. */
+static int zhang_start(size_t nviews, dltcal_lens_view *views,
+                       const dltcal_lens_options *o, const double *acc,
+                       int first_bad, double *p)
+{
+    (void)acc;
+    (void)first_bad;
+    double K[5];
+    int st = DLTCAL_OK;
+    if (o->start) {
         for (int k = 0; k < DLTCAL_NPARAMS; k++)
-            p[k] = o.start->p[k];
+            p[k] = o->start->p[k];
         K[0] = p[DLTCAL_PARAM_FX];
         K[1] = p[DLTCAL_PARAM_FY];
         K[2] = p[DLTCAL_PARAM_SKEW];
         K[3] = p[DLTCAL_PARAM_CX];
         K[4] = p[DLTCAL_PARAM_CY];
-    } else if (st == DLTCAL_OK) {
-        st = dltcal__zhang(nviews, views, !o.free_skew, K);
+    } else {
+        st = dltcal__zhang(nviews, views, !o->free_skew, K);
         p[DLTCAL_PARAM_FX] = K[0];
         p[DLTCAL_PARAM_FY] = K[1];
-        p[DLTCAL_PARAM_SKEW] = o.free_skew ? K[2] : 0;
+        p[DLTCAL_PARAM_SKEW] = o->free_skew ? K[2] : 0;
         p[DLTCAL_PARAM_CX] = K[3];
         p[DLTCAL_PARAM_CY] = K[4];
     }
@@ -89,13 +91,17 @@ int dltcal_calibrate_planar(size_t nviews, dltcal_lens_view *views,
         st = dltcal__bundle_load(v);
     }
     const unsigned radial = 1u << DLTCAL_PARAM_K1 | 1u << DLTCAL_PARAM_K2;
-    if (st == DLTCAL_OK && !o.start &&
-        dltcal_lensmodel_nparams(o.lensmodel) > 4 && (o.fixed & radial) == 0)
+    if (st == DLTCAL_OK && !o->start &&
+        dltcal_lensmodel_nparams(o->lensmodel) > 4 && (o->fixed & radial) == 0)
         dltcal__radial_start(nviews, views, K, &p[DLTCAL_PARAM_K1],
                              &p[DLTCAL_PARAM_K2]);
-    if (st == DLTCAL_OK)
-        st = dltcal__lens_solve(nviews, views, &o, p, lens, &rep);
-    if (report)
-        *report = rep;
     return st;
+}
+
+int dltcal_calibrate_planar(size_t nviews, dltcal_lens_view *views,
+                            const dltcal_lens_options *opt, dltcal_lens *lens,
+                            dltcal_lens_report *report)
+{
+    return dltcal__lens_calibrate(nviews, views, opt, planar_start, zhang_start,
+                                  lens, report);
 }

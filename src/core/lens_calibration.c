@@ -157,6 +157,8 @@ int dltcal__lens_begin(size_t nviews, dltcal_lens_view *views,
                        const dltcal_lens_options *opt, dltcal_lens *lens,
                        dltcal_lens_options *o)
 {
+    const dltcal_lens_options zero = {0};
+    *o = zero;
     if (!views || !lens || nviews == 0 || resolve(opt, o) != 0)
         return DLTCAL_EINVAL;
     for (size_t j = 0; j < nviews; j++)
