@@ -131,17 +131,7 @@ static void make_view(tu_rng *r, const dltcal_lens *lens, double outliers,
     memcpy(v->image, v->truth, v->n * sizeof v->image[0]);
     tu_add_noise(r, 0.3, v->n, v->image);
     memset(v->planted, 0, sizeof v->planted);
-    const size_t nout = (size_t)(outliers * (double)v->n + 0.5);
-    for (size_t k = 0; k < nout; k++) {
-        size_t i;
-        do
-            i = tu_index(r, v->n);
-        while (v->planted[i]);
-        const double a = tu_uniform(r, 0, 6.283185307179586), d = tu_uniform(r, 20, 80);
-        v->image[i].u += d * cos(a);
-        v->image[i].v += d * sin(a);
-        v->planted[i] = 1;
-    }
+    tu_plant_outliers(r, outliers, 20, 80, v->n, v->image, v->planted);
 }
 
 static void load_views(size_t nv, view_data *data, dltcal_lens_view *views)

@@ -294,12 +294,8 @@ static void outlier_scene(uint64_t seed, scene *s)
     tu_add_noise(&r, 0.3, NR, s->image);
     for (int i = 0; i < NR; i++) {
         s->planted[i] = i % 10 == 3;
-        if (s->planted[i]) {
-            const double a = tu_uniform(&r, 0, 6.283185307179586);
-            const double d = tu_uniform(&r, 12, 38);
-            s->image[i].u += d * cos(a);
-            s->image[i].v += d * sin(a);
-        }
+        if (s->planted[i])
+            tu_displace(&r, 12, 38, &s->image[i]);
     }
 }
 

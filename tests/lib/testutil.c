@@ -145,6 +145,28 @@ void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image)
     }
 }
 
+void tu_displace(tu_rng *r, double lo, double hi, dltcal_point2 *q)
+{
+    const double a = tu_uniform(r, 0, 6.283185307179586), d = tu_uniform(r, lo, hi);
+    q->u += d * cos(a);
+    q->v += d * sin(a);
+}
+
+void tu_plant_outliers(tu_rng *r, double fraction, double lo, double hi,
+                       size_t n, dltcal_point2 *image, unsigned char *planted)
+{
+    memset(planted, 0, n);
+    const size_t nout = (size_t)(fraction * (double)n + 0.5);
+    for (size_t k = 0; k < nout && k < n; k++) {
+        size_t i;
+        do
+            i = tu_index(r, n);
+        while (planted[i]);
+        tu_displace(r, lo, hi, &image[i]);
+        planted[i] = 1;
+    }
+}
+
 double tu_rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 double tu_rot_err(const dltcal_camera *a, const dltcal_camera *b)

@@ -54,6 +54,16 @@ void tu_project_mrcal(const dltcal_camera *cam, size_t n,
 /* Add N(0, sigma^2) to both coordinates of each pixel. */
 void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image);
 
+/* Move q by a distance drawn from [lo, hi) px, in a direction drawn
+ * uniformly (the direction first). */
+void tu_displace(tu_rng *r, double lo, double hi, dltcal_point2 *q);
+
+/* Outliers: round(fraction n) distinct pixels of image[n], drawn at
+ * random, each moved by tu_displace(r, lo, hi); planted[i] (out) is 1 for
+ * the pixels moved, 0 for the others. */
+void tu_plant_outliers(tu_rng *r, double fraction, double lo, double hi,
+                       size_t n, dltcal_point2 *image, unsigned char *planted);
+
 /* |a - b| / |b|, and |R_a^T R_b - I| (Frobenius) of two cameras' R. */
 double tu_rel(double a, double b);
 double tu_rot_err(const dltcal_camera *a, const dltcal_camera *b);
