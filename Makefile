@@ -77,7 +77,7 @@ CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 
 .PHONY: all deps check check-run bench install clean lint-man demo FORCE \
         firmware firmware-build firmware-sizes fuzz fuzz-replay mutants mutants-fast \
-        python
+        python abi-check
 
 # ---------------------------------------------------------------------------
 # The libraries. src/core/ is libdltcal (C99, no heap, no stdio: it builds
@@ -286,6 +286,8 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
+	@if [ "$(WITH_LAPACK)$(SANITIZE)" = 10 ]; then \
+	    tests/lib/run_counted.sh check_abi.sh tests/tree/check_abi.sh $(BUILD); fi
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
@@ -300,6 +302,13 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
 	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
 	@$(MAKE) --no-print-directory lint-man
+
+# The shared libraries against the ABI of 0.2.0 (abi/*.abi, abidw of the
+# release's build): abidiff must find nothing but additions
+# (tests/tree/check_abi.sh, which first shows on planted faults that it
+# can fail; abigail-tools). make check runs it too, on the LAPACK build.
+abi-check: $(LIB_SO) $(WF_SO)
+	@tests/tree/check_abi.sh $(BUILD)
 
 # The .so stubs (a page per exported function) are checked by
 # tests/tree/check_layout.sh: mandoc calls any .so "fragile" at its warning level.

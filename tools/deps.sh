@@ -15,7 +15,8 @@ set -eu
 PACKAGES="make gcc pkg-config liblapack-dev check libmrcal-dev mrcal \
 python3-mrcal python3-numpy mandoc clang libclang-rt-14-dev libapriltag-dev \
 apriltag vnlog locales gnuplot-nox python3-dev python3-pytest python3-numpysane \
-python3-gnuplotlib libyaml-dev python3-yaml python3-opencv cmake g++"
+python3-gnuplotlib libyaml-dev python3-yaml python3-opencv cmake g++ \
+abigail-tools"
 FIRMWARE="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf \
 qemu-system-arm qemu-system-misc"
 
