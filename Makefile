@@ -83,10 +83,16 @@ CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 # The libraries. src/core/ is libdltcal (C99, no heap, no stdio: it builds
 # for firmware); src/workflow/ is libdltcal_workflow, on top of it.
 
-CORE_SRC = $(filter-out src/core/freestanding.c,$(wildcard src/core/*.c))
-WF_SRC   = $(wildcard src/workflow/*/*.c)
+# The names and argument orders of 0.2.0 that 0.3.0 changed (compat.c of
+# each library) are linked into the shared libraries only: they keep the
+# programs linked against 0.2.0 running (the SONAME's promise), and a
+# program built now uses the new names, statically or not.
+CORE_SRC = $(filter-out src/core/freestanding.c src/core/compat.c,$(wildcard src/core/*.c))
+WF_SRC   = $(filter-out src/workflow/compat/%,$(wildcard src/workflow/*/*.c))
 CORE_OBJ = $(CORE_SRC:%.c=$(BUILD)/obj/%.o)
 WF_OBJ   = $(WF_SRC:%.c=$(BUILD)/obj/%.o)
+CORE_COMPAT = $(BUILD)/obj/src/core/compat.o
+WF_COMPAT   = $(patsubst %.c,$(BUILD)/obj/%.o,$(wildcard src/workflow/compat/*.c))
 LIB_CFLAGS = $(WARN) -Iinclude -DDLTCAL_BUILD -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
              -fvisibility=hidden -fPIC $(SAN_FLAGS)
 
@@ -112,8 +118,8 @@ $(BUILD)/obj/%.o: %.c Makefile
 
 # The workflow's files name each other's headers by sub-layer ("io/io.h").
 WF_CFLAGS = $(LIB_CFLAGS) -Isrc/workflow
-$(CORE_OBJ): OBJ_CFLAGS = $(LIB_CFLAGS)
-$(WF_OBJ): OBJ_CFLAGS = $(WF_CFLAGS)
+$(CORE_OBJ) $(CORE_COMPAT): OBJ_CFLAGS = $(LIB_CFLAGS)
+$(WF_OBJ) $(WF_COMPAT): OBJ_CFLAGS = $(WF_CFLAGS)
 # mrcal-image.h needs C11 (anonymous unions), so this one file is not C99.
 $(BUILD)/obj/src/workflow/image/detect.o: OBJ_CFLAGS = \
     $(subst -std=c99,-std=gnu11,$(subst -pedantic,,$(WF_CFLAGS)))
@@ -122,10 +128,10 @@ $(LIB_A): $(CORE_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(LIB_SO): $(CORE_OBJ) src/core/libdltcal.map
+$(LIB_SO): $(CORE_OBJ) $(CORE_COMPAT) src/core/libdltcal.map
 	$(CC) -shared -Wl,-soname,libdltcal.so.$(MAJOR) \
 	    -Wl,--version-script,src/core/libdltcal.map $(SAN_FLAGS) $(CFLAGS) $(LDFLAGS) \
-	    -o $@ $(CORE_OBJ) $(CORE_LIBS) -lm
+	    -o $@ $(CORE_OBJ) $(CORE_COMPAT) $(CORE_LIBS) -lm
 	ln -sf libdltcal.so.$(VERSION) $(BUILD)/libdltcal.so.$(MAJOR)
 	ln -sf libdltcal.so.$(MAJOR) $(BUILD)/libdltcal.so
 
@@ -133,10 +139,10 @@ $(WF_A): $(WF_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(WF_SO): $(WF_OBJ) $(LIB_SO) src/core/libdltcal.map
+$(WF_SO): $(WF_OBJ) $(WF_COMPAT) $(LIB_SO) src/core/libdltcal.map
 	$(CC) -shared -Wl,-soname,libdltcal_workflow.so.$(MAJOR) \
 	    -Wl,--version-script,src/core/libdltcal.map $(SAN_FLAGS) $(CFLAGS) $(LDFLAGS) \
-	    -o $@ $(WF_OBJ) -L$(BUILD) -ldltcal $(WF_LIBS)
+	    -o $@ $(WF_OBJ) $(WF_COMPAT) -L$(BUILD) -ldltcal $(WF_LIBS)
 	ln -sf libdltcal_workflow.so.$(VERSION) $(BUILD)/libdltcal_workflow.so.$(MAJOR)
 	ln -sf libdltcal_workflow.so.$(MAJOR) $(BUILD)/libdltcal_workflow.so
 

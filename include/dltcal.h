@@ -846,8 +846,8 @@ DLTCAL_API int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *c
  *   bottom-left-0  (u, H - 1 - v): 0-based, y up
  * A y-up convention mirrors the image: a P in it decomposes into a camera
  * with det R = -1. Move such a P into dltcal's convention
- * (dltcal_projection_import()) before decomposing it; the conversion is
- * exact. dltcal_triangulate(3) says which tool uses which. */
+ * (dltcal_projection_from_convention()) before decomposing it; the
+ * conversion is exact. dltcal_triangulate(3) says which tool uses which. */
 #define DLTCAL_PIXELS_LIST(X)                                                  \
     X(DLTCAL_PIXELS_OPENCV, 0, "opencv", 0)                                    \
     X(DLTCAL_PIXELS_MATLAB, 1, "matlab", 0)                                    \
@@ -877,36 +877,38 @@ DLTCAL_API int dltcal_pixels_needs_height(dltcal_pixels conv);
 DLTCAL_API int dltcal_pixels_transform(dltcal_pixels conv, double height,
                                        double T[3][3] /* out */);
 
-/* n pixels from dltcal's convention into conv's (export) or back (import);
- * out may be in. Exact: the transforms are shifts and flips. Returns what
- * dltcal_pixels_transform() returns (and EINVAL for NULL arrays). */
-DLTCAL_API int dltcal_pixels_export(dltcal_pixels conv, double height, size_t n,
-                                    const dltcal_point2 *in,
-                                    dltcal_point2 *out /* out */);
-DLTCAL_API int dltcal_pixels_import(dltcal_pixels conv, double height, size_t n,
-                                    const dltcal_point2 *in,
-                                    dltcal_point2 *out /* out */);
+/* n pixels from dltcal's convention into conv's (_to_convention) or
+ * back (_from_convention); out may be in. Exact: the transforms are
+ * shifts and flips. Returns what dltcal_pixels_transform() returns (and
+ * EINVAL for NULL arrays). */
+DLTCAL_API int dltcal_point2_to_convention(dltcal_pixels conv, double height,
+                                           size_t n, const dltcal_point2 *in,
+                                           dltcal_point2 *out /* out */);
+DLTCAL_API int dltcal_point2_from_convention(dltcal_pixels conv, double height,
+                                             size_t n, const dltcal_point2 *in,
+                                             dltcal_point2 *out /* out */);
 
-/* A P into conv's pixels, P' = T P (export), or back, P = T^-1 P'
- * (import); out may be in. P34 is unchanged. Returns as above. */
-DLTCAL_API int dltcal_projection_export(dltcal_pixels conv, double height,
-                                        const dltcal_projection *in,
-                                        dltcal_projection *out /* out */);
-DLTCAL_API int dltcal_projection_import(dltcal_pixels conv, double height,
-                                        const dltcal_projection *in,
-                                        dltcal_projection *out /* out */);
+/* A P into conv's pixels, P' = T P (_to_convention), or back,
+ * P = T^-1 P' (_from_convention); out may be in. P34 is unchanged.
+ * Returns as above. */
+DLTCAL_API int dltcal_projection_to_convention(dltcal_pixels conv, double height,
+                                               const dltcal_projection *in,
+                                               dltcal_projection *out /* out */);
+DLTCAL_API int dltcal_projection_from_convention(dltcal_pixels conv, double height,
+                                                 const dltcal_projection *in,
+                                                 dltcal_projection *out /* out */);
 
 /* A plane's homography, row-major: [u v 1]^T ~ m [X Y 1]^T for the
  * plane's points (X, Y); up to a non-zero scale. */
 typedef struct { double m[3][3]; } dltcal_homography;
 
 /* The same for a homography. */
-DLTCAL_API int dltcal_homography_export(dltcal_pixels conv, double height,
-                                        const dltcal_homography *in,
-                                        dltcal_homography *out /* out */);
-DLTCAL_API int dltcal_homography_import(dltcal_pixels conv, double height,
-                                        const dltcal_homography *in,
-                                        dltcal_homography *out /* out */);
+DLTCAL_API int dltcal_homography_to_convention(dltcal_pixels conv, double height,
+                                               const dltcal_homography *in,
+                                               dltcal_homography *out /* out */);
+DLTCAL_API int dltcal_homography_from_convention(dltcal_pixels conv, double height,
+                                                 const dltcal_homography *in,
+                                                 dltcal_homography *out /* out */);
 
 /* The 11 DLT coefficients of the motion-capture tools:
  *   u = (L1 X + L2 Y + L3 Z + L4) / (L9 X + L10 Y + L11 Z + 1)

@@ -646,7 +646,7 @@ DLTCAL_API int dltcal_dlt_write(const char *path, int rows, size_t ncams,
                                 const double *coefs, dltcal_error *err);
 
 /* Read an 11-row file as cameras: P (P34 = 1) moved from the pixel
- * convention conv into dltcal's (dltcal_projection_import()).
+ * convention conv into dltcal's (dltcal_projection_from_convention()).
  * heights[nheights]: the image height of every camera (nheights = ncams)
  * or of all (nheights = 1); needed only when conv flips y (may be NULL
  * otherwise). P (out): malloc'ed [*ncams], owned by the caller (free()).

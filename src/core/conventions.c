@@ -87,14 +87,14 @@ static int convert_pixels(dltcal_pixels conv, double height, int to_conv, size_t
     return DLTCAL_OK;
 }
 
-int dltcal_pixels_export(dltcal_pixels conv, double height, size_t n,
-                         const dltcal_point2 *in, dltcal_point2 *out)
+int dltcal_point2_to_convention(dltcal_pixels conv, double height, size_t n,
+                                const dltcal_point2 *in, dltcal_point2 *out)
 {
     return convert_pixels(conv, height, 1, n, in, out);
 }
 
-int dltcal_pixels_import(dltcal_pixels conv, double height, size_t n,
-                         const dltcal_point2 *in, dltcal_point2 *out)
+int dltcal_point2_from_convention(dltcal_pixels conv, double height, size_t n,
+                                  const dltcal_point2 *in, dltcal_point2 *out)
 {
     return convert_pixels(conv, height, 0, n, in, out);
 }
@@ -120,29 +120,33 @@ static int convert_rows(dltcal_pixels conv, double height, int to_conv, int ncol
     return DLTCAL_OK;
 }
 
-int dltcal_projection_export(dltcal_pixels conv, double height,
-                             const dltcal_projection *in, dltcal_projection *out)
+int dltcal_projection_to_convention(dltcal_pixels conv, double height,
+                                    const dltcal_projection *in,
+                                    dltcal_projection *out)
 {
     return convert_rows(conv, height, 1, 4, in ? &in->m[0][0] : NULL,
                         out ? &out->m[0][0] : NULL);
 }
 
-int dltcal_projection_import(dltcal_pixels conv, double height,
-                             const dltcal_projection *in, dltcal_projection *out)
+int dltcal_projection_from_convention(dltcal_pixels conv, double height,
+                                      const dltcal_projection *in,
+                                      dltcal_projection *out)
 {
     return convert_rows(conv, height, 0, 4, in ? &in->m[0][0] : NULL,
                         out ? &out->m[0][0] : NULL);
 }
 
-int dltcal_homography_export(dltcal_pixels conv, double height,
-                             const dltcal_homography *in, dltcal_homography *out)
+int dltcal_homography_to_convention(dltcal_pixels conv, double height,
+                                    const dltcal_homography *in,
+                                    dltcal_homography *out)
 {
     return convert_rows(conv, height, 1, 3, in ? &in->m[0][0] : NULL,
                         out ? &out->m[0][0] : NULL);
 }
 
-int dltcal_homography_import(dltcal_pixels conv, double height,
-                             const dltcal_homography *in, dltcal_homography *out)
+int dltcal_homography_from_convention(dltcal_pixels conv, double height,
+                                      const dltcal_homography *in,
+                                      dltcal_homography *out)
 {
     return convert_rows(conv, height, 0, 3, in ? &in->m[0][0] : NULL,
                         out ? &out->m[0][0] : NULL);

@@ -42,9 +42,9 @@ START_TEST(test_pixels)
     for (size_t i = 0; i < NALL; i++) {
         dltcal_point2 e, back;
         double T[3][3];
-        ck_assert_int_eq(dltcal_pixels_export(ALL[i], H, 1, &q, &e), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_point2_to_convention(ALL[i], H, 1, &q, &e), DLTCAL_OK);
         ck_assert(e.u == want[i].u && e.v == want[i].v);
-        ck_assert_int_eq(dltcal_pixels_import(ALL[i], H, 1, &e, &back), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_point2_from_convention(ALL[i], H, 1, &e, &back), DLTCAL_OK);
         ck_assert(back.u == q.u && back.v == q.v);
         ck_assert_int_eq(dltcal_pixels_transform(ALL[i], H, T), DLTCAL_OK);
         ck_assert(T[0][0] * q.u + T[0][1] * q.v + T[0][2] == e.u);
@@ -52,12 +52,12 @@ START_TEST(test_pixels)
         ck_assert(T[2][0] == 0 && T[2][1] == 0 && T[2][2] == 1);
     }
     dltcal_point2 e;
-    ck_assert_int_eq(dltcal_pixels_export(DLTCAL_PIXELS_BOTTOM_LEFT, 0, 1, &q, &e),
+    ck_assert_int_eq(dltcal_point2_to_convention(DLTCAL_PIXELS_BOTTOM_LEFT, 0, 1, &q, &e),
                      DLTCAL_EINVAL);
-    ck_assert_int_eq(dltcal_pixels_export(DLTCAL_PIXELS_BOTTOM_LEFT_0, NAN, 1, &q, &e),
+    ck_assert_int_eq(dltcal_point2_to_convention(DLTCAL_PIXELS_BOTTOM_LEFT_0, NAN, 1, &q, &e),
                      DLTCAL_EINVAL);
-    ck_assert_int_eq(dltcal_pixels_export(DLTCAL_PIXELS_MATLAB, 0, 1, &q, &e), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_pixels_import(DLTCAL_PIXELS_MATLAB, 0, 1, NULL, &e),
+    ck_assert_int_eq(dltcal_point2_to_convention(DLTCAL_PIXELS_MATLAB, 0, 1, &q, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_point2_from_convention(DLTCAL_PIXELS_MATLAB, 0, 1, NULL, &e),
                      DLTCAL_EINVAL);
     ck_assert_int_eq(dltcal_pixels_transform((dltcal_pixels)9, 480, NULL), DLTCAL_EINVAL);
 }
@@ -90,13 +90,13 @@ START_TEST(test_projection)
         dltcal_projection P, Pc, back;
         dltcal_compose(&cam, &P);
         for (size_t i = 0; i < NALL; i++) {
-            ck_assert_int_eq(dltcal_projection_export(ALL[i], h, &P, &Pc), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_projection_to_convention(ALL[i], h, &P, &Pc), DLTCAL_OK);
             ck_assert(Pc.m[2][3] == P.m[2][3]);
-            ck_assert_int_eq(dltcal_projection_import(ALL[i], h, &Pc, &back), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_projection_from_convention(ALL[i], h, &Pc, &back), DLTCAL_OK);
             ck_assert(rel_diff(&back.m[0][0], &P.m[0][0], 12) <= 1e-12);
             for (int k = 0; k < 20; k++) {
                 dltcal_point2 e;
-                dltcal_pixels_export(ALL[i], h, 1, &q[k], &e);
+                dltcal_point2_to_convention(ALL[i], h, 1, &q[k], &e);
                 const double *m0 = Pc.m[0], *m1 = Pc.m[1], *m2 = Pc.m[2];
                 double z = m2[0] * X[k].x + m2[1] * X[k].y + m2[2] * X[k].z + m2[3];
                 double u = (m0[0] * X[k].x + m0[1] * X[k].y + m0[2] * X[k].z + m0[3]) / z;
@@ -124,9 +124,9 @@ START_TEST(test_y_up_rig)
         tu_points_in_view(&r, &cam, w, h, 10, X);
         dltcal_projection P, Pup, Pin;
         dltcal_compose(&cam, &P);
-        ck_assert_int_eq(dltcal_projection_export(DLTCAL_PIXELS_BOTTOM_LEFT, h, &P, &Pup),
+        ck_assert_int_eq(dltcal_projection_to_convention(DLTCAL_PIXELS_BOTTOM_LEFT, h, &P, &Pup),
                          DLTCAL_OK);
-        ck_assert_int_eq(dltcal_projection_import(DLTCAL_PIXELS_BOTTOM_LEFT, h, &Pup, &Pin),
+        ck_assert_int_eq(dltcal_projection_from_convention(DLTCAL_PIXELS_BOTTOM_LEFT, h, &Pup, &Pin),
                          DLTCAL_OK);
         ck_assert_int_eq(dltcal_decompose(&Pin, &got, NULL), DLTCAL_OK);
         ck_assert(tu_camera_err(&got, &cam) <= 1e-9);
@@ -187,8 +187,8 @@ START_TEST(test_dlt8)
         ck_assert(fabs((&back.m[0][0])[i] - (&H.m[0][0])[i] / 2) <= 1e-15 * 450);
     dltcal_homography Hc, Hb;
     for (size_t i = 0; i < NALL; i++) {
-        ck_assert_int_eq(dltcal_homography_export(ALL[i], 480, &H, &Hc), DLTCAL_OK);
-        ck_assert_int_eq(dltcal_homography_import(ALL[i], 480, &Hc, &Hb), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_homography_to_convention(ALL[i], 480, &H, &Hc), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_homography_from_convention(ALL[i], 480, &Hc, &Hb), DLTCAL_OK);
         ck_assert(rel_diff(&Hb.m[0][0], &H.m[0][0], 9) <= 1e-15);
     }
     H.m[2][2] = 0;

@@ -103,7 +103,7 @@ int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t)
         for (size_t k = 0; k < rig->ncams; k++) {
             dltcal_point2 *q = &t->q[i * rig->ncams + k];
             if (q->u == q->u &&
-                dltcal_pixels_import(a->pixels, rig->heights[k], 1, q, q) != DLTCAL_OK) {
+                dltcal_point2_from_convention(a->pixels, rig->heights[k], 1, q, q) != DLTCAL_OK) {
                 cli_error("triangulate", "camera %zu: the pixel convention %s needs its "
                           "image height", k + 1, dltcal_pixels_name(a->pixels));
                 return CLI_USAGE;

@@ -228,7 +228,7 @@ int dltcal_dlt_read_cameras(const char *path, dltcal_pixels conv, size_t nheight
         if (st == DLTCAL_OK)
             st = dltcal_projection_from_dlt11(L + 11 * i, &out[i]);
         if (st == DLTCAL_OK)
-            st = dltcal_projection_import(conv, h, &out[i], &out[i]);
+            st = dltcal_projection_from_convention(conv, h, &out[i], &out[i]);
     }
     free(L);
     if (st != DLTCAL_OK) {
@@ -255,7 +255,7 @@ int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv, size_t nheigh
         dltcal_projection Pc;
         st = height_of(conv, nheights, heights, ncams, i, &h, path, err);
         if (st == DLTCAL_OK)
-            st = dltcal_projection_export(conv, h, &P[i], &Pc);
+            st = dltcal_projection_to_convention(conv, h, &P[i], &Pc);
         if (st == DLTCAL_OK && (st = dltcal_dlt11_from_projection(&Pc, L + 11 * i)) != 0)
             dltcal__fail(err, st, path, 0, "camera %zu: %s", i + 1, dltcal_strerror(st));
     }
