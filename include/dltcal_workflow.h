@@ -16,8 +16,29 @@
  * centre of the top-left pixel. Detections from AprilTag are converted once,
  * when they are read or detected (see dltcal_detections_read()).
  *
- * Objects this library allocates are freed by the matching _free function;
- * each is owned by the caller from the call that returns it.
+ * The API's conventions (dltcal.h's, and these for files):
+ *
+ *   Arguments  the file's path first (or the text: text, len and a name
+ *              for messages), then the other inputs, then the outputs
+ *              (marked out), then dltcal_error *err, last: the order of
+ *              dltcal.h, dltcal_estimate(n, world, image, P, report).
+ *              The object a call works on (a reader, a batch) comes first.
+ *   _read      a file by path ("-": standard input)
+ *   _parse     the same from text in memory (a reader's: _open_text)
+ *   _write     a file by path ("-": standard output), whole or not at all
+ *   _open, _close    a reader (dltcal_vnlog)
+ *   _create, _free   an opaque object (dltcal_detector)
+ *   _free      what this library allocated: a struct it filled by the
+ *              struct's own _free (dltcal_model_free(), dltcal_views_free(),
+ *              ...), a bare array or string it returned by dltcal_free();
+ *              each is the caller's from the call that returns it
+ *   _from_X, _to_X   conversions (a model from a camera, to a lens)
+ *   Other programs' files are read and written as dltcal_FORMAT_read and
+ *   dltcal_FORMAT_write (dltcal_opencv_read(), ...); "export" and "import"
+ *   name only the dltcal command's export and import of them.
+ *
+ * 0.2.0's names and argument orders (NEWS) stay in the shared library for
+ * programs linked against it, undeclared, until 1.0.
  *
  * Every function has a manual page by its own name (`man dltcal_model_read`;
  * they open dltcal_workflow(3), the overview).
@@ -41,6 +62,19 @@ typedef struct {
     char message[512]; /* "file:line: what is wrong" */
     long line;         /* 0 if not about a line */
 } dltcal_error;
+
+/* ---------------------------------------------------------------------------
+ * Memory
+ */
+
+/* Free an array or a string this library returned bare: the cameras of
+ * dltcal_opencv_read() and the other readers of other programs' files,
+ * the coefficients of dltcal_dlt_parse() and dltcal_dlt_read(), the
+ * cameras of dltcal_dlt_read_cameras(), the notes of
+ * dltcal_views_from_detections(), the text of
+ * dltcal_optimization_inputs(). NULL is accepted. (What the library
+ * allocates inside a struct it fills is freed by the struct's own _free.) */
+DLTCAL_API void dltcal_free(void *p);
 
 /* ---------------------------------------------------------------------------
  * Quoting: text from outside (a file's or a camera's name) written into
@@ -100,14 +134,15 @@ typedef struct dltcal_vnlog dltcal_vnlog;
  * out (out): the reader, owned by the caller (dltcal_vnlog_close).
  * Returns DLTCAL_OK, DLTCAL_EIO (cannot open), DLTCAL_EPARSE (no legend, or a
  * data row before it), DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_vnlog_open(dltcal_vnlog **out, const char *path,
+DLTCAL_API int dltcal_vnlog_open(const char *path, dltcal_vnlog **out /* out */,
                                  dltcal_error *err);
 
-/* The same, reading from a string of len bytes (not copied: it must outlive
+/* The same, reading from text of len bytes (not copied: it must outlive
  * the reader); name is used in messages. */
-DLTCAL_API int dltcal_vnlog_open_string(dltcal_vnlog **out, const char *text,
-                                        size_t len, const char *name,
-                                        dltcal_error *err);
+DLTCAL_API int dltcal_vnlog_open_text(const char *text, size_t len,
+                                      const char *name,
+                                      dltcal_vnlog **out /* out */,
+                                      dltcal_error *err);
 
 /* Close the reader (NULL is accepted). */
 DLTCAL_API void dltcal_vnlog_close(dltcal_vnlog *v);
@@ -132,8 +167,8 @@ DLTCAL_API const char *dltcal_vnlog_field(const dltcal_vnlog *v, int col);
 /* Field col as a finite number. Returns DLTCAL_OK, or DLTCAL_EPARSE naming
  * file, line and column (empty, not a number, trailing characters,
  * non-finite). */
-DLTCAL_API int dltcal_vnlog_number(const dltcal_vnlog *v, int col, double *x,
-                                   dltcal_error *err);
+DLTCAL_API int dltcal_vnlog_number(const dltcal_vnlog *v, int col,
+                                   double *x /* out */, dltcal_error *err);
 
 /* The line number of the current row, and the input's name. */
 DLTCAL_API long dltcal_vnlog_line(const dltcal_vnlog *v);
@@ -161,13 +196,13 @@ typedef struct {
  * m (out): filled on success; free its intrinsics with dltcal_model_free.
  * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE, DLTCAL_EUNSUPPORTED (a lens
  * model mrcal does not know), DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_model_read(dltcal_model *m, const char *path,
+DLTCAL_API int dltcal_model_read(const char *path, dltcal_model *m /* out */,
                                  dltcal_error *err);
 
-/* The same, from a string of len bytes. */
-DLTCAL_API int dltcal_model_read_string(dltcal_model *m, const char *text,
-                                        size_t len, const char *name,
-                                        dltcal_error *err);
+/* The same, from text of len bytes; name is used in messages. */
+DLTCAL_API int dltcal_model_parse(const char *text, size_t len,
+                                  const char *name, dltcal_model *m /* out */,
+                                  dltcal_error *err);
 
 /* Free the intrinsics of m (m itself is the caller's). */
 DLTCAL_API void dltcal_model_free(dltcal_model *m);
@@ -178,36 +213,38 @@ DLTCAL_API void dltcal_model_free(dltcal_model *m);
  * (may be NULL) is written as '#' lines at the top. path "-" writes to
  * standard output. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EINVAL (a
  * non-finite number, or nintrinsics < 4). */
-DLTCAL_API int dltcal_model_write(const dltcal_model *m, const char *path,
+DLTCAL_API int dltcal_model_write(const char *path, const dltcal_model *m,
                                   const char *comment, dltcal_error *err);
 
 /* A LENSMODEL_PINHOLE model of cam (fx fy cx cy; R as a Rodrigues vector).
  * The skew of cam has no place in mrcal's models and is dropped; *skew_lost
  * (may be NULL) receives it. m->intrinsics is allocated (dltcal_model_free).
  * Returns DLTCAL_OK or DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_model_from_camera(dltcal_model *m,
-                                        const dltcal_camera *cam,
+DLTCAL_API int dltcal_model_from_camera(const dltcal_camera *cam,
                                         unsigned width, unsigned height,
-                                        double *skew_lost);
+                                        dltcal_model *m /* out */,
+                                        double *skew_lost /* out, may be NULL */);
 
 /* The pinhole camera of m (skew 0). Returns DLTCAL_OK, or
  * DLTCAL_EUNSUPPORTED if m is not LENSMODEL_PINHOLE. */
 DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
-                                      dltcal_camera *cam);
+                                      dltcal_camera *cam /* out */);
 
 /* A model of lens and pose: lens->lensmodel's name and intrinsics, the
  * pose as rt_cam_ref. The skew has no place in mrcal's models and is
  * dropped; *skew_lost (may be NULL) receives it. m->intrinsics is
  * allocated (dltcal_model_free). Returns DLTCAL_OK, DLTCAL_EINVAL (an
  * unknown lens model) or DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_model_from_lens(dltcal_model *m, const dltcal_lens *lens,
+DLTCAL_API int dltcal_model_from_lens(const dltcal_lens *lens,
                                       const dltcal_pose *pose, unsigned width,
-                                      unsigned height, double *skew_lost);
+                                      unsigned height, dltcal_model *m /* out */,
+                                      double *skew_lost /* out, may be NULL */);
 
 /* The lens (skew 0) and pose of m. Returns DLTCAL_OK, or
  * DLTCAL_EUNSUPPORTED for a lens model the core lacks (the splined and
  * CAHVOR families, ...). */
-DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
+DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m,
+                                    dltcal_lens *lens /* out */,
                                     dltcal_pose *pose /* out */);
 
 /* ---------------------------------------------------------------------------
@@ -250,8 +287,8 @@ typedef struct {
  * no outlier rejection (the outliers are marked), and
  * observed_pixel_uncertainty = the residuals' noise per coordinate,
  * sqrt(cost / (2 n - parameters)).
- * text (out): malloc'ed, NUL-terminated, the caller's to free(); *len
- * (out, may be NULL) its length.
+ * text (out): malloc'ed, NUL-terminated, the caller's (dltcal_free());
+ * *len (out, may be NULL) its length.
  * Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL pointer, no view used, a grid
  * size or spacing not positive, a number that is not finite),
  * DLTCAL_EUNSUPPORTED (a point that is not a corner of the grid, two
@@ -259,7 +296,8 @@ typedef struct {
  * mrcal would take for an outlier), DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_optimization_inputs(const dltcal_model *m,
                                           const dltcal_board_solve *solve,
-                                          char **text /* out */, size_t *len,
+                                          char **text /* out */,
+                                          size_t *len /* out, may be NULL */,
                                           dltcal_error *err);
 
 /* dltcal_model_write() with two more keys, 'icam_intrinsics': 0 and
@@ -267,10 +305,9 @@ DLTCAL_API int dltcal_optimization_inputs(const dltcal_model *m,
  * solve); solve NULL writes what dltcal_model_write() does. The file grows
  * by about 30 bytes per corner of the grid and view (e.g. 60 KiB for 20
  * views of a 10 x 10 board). Returns what both return. */
-DLTCAL_API int dltcal_model_write_board(const dltcal_model *m,
+DLTCAL_API int dltcal_model_write_board(const char *path, const dltcal_model *m,
                                         const dltcal_board_solve *solve,
-                                        const char *path, const char *comment,
-                                        dltcal_error *err);
+                                        const char *comment, dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * A 3x4 projection matrix as text: 12 numbers, row-major, or the 11 DLT
@@ -279,12 +316,13 @@ DLTCAL_API int dltcal_model_write_board(const dltcal_model *m,
  * DLTCAL_EIO, DLTCAL_EPARSE (not 11 or 12 numbers, a non-number, a
  * non-finite number, a NUL byte: the message says which and where).
  */
-DLTCAL_API int dltcal_projection_read(dltcal_projection *P, const char *path,
+DLTCAL_API int dltcal_projection_read(const char *path,
+                                      dltcal_projection *P /* out */,
                                       dltcal_error *err);
-DLTCAL_API int dltcal_projection_read_string(dltcal_projection *P,
-                                             const char *text, size_t len,
-                                             const char *name,
-                                             dltcal_error *err);
+DLTCAL_API int dltcal_projection_parse(const char *text, size_t len,
+                                       const char *name,
+                                       dltcal_projection *P /* out */,
+                                       dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * Correspondences, grouped by image.
@@ -330,8 +368,9 @@ DLTCAL_API void dltcal_views_free(dltcal_views *v);
  * positive), DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad number, an
  * image with another number of rows, an image given twice, a level above
  * 100: file:line; no image with a corner), DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_corners_read(dltcal_views *out, const char *path,
-                                   double spacing, int width_n, int height_n,
+DLTCAL_API int dltcal_corners_read(const char *path, double spacing,
+                                   int width_n, int height_n,
+                                   dltcal_views *out /* out */,
                                    dltcal_error *err);
 
 /* Read correspondences: vnlog with the columns X Y Z u v, and optionally
@@ -339,7 +378,7 @@ DLTCAL_API int dltcal_corners_read(dltcal_views *out, const char *path,
  * mrcal's convention. Every number must be finite.
  * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad
  * number: file:line), DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_points_read(dltcal_views *out, const char *path,
+DLTCAL_API int dltcal_points_read(const char *path, dltcal_views *out /* out */,
                                   dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
@@ -363,13 +402,13 @@ typedef struct {
 /* Read a layout. A (tag_id, corner) given twice, a corner outside 0..3, a
  * negative or fractional id, or a bad number is an error naming file and
  * line. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE, DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_layout_read(dltcal_layout *out, const char *path,
+DLTCAL_API int dltcal_layout_read(const char *path, dltcal_layout *out /* out */,
                                   dltcal_error *err);
 DLTCAL_API void dltcal_layout_free(dltcal_layout *l);
 
 /* Write a layout as vnlog, whole or not at all. Returns DLTCAL_OK,
  * DLTCAL_EIO or DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_layout_write(const dltcal_layout *l, const char *path,
+DLTCAL_API int dltcal_layout_write(const char *path, const dltcal_layout *l,
                                    const char *comment, dltcal_error *err);
 
 /* The layout point of (tag_id, corner), or NULL. */
@@ -437,8 +476,8 @@ typedef struct {
  * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EPARSE (a missing column, a bad
  * number, a row that is neither a summary nor a tag: file:line),
  * DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_detections_read(dltcal_detections *out,
-                                      const char *path, int mrcal_pixels,
+DLTCAL_API int dltcal_detections_read(const char *path, int mrcal_pixels,
+                                      dltcal_detections *out /* out */,
                                       dltcal_error *err);
 DLTCAL_API void dltcal_detections_free(dltcal_detections *d);
 
@@ -492,8 +531,8 @@ typedef struct dltcal_detector dltcal_detector;
  * unknown family; the message lists the known ones), DLTCAL_EINVAL (a
  * decimation below 1, threads below 0 or above DLTCAL_MAX_THREADS),
  * DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_detector_create(dltcal_detector **out,
-                                      const dltcal_detect_options *opt,
+DLTCAL_API int dltcal_detector_create(const dltcal_detect_options *opt,
+                                      dltcal_detector **out /* out */,
                                       dltcal_error *err);
 DLTCAL_API void dltcal_detector_free(dltcal_detector *d);
 
@@ -506,7 +545,7 @@ DLTCAL_API void dltcal_detector_free(dltcal_detector *d);
  * DLTCAL_MIN_IMAGE_SIDE on a side after decimation: the message says
  * which), DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_detector_detect(dltcal_detector *d, const char *path,
-                                      dltcal_tag_image *out,
+                                      dltcal_tag_image *out /* out */,
                                       dltcal_error *err);
 DLTCAL_API void dltcal_tag_image_free(dltcal_tag_image *t);
 
@@ -515,11 +554,11 @@ DLTCAL_API void dltcal_tag_image_free(dltcal_tag_image *t);
  * the tag, corner and line. Tags the layout lacks, and tags seen twice in
  * one image (both are dropped: which is which cannot be known), are not
  * errors: they are described in *notes (malloc'ed, one line each; NULL if
- * none), which the caller frees. Returns DLTCAL_OK or DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_views_from_detections(dltcal_views *out,
-                                            const dltcal_detections *d,
+ * none; the caller's: dltcal_free()). Returns DLTCAL_OK or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_views_from_detections(const dltcal_detections *d,
                                             const dltcal_layout *l,
-                                            char **notes);
+                                            dltcal_views *out /* out */,
+                                            char **notes /* out */);
 
 /* ---------------------------------------------------------------------------
  * Files
@@ -596,10 +635,10 @@ DLTCAL_API void dltcal_file_batch_abort(dltcal_file_batch *b);
  * in place only when b is committed; solve NULL writes what
  * dltcal_model_write() does. On failure b is given up. Returns what
  * dltcal_model_write_board() returns, or DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
+DLTCAL_API int dltcal_model_write_batch(dltcal_file_batch *b, const char *path,
+                                        const dltcal_model *m,
                                         const dltcal_board_solve *solve,
-                                        const char *path, const char *comment,
-                                        dltcal_error *err);
+                                        const char *comment, dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * Images
@@ -612,8 +651,8 @@ DLTCAL_API int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model
  * (none of those formats, or BigTIFF), DLTCAL_EPARSE (a header that is
  * truncated, points beyond the end of the file, or claims 0 pixels or
  * more than DLTCAL_MAX_IMAGE_PIXELS; the message says which). */
-DLTCAL_API int dltcal_image_size(const char *path, unsigned *width,
-                                 unsigned *height, dltcal_error *err);
+DLTCAL_API int dltcal_image_size(const char *path, unsigned *width /* out */,
+                                 unsigned *height /* out */, dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * DLT coefficient files (DLTdv, DLTcal, easyWand, Argus, Anipose): 11 rows
@@ -624,7 +663,7 @@ DLTCAL_API int dltcal_image_size(const char *path, unsigned *width,
 /* Parse len bytes of text (name is used in messages) as a table of rows
  * (11 or 8) coefficients per camera.
  * ncams (out): the number of columns.
- * coefs (out): malloc'ed, owned by the caller (free()), camera-major:
+ * coefs (out): malloc'ed, owned by the caller (dltcal_free()), camera-major:
  *   camera c's coefficient k (0-based: L1 is k = 0) is coefs[c * rows + k].
  * Returns DLTCAL_OK, DLTCAL_EINVAL, DLTCAL_ENOMEM, or DLTCAL_EPARSE (with
  * the line: a field that is not a finite number, a NUL byte, rows of
@@ -649,7 +688,8 @@ DLTCAL_API int dltcal_dlt_write(const char *path, int rows, size_t ncams,
  * convention conv into dltcal's (dltcal_projection_from_convention()).
  * heights[nheights]: the image height of every camera (nheights = ncams)
  * or of all (nheights = 1); needed only when conv flips y (may be NULL
- * otherwise). P (out): malloc'ed [*ncams], owned by the caller (free()).
+ * otherwise). P (out): malloc'ed [*ncams], owned by the caller
+ * (dltcal_free()).
  * Returns what dltcal_dlt_read() returns, and DLTCAL_EINVAL for a missing
  * or wrong height. */
 DLTCAL_API int dltcal_dlt_read_cameras(const char *path, dltcal_pixels conv,
@@ -729,10 +769,11 @@ typedef struct {
  * DLTCAL_EPARSE naming file and line (a camera outside 1..ncams, an
  * observation given twice, a column that is not ptN_camC_X/Y, rows of the
  * wrong width, a NUL byte, no observations). */
-DLTCAL_API int dltcal_tracks_read(dltcal_tracks *t, const char *path,
-                                  size_t ncams, dltcal_error *err);
-DLTCAL_API int dltcal_tracks_parse(dltcal_tracks *t, const char *text,
-                                   size_t len, const char *name, size_t ncams,
+DLTCAL_API int dltcal_tracks_read(const char *path, size_t ncams,
+                                  dltcal_tracks *t /* out */, dltcal_error *err);
+DLTCAL_API int dltcal_tracks_parse(const char *text, size_t len,
+                                   const char *name, size_t ncams,
+                                   dltcal_tracks *t /* out */,
                                    dltcal_error *err);
 DLTCAL_API void dltcal_tracks_free(dltcal_tracks *t);
 
@@ -790,16 +831,17 @@ typedef struct {
 /* The camera of an mrcal model, named name (truncated to 63 bytes).
  * Returns DLTCAL_OK, or DLTCAL_EUNSUPPORTED (named) for a lens model the
  * core lacks (splined, CAHVOR, ...). */
-DLTCAL_API int dltcal_xcamera_from_model(dltcal_xcamera *c /* out */,
-                                         const dltcal_model *m,
-                                         const char *name, dltcal_error *err);
+DLTCAL_API int dltcal_xcamera_from_model(const dltcal_model *m,
+                                         const char *name,
+                                         dltcal_xcamera *c /* out */,
+                                         dltcal_error *err);
 
 /* The mrcal model of c. m->intrinsics is allocated (dltcal_model_free).
  * Returns DLTCAL_OK, DLTCAL_EUNSUPPORTED (a skew other than 0: mrcal's
  * models have none), DLTCAL_EINVAL (an unknown lens model) or
  * DLTCAL_ENOMEM. */
-DLTCAL_API int dltcal_xcamera_to_model(dltcal_model *m /* out */,
-                                       const dltcal_xcamera *c,
+DLTCAL_API int dltcal_xcamera_to_model(const dltcal_xcamera *c,
+                                       dltcal_model *m /* out */,
                                        dltcal_error *err);
 
 /* OpenCV's FileStorage: image_width, image_height, camera_matrix and
@@ -809,15 +851,15 @@ DLTCAL_API int dltcal_xcamera_to_model(dltcal_model *m /* out */,
  * cv2.FileStorage and by libyaml/PyYAML), xml 1 OpenCV's XML. One camera;
  * its pose is not written. Returns DLTCAL_OK, DLTCAL_EUNSUPPORTED,
  * DLTCAL_EINVAL (a non-finite number), DLTCAL_ENOMEM, DLTCAL_EIO. */
-DLTCAL_API int dltcal_export_opencv(const char *path, const dltcal_xcamera *c,
-                                    double rms, int xml, dltcal_error *err);
+DLTCAL_API int dltcal_opencv_write(const char *path, const dltcal_xcamera *c,
+                                   double rms, int xml, dltcal_error *err);
 
 /* ROS camera_info YAML: plumb_bob (5 coefficients; LENSMODEL_PINHOLE,
  * OPENCV4, OPENCV5) or rational_polynomial (8: OPENCV8); R identity and
  * P = [K | 0] (a monocular camera, not rectified). One camera; its pose is
- * not written. Returns as dltcal_export_opencv(). */
-DLTCAL_API int dltcal_export_ros(const char *path, const dltcal_xcamera *c,
-                                 dltcal_error *err);
+ * not written. Returns as dltcal_opencv_write(). */
+DLTCAL_API int dltcal_ros_write(const char *path, const dltcal_xcamera *c,
+                                dltcal_error *err);
 
 /* COLMAP's cameras.txt at cameras_path (PINHOLE, OPENCV for OPENCV4,
  * FULL_OPENCV for OPENCV5 with k4 = k5 = k6 = 0 and OPENCV8; cx and cy
@@ -825,29 +867,28 @@ DLTCAL_API int dltcal_export_ros(const char *path, const dltcal_xcamera *c,
  * images.txt at images_path: camera i+1 seen by image i+1, named
  * c[i].name, with the world-to-camera quaternion QW QX QY QZ (QW >= 0) and
  * TX TY TZ. Both are checked before either is written. Returns as
- * dltcal_export_opencv(). */
-DLTCAL_API int dltcal_export_colmap(const char *cameras_path,
-                                    const char *images_path,
-                                    const dltcal_xcamera *c, size_t n,
-                                    dltcal_error *err);
+ * dltcal_opencv_write(). */
+DLTCAL_API int dltcal_colmap_write(const char *cameras_path,
+                                   const char *images_path, size_t n,
+                                   const dltcal_xcamera *c, dltcal_error *err);
 
 /* Kalibr's camchain YAML: cam0, cam1, ... with camera_model pinhole,
  * intrinsics [fu fv pu pv], distortion_model radtan, distortion_coeffs
  * [k1 k2 r1 r2] (LENSMODEL_OPENCV4 only, or PINHOLE as zeros), resolution
  * and, from cam1 on, T_cn_cnm1 (camera n-1 to camera n, 4x4) from the
- * poses. Returns as dltcal_export_opencv(). */
-DLTCAL_API int dltcal_export_kalibr(const char *path, const dltcal_xcamera *c,
-                                    size_t n, dltcal_error *err);
+ * poses. Returns as dltcal_opencv_write(). */
+DLTCAL_API int dltcal_kalibr_write(const char *path, size_t n,
+                                   const dltcal_xcamera *c, dltcal_error *err);
 
 /* Anipose's calibration.toml: a table [cam_I] per camera with name, size,
  * matrix, distortions (5: k1 k2 p1 p2 k3; PINHOLE, OPENCV4, OPENCV5),
  * rotation (Rodrigues, world to camera) and translation. Returns as
- * dltcal_export_opencv(). */
-DLTCAL_API int dltcal_export_anipose(const char *path, const dltcal_xcamera *c,
-                                     size_t n, dltcal_error *err);
+ * dltcal_opencv_write(). */
+DLTCAL_API int dltcal_anipose_write(const char *path, size_t n,
+                                    const dltcal_xcamera *c, dltcal_error *err);
 
 /* The readers: the cameras of path ("-": standard input). *c (out):
- * malloc'ed [*n], owned by the caller (free()). A camera whose
+ * malloc'ed [*n], owned by the caller (dltcal_free()). A camera whose
  * coefficients are all 0 is LENSMODEL_PINHOLE; a trailing k3 of 0 in a
  * 5-coefficient list gives OPENCV4, k4 = k5 = k6 = 0 in FULL_OPENCV gives
  * OPENCV5 (the same projections). What the file does not hold is 0: the
@@ -861,18 +902,21 @@ DLTCAL_API int dltcal_export_anipose(const char *path, const dltcal_xcamera *c,
  * character ('<': XML; CDATA, DOCTYPE, entities and comments inside text
  * refused; 12 and 14 coefficients DLTCAL_EUNSUPPORTED); the COLMAP reader
  * takes images_path (may be NULL: no poses) beside cameras_path. */
-DLTCAL_API int dltcal_import_opencv(const char *path, dltcal_xcamera **c,
-                                    size_t *n, dltcal_error *err);
-DLTCAL_API int dltcal_import_ros(const char *path, dltcal_xcamera **c,
-                                 size_t *n, dltcal_error *err);
-DLTCAL_API int dltcal_import_colmap(const char *cameras_path,
-                                    const char *images_path,
-                                    dltcal_xcamera **c, size_t *n,
-                                    dltcal_error *err);
-DLTCAL_API int dltcal_import_kalibr(const char *path, dltcal_xcamera **c,
-                                    size_t *n, dltcal_error *err);
-DLTCAL_API int dltcal_import_anipose(const char *path, dltcal_xcamera **c,
-                                     size_t *n, dltcal_error *err);
+DLTCAL_API int dltcal_opencv_read(const char *path, size_t *n /* out */,
+                                  dltcal_xcamera **c /* out */,
+                                  dltcal_error *err);
+DLTCAL_API int dltcal_ros_read(const char *path, size_t *n /* out */,
+                               dltcal_xcamera **c /* out */, dltcal_error *err);
+DLTCAL_API int dltcal_colmap_read(const char *cameras_path,
+                                  const char *images_path, size_t *n /* out */,
+                                  dltcal_xcamera **c /* out */,
+                                  dltcal_error *err);
+DLTCAL_API int dltcal_kalibr_read(const char *path, size_t *n /* out */,
+                                  dltcal_xcamera **c /* out */,
+                                  dltcal_error *err);
+DLTCAL_API int dltcal_anipose_read(const char *path, size_t *n /* out */,
+                                   dltcal_xcamera **c /* out */,
+                                   dltcal_error *err);
 
 #ifdef __cplusplus
 }

@@ -70,7 +70,7 @@ int main()
 
     dltcal_error e = {};
     dltcal_detector *d = NULL;
-    s = dltcal_detector_create(&d, NULL, &e);
+    s = dltcal_detector_create(NULL, &d, &e);
     if (s != DLTCAL_OK) {
         std::printf("example: dltcal_detector_create: %s\n", e.message);
         return 1;

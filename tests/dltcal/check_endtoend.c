@@ -36,7 +36,7 @@ static void through(const char *dir, const char *detector, uint64_t seed)
     dltcal_layout rig;
     ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
     snprintf(path, sizeof path, "%s/rig.vnl", dir);
-    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &rig, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(seed, &rig, &truth), DLTCAL_OK);
     render_options opt = {0};
@@ -56,7 +56,7 @@ static void through(const char *dir, const char *detector, uint64_t seed)
     ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
     snprintf(path, sizeof path, "%s/est.cameramodel", dir);
     dltcal_model est;
-    ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_model_read(path, &est, &err) == DLTCAL_OK, "%s", err.message);
     dltcal_camera a, b;
     ck_assert_int_eq(dltcal_model_to_camera(&truth, &a), DLTCAL_OK);
     ck_assert_int_eq(dltcal_model_to_camera(&est, &b), DLTCAL_OK);
@@ -114,7 +114,7 @@ START_TEST(test_rendered_shared_opencv5)
     dltcal_layout rig;
     ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
     snprintf(path, sizeof path, "%s/rig.vnl", tmp);
-    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &rig, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(30, &rig, &truth), DLTCAL_OK);
     double in[9];
@@ -147,7 +147,7 @@ START_TEST(test_rendered_shared_opencv5)
 
     snprintf(path, sizeof path, "%s/summary.vnl", tmp);
     dltcal_vnlog *v;
-    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &v, &err), DLTCAL_OK);
     static const char *const col[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
     int rows = 0;
     while (dltcal_vnlog_next(v, &err) == 1) {
@@ -174,7 +174,7 @@ START_TEST(test_rendered_shared_opencv5)
     for (int j = 0; j < NV; j++) {
         dltcal_model est, m;
         snprintf(path, sizeof path, "%s/models/view%d.cameramodel", tmp, j);
-        ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+        ck_assert_msg(dltcal_model_read(path, &est, &err) == DLTCAL_OK, "%s", err.message);
         ck_assert_str_eq(est.lensmodel, "LENSMODEL_OPENCV5");
         ck_assert_int_eq(scene_camera(30 + (uint64_t)j, &rig, &m), DLTCAL_OK);
         for (int k = 0; k < 3; k++)
@@ -211,7 +211,7 @@ START_TEST(test_rendered_flat_board)
             floor_.points[floor_.n++] = rig.points[i];
     ck_assert_uint_eq(floor_.n, 36 * 4);
     snprintf(path, sizeof path, "%s/floor.vnl", tmp);
-    ck_assert_int_eq(dltcal_layout_write(&floor_, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &floor_, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(60, &rig, &truth), DLTCAL_OK);
     double in[8];
@@ -243,7 +243,7 @@ START_TEST(test_rendered_flat_board)
     ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
     snprintf(path, sizeof path, "%s/summary.vnl", tmp);
     dltcal_vnlog *v;
-    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &v, &err), DLTCAL_OK);
     static const char *const col[6] = {"fx", "fy", "cx", "cy", "k1", "k2"};
     double sigma[6] = {0};
     int rows = 0;
@@ -288,7 +288,7 @@ START_TEST(test_rendered_flat_board)
         ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
         dltcal_model m;
         snprintf(path, sizeof path, "%s/camera-0.cameramodel", tmp);
-        ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+        ck_assert_msg(dltcal_model_read(path, &m, &err) == DLTCAL_OK, "%s", err.message);
         printf("  mrcal-calibrate-cameras on dltcal corners: fx %.3f fy %.3f cx %.3f cy %.3f "
                "k1 %.5f (truth %.3f %.3f %.3f %.3f %.5f)\n", m.intrinsics[0], m.intrinsics[1],
                m.intrinsics[2], m.intrinsics[3], m.intrinsics[4], in[0], in[1], in[2], in[3],
@@ -321,7 +321,7 @@ START_TEST(test_apriltag_regression_images)
     opt.apriltag_jpeg = 1;
     dltcal_detector *det;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_detector_create(&det, &opt, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detector_create(&opt, &det, &err), DLTCAL_OK);
     double worst = 0;
     for (int i = 0; i < 3; i++) {
         char path[512];

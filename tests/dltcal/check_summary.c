@@ -268,7 +268,7 @@ static void prepare(int flat, int nv, const char *args, dltcal_views *views)
              DLTCAL_BIN, path, args, dir, dir);
     ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
     dltcal_error err = {0};
-    ck_assert_msg(dltcal_points_read(views, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_points_read(path, views, &err) == DLTCAL_OK, "%s", err.message);
     ck_assert_uint_eq(views->nviews, (size_t)nv);
 }
 

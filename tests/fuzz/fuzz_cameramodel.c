@@ -37,12 +37,12 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     dltcal_model m;
     dltcal_error err = {0};
-    if (dltcal_model_read_string(&m, (const char *)data, size, "fuzz", &err) != DLTCAL_OK)
+    if (dltcal_model_parse((const char *)data, size, "fuzz", &m, &err) != DLTCAL_OK)
         return 0;
     char path[64];
     snprintf(path, sizeof path, "/tmp/dltcal-fuzz-%d.cameramodel", (int)getpid());
     /* A comment of two lines: both must come out as comments. */
-    int st = dltcal_model_write(&m, path, "fuzz\nround trip", &err);
+    int st = dltcal_model_write(path, &m, "fuzz\nround trip", &err);
     if (st == DLTCAL_EIO) { /* the disk, not the model */
         dltcal_model_free(&m);
         return 0;
@@ -50,7 +50,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (st != DLTCAL_OK)
         fail("the writer refused a model the reader accepted", &err);
     dltcal_model back;
-    if (dltcal_model_read(&back, path, &err) != DLTCAL_OK)
+    if (dltcal_model_read(path, &back, &err) != DLTCAL_OK)
         fail("the written file does not read back", &err);
     compare(&m, &back);
     dltcal_model_free(&back);

@@ -14,7 +14,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (p) {
         dltcal_views v;
         dltcal_error err = {0};
-        if (dltcal_corners_read(&v, p, 0.1, 3, 2, &err) == DLTCAL_OK) {
+        if (dltcal_corners_read(p, 0.1, 3, 2, &v, &err) == DLTCAL_OK) {
             dltcal_lens_view lv[8] = {{0}};
             unsigned char out[8][6];
             size_t n = v.nviews < 8 ? v.nviews : 8;

@@ -14,7 +14,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (p) {
         dltcal_detections d;
         dltcal_error err = {0};
-        if (dltcal_detections_read(&d, p, (int)(size & 1), &err) == DLTCAL_OK) {
+        if (dltcal_detections_read(p, (int)(size & 1), &d, &err) == DLTCAL_OK) {
             dltcal_layout_point pts[8];
             for (int k = 0; k < 8; k++) {
                 pts[k].tag_id = k / 4;
@@ -27,8 +27,8 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             dltcal_layout l = {8, pts};
             dltcal_views v;
             char *notes;
-            if (dltcal_views_from_detections(&v, &d, &l, &notes) == DLTCAL_OK) {
-                free(notes);
+            if (dltcal_views_from_detections(&d, &l, &v, &notes) == DLTCAL_OK) {
+                dltcal_free(notes);
                 dltcal_views_free(&v);
             }
             dltcal_detections_free(&d);

@@ -20,13 +20,13 @@ static void round_trip(const dltcal_layout *l)
     snprintf(path, sizeof path, "/tmp/dltcal-fuzz-%d.vnl", (int)getpid());
     /* One line: the layout writer puts "## " before the first line only
      * (a newline in its comment would start a data line). */
-    int st = dltcal_layout_write(l, path, "fuzz round trip", &err);
+    int st = dltcal_layout_write(path, l, "fuzz round trip", &err);
     if (st == DLTCAL_EIO)
         return; /* the disk, not the layout */
     if (st != DLTCAL_OK)
         fail("the writer refused a layout the reader accepted", &err);
     dltcal_layout back;
-    if (dltcal_layout_read(&back, path, &err) != DLTCAL_OK)
+    if (dltcal_layout_read(path, &back, &err) != DLTCAL_OK)
         fail("the written file does not read back", &err);
     unlink(path);
     if (back.n != l->n)
@@ -49,7 +49,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (p) {
         dltcal_layout l;
         dltcal_error err = {0};
-        if (dltcal_layout_read(&l, p, &err) == DLTCAL_OK) {
+        if (dltcal_layout_read(p, &l, &err) == DLTCAL_OK) {
             for (size_t i = 0; i < l.n; i++)
                 if (dltcal_layout_find(&l, l.points[i].tag_id, l.points[i].corner) !=
                     &l.points[i])

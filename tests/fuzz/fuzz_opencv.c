@@ -23,19 +23,19 @@ static void round_trip(const dltcal_xcamera *c, int xml)
     dltcal_xcamera *back;
     size_t n;
     snprintf(path, sizeof path, "/tmp/dltcal-fuzz-%d.%s", (int)getpid(), xml ? "xml" : "yml");
-    int st = dltcal_export_opencv(path, c, NAN, xml, &err);
+    int st = dltcal_opencv_write(path, c, NAN, xml, &err);
     if (st == DLTCAL_EIO || st == DLTCAL_EUNSUPPORTED) /* the disk; a skew */
         return;
     if (st != DLTCAL_OK)
         fail("the writer refused a camera the reader accepted", &err);
-    if (dltcal_import_opencv(path, &back, &n, &err) != DLTCAL_OK)
+    if (dltcal_opencv_read(path, &n, &back, &err) != DLTCAL_OK)
         fail("the written file does not read back", &err);
     unlink(path);
     if (n != 1 || back->lens.lensmodel != c->lens.lensmodel ||
         memcmp(back->lens.p, c->lens.p, sizeof c->lens.p) != 0 ||
         back->imagersize[0] != c->imagersize[0] || back->imagersize[1] != c->imagersize[1])
         fail("the camera changed", &err);
-    free(back);
+    dltcal_free(back);
 }
 
 int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
@@ -46,10 +46,10 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     dltcal_xcamera *c;
     size_t n;
     dltcal_error err = {0};
-    if (p && dltcal_import_opencv(p, &c, &n, &err) == DLTCAL_OK) {
+    if (p && dltcal_opencv_read(p, &n, &c, &err) == DLTCAL_OK) {
         round_trip(c, 1);
         round_trip(c, 0);
-        free(c);
+        dltcal_free(c);
     }
     if (fd >= 0)
         close(fd);

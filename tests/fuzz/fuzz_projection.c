@@ -9,7 +9,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     dltcal_projection P;
     dltcal_error err = {0};
-    if (dltcal_projection_read_string(&P, (const char *)data, size, "fuzz", &err) != DLTCAL_OK)
+    if (dltcal_projection_parse((const char *)data, size, "fuzz", &P, &err) != DLTCAL_OK)
         return 0;
     dltcal_camera cam, twin;
     dltcal_decompose(&P, &cam, &twin);

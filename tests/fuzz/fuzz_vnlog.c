@@ -8,7 +8,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     dltcal_vnlog *v;
     dltcal_error err = {0};
-    if (dltcal_vnlog_open_string(&v, (const char *)data, size, "fuzz", &err) != DLTCAL_OK)
+    if (dltcal_vnlog_open_text((const char *)data, size, "fuzz", &v, &err) != DLTCAL_OK)
         return 0;
     int ncols = dltcal_vnlog_columns(v);
     while (dltcal_vnlog_next(v, &err) == 1)

@@ -11,7 +11,9 @@
 # Functions that moved from the workflow library into the core (abi/moved)
 # are compared with the core's. The comparison is first run on planted
 # faults: an added function and a copy built elsewhere must pass, a
-# removed function and a grown struct must fail.
+# removed function and a grown struct must fail. Last, every function of
+# 0.2.0 that 0.3.0 renamed or reordered is called as a 0.2.0 program calls
+# it (tests/tree/compat_0_2.c) and must give what its new form gives.
 #   tests/tree/check_abi.sh --baseline REV   abi/*.abi from REV's tree
 #                                             (built in a scratch folder)
 set -u
@@ -153,4 +155,27 @@ grep -v '^#' "$src/abi/moved" | while read -r fn from to; do
         cat "$tmp/report"; echo "FAIL abi: $fn moved from $from to $to and changed"; exit 1
     fi
 done || failed=1
+
+# --- 0.2.0's calls, as a program linked against 0.2.0 makes them -----------
+# tests/tree/compat_0_2.c binds the kept names to their DLTCAL_0 version
+# (as 0.2.0's programs are bound) and calls the renamed by their old
+# names: each must give what its 0.3.0 form gives.
+if [ -f "$build/libdltcal_workflow.so" ] && [ -f "$build/libdltcal.so" ]; then
+    if ${CC:-cc} -std=c99 -Wall -Wextra -Werror -I"$src/include" -I"$src/src/core" \
+            -I"$src/src/workflow" "$src/tests/tree/compat_0_2.c" -o "$tmp/compat" \
+            -L"$build" -Wl,-rpath,"$(cd "$build" && pwd)" -ldltcal_workflow -ldltcal -lm \
+            > "$tmp/compat.log" 2>&1; then
+        readelf -V "$tmp/compat" | awk '/File: libdltcal_workflow/ {f = 1; next}
+                /File:/ {f = 0} f && /Name:/ {print $3}' | sort > "$tmp/needs"
+        if [ "$(tr '\n' ' ' < "$tmp/needs")" = "DLTCAL_0 DLTCAL_0.3 " ]; then
+            echo "ok abi: compat_0_2 needs DLTCAL_0 (0.2.0's forms) and DLTCAL_0.3 (the new) of libdltcal_workflow.so.0"
+        else
+            say FAIL "compat_0_2 needs the versions $(tr '\n' ' ' < "$tmp/needs")of libdltcal_workflow.so.0, not DLTCAL_0 and DLTCAL_0.3"
+        fi
+        mkdir -p "$tmp/run"
+        "$tmp/compat" "$tmp/run" || failed=1
+    else
+        cat "$tmp/compat.log"; say FAIL "tests/tree/compat_0_2.c does not build against $build"
+    fi
+fi
 exit $failed

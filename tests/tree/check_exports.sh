@@ -10,12 +10,13 @@ set -eu
 build="${1:-build}"
 fail() { echo "FAIL $*"; exit 1; }
 
-# The dynamic symbols of a shared library: the API, and the version node.
+# The dynamic symbols of a shared library: the API, and the version nodes
+# (DLTCAL_0; DLTCAL_0.3, of the functions whose arguments 0.3.0 put in order).
 check_shared() {
     so="$build/$1.so"
     [ -f "$so" ] || fail "$so: not built"
     bad=$(nm -D --defined-only "$so" | awk '{print $3}' | sed 's/@.*//' |
-          grep -v -e '^dltcal_[a-z]' -e '^DLTCAL_0$' || true)
+          grep -v -e '^dltcal_[a-z]' -e '^DLTCAL_0$' -e '^DLTCAL_0\.3$' || true)
     [ -z "$bad" ] || fail "$so exports more than the API: $(echo $bad)"
     readelf -d "$so" | grep -q "SONAME.*\[$1\.so\.[0-9]*\]" ||
         fail "$so: no SONAME $1.so.MAJOR"
@@ -52,14 +53,16 @@ globals "$build/libdltcal_workflow.a" | grep -q '^dltcal__mrcal_image_uint8_crop
          "(has src/workflow/detect.c's renaming gone, or does mrcal-image.h no longer define them?)"
 echo "ok   mrcal-image.h's crop helpers are internal (dltcal__mrcal_image_*_crop)"
 
-# The Debian symbols files list exactly what the shared libraries export
-# (a new function must be added there, with the version it came in).
+# The Debian symbols files list exactly what the shared libraries export,
+# each function with its version node (a new function must be added there,
+# with the release it came in; a function of 0.2.0 whose arguments 0.3.0
+# put in order is there twice, @DLTCAL_0 and @DLTCAL_0.3).
 src=$(dirname "$0")/../..
 for pair in libdltcal:libdltcal0 libdltcal_workflow:libdltcal-workflow0; do
     lib=${pair%%:*} pkg=${pair#*:}
     exported=$(nm -D --defined-only "$build/$lib.so" | awk '$2 == "T" {print $3}' |
-               sed 's/@.*//' | sort)
-    listed=$(sed -n 's/^ \(dltcal_[a-z0-9_]*\)@DLTCAL_0 .*/\1/p' \
+               sed 's/@@/@/' | sort)
+    listed=$(sed -n 's/^ \(dltcal_[a-z0-9_]*@DLTCAL_0[.0-9]*\) .*/\1/p' \
              "$src/debian/$pkg.symbols" | sort)
     if [ "$exported" = "$listed" ]; then
         echo "ok   debian/$pkg.symbols lists the $(echo "$exported" | wc -l) functions of $lib.so"

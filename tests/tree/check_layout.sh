@@ -114,15 +114,17 @@ fi
 # --- the workflow's sub-layers: each uses only the ones below it ------------
 # io/ (files, numbers, bytes, quoting) at the bottom; records/ (dltcal's own
 # records) and mrcal/ (mrcal's files) on io/; image/ on io/ and records/;
-# interop/ (other programs' camera files) on io/ and mrcal/. Checked on the
+# interop/ (other programs' camera files) on io/ and mrcal/; compat/
+# (0.2.0's forms, for the shared library) on all of them. Checked on the
 # includes ("L/name.h") and, when the library is built, on the symbols each
 # object takes from the others (a prototype written by hand would pass the
 # first check, not the second).
-WF_LAYERS="io records mrcal image interop"
+WF_LAYERS="io records mrcal image interop compat"
 wf_allowed() {
     case $1 in
     io) echo "io" ;; records | mrcal) echo "io $1" ;;
     image) echo "io records image" ;; interop) echo "io mrcal interop" ;;
+    compat) echo "io records mrcal image interop compat" ;;
     esac
 }
 # wf_include_violations DIR: each include of DIR/L/*.[ch] that names a
@@ -153,7 +155,7 @@ if [ -n "$strays" ]; then
 elif [ -n "$bad" ]; then
     say FAIL "src/workflow: a sub-layer includes a layer above it:"; echo "$bad"
 else
-    say ok "src/workflow: io < records, mrcal < image, interop: every include goes down"
+    say ok "src/workflow: io < records, mrcal < image, interop < compat: every include goes down"
 fi
 mkdir -p "$tmp/wf"
 cp -r src/workflow/. "$tmp/wf/"

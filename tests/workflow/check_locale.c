@@ -52,19 +52,19 @@ START_TEST(test_readers)
                                 "'intrinsics': [1000.5, 1001.25, 320.5, 240.75], "
                                 "'extrinsics': [0, 0, 0, 0.5, 0, 0], "
                                 "'imagersize': [640, 480] }\n";
-    ck_assert_int_eq(dltcal_model_read_string(&m, model, sizeof model - 1, "m", &err),
+    ck_assert_int_eq(dltcal_model_parse(model, sizeof model - 1, "m", &m, &err),
                      DLTCAL_OK);
     ck_assert(m.intrinsics[0] == 1000.5 && m.intrinsics[3] == 240.75 &&
               m.extrinsics[3] == 0.5);
     dltcal_model_free(&m);
     dltcal_projection P;
     static const char p[] = "1000.5 0 320.25 0 0 1000 240 0 0 0 1 5.5";
-    ck_assert_int_eq(dltcal_projection_read_string(&P, p, sizeof p - 1, "p", &err),
+    ck_assert_int_eq(dltcal_projection_parse(p, sizeof p - 1, "p", &P, &err),
                      DLTCAL_OK);
     ck_assert(P.m[0][0] == 1000.5 && P.m[2][3] == 5.5);
     dltcal_vnlog *v;
     static const char vn[] = "# a b\n1.5 2.25\n";
-    ck_assert_int_eq(dltcal_vnlog_open_string(&v, vn, sizeof vn - 1, "v", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(vn, sizeof vn - 1, "v", &v, &err), DLTCAL_OK);
     ck_assert_int_eq(dltcal_vnlog_next(v, &err), 1);
     double x;
     ck_assert_int_eq(dltcal_vnlog_number(v, 1, &x, &err), DLTCAL_OK);
@@ -78,7 +78,7 @@ START_TEST(test_readers)
     free(L);
     dltcal_tracks t;
     static const char xy[] = "pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,pt1_cam2_Y\n1.5,2.5,3.5,4.5\n";
-    ck_assert_int_eq(dltcal_tracks_parse(&t, xy, sizeof xy - 1, "x", 2, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_tracks_parse(xy, sizeof xy - 1, "x", 2, &t, &err), DLTCAL_OK);
     ck_assert(t.q[1].v == 4.5);
     dltcal_tracks_free(&t);
 }
@@ -91,12 +91,12 @@ START_TEST(test_writers)
     double intr[4] = {1000.5, 1001.25, 320.5, 240.75};
     dltcal_model m = {"LENSMODEL_PINHOLE", 4, intr, {0, 0, 0, 0.5, 0, 0}, {640, 480}};
     snprintf(path, sizeof path, "%s/m.cameramodel", dir);
-    ck_assert_int_eq(dltcal_model_write(&m, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_write(path, &m, NULL, &err), DLTCAL_OK);
     ck_assert(strstr(slurp(path), "1000.5") && !strstr(slurp(path), "1000,5"));
     dltcal_layout_point pts[1] = {{3, 1, {0.25, 1.5, 0}, 0}};
     dltcal_layout l = {1, pts};
     snprintf(path, sizeof path, "%s/l.vnl", dir);
-    ck_assert_int_eq(dltcal_layout_write(&l, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &l, NULL, &err), DLTCAL_OK);
     ck_assert(strstr(slurp(path), "0.25 1.5") != NULL);
     double L[11] = {1.5, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
     snprintf(path, sizeof path, "%s/d.csv", dir);
@@ -105,7 +105,7 @@ START_TEST(test_writers)
     /* and what was written reads back the same, still under de_DE */
     dltcal_model back;
     snprintf(path, sizeof path, "%s/m.cameramodel", dir);
-    ck_assert_int_eq(dltcal_model_read(&back, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_read(path, &back, &err), DLTCAL_OK);
     ck_assert(back.intrinsics[1] == 1001.25);
     dltcal_model_free(&back);
     /* the caller's locale is left as it was */

@@ -59,7 +59,7 @@ START_TEST(test_apriltag_shift_every_coordinate)
     for (int mrcal_pixels = 0; mrcal_pixels < 2; mrcal_pixels++) {
         dltcal_detections d;
         dltcal_error err;
-        ck_assert_int_eq(dltcal_detections_read(&d, p, mrcal_pixels, &err), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_detections_read(p, mrcal_pixels, &d, &err), DLTCAL_OK);
         ck_assert_uint_eq(d.nimages, 1);
         ck_assert_uint_eq(d.images[0].ntags, 1);
         const dltcal_tag *t = &d.images[0].tags[0];
@@ -95,9 +95,9 @@ START_TEST(test_layout_round_trip_bits)
     l.points = pts;
     dltcal_error err;
     const char *p = tmp_path("layout.vnl");
-    ck_assert_int_eq(dltcal_layout_write(&l, p, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(p, &l, NULL, &err), DLTCAL_OK);
     dltcal_layout back;
-    ck_assert_int_eq(dltcal_layout_read(&back, p, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_read(p, &back, &err), DLTCAL_OK);
     ck_assert_uint_eq(back.n, 4);
     for (int i = 0; i < 4; i++) {
         const dltcal_layout_point *q = dltcal_layout_find(&back, 5, i);
@@ -172,7 +172,7 @@ START_TEST(test_model_refusals)
     m.imagersize[1] = 960;
     dltcal_error err = {0};
     const char *p = tmp_path("nan.cameramodel");
-    ck_assert_int_eq(dltcal_model_write(&m, p, NULL, &err), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_model_write(p, &m, NULL, &err), DLTCAL_EINVAL);
     ck_assert_msg(strstr(err.message, "intrinsic 2") != NULL,
                   "the message does not name intrinsic 2: '%s'", err.message);
     ck_assert_msg(access(p, F_OK) != 0, "a refused model was written anyway");
@@ -181,7 +181,7 @@ START_TEST(test_model_refusals)
         "'extrinsics': [0, 0, 0, 0, 0, 0, 1],\n'imagersize': [1280, 960]}\n";
     dltcal_model back;
     memset(&err, 0, sizeof err);
-    ck_assert_int_eq(dltcal_model_read_string(&back, seven, strlen(seven), "seven", &err),
+    ck_assert_int_eq(dltcal_model_parse(seven, strlen(seven), "seven", &back, &err),
                      DLTCAL_EPARSE);
     ck_assert_msg(strstr(err.message, "seven:2:") && strstr(err.message, "7 numbers"),
                   "extrinsics of 7 numbers: '%s'", err.message);

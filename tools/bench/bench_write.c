@@ -50,8 +50,8 @@ static double run(const char *dir, long n, int batched, const dltcal_model *m)
     const double t0 = now();
     for (long i = 0; i < n; i++) {
         snprintf(path, sizeof path, "%s/m%05ld.cameramodel", dir, i);
-        int st = batched ? dltcal_model_write_batch(&b, m, NULL, path, "bench", &err)
-                         : dltcal_model_write(m, path, "bench", &err);
+        int st = batched ? dltcal_model_write_batch(&b, path, m, NULL, "bench", &err)
+                         : dltcal_model_write(path, m, "bench", &err);
         if (st != DLTCAL_OK) {
             fprintf(stderr, "bench-write: %s\n", err.message);
             return -1;
@@ -91,7 +91,7 @@ static size_t model_bytes(const char *dir, const dltcal_model *m, char **t)
     char path[4096];
     dltcal_error err = {0};
     snprintf(path, sizeof path, "%s/one.cameramodel", dir);
-    if (dltcal_model_write(m, path, "bench", &err) != DLTCAL_OK) {
+    if (dltcal_model_write(path, m, "bench", &err) != DLTCAL_OK) {
         fprintf(stderr, "bench-write: %s\n", err.message);
         return 0;
     }

@@ -49,14 +49,14 @@ int cli_read_target(const char *sub, const char *layout, const char *detections,
     dltcal_error err = {0};
     dltcal_layout l;
     dltcal_detections d;
-    if (dltcal_layout_read(&l, layout, &err) != DLTCAL_OK)
+    if (dltcal_layout_read(layout, &l, &err) != DLTCAL_OK)
         return cli_fail(sub, &err);
-    if (dltcal_detections_read(&d, detections, mrcal_pixels, &err) != DLTCAL_OK) {
+    if (dltcal_detections_read(detections, mrcal_pixels, &d, &err) != DLTCAL_OK) {
         dltcal_layout_free(&l);
         return cli_fail(sub, &err);
     }
     char *notes = NULL;
-    int st = dltcal_views_from_detections(views, &d, &l, &notes);
+    int st = dltcal_views_from_detections(&d, &l, views, &notes);
     dltcal_detections_free(&d);
     dltcal_layout_free(&l);
     if (st != DLTCAL_OK) {
@@ -66,7 +66,7 @@ int cli_read_target(const char *sub, const char *layout, const char *detections,
     if (notes) {
         for (char *line = strtok(notes, "\n"); line; line = strtok(NULL, "\n"))
             cli_error(sub, "%s", line);
-        free(notes);
+        dltcal_free(notes);
     }
     return CLI_OK;
 }

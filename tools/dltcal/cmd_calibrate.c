@@ -10,11 +10,11 @@ static int read_inputs(const options *o, dltcal_views *views)
 {
     dltcal_error err = {0};
     if (o->points)
-        return dltcal_points_read(views, o->points, &err) == DLTCAL_OK
+        return dltcal_points_read(o->points, views, &err) == DLTCAL_OK
                    ? CLI_OK : cli_fail("calibrate", &err);
     if (o->corners)
-        return dltcal_corners_read(views, o->corners, o->spacing, o->width_n, o->height_n,
-                                   &err) == DLTCAL_OK
+        return dltcal_corners_read(o->corners, o->spacing, o->width_n,
+                                   o->height_n, views, &err) == DLTCAL_OK
                    ? CLI_OK : cli_fail("calibrate", &err);
     return cli_read_target("calibrate", o->target, o->detections, o->mrcal_pixels, views);
 }

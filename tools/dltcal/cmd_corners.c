@@ -98,14 +98,14 @@ int cmd_corners(int argc, char **argv)
     dltcal_error err = {0};
     dltcal_layout l;
     dltcal_detections d;
-    if (dltcal_layout_read(&l, t.layout, &err) != DLTCAL_OK)
+    if (dltcal_layout_read(t.layout, &l, &err) != DLTCAL_OK)
         return cli_fail("corners", &err);
     dltcal_layout_grid g;
     if (dltcal_layout_grid_find(&l, &g, &err) != DLTCAL_OK) {
         dltcal_layout_free(&l);
         return cli_fail("corners", &err);
     }
-    if (dltcal_detections_read(&d, t.detections, t.mrcal_pixels, &err) != DLTCAL_OK) {
+    if (dltcal_detections_read(t.detections, t.mrcal_pixels, &d, &err) != DLTCAL_OK) {
         dltcal_layout_free(&l);
         return cli_fail("corners", &err);
     }

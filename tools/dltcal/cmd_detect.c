@@ -177,7 +177,7 @@ int cmd_detect(int argc, char **argv)
     int status = parse_args(argc, argv, &opt, images, &n);
     dltcal_error err = {0};
     dltcal_detector *det = NULL;
-    if (status == 0 && dltcal_detector_create(&det, &opt, &err) != DLTCAL_OK)
+    if (status == 0 && dltcal_detector_create(&opt, &det, &err) != DLTCAL_OK)
         status = cli_fail("detect", &err);
     if (status == 0) {
         status = detect(det, images, n);

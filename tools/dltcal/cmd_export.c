@@ -109,9 +109,9 @@ static int read_camera(const char *path, dltcal_xcamera *c)
     if (len > 12 && strcmp(base + len - 12, ".cameramodel") == 0)
         len -= 12;
     snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), base);
-    if (dltcal_model_read(&m, path, &err) != DLTCAL_OK)
+    if (dltcal_model_read(path, &m, &err) != DLTCAL_OK)
         return cli_fail("export", &err);
-    int st = dltcal_xcamera_from_model(c, &m, name, &err);
+    int st = dltcal_xcamera_from_model(&m, name, c, &err);
     dltcal_model_free(&m);
     return st == DLTCAL_OK ? CLI_OK : cli_fail("export", &err);
 }
@@ -151,17 +151,17 @@ static int write_format(const export_args *a, const dltcal_xcamera *c, size_t n)
     switch (a->format) {
     case CLI_FMT_OPENCV:
     case CLI_FMT_OPENCV_XML:
-        st = dltcal_export_opencv(a->out, c, a->rms, a->format == CLI_FMT_OPENCV_XML, &err);
+        st = dltcal_opencv_write(a->out, c, a->rms, a->format == CLI_FMT_OPENCV_XML, &err);
         break;
-    case CLI_FMT_ROS: st = dltcal_export_ros(a->out, c, &err); break;
+    case CLI_FMT_ROS: st = dltcal_ros_write(a->out, c, &err); break;
     case CLI_FMT_COLMAP:
         if (!(images = images_beside(a->out)))
             return CLI_USAGE;
-        st = dltcal_export_colmap(a->out, images, c, n, &err);
+        st = dltcal_colmap_write(a->out, images, n, c, &err);
         free(images);
         break;
-    case CLI_FMT_KALIBR: st = dltcal_export_kalibr(a->out, c, n, &err); break;
-    case CLI_FMT_ANIPOSE: st = dltcal_export_anipose(a->out, c, n, &err); break;
+    case CLI_FMT_KALIBR: st = dltcal_kalibr_write(a->out, n, c, &err); break;
+    case CLI_FMT_ANIPOSE: st = dltcal_anipose_write(a->out, n, c, &err); break;
     default: st = DLTCAL_EINVAL;
     }
     return st == DLTCAL_OK ? CLI_OK : cli_fail("export", &err);

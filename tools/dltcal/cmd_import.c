@@ -93,15 +93,15 @@ static int read_format(const import_args *a, dltcal_xcamera **c, size_t *n)
     char *images;
     switch (a->format) {
     case CLI_FMT_OPENCV: /* YAML or XML: the content decides */
-    case CLI_FMT_OPENCV_XML: st = dltcal_import_opencv(a->file, c, n, &err); break;
-    case CLI_FMT_ROS: st = dltcal_import_ros(a->file, c, n, &err); break;
+    case CLI_FMT_OPENCV_XML: st = dltcal_opencv_read(a->file, n, c, &err); break;
+    case CLI_FMT_ROS: st = dltcal_ros_read(a->file, n, c, &err); break;
     case CLI_FMT_COLMAP:
         images = images_beside(a->file);
-        st = dltcal_import_colmap(a->file, images, c, n, &err);
+        st = dltcal_colmap_read(a->file, images, n, c, &err);
         free(images);
         break;
-    case CLI_FMT_KALIBR: st = dltcal_import_kalibr(a->file, c, n, &err); break;
-    case CLI_FMT_ANIPOSE: st = dltcal_import_anipose(a->file, c, n, &err); break;
+    case CLI_FMT_KALIBR: st = dltcal_kalibr_read(a->file, n, c, &err); break;
+    case CLI_FMT_ANIPOSE: st = dltcal_anipose_read(a->file, n, c, &err); break;
     default:
         snprintf(err.message, sizeof err.message, "no reader for this format");
         st = DLTCAL_EINVAL;
@@ -140,7 +140,7 @@ static int to_models(const dltcal_xcamera *c, size_t n, dltcal_model *m)
 {
     dltcal_error err = {0};
     for (size_t i = 0; i < n; i++)
-        if (dltcal_xcamera_to_model(&m[i], &c[i], &err) != DLTCAL_OK)
+        if (dltcal_xcamera_to_model(&c[i], &m[i], &err) != DLTCAL_OK)
             return cli_fail("import", &err);
     return CLI_OK;
 }
@@ -163,7 +163,7 @@ static int write_models(const char *dir, const dltcal_xcamera *c, const dltcal_m
             break;
         }
         snprintf(paths[i], len, "%s/%s.cameramodel", dir, c[i].name);
-        st = dltcal_model_write_batch(&b, &m[i], NULL, paths[i], comment, &err);
+        st = dltcal_model_write_batch(&b, paths[i], &m[i], NULL, comment, &err);
     }
     if (st == DLTCAL_OK)
         st = dltcal_file_batch_commit(&b, &err);
@@ -203,6 +203,6 @@ int cmd_import(int argc, char **argv)
     for (size_t i = 0; m && i < n; i++)
         dltcal_model_free(&m[i]);
     free(m);
-    free(c);
+    dltcal_free(c);
     return st;
 }

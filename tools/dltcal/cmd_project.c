@@ -135,14 +135,14 @@ int cmd_project(int argc, char **argv)
         return status < 0 ? CLI_OK : status;
     dltcal_error err = {0};
     dltcal_model m;
-    if (dltcal_model_read(&m, model_path, &err) != DLTCAL_OK)
+    if (dltcal_model_read(model_path, &m, &err) != DLTCAL_OK)
         return cli_fail("project", &err);
     camera cam;
     cam.m = &m;
     mrcal_lensmodel_from_name(&cam.lens, m.lensmodel); /* checked by the reader */
     dltcal_rodrigues_to_matrix(m.extrinsics, cam.R);
     dltcal_vnlog *v;
-    if (dltcal_vnlog_open(&v, points, &err) != DLTCAL_OK) {
+    if (dltcal_vnlog_open(points, &v, &err) != DLTCAL_OK) {
         dltcal_model_free(&m);
         return cli_fail("project", &err);
     }

@@ -85,7 +85,7 @@ int plot_read(const char *path, double scale, plot_data *d)
     memset(d, 0, sizeof *d);
     dltcal_error err = {0};
     dltcal_vnlog *v;
-    if (dltcal_vnlog_open(&v, path, &err) != DLTCAL_OK)
+    if (dltcal_vnlog_open(path, &v, &err) != DLTCAL_OK)
         return cli_fail("plot", &err);
     int col[6], st = CLI_OK, r;
     for (int k = 0; k < 6; k++)

@@ -32,7 +32,7 @@ static int read_dlt(const tri_args *a, tri_rig *rig)
         rig->cams[i].P = P[i];
         rig->heights[i] = h;
     }
-    free(P);
+    dltcal_free(P);
     return st;
 }
 
@@ -41,7 +41,7 @@ static int read_model(const char *path, dltcal_rig_camera *c, double *height)
 {
     dltcal_model m;
     dltcal_error err = {0};
-    if (dltcal_model_read(&m, path, &err) != DLTCAL_OK)
+    if (dltcal_model_read(path, &m, &err) != DLTCAL_OK)
         return cli_fail("triangulate", &err);
     int st = dltcal_model_to_lens(&m, &c->lens, &c->pose);
     *height = m.imagersize[1];
@@ -96,7 +96,7 @@ int tri_read_cameras(const tri_args *a, tri_rig *rig)
 int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t)
 {
     dltcal_error err = {0};
-    if (dltcal_tracks_read(t, a->tracks, rig->ncams, &err) != DLTCAL_OK)
+    if (dltcal_tracks_read(a->tracks, rig->ncams, t, &err) != DLTCAL_OK)
         return cli_fail("triangulate", &err);
     const size_t n = t->nframes * t->npoints;
     for (size_t i = 0; i < n; i++)

@@ -52,7 +52,8 @@ int main(int argc, char **argv)
     if (scene_rig(&rig) != DLTCAL_OK)
         return 1;
     snprintf(path, sizeof path, "%s/rig.vnl", dir);
-    if (dltcal_layout_write(&rig, path, "three faces of a box corner, 108 tag36h11 tags (m)",
+    if (dltcal_layout_write(path, &rig,
+                            "three faces of a box corner, 108 tag36h11 tags (m)",
                             &err) != DLTCAL_OK) {
         fprintf(stderr, "dltcal-demo: %s\n", err.message);
         return 1;
@@ -68,7 +69,7 @@ int main(int argc, char **argv)
         if (scene_camera((uint64_t)k, &rig, &truth[k]) != DLTCAL_OK)
             return 1;
         snprintf(path, sizeof path, "%s/cam%d.truth.cameramodel", dir, k);
-        if (dltcal_model_write(&truth[k], path, "the true camera of the demo", &err) ||
+        if (dltcal_model_write(path, &truth[k], "the true camera of the demo", &err) ||
             render_tags(&truth[k], &rig, &opt, &im, &err)) {
             fprintf(stderr, "dltcal-demo: %s\n", err.message);
             return 1;
@@ -102,7 +103,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < NCAMS; k++) {
         dltcal_model est;
         snprintf(path, sizeof path, "%s/models/cam%d.cameramodel", dir, k);
-        if (dltcal_model_read(&est, path, &err) != DLTCAL_OK) {
+        if (dltcal_model_read(path, &est, &err) != DLTCAL_OK) {
             fprintf(stderr, "dltcal-demo: %s\n", err.message);
             bad = 1;
             continue;

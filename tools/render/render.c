@@ -56,11 +56,11 @@ int main(int argc, char **argv)
     dltcal_layout l;
     dltcal_model m;
     render_image im;
-    if (dltcal_layout_read(&l, layout, &err) != DLTCAL_OK) {
+    if (dltcal_layout_read(layout, &l, &err) != DLTCAL_OK) {
         fprintf(stderr, "dltcal-render: %s\n", err.message);
         return 2;
     }
-    if (dltcal_model_read(&m, model, &err) != DLTCAL_OK) {
+    if (dltcal_model_read(model, &m, &err) != DLTCAL_OK) {
         fprintf(stderr, "dltcal-render: %s\n", err.message);
         dltcal_layout_free(&l);
         return 2;

@@ -109,5 +109,5 @@ int scene_camera(uint64_t seed, const dltcal_layout *rig, dltcal_model *m)
         if (inside || attempt == 1000)
             break;
     }
-    return dltcal_model_from_camera(m, &cam, 1280, 960, NULL);
+    return dltcal_model_from_camera(&cam, 1280, 960, m, NULL);
 }

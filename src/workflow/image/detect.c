@@ -75,8 +75,8 @@ void dltcal_detector_free(dltcal_detector *d)
     free(d);
 }
 
-int dltcal_detector_create(dltcal_detector **out, const dltcal_detect_options *opt,
-                           dltcal_error *err)
+int dltcal_detector_create(const dltcal_detect_options *opt,
+                           dltcal_detector **out, dltcal_error *err)
 {
     static const dltcal_detect_options defaults;
     if (!opt)

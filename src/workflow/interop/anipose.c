@@ -50,8 +50,8 @@ static void write_anipose(FILE *f, const void *ctx)
     }
 }
 
-int dltcal_export_anipose(const char *path, const dltcal_xcamera *c, size_t n,
-                          dltcal_error *err)
+int dltcal_anipose_write(const char *path, size_t n, const dltcal_xcamera *c,
+                         dltcal_error *err)
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |

@@ -85,8 +85,8 @@ static int check_names(const dltcal_xcamera *c, size_t n, dltcal_error *err)
     return DLTCAL_OK;
 }
 
-int dltcal_export_colmap(const char *cameras_path, const char *images_path,
-                         const dltcal_xcamera *c, size_t n, dltcal_error *err)
+int dltcal_colmap_write(const char *cameras_path, const char *images_path,
+                        size_t n, const dltcal_xcamera *c, dltcal_error *err)
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |

@@ -247,8 +247,8 @@ static int import_c(const char *cameras_path, const char *images_path, dltcal_xc
     return st;
 }
 
-int dltcal_import_colmap(const char *cameras_path, const char *images_path,
-                         dltcal_xcamera **c, size_t *n, dltcal_error *err)
+int dltcal_colmap_read(const char *cameras_path, const char *images_path,
+                       size_t *n, dltcal_xcamera **c, dltcal_error *err)
 {
     *c = NULL;
     *n = 0;

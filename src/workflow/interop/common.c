@@ -11,8 +11,8 @@
 
 #include "interop/fmt.h"
 
-int dltcal_xcamera_from_model(dltcal_xcamera *c, const dltcal_model *m,
-                              const char *name, dltcal_error *err)
+int dltcal_xcamera_from_model(const dltcal_model *m, const char *name,
+                              dltcal_xcamera *c, dltcal_error *err)
 {
     dltcal_pose pose;
     memset(c, 0, sizeof *c);
@@ -27,7 +27,7 @@ int dltcal_xcamera_from_model(dltcal_xcamera *c, const dltcal_model *m,
     return DLTCAL_OK;
 }
 
-int dltcal_xcamera_to_model(dltcal_model *m, const dltcal_xcamera *c, dltcal_error *err)
+int dltcal_xcamera_to_model(const dltcal_xcamera *c, dltcal_model *m, dltcal_error *err)
 {
     const char *lname = dltcal_lensmodel_name(c->lens.lensmodel);
     memset(m, 0, sizeof *m);

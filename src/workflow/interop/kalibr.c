@@ -68,8 +68,8 @@ static void write_kalibr(FILE *f, const void *ctx)
     }
 }
 
-int dltcal_export_kalibr(const char *path, const dltcal_xcamera *c, size_t n,
-                         dltcal_error *err)
+int dltcal_kalibr_write(const char *path, size_t n, const dltcal_xcamera *c,
+                        dltcal_error *err)
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4);
@@ -183,8 +183,8 @@ static int read_chain(dltcal__yaml *y, dltcal_xcamera **c, size_t *n, dltcal_err
     }
 }
 
-int dltcal_import_kalibr(const char *path, dltcal_xcamera **c, size_t *n,
-                         dltcal_error *err)
+int dltcal_kalibr_read(const char *path, size_t *n, dltcal_xcamera **c,
+                       dltcal_error *err)
 {
     dltcal__yaml y;
     *c = NULL;

@@ -60,8 +60,8 @@ static void write_cv(FILE *f, const void *ctx)
         fputs("</opencv_storage>\n", f);
 }
 
-int dltcal_export_opencv(const char *path, const dltcal_xcamera *c, double rms, int xml,
-                         dltcal_error *err)
+int dltcal_opencv_write(const char *path, const dltcal_xcamera *c, double rms,
+                        int xml, dltcal_error *err)
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
@@ -174,8 +174,8 @@ static int read_text(char *text, size_t len, const char *name, dltcal_xcamera *c
     return st;
 }
 
-int dltcal_import_opencv(const char *path, dltcal_xcamera **c, size_t *n,
-                         dltcal_error *err)
+int dltcal_opencv_read(const char *path, size_t *n, dltcal_xcamera **c,
+                       dltcal_error *err)
 {
     char *text;
     size_t len;

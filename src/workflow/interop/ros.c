@@ -39,7 +39,7 @@ static void write_ros(FILE *f, const void *ctx)
     matrix(f, "projection_matrix", 3, 4, P);
 }
 
-int dltcal_export_ros(const char *path, const dltcal_xcamera *c, dltcal_error *err)
+int dltcal_ros_write(const char *path, const dltcal_xcamera *c, dltcal_error *err)
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
@@ -73,7 +73,7 @@ static int read_ros(dltcal__yaml *y, dltcal_xcamera *c, dltcal_error *err)
     return DLTCAL_OK;
 }
 
-int dltcal_import_ros(const char *path, dltcal_xcamera **c, size_t *n, dltcal_error *err)
+int dltcal_ros_read(const char *path, size_t *n, dltcal_xcamera **c, dltcal_error *err)
 {
     return dltcal__yaml_import_one(path, read_ros, c, n, err);
 }

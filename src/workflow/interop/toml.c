@@ -270,8 +270,8 @@ static int parse(toml *t, dltcal_xcamera **c, size_t *n, dltcal_error *err)
     return st;
 }
 
-int dltcal_import_anipose(const char *path, dltcal_xcamera **c, size_t *n,
-                          dltcal_error *err)
+int dltcal_anipose_read(const char *path, size_t *n, dltcal_xcamera **c,
+                        dltcal_error *err)
 {
     char *text;
     size_t len;

@@ -13,6 +13,11 @@
 
 #include "io/io.h"
 
+void dltcal_free(void *p)
+{
+    free(p);
+}
+
 int dltcal__fail(dltcal_error *err, int status, const char *where, long line,
             const char *fmt, ...)
 {

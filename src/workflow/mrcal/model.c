@@ -383,8 +383,8 @@ static int parse(parser *p, dltcal_model *m)
     return check_model(p, m, seen_line);
 }
 
-int dltcal_model_read_string(dltcal_model *m, const char *text, size_t len,
-                             const char *name, dltcal_error *err)
+int dltcal_model_parse(const char *text, size_t len, const char *name,
+                       dltcal_model *m, dltcal_error *err)
 {
     memset(m, 0, sizeof *m);
     parser p = {text, len, 0, 1, name, err};
@@ -399,10 +399,10 @@ int dltcal_model_read_string(dltcal_model *m, const char *text, size_t len,
 static int parse_model(void *m, const char *text, size_t len, const char *name,
                        dltcal_error *err)
 {
-    return dltcal_model_read_string(m, text, len, name, err);
+    return dltcal_model_parse(text, len, name, m, err);
 }
 
-int dltcal_model_read(dltcal_model *m, const char *path, dltcal_error *err)
+int dltcal_model_read(const char *path, dltcal_model *m, dltcal_error *err)
 {
     memset(m, 0, sizeof *m);
     return dltcal__read_parse(path, parse_model, m, err);
@@ -504,7 +504,7 @@ static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char
 }
 
 /* The writer in the C locale, whatever the caller's (see internal.h). */
-int dltcal_model_write(const dltcal_model *m, const char *path,
+int dltcal_model_write(const char *path, const dltcal_model *m,
                        const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();
@@ -532,14 +532,16 @@ static int write_board(dltcal_file_batch *b, const dltcal_model *m,
     return st;
 }
 
-int dltcal_model_write_board(const dltcal_model *m, const dltcal_board_solve *solve,
-                             const char *path, const char *comment, dltcal_error *err)
+int dltcal_model_write_board(const char *path, const dltcal_model *m,
+                             const dltcal_board_solve *solve,
+                             const char *comment, dltcal_error *err)
 {
     return write_board(NULL, m, solve, path, comment, err);
 }
 
-int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
-                             const dltcal_board_solve *solve, const char *path,
+int dltcal_model_write_batch(dltcal_file_batch *b, const char *path,
+                             const dltcal_model *m,
+                             const dltcal_board_solve *solve,
                              const char *comment, dltcal_error *err)
 {
     const int st = write_board(b, m, solve, path, comment, err);
@@ -548,9 +550,9 @@ int dltcal_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
     return st;
 }
 
-int dltcal_model_from_lens(dltcal_model *m, const dltcal_lens *lens,
-                           const dltcal_pose *pose, unsigned width,
-                           unsigned height, double *skew_lost)
+int dltcal_model_from_lens(const dltcal_lens *lens, const dltcal_pose *pose,
+                           unsigned width, unsigned height, dltcal_model *m,
+                           double *skew_lost)
 {
     memset(m, 0, sizeof *m);
     const char *name = dltcal_lensmodel_name(lens->lensmodel);
@@ -593,14 +595,15 @@ int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
     return DLTCAL_OK;
 }
 
-int dltcal_model_from_camera(dltcal_model *m, const dltcal_camera *cam,
-                             unsigned width, unsigned height, double *skew_lost)
+int dltcal_model_from_camera(const dltcal_camera *cam, unsigned width,
+                             unsigned height, dltcal_model *m,
+                             double *skew_lost)
 {
     dltcal_lens lens;
     dltcal_pose pose;
     if (dltcal_lens_from_camera(cam, &lens, &pose) != DLTCAL_OK)
         return DLTCAL_EINVAL;
-    return dltcal_model_from_lens(m, &lens, &pose, width, height, skew_lost);
+    return dltcal_model_from_lens(&lens, &pose, width, height, m, skew_lost);
 }
 
 int dltcal_model_to_camera(const dltcal_model *m, dltcal_camera *cam)

@@ -146,8 +146,8 @@ static int corner_row(group *g, const int col[4], const board *b,
     return DLTCAL_OK;
 }
 
-int dltcal_corners_read(dltcal_views *out, const char *path, double spacing,
-                        int width_n, int height_n, dltcal_error *err)
+int dltcal_corners_read(const char *path, double spacing, int width_n,
+                        int height_n, dltcal_views *out, dltcal_error *err)
 {
     memset(out, 0, sizeof *out);
     if (!(spacing > 0) || width_n < 1 || height_n < 1 ||

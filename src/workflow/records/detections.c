@@ -131,8 +131,8 @@ static int read_row(dltcal_vnlog *v, const int col[15], double shift, capacities
     return DLTCAL_OK;
 }
 
-int dltcal_detections_read(dltcal_detections *out, const char *path,
-                           int mrcal_pixels, dltcal_error *err)
+int dltcal_detections_read(const char *path, int mrcal_pixels,
+                           dltcal_detections *out, dltcal_error *err)
 {
     memset(out, 0, sizeof *out);
     int col[15];
@@ -175,8 +175,9 @@ static int note(char **notes, size_t *len, const char *fmt, const char *image,
     return 0;
 }
 
-int dltcal_views_from_detections(dltcal_views *out, const dltcal_detections *d,
-                                 const dltcal_layout *l, char **notes)
+int dltcal_views_from_detections(const dltcal_detections *d,
+                                 const dltcal_layout *l, dltcal_views *out,
+                                 char **notes)
 {
     memset(out, 0, sizeof *out);
     *notes = NULL;

@@ -42,7 +42,7 @@ static int integer(dltcal_vnlog *v, int col, int lo, int hi, int *out,
     return DLTCAL_OK;
 }
 
-int dltcal_layout_read(dltcal_layout *out, const char *path, dltcal_error *err)
+int dltcal_layout_read(const char *path, dltcal_layout *out, dltcal_error *err)
 {
     memset(out, 0, sizeof *out);
     static const char *const need[5] = {"tag_id", "corner", "X", "Y", "Z"};
@@ -124,7 +124,7 @@ static int layout_write_c(const dltcal_layout *l, const char *path,
 }
 
 /* The writer in the C locale, whatever the caller's (see internal.h). */
-int dltcal_layout_write(const dltcal_layout *l, const char *path,
+int dltcal_layout_write(const char *path, const dltcal_layout *l,
                         const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();

@@ -146,7 +146,7 @@ void dltcal__views_end(void *capacity)
     free(vc);
 }
 
-int dltcal_points_read(dltcal_views *out, const char *path, dltcal_error *err)
+int dltcal_points_read(const char *path, dltcal_views *out, dltcal_error *err)
 {
     memset(out, 0, sizeof *out);
     static const char *const need[5] = {"X", "Y", "Z", "u", "v"};

@@ -9,9 +9,8 @@
 
 #include "records/records.h"
 
-int dltcal_projection_read_string(dltcal_projection *P, const char *text,
-                                  size_t len, const char *name,
-                                  dltcal_error *err)
+int dltcal_projection_parse(const char *text, size_t len, const char *name,
+                            dltcal_projection *P, dltcal_error *err)
 {
     size_t i = 0;
     long line = 1;
@@ -69,10 +68,10 @@ int dltcal_projection_read_string(dltcal_projection *P, const char *text,
 static int parse_projection(void *P, const char *text, size_t len, const char *name,
                             dltcal_error *err)
 {
-    return dltcal_projection_read_string(P, text, len, name, err);
+    return dltcal_projection_parse(text, len, name, P, err);
 }
 
-int dltcal_projection_read(dltcal_projection *P, const char *path,
+int dltcal_projection_read(const char *path, dltcal_projection *P,
                            dltcal_error *err)
 {
     return dltcal__read_parse(path, parse_projection, P, err);

@@ -199,7 +199,7 @@ static int read_vnlog(const char *text, size_t len, const char *name, size_t nca
 {
     static const char *const names[5] = {"frame", "point", "camera", "u", "v"};
     dltcal_vnlog *v = NULL;
-    int st = dltcal_vnlog_open_string(&v, text, len, name, err), col[5];
+    int st = dltcal_vnlog_open_text(text, len, name, &v, err), col[5];
     for (int k = 0; st == DLTCAL_OK && k < 5; k++)
         if ((col[k] = dltcal_vnlog_column(v, names[k])) < 0)
             st = dltcal__fail(err, DLTCAL_EPARSE, name, dltcal_vnlog_line(v),
@@ -415,8 +415,8 @@ void dltcal_tracks_free(dltcal_tracks *t)
     memset(t, 0, sizeof *t);
 }
 
-int dltcal_tracks_parse(dltcal_tracks *t, const char *text, size_t len,
-                        const char *name, size_t ncams, dltcal_error *err)
+int dltcal_tracks_parse(const char *text, size_t len, const char *name,
+                        size_t ncams, dltcal_tracks *t, dltcal_error *err)
 {
     if (!t || !text || !name || ncams == 0)
         return dltcal__fail(err, DLTCAL_EINVAL, name ? name : "tracks", 0,
@@ -448,10 +448,10 @@ static int parse_tracks(void *out, const char *text, size_t len, const char *nam
                         dltcal_error *err)
 {
     const tracks_out *o = out;
-    return dltcal_tracks_parse(o->t, text, len, name, o->ncams, err);
+    return dltcal_tracks_parse(text, len, name, o->ncams, o->t, err);
 }
 
-int dltcal_tracks_read(dltcal_tracks *t, const char *path, size_t ncams,
+int dltcal_tracks_read(const char *path, size_t ncams, dltcal_tracks *t,
                        dltcal_error *err)
 {
     tracks_out o = {t, ncams};

@@ -186,7 +186,7 @@ static int open_common(dltcal_vnlog **out, dltcal_vnlog *v, const char *name,
     return DLTCAL_OK;
 }
 
-int dltcal_vnlog_open(dltcal_vnlog **out, const char *path, dltcal_error *err)
+int dltcal_vnlog_open(const char *path, dltcal_vnlog **out, dltcal_error *err)
 {
     *out = NULL;
     dltcal_vnlog *v = calloc(1, sizeof *v);
@@ -212,7 +212,7 @@ int dltcal__vnlog_open_columns(dltcal_vnlog **v, const char *path, size_t n,
                                const char *const *need, int *col,
                                const char *why, dltcal_error *err)
 {
-    int st = dltcal_vnlog_open(v, path, err);
+    int st = dltcal_vnlog_open(path, v, err);
     for (size_t k = 0; k < n && st == DLTCAL_OK; k++)
         if ((col[k] = dltcal_vnlog_column(*v, need[k])) < 0) {
             st = dltcal__fail(err, DLTCAL_EPARSE, dltcal_vnlog_name(*v), 0,
@@ -223,8 +223,8 @@ int dltcal__vnlog_open_columns(dltcal_vnlog **v, const char *path, size_t n,
     return st;
 }
 
-int dltcal_vnlog_open_string(dltcal_vnlog **out, const char *text, size_t len,
-                             const char *name, dltcal_error *err)
+int dltcal_vnlog_open_text(const char *text, size_t len, const char *name,
+                           dltcal_vnlog **out, dltcal_error *err)
 {
     *out = NULL;
     dltcal_vnlog *v = calloc(1, sizeof *v);

@@ -33,7 +33,7 @@ START_TEST(test_every_family_detects)
         dltcal_detector *d = NULL;
         dltcal_error err = {0};
         opt.family = dltcal_tag_family_name(i);
-        ck_assert_msg(dltcal_detector_create(&d, &opt, &err) == DLTCAL_OK, "%s: %s",
+        ck_assert_msg(dltcal_detector_create(&opt, &d, &err) == DLTCAL_OK, "%s: %s",
                       opt.family, err.message);
         ck_assert_ptr_nonnull(d);
         dltcal_detector_free(d);
@@ -48,7 +48,7 @@ START_TEST(test_unknown_family_lists_all)
     dltcal_detector *d = NULL;
     dltcal_error err = {0};
     opt.family = "tag99h99";
-    ck_assert_int_eq(dltcal_detector_create(&d, &opt, &err), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_detector_create(&opt, &d, &err), DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_null(d);
     ck_assert_ptr_nonnull(strstr(err.message, "'tag99h99'"));
     for (size_t i = 0; i < NLISTED; i++) {

@@ -62,7 +62,7 @@ static dltcal_xcamera camera(tu_rng *r, dltcal_lensmodel m, const char *name)
     return c;
 }
 
-typedef int (*importer)(const char *, dltcal_xcamera **, size_t *, dltcal_error *);
+typedef int (*importer)(const char *, size_t *, dltcal_xcamera **, dltcal_error *);
 
 /* The lens and image size of a and b are the same doubles. */
 static void same_lens(const dltcal_xcamera *a, const dltcal_xcamera *b)
@@ -73,9 +73,9 @@ static void same_lens(const dltcal_xcamera *a, const dltcal_xcamera *b)
     ck_assert_uint_eq(a->imagersize[1], b->imagersize[1]);
 }
 
-static int colmap_in(const char *p, dltcal_xcamera **c, size_t *n, dltcal_error *e)
+static int colmap_in(const char *p, size_t *n, dltcal_xcamera **c, dltcal_error *e)
 {
-    return dltcal_import_colmap(p, images, c, n, e);
+    return dltcal_colmap_read(p, images, n, c, e);
 }
 
 /* export -> import: the lens bit for bit, the pose where the format has it. */
@@ -89,40 +89,40 @@ START_TEST(test_round_trips)
         dltcal_error e = {0};
         size_t n;
         for (int xml = 0; xml <= 1; xml++) {
-            ck_assert_int_eq(dltcal_export_opencv(path, c, 0.5, xml, &e), DLTCAL_OK);
-            ck_assert_int_eq(dltcal_import_opencv(path, &back, &n, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_opencv_write(path, c, 0.5, xml, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_opencv_read(path, &n, &back, &e), DLTCAL_OK);
             ck_assert_uint_eq(n, 1);
             same_lens(&c[0], back);
-            free(back);
+            dltcal_free(back);
         }
-        ck_assert_int_eq(dltcal_export_ros(path, c, &e), DLTCAL_OK);
-        ck_assert_int_eq(dltcal_import_ros(path, &back, &n, &e), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_ros_write(path, c, &e), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_ros_read(path, &n, &back, &e), DLTCAL_OK);
         same_lens(&c[0], back);
         ck_assert_str_eq(back->name, "a");
-        free(back);
-        ck_assert_int_eq(dltcal_export_colmap(path, images, c, 2, &e), DLTCAL_OK);
-        ck_assert_int_eq(colmap_in(path, &back, &n, &e), DLTCAL_OK);
+        dltcal_free(back);
+        ck_assert_int_eq(dltcal_colmap_write(path, images, 2, c, &e), DLTCAL_OK);
+        ck_assert_int_eq(colmap_in(path, &n, &back, &e), DLTCAL_OK);
         ck_assert_uint_eq(n, 2);
         for (size_t i = 0; i < 2; i++) {
             same_lens(&c[i], &back[i]);
             for (int k = 0; k < 6; k++)
                 ck_assert(fabs(back[i].rt[k] - c[i].rt[k]) <= 1e-14);
         }
-        free(back);
+        dltcal_free(back);
         if (m <= DLTCAL_LENS_OPENCV5) {
-            ck_assert_int_eq(dltcal_export_anipose(path, c, 2, &e), DLTCAL_OK);
-            ck_assert_int_eq(dltcal_import_anipose(path, &back, &n, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_anipose_write(path, 2, c, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_anipose_read(path, &n, &back, &e), DLTCAL_OK);
             ck_assert_uint_eq(n, 2);
             ck_assert(memcmp(back[1].rt, c[1].rt, sizeof c[1].rt) == 0);
             same_lens(&c[1], &back[1]);
-            free(back);
+            dltcal_free(back);
         }
         if (m <= DLTCAL_LENS_OPENCV4) {
-            ck_assert_int_eq(dltcal_export_kalibr(path, c, 2, &e), DLTCAL_OK);
-            ck_assert_int_eq(dltcal_import_kalibr(path, &back, &n, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_kalibr_write(path, 2, c, &e), DLTCAL_OK);
+            ck_assert_int_eq(dltcal_kalibr_read(path, &n, &back, &e), DLTCAL_OK);
             ck_assert_uint_eq(n, 2);
             same_lens(&c[1], &back[1]);
-            free(back);
+            dltcal_free(back);
         }
     }
 }
@@ -139,14 +139,14 @@ START_TEST(test_kalibr_chain)
     memset(c[0].rt, 0, sizeof c[0].rt);
     dltcal_error e = {0};
     size_t n;
-    ck_assert_int_eq(dltcal_export_kalibr(path, c, 3, &e), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_import_kalibr(path, &back, &n, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_kalibr_write(path, 3, c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_kalibr_read(path, &n, &back, &e), DLTCAL_OK);
     ck_assert_uint_eq(n, 3);
     ck_assert_str_eq(back[2].name, "cam2");
     for (size_t i = 0; i < 3; i++)
         for (int k = 0; k < 6; k++)
             ck_assert(fabs(back[i].rt[k] - c[i].rt[k]) <= 1e-12);
-    free(back);
+    dltcal_free(back);
 }
 END_TEST
 
@@ -158,30 +158,30 @@ START_TEST(test_refused)
     dltcal_xcamera c = camera(&r, DLTCAL_LENS_OPENCV4, "a");
     dltcal_error e = {0};
     c.lens.p[DLTCAL_PARAM_SKEW] = 0.25;
-    int st[5] = {dltcal_export_opencv(path, &c, NAN, 0, &e), dltcal_export_ros(path, &c, &e),
-                 dltcal_export_colmap(path, images, &c, 1, &e),
-                 dltcal_export_kalibr(path, &c, 1, &e), dltcal_export_anipose(path, &c, 1, &e)};
+    int st[5] = {dltcal_opencv_write(path, &c, NAN, 0, &e), dltcal_ros_write(path, &c, &e),
+                 dltcal_colmap_write(path, images, 1, &c, &e),
+                 dltcal_kalibr_write(path, 1, &c, &e), dltcal_anipose_write(path, 1, &c, &e)};
     for (int i = 0; i < 5; i++)
         ck_assert_int_eq(st[i], DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(e.message, "skew of 0.25"));
     ck_assert_int_ne(access(path, F_OK), 0);
     ck_assert_int_ne(access(images, F_OK), 0);
     dltcal_model m;
-    ck_assert_int_eq(dltcal_xcamera_to_model(&m, &c, &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_xcamera_to_model(&c, &m, &e), DLTCAL_EUNSUPPORTED);
     c = camera(&r, DLTCAL_LENS_OPENCV5, "a");
-    ck_assert_int_eq(dltcal_export_kalibr(path, &c, 1, &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_kalibr_write(path, 1, &c, &e), DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(e.message, "LENSMODEL_OPENCV5"));
     c = camera(&r, DLTCAL_LENS_OPENCV8, "a");
-    ck_assert_int_eq(dltcal_export_anipose(path, &c, 1, &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_anipose_write(path, 1, &c, &e), DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(e.message, "LENSMODEL_OPENCV8"));
     c.lens.p[5] = NAN;
-    ck_assert_int_eq(dltcal_export_opencv(path, &c, NAN, 1, &e), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_opencv_write(path, &c, NAN, 1, &e), DLTCAL_EINVAL);
     ck_assert_ptr_nonnull(strstr(e.message, "non-finite k2"));
     c = camera(&r, DLTCAL_LENS_OPENCV4, "two words");
-    ck_assert_int_eq(dltcal_export_colmap(path, images, &c, 1, &e), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_colmap_write(path, images, 1, &c, &e), DLTCAL_EINVAL);
     ck_assert_ptr_nonnull(strstr(e.message, "one word"));
     ck_assert_int_ne(access(path, F_OK), 0);
-    ck_assert_int_eq(dltcal_export_kalibr(path, &c, 0, &e), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_kalibr_write(path, 0, &c, &e), DLTCAL_EINVAL);
 }
 END_TEST
 
@@ -219,117 +219,117 @@ static const struct {
     int status;
     const char *says;
 } broken[] = {
-    {dltcal_import_opencv, CV_HEAD CV_K CV_D, DLTCAL_OK, ""},
-    {dltcal_import_opencv, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n" CV_K CV_D,
+    {dltcal_opencv_read, CV_HEAD CV_K CV_D, DLTCAL_OK, ""},
+    {dltcal_opencv_read, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n" CV_K CV_D,
      DLTCAL_OK, ""},
-    {dltcal_import_opencv, CV_HEAD CV_D, DLTCAL_EPARSE, "no 'camera_matrix'"},
-    {dltcal_import_opencv, CV_HEAD CV_K CV_D CV_D, DLTCAL_EPARSE, "twice"},
-    {dltcal_import_opencv, CV_HEAD CV_K, DLTCAL_EPARSE, "no 'distortion_coefficients'"},
-    {dltcal_import_opencv, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
+    {dltcal_opencv_read, CV_HEAD CV_D, DLTCAL_EPARSE, "no 'camera_matrix'"},
+    {dltcal_opencv_read, CV_HEAD CV_K CV_D CV_D, DLTCAL_EPARSE, "twice"},
+    {dltcal_opencv_read, CV_HEAD CV_K, DLTCAL_EPARSE, "no 'distortion_coefficients'"},
+    {dltcal_opencv_read, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
      "  data: [500.0, 0, 320, 0, 500, 240, 0, 0]\n" CV_D, DLTCAL_EPARSE, "but 8 numbers"},
-    {dltcal_import_opencv, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
+    {dltcal_opencv_read, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
      "  data: [500.0, 0, 320, 0, 500, 240, 0, 1, 1]\n" CV_D, DLTCAL_EPARSE, "not [fx s cx"},
-    {dltcal_import_opencv, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
+    {dltcal_opencv_read, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
      "  data: [nan, 0, 320, 0, 500, 240, 0, 0, 1]\n" CV_D, DLTCAL_EPARSE, "not a finite"},
-    {dltcal_import_opencv, CV_HEAD CV_K "distortion_coefficients:\n  rows: 6\n  cols: 1\n"
+    {dltcal_opencv_read, CV_HEAD CV_K "distortion_coefficients:\n  rows: 6\n  cols: 1\n"
      "  data: [0, 0, 0, 0, 0, 1]\n", DLTCAL_EUNSUPPORTED, "6 of them"},
-    {dltcal_import_opencv, "%YAML 1.1\n---\nimage_width: 1e20\nimage_height: 480\n" CV_K CV_D,
+    {dltcal_opencv_read, "%YAML 1.1\n---\nimage_width: 1e20\nimage_height: 480\n" CV_K CV_D,
      DLTCAL_EPARSE, "image_width: not a positive whole number"},
-    {dltcal_import_opencv, CV_HEAD "camera_matrix: [1, 2", DLTCAL_EPARSE, "not YAML"},
-    {dltcal_import_opencv, "", DLTCAL_EPARSE, "expected a mapping"},
-    {dltcal_import_opencv, "- 1\n- 2\n", DLTCAL_EPARSE, "expected a mapping"},
-    {dltcal_import_opencv, CV_HEAD CV_K "distortion_coefficients: !!opencv-matrix\n  rows: 14\n"
+    {dltcal_opencv_read, CV_HEAD "camera_matrix: [1, 2", DLTCAL_EPARSE, "not YAML"},
+    {dltcal_opencv_read, "", DLTCAL_EPARSE, "expected a mapping"},
+    {dltcal_opencv_read, "- 1\n- 2\n", DLTCAL_EPARSE, "expected a mapping"},
+    {dltcal_opencv_read, CV_HEAD CV_K "distortion_coefficients: !!opencv-matrix\n  rows: 14\n"
      "  cols: 1\n  dt: d\n  data: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1]\n",
      DLTCAL_EUNSUPPORTED, "14 of them (dltcal reads 0, 4, 5 or 8; no dltcal lens model"},
-    {dltcal_import_opencv, XML_GOOD, DLTCAL_OK, ""},
-    {dltcal_import_opencv, "<opencv_storage>" XML_K XML_SIZE XML_D "</opencv_storage>", DLTCAL_OK,
+    {dltcal_opencv_read, XML_GOOD, DLTCAL_OK, ""},
+    {dltcal_opencv_read, "<opencv_storage>" XML_K XML_SIZE XML_D "</opencv_storage>", DLTCAL_OK,
      ""},
-    {dltcal_import_opencv, XML_HEAD "<!-- writeComment()\n-->" XML_SIZE XML_K "<!-- k3 -->"
+    {dltcal_opencv_read, XML_HEAD "<!-- writeComment()\n-->" XML_SIZE XML_K "<!-- k3 -->"
      XML_D XML_END, DLTCAL_OK, ""},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
      "d", "0.1 <!-- 0.2 --> 0 0 0 0") XML_END, DLTCAL_EPARSE,
      ":16: not OpenCV's XML: a comment inside text"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
      "d", "\n<!-- x -->\n0.1 0 0 0 0") XML_END, DLTCAL_EPARSE,
      ":18: not OpenCV's XML: text and elements mixed"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K "<!-- a -- b -->" XML_D XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K "<!-- a -- b -->" XML_D XML_END, DLTCAL_EPARSE,
      ":11: not OpenCV's XML: '--' inside a comment"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K "<!-- a " XML_D XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K "<!-- a " XML_D XML_END, DLTCAL_EPARSE,
      ":11: not OpenCV's XML: an unterminated comment"},
-    {dltcal_import_opencv, "<!-- c -->" XML_HEAD XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, "<!-- c -->" XML_HEAD XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE,
      ":1: not OpenCV's XML: a comment outside <opencv_storage>"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
      "d", "<![CDATA[0.1 0 0 0 0]]>") XML_END, DLTCAL_EPARSE, ":16: not OpenCV's XML: a CDATA"},
-    {dltcal_import_opencv, "<?xml version=\"1.0\"?>\n<!DOCTYPE a [<!ENTITY k \"0.1\">]>\n"
+    {dltcal_opencv_read, "<?xml version=\"1.0\"?>\n<!DOCTYPE a [<!ENTITY k \"0.1\">]>\n"
      "<opencv_storage>" XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE, ":2: not OpenCV's XML: a DOCTYPE"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
      "d", "&#49; 0 0 0 0") XML_END, DLTCAL_EPARSE, ":16: not OpenCV's XML: an entity"},
-    {dltcal_import_opencv, XML_HEAD "<?php x ?>" XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD "<?php x ?>" XML_SIZE XML_K XML_D XML_END, DLTCAL_EPARSE,
      ":3: not OpenCV's XML: a processing instruction"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "5", "1",
      "d", "1e999 0 0 0 0") XML_END, DLTCAL_EPARSE, ":16: distortion_coefficients: not a finite number (number 1)"},
-    {dltcal_import_opencv, XML_HEAD "<image_width>99999999999999999999</image_width>\n"
+    {dltcal_opencv_read, XML_HEAD "<image_width>99999999999999999999</image_width>\n"
      "<image_height>480</image_height>\n" XML_K XML_D XML_END, DLTCAL_EPARSE,
      ":3: image_width: not a positive whole number"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D XML_D XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_D XML_D XML_END, DLTCAL_EPARSE,
      ":17: 'distortion_coefficients' twice"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE "<image_width>640</image_width>\n" XML_K XML_D XML_END,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE "<image_width>640</image_width>\n" XML_K XML_D XML_END,
      DLTCAL_EPARSE, ":5: 'image_width' twice"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "f",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "f",
      "500. 0. 320. 0. 500. 240. 0. 0. 1.") XML_D XML_END, DLTCAL_EPARSE,
      ":8: camera_matrix: dt is not d"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "2", "d",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "2", "d",
      "500. 0. 320. 0. 500. 240. 0. 0. 1.") XML_D XML_END, DLTCAL_EPARSE,
      ":9: camera_matrix: 3 x 2, but 9 numbers"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "d",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "d",
      "500. 0. 320. 0. 500. 240. 0. 0. 1. 7") XML_D XML_END, DLTCAL_EPARSE,
      ":10: camera_matrix: more than 9 numbers"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "12", "1",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "12", "1",
      "d", "0 0 0 0 0 0 0 0 0 0 0 1") XML_END, DLTCAL_EUNSUPPORTED,
      ":11: distortion_coefficients: 12 of them (dltcal reads 0, 4, 5 or 8; no dltcal lens model"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "1", "6",
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_MAT("distortion_coefficients", "1", "6",
      "d", "0 0 0 0 0 1") XML_END, DLTCAL_EUNSUPPORTED, "6 of them"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_END, DLTCAL_EPARSE,
      ":2: opencv_storage: no 'distortion_coefficients'"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE "<camera_matrix>\n  <rows>3</rows></camera_matrix>\n"
+    {dltcal_opencv_read, XML_HEAD XML_SIZE "<camera_matrix>\n  <rows>3</rows></camera_matrix>\n"
      XML_D XML_END, DLTCAL_EPARSE, ":5: camera_matrix: not type_id=\"opencv-matrix\""},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x a=\"1\">2</x>" XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_D "<x a=\"1\">2</x>" XML_END, DLTCAL_EPARSE,
      ":17: not OpenCV's XML: an attribute other than one type_id"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x>1<y>2</y></x>" XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_D "<x>1<y>2</y></x>" XML_END, DLTCAL_EPARSE,
      ":17: not OpenCV's XML: text and elements mixed"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D "<x><y>2</y></z>" XML_END, DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_D "<x><y>2</y></z>" XML_END, DLTCAL_EPARSE,
      ":17: not OpenCV's XML: an end tag that does not match"},
-    {dltcal_import_opencv, XML_HEAD XML_SIZE XML_K XML_D
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_K XML_D
      "<a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a>1</a></a></a></a></a></a></a></a></a></a>"
      "</a></a></a></a></a></a>" XML_END, DLTCAL_EPARSE, "nested too deep"},
-    {dltcal_import_opencv, XML_GOOD "<opencv_storage></opencv_storage>\n", DLTCAL_EPARSE,
+    {dltcal_opencv_read, XML_GOOD "<opencv_storage></opencv_storage>\n", DLTCAL_EPARSE,
      ":18: not OpenCV's XML: more after </opencv_storage>"},
-    {dltcal_import_opencv, "<?xml version=\"1.1\"?>\n<opencv_storage>" XML_SIZE XML_K XML_D XML_END,
+    {dltcal_opencv_read, "<?xml version=\"1.1\"?>\n<opencv_storage>" XML_SIZE XML_K XML_D XML_END,
      DLTCAL_EPARSE, ":1: not OpenCV's XML: <?xml ...?> without version=\"1.0\""},
-    {dltcal_import_opencv, "<opencv_storage_x>" XML_SIZE XML_K XML_D "</opencv_storage_x>",
+    {dltcal_opencv_read, "<opencv_storage_x>" XML_SIZE XML_K XML_D "</opencv_storage_x>",
      DLTCAL_EPARSE, ":1: not OpenCV's XML: expected <opencv_storage>"},
-    {dltcal_import_opencv, "<camera_matrix/>", DLTCAL_EPARSE, ":1: not OpenCV's XML: expected <opencv_storage>"},
-    {dltcal_import_ros, "image_width: 640\nimage_height: 480\n" CV_K ROS_D, DLTCAL_OK, ""},
-    {dltcal_import_ros, "image_width: 640\nimage_height: 480\n" CV_K
+    {dltcal_opencv_read, "<camera_matrix/>", DLTCAL_EPARSE, ":1: not OpenCV's XML: expected <opencv_storage>"},
+    {dltcal_ros_read, "image_width: 640\nimage_height: 480\n" CV_K ROS_D, DLTCAL_OK, ""},
+    {dltcal_ros_read, "image_width: 640\nimage_height: 480\n" CV_K
      "distortion_model: equidistant\n" CV_D, DLTCAL_EUNSUPPORTED, "'equidistant'"},
-    {dltcal_import_kalibr, KALIBR0, DLTCAL_OK, ""},
-    {dltcal_import_kalibr, "cam0:\n  camera_model: omni\n", DLTCAL_EUNSUPPORTED, "'omni'"},
-    {dltcal_import_kalibr, KALIBR0 "cam1:\n" KALIBR_CAM, DLTCAL_EPARSE, "no 'T_cn_cnm1'"},
-    {dltcal_import_kalibr, KALIBR0 "cam1:\n  T_cn_cnm1:\n  - [2, 0, 0, 0]\n  - [0, 1, 0, 0]\n"
+    {dltcal_kalibr_read, KALIBR0, DLTCAL_OK, ""},
+    {dltcal_kalibr_read, "cam0:\n  camera_model: omni\n", DLTCAL_EUNSUPPORTED, "'omni'"},
+    {dltcal_kalibr_read, KALIBR0 "cam1:\n" KALIBR_CAM, DLTCAL_EPARSE, "no 'T_cn_cnm1'"},
+    {dltcal_kalibr_read, KALIBR0 "cam1:\n  T_cn_cnm1:\n  - [2, 0, 0, 0]\n  - [0, 1, 0, 0]\n"
      "  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n" KALIBR_CAM, DLTCAL_EPARSE, "not a 4x4 rigid"},
-    {dltcal_import_kalibr, "cam0: 3\n", DLTCAL_EPARSE, "expected a mapping"},
-    {dltcal_import_anipose, ANI ANI_RT "[metadata]\nadjusted = false\nerror = 0.5\n",
+    {dltcal_kalibr_read, "cam0: 3\n", DLTCAL_EPARSE, "expected a mapping"},
+    {dltcal_anipose_read, ANI ANI_RT "[metadata]\nadjusted = false\nerror = 0.5\n",
      DLTCAL_OK, ""},
-    {dltcal_import_anipose, ANI, DLTCAL_EPARSE, "no 'rotation'"},
-    {dltcal_import_anipose, ANI ANI_RT "rotation = [0, 0, 0]\n", DLTCAL_EPARSE, "twice"},
-    {dltcal_import_anipose, ANI "rotation = [inf, 0, 0]\n", DLTCAL_EPARSE, "not a finite"},
-    {dltcal_import_anipose, "[cam_0]\nname = \"a\n", DLTCAL_EPARSE, "unterminated string"},
-    {dltcal_import_anipose, "[[cam]]\n", DLTCAL_EPARSE, "arrays of tables"},
-    {dltcal_import_anipose, "[cam_0]\na.b = 1\n", DLTCAL_EPARSE, "dotted keys"},
-    {dltcal_import_anipose, "[cam_0]\nx = [[[1]]]\n", DLTCAL_EPARSE, "nested too deep"},
-    {dltcal_import_anipose, "[cam_0]\nx = [1, 2\n", DLTCAL_EPARSE, "expected ',' or ']'"},
-    {dltcal_import_anipose, ANI ANI_RT "x = 1 2\n", DLTCAL_EPARSE, "more after the value"},
-    {dltcal_import_anipose, "# nothing\n", DLTCAL_EPARSE, "no camera table"},
+    {dltcal_anipose_read, ANI, DLTCAL_EPARSE, "no 'rotation'"},
+    {dltcal_anipose_read, ANI ANI_RT "rotation = [0, 0, 0]\n", DLTCAL_EPARSE, "twice"},
+    {dltcal_anipose_read, ANI "rotation = [inf, 0, 0]\n", DLTCAL_EPARSE, "not a finite"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"a\n", DLTCAL_EPARSE, "unterminated string"},
+    {dltcal_anipose_read, "[[cam]]\n", DLTCAL_EPARSE, "arrays of tables"},
+    {dltcal_anipose_read, "[cam_0]\na.b = 1\n", DLTCAL_EPARSE, "dotted keys"},
+    {dltcal_anipose_read, "[cam_0]\nx = [[[1]]]\n", DLTCAL_EPARSE, "nested too deep"},
+    {dltcal_anipose_read, "[cam_0]\nx = [1, 2\n", DLTCAL_EPARSE, "expected ',' or ']'"},
+    {dltcal_anipose_read, ANI ANI_RT "x = 1 2\n", DLTCAL_EPARSE, "more after the value"},
+    {dltcal_anipose_read, "# nothing\n", DLTCAL_EPARSE, "no camera table"},
     {colmap_in, COLMAP_CAM, DLTCAL_OK, ""},
     {colmap_in, "1 SIMPLE_RADIAL_FISHEYE 640 480 1 2 3 4\n", DLTCAL_EUNSUPPORTED,
      "a camera model dltcal does not read"},
@@ -350,7 +350,7 @@ START_TEST(test_broken)
     size_t n = 7;
     put(path, broken[i].text, strlen(broken[i].text));
     put(images, COLMAP_IMG, strlen(COLMAP_IMG));
-    int st = broken[i].read(path, &c, &n, &e);
+    int st = broken[i].read(path, &n, &c, &e);
     ck_assert_msg(st == broken[i].status, "case %zu: %d (%s)", i, st, e.message);
     ck_assert_msg(strstr(e.message, broken[i].says), "case %zu: '%s'", i, e.message);
     if (st != DLTCAL_OK) {
@@ -358,12 +358,12 @@ START_TEST(test_broken)
         ck_assert_uint_eq(n, 0);
         ck_assert_ptr_nonnull(strstr(e.message, path));
     }
-    free(c);
+    dltcal_free(c);
     const size_t len = strlen(broken[i].text);
     for (size_t cut = 0; st == DLTCAL_OK && cut < len; cut += 7) {
         put(path, broken[i].text, cut);
-        int s2 = broken[i].read(path, &c, &n, &e);
-        free(c);
+        int s2 = broken[i].read(path, &n, &c, &e);
+        dltcal_free(c);
         c = NULL;
         ck_assert(s2 == DLTCAL_OK || s2 == DLTCAL_EPARSE || s2 == DLTCAL_EUNSUPPORTED);
     }
@@ -373,7 +373,7 @@ START_TEST(test_broken)
         t[10] = '\0';
         put(path, t, len);
         free(t);
-        ck_assert_int_eq(broken[i].read(path, &c, &n, &e), DLTCAL_EPARSE);
+        ck_assert_int_eq(broken[i].read(path, &n, &c, &e), DLTCAL_EPARSE);
         ck_assert_ptr_nonnull(strstr(e.message, "NUL byte"));
     }
 }
@@ -399,10 +399,10 @@ START_TEST(test_xml_cuts)
             t[cut - len - 1] = '\0';
             put(path, t, len);
         }
-        int st = dltcal_import_opencv(path, &c, &n, &e);
+        int st = dltcal_opencv_read(path, &n, &c, &e);
         if (cut == len - 1 || cut == len) {
             ck_assert_msg(st == DLTCAL_OK, "cut %zu: %s", cut, e.message);
-            free(c);
+            dltcal_free(c);
             continue;
         }
         ck_assert_msg(st == DLTCAL_EPARSE, "cut %zu: %d (%s)", cut, st, e.message);
@@ -428,23 +428,23 @@ START_TEST(test_models)
     dltcal_model m;
     size_t n;
     put(path, ani, strlen(ani));
-    ck_assert_int_eq(dltcal_import_anipose(path, &c, &n, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_anipose_read(path, &n, &c, &e), DLTCAL_OK);
     ck_assert(c[0].lens.p[DLTCAL_PARAM_SKEW] == 0.5);
     ck_assert_int_eq(c[0].lens.lensmodel, DLTCAL_LENS_PINHOLE);
-    ck_assert_int_eq(dltcal_xcamera_to_model(&m, &c[0], &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_xcamera_to_model(&c[0], &m, &e), DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(e.message, "skew"));
     c[0].lens.p[DLTCAL_PARAM_SKEW] = 0;
-    ck_assert_int_eq(dltcal_xcamera_to_model(&m, &c[0], &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_xcamera_to_model(&c[0], &m, &e), DLTCAL_OK);
     ck_assert_str_eq(m.lensmodel, "LENSMODEL_PINHOLE");
-    ck_assert_int_eq(dltcal_xcamera_from_model(&x, &m, "a", &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_xcamera_from_model(&m, "a", &x, &e), DLTCAL_OK);
     ck_assert(memcmp(x.rt, c[0].rt, sizeof x.rt) == 0);
     dltcal_model_free(&m);
-    free(c);
+    dltcal_free(c);
     static const char cahvor[] = "{'lensmodel': 'LENSMODEL_CAHVOR', 'intrinsics': [1, 1, 1, 1,"
                                  " 0, 0, 0, 0, 0], 'extrinsics': [0, 0, 0, 0, 0, 0],"
                                  " 'imagersize': [640, 480]}\n";
-    ck_assert_int_eq(dltcal_model_read_string(&m, cahvor, strlen(cahvor), "c", &e), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_xcamera_from_model(&x, &m, "c", &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_int_eq(dltcal_model_parse(cahvor, strlen(cahvor), "c", &m, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_xcamera_from_model(&m, "c", &x, &e), DLTCAL_EUNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(e.message, "LENSMODEL_CAHVOR"));
     dltcal_model_free(&m);
 }
@@ -482,27 +482,27 @@ START_TEST(test_locale)
     dltcal_error e = {0};
     size_t n;
     char buf[4096] = "";
-    ck_assert_int_eq(dltcal_export_opencv(path, c, 0.5, 0, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_opencv_write(path, c, 0.5, 0, &e), DLTCAL_OK);
     FILE *f = fopen(path, "r");
     ck_assert_ptr_nonnull(f);
     buf[fread(buf, 1, sizeof buf - 1, f)] = '\0';
     fclose(f);
     ck_assert_ptr_nonnull(strstr(buf, "avg_reprojection_error: 0.5\n"));
-    ck_assert_int_eq(dltcal_import_opencv(path, &back, &n, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_opencv_read(path, &n, &back, &e), DLTCAL_OK);
     same_lens(&c[0], back);
-    free(back);
-    ck_assert_int_eq(dltcal_export_colmap(path, images, c, 2, &e), DLTCAL_OK);
-    ck_assert_int_eq(colmap_in(path, &back, &n, &e), DLTCAL_OK);
+    dltcal_free(back);
+    ck_assert_int_eq(dltcal_colmap_write(path, images, 2, c, &e), DLTCAL_OK);
+    ck_assert_int_eq(colmap_in(path, &n, &back, &e), DLTCAL_OK);
     same_lens(&c[1], &back[1]);
-    free(back);
-    ck_assert_int_eq(dltcal_export_anipose(path, c, 2, &e), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_import_anipose(path, &back, &n, &e), DLTCAL_OK);
+    dltcal_free(back);
+    ck_assert_int_eq(dltcal_anipose_write(path, 2, c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_anipose_read(path, &n, &back, &e), DLTCAL_OK);
     same_lens(&c[1], &back[1]);
-    free(back);
-    ck_assert_int_eq(dltcal_export_kalibr(path, c, 2, &e), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_import_kalibr(path, &back, &n, &e), DLTCAL_OK);
+    dltcal_free(back);
+    ck_assert_int_eq(dltcal_kalibr_write(path, 2, c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_kalibr_read(path, &n, &back, &e), DLTCAL_OK);
     same_lens(&c[1], &back[1]);
-    free(back);
+    dltcal_free(back);
 }
 END_TEST
 

@@ -256,17 +256,17 @@ START_TEST(test_model_batch)
     m.imagersize[0] = 1280;
     m.imagersize[1] = 960;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_model_write(&m, at("alone.cameramodel"), "c", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_write(at("alone.cameramodel"), &m, "c", &err), DLTCAL_OK);
     dltcal_file_batch b = {0};
-    ck_assert_int_eq(dltcal_model_write_batch(&b, &m, NULL, at("b1.cameramodel"), "c", &err),
+    ck_assert_int_eq(dltcal_model_write_batch(&b, at("b1.cameramodel"), &m, NULL, "c", &err),
                      DLTCAL_OK);
     intr[1] = NAN;
-    ck_assert_int_eq(dltcal_model_write_batch(&b, &m, NULL, at("b2.cameramodel"), "c", &err),
+    ck_assert_int_eq(dltcal_model_write_batch(&b, at("b2.cameramodel"), &m, NULL, "c", &err),
                      DLTCAL_EINVAL);
     ck_assert_uint_eq(b.n, 0);
     ck_assert_int_eq(count(".dltcal-tmp-"), 0);
     intr[1] = 1001;
-    ck_assert_int_eq(dltcal_model_write_batch(&b, &m, NULL, at("b3.cameramodel"), "c", &err),
+    ck_assert_int_eq(dltcal_model_write_batch(&b, at("b3.cameramodel"), &m, NULL, "c", &err),
                      DLTCAL_OK);
     ck_assert_int_eq(dltcal_file_batch_commit(&b, &err), DLTCAL_OK);
     char alone[4096];

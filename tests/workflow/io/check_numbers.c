@@ -241,7 +241,7 @@ START_TEST(test_edges)
     dltcal_vnlog *v;
     dltcal_error err = {0};
     static const char t[] = "# a\n0x10\n";
-    ck_assert_int_eq(dltcal_vnlog_open_string(&v, t, sizeof t - 1, "t", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(t, sizeof t - 1, "t", &v, &err), DLTCAL_OK);
     ck_assert_int_eq(dltcal_vnlog_next(v, &err), 1);
     double x;
     ck_assert_int_eq(dltcal_vnlog_number(v, 0, &x, &err), DLTCAL_OK); /* as strtod */
@@ -292,7 +292,7 @@ static void write_file(const char *path, const char *t, size_t n)
 }
 
 /* The file read through its windows gives the rows, fields and line
- * numbers of the same text read whole (dltcal_vnlog_open_string). */
+ * numbers of the same text read whole (dltcal_vnlog_open_text). */
 START_TEST(test_reader)
 {
     size_t n;
@@ -303,8 +303,8 @@ START_TEST(test_reader)
     write_file(path, t, n);
     dltcal_vnlog *a, *b;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_vnlog_open(&a, path, &err), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_vnlog_open_string(&b, t, n, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &a, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(t, n, path, &b, &err), DLTCAL_OK);
     long rows = 0;
     int got;
     while ((got = dltcal_vnlog_next(a, &err)) == 1) {
@@ -322,10 +322,10 @@ START_TEST(test_reader)
     /* a NUL past the first window: named at its line, as when read whole */
     t[n - 5] = 0;
     write_file(path, t, n);
-    ck_assert_int_eq(dltcal_vnlog_open_string(&b, t, n, path, &err), DLTCAL_EPARSE);
+    ck_assert_int_eq(dltcal_vnlog_open_text(t, n, path, &b, &err), DLTCAL_EPARSE);
     char whole[sizeof err.message];
     memcpy(whole, err.message, sizeof whole);
-    ck_assert_int_eq(dltcal_vnlog_open(&a, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &a, &err), DLTCAL_OK);
     while ((got = dltcal_vnlog_next(a, &err)) == 1)
         ;
     ck_assert_int_eq(got, DLTCAL_EPARSE);

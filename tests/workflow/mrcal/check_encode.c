@@ -245,7 +245,7 @@ START_TEST(test_inputs_observations)
     ck_assert(entry(zip, n, "frames_rt_toref.npy", &dlen) != NULL);
     ck_assert_uint_eq(dlen, 128 + 6 * sizeof(double));
     free(zip);
-    free(text);
+    dltcal_free(text);
 }
 END_TEST
 
@@ -297,7 +297,7 @@ START_TEST(test_inputs_errors)
     intr[0] = 100;
     ck_assert_int_eq(dltcal_optimization_inputs(&m, NULL, &text, NULL, &err), DLTCAL_EINVAL);
     ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, NULL, &err), DLTCAL_OK);
-    free(text);
+    dltcal_free(text);
 }
 END_TEST
 

@@ -38,12 +38,12 @@ START_TEST(test_mrcal_reads_ours)
         double w, h;
         tu_random_camera(&r, 0, &cam, &w, &h);
         dltcal_model m;
-        ck_assert_int_eq(dltcal_model_from_camera(&m, &cam, (unsigned)w, (unsigned)h, NULL),
+        ck_assert_int_eq(dltcal_model_from_camera(&cam, (unsigned)w, (unsigned)h, &m, NULL),
                          DLTCAL_OK);
         char path[512];
         snprintf(path, sizeof path, "%s/c%d.cameramodel", dir, trial);
         dltcal_error err = {0};
-        ck_assert_int_eq(dltcal_model_write(&m, path, "from check_models", &err), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_model_write(path, &m, "from check_models", &err), DLTCAL_OK);
         mrcal_cameramodel_t *mm = mrcal_read_cameramodel_file(path);
         ck_assert_msg(mm != NULL, "mrcal cannot read %s", path);
         ck_assert_int_eq(mm->lensmodel.type, MRCAL_LENSMODEL_PINHOLE);
@@ -161,11 +161,11 @@ START_TEST(test_python_mrcal_reads_ours)
                          {{0.36, 0.48, -0.8}, {-0.8, 0.6, 0}, {0.48, 0.64, 0.6}},
                          {0.1, -0.2, 3.3}};
     dltcal_model m;
-    ck_assert_int_eq(dltcal_model_from_camera(&m, &cam, 1280, 960, NULL), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_from_camera(&cam, 1280, 960, &m, NULL), DLTCAL_OK);
     char path[512], cmd[1024];
     snprintf(path, sizeof path, "%s/py.cameramodel", dir);
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_model_write(&m, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_write(path, &m, NULL, &err), DLTCAL_OK);
     snprintf(cmd, sizeof cmd,
              "/usr/bin/python3 -c \"import mrcal, sys; c = mrcal.cameramodel('%s'); "
              "l, i = c.intrinsics(); print(l, *[repr(float(x)) for x in i], "
@@ -208,7 +208,7 @@ START_TEST(test_we_read_mrcal_pose)
     python_pose(path, "write 0.3 -0.5 0.2 0.1 -0.2 3.3", R, qm);
     dltcal_model m;
     dltcal_error err = {0};
-    ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_model_read(path, &m, &err) == DLTCAL_OK, "%s", err.message);
     dltcal_camera cam;
     ck_assert_int_eq(dltcal_model_to_camera(&m, &cam), DLTCAL_OK);
     ck_assert(cam.t[0] == 0.1 && cam.t[1] == -0.2 && cam.t[2] == 3.3);
@@ -237,7 +237,7 @@ START_TEST(test_we_read_mrcals)
     free(mm);
     dltcal_model m;
     dltcal_error err = {0};
-    ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_model_read(path, &m, &err) == DLTCAL_OK, "%s", err.message);
     ck_assert_str_eq(m.lensmodel, "LENSMODEL_OPENCV8");
     ck_assert_int_eq(m.nintrinsics, 12);
     for (int k = 0; k < 12; k++) /* mrcal's %f keeps 6 decimals */
@@ -256,7 +256,7 @@ START_TEST(test_we_read_mrcals)
              "imagersize=(1280, 960)).write('%s')\"",
              path);
     ck_assert_int_eq(system(cmd), 0);
-    ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_model_read(path, &m, &err) == DLTCAL_OK, "%s", err.message);
     ck_assert_str_eq(m.lensmodel, "LENSMODEL_OPENCV5");
     ck_assert_int_eq(m.nintrinsics, 9);
     ck_assert(m.intrinsics[1] == 1001 && m.extrinsics[5] == 3);

@@ -48,7 +48,7 @@ START_TEST(test_parse)
         ck_assert(L[1 * 11 + r] == strtod(want, NULL)); /* strtod's rounding */
         ck_assert(L[2 * 11 + r] == 100 * r);
     }
-    free(L);
+    dltcal_free(L);
 }
 END_TEST
 
@@ -121,7 +121,7 @@ START_TEST(test_round_trip)
                 double got = (&back[i].m[0][0])[k];
                 ck_assert(fabs(got - want) <= 1e-12 * fmax(1, fabs(want)));
             }
-        free(back);
+        dltcal_free(back);
     }
     /* The file: 11 lines of NC comma-separated numbers. */
     FILE *f = fopen(path, "r");
@@ -180,7 +180,7 @@ START_TEST(test_dlt8_file)
     ck_assert_int_eq(dltcal_dlt_read(path, 8, &n, &got, &e), DLTCAL_OK);
     ck_assert_int_eq(n, 2);
     ck_assert(memcmp(got, L, sizeof L) == 0); /* %.17g reads back exactly */
-    free(got);
+    dltcal_free(got);
     ck_assert_int_eq(dltcal_dlt_read(path, 11, &n, &got, &e), DLTCAL_EPARSE);
 }
 END_TEST

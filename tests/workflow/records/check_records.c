@@ -57,7 +57,7 @@ START_TEST(test_vnlog)
                                "- 4 y\n";
     dltcal_vnlog *v;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_vnlog_open_string(&v, text, sizeof text - 1, "t", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(text, sizeof text - 1, "t", &v, &err), DLTCAL_OK);
     ck_assert_int_eq(dltcal_vnlog_columns(v), 3);
     ck_assert_int_eq(dltcal_vnlog_column(v, "b"), 1);
     ck_assert_int_eq(dltcal_vnlog_column(v, "z"), -1);
@@ -75,17 +75,17 @@ START_TEST(test_vnlog)
 
     /* Rows with the wrong number of fields, and no legend. */
     static const char bad[] = "# a b\n1 2\n3\n";
-    ck_assert_int_eq(dltcal_vnlog_open_string(&v, bad, sizeof bad - 1, "bad.vnl", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(bad, sizeof bad - 1, "bad.vnl", &v, &err), DLTCAL_OK);
     ck_assert_int_eq(dltcal_vnlog_next(v, &err), 1);
     expect_error(dltcal_vnlog_next(v, &err), DLTCAL_EPARSE, &err, "bad.vnl:3:", "1 fields");
     dltcal_vnlog_close(v);
     static const char nolegend[] = "1 2 3\n";
-    expect_error(dltcal_vnlog_open_string(&v, nolegend, sizeof nolegend - 1, "n.vnl", &err),
+    expect_error(dltcal_vnlog_open_text(nolegend, sizeof nolegend - 1, "n.vnl", &v, &err),
                  DLTCAL_EPARSE, &err, "n.vnl:1:", "legend");
-    expect_error(dltcal_vnlog_open_string(&v, "", 0, "empty.vnl", &err), DLTCAL_EPARSE, &err,
+    expect_error(dltcal_vnlog_open_text("", 0, "empty.vnl", &v, &err), DLTCAL_EPARSE, &err,
                  "empty.vnl", "no legend");
     static const char inf[] = "# a\ninf\n1e999\nnan\n";
-    ck_assert_int_eq(dltcal_vnlog_open_string(&v, inf, sizeof inf - 1, "i", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open_text(inf, sizeof inf - 1, "i", &v, &err), DLTCAL_OK);
     for (int line = 2; line <= 4; line++) {
         char where[16];
         snprintf(where, sizeof where, "i:%d:", line);
@@ -107,20 +107,20 @@ START_TEST(test_missing_files)
     dltcal_projection P;
     unsigned w, h;
     const char *nope = "/nonexistent/file.vnl";
-    expect_error(dltcal_vnlog_open(&v, nope, &err), DLTCAL_EIO, &err, nope, "No such file");
-    expect_error(dltcal_model_read(&m, nope, &err), DLTCAL_EIO, &err, nope, NULL);
-    expect_error(dltcal_layout_read(&l, nope, &err), DLTCAL_EIO, &err, nope, NULL);
-    expect_error(dltcal_detections_read(&d, nope, 0, &err), DLTCAL_EIO, &err, nope, NULL);
-    expect_error(dltcal_points_read(&views, nope, &err), DLTCAL_EIO, &err, nope, NULL);
-    expect_error(dltcal_projection_read(&P, nope, &err), DLTCAL_EIO, &err, nope, NULL);
+    expect_error(dltcal_vnlog_open(nope, &v, &err), DLTCAL_EIO, &err, nope, "No such file");
+    expect_error(dltcal_model_read(nope, &m, &err), DLTCAL_EIO, &err, nope, NULL);
+    expect_error(dltcal_layout_read(nope, &l, &err), DLTCAL_EIO, &err, nope, NULL);
+    expect_error(dltcal_detections_read(nope, 0, &d, &err), DLTCAL_EIO, &err, nope, NULL);
+    expect_error(dltcal_points_read(nope, &views, &err), DLTCAL_EIO, &err, nope, NULL);
+    expect_error(dltcal_projection_read(nope, &P, &err), DLTCAL_EIO, &err, nope, NULL);
     expect_error(dltcal_image_size(nope, &w, &h, &err), DLTCAL_EIO, &err, nope, NULL);
     /* A directory is not readable as a file either. */
     make_tmpdir();
-    expect_error(dltcal_vnlog_open(&v, tmpdir, &err), DLTCAL_EIO, &err, tmpdir, NULL);
+    expect_error(dltcal_vnlog_open(tmpdir, &v, &err), DLTCAL_EIO, &err, tmpdir, NULL);
     /* Writing where one cannot. */
     dltcal_camera cam = {1000, 1000, 0, 320, 240, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 1}};
-    ck_assert_int_eq(dltcal_model_from_camera(&m, &cam, 640, 480, NULL), DLTCAL_OK);
-    expect_error(dltcal_model_write(&m, "/nonexistent/dir/x.cameramodel", NULL, &err),
+    ck_assert_int_eq(dltcal_model_from_camera(&cam, 640, 480, &m, NULL), DLTCAL_OK);
+    expect_error(dltcal_model_write("/nonexistent/dir/x.cameramodel", &m, NULL, &err),
                  DLTCAL_EIO, &err, "/nonexistent/dir/x.cameramodel", NULL);
     dltcal_model_free(&m);
 }
@@ -136,13 +136,13 @@ START_TEST(test_model_round_trip)
         double w, h;
         tu_random_camera(&r, 0, &cam, &w, &h);
         dltcal_model m, back;
-        ck_assert_int_eq(dltcal_model_from_camera(&m, &cam, (unsigned)w, (unsigned)h, NULL),
+        ck_assert_int_eq(dltcal_model_from_camera(&cam, (unsigned)w, (unsigned)h, &m, NULL),
                          DLTCAL_OK);
         char path[512];
         snprintf(path, sizeof path, "%s/m.cameramodel", tmpdir);
         dltcal_error err = {0};
-        ck_assert_int_eq(dltcal_model_write(&m, path, "a test\nof comments", &err), DLTCAL_OK);
-        ck_assert_int_eq(dltcal_model_read(&back, path, &err), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_model_write(path, &m, "a test\nof comments", &err), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_model_read(path, &back, &err), DLTCAL_OK);
         ck_assert_str_eq(back.lensmodel, "LENSMODEL_PINHOLE");
         ck_assert_int_eq(back.nintrinsics, 4);
         for (int k = 0; k < 4; k++)
@@ -179,7 +179,7 @@ START_TEST(test_model_samples)
         snprintf(path, sizeof path, "%s/mrcal-samples/%s", dir, files[i]);
         dltcal_model m;
         dltcal_error err = {0};
-        int st = dltcal_model_read(&m, path, &err);
+        int st = dltcal_model_read(path, &m, &err);
         ck_assert_msg(st == DLTCAL_OK, "%s", err.message);
         ck_assert_int_eq(m.nintrinsics, counts[i]);
         dltcal_model_free(&m);
@@ -189,7 +189,7 @@ START_TEST(test_model_samples)
     snprintf(path, sizeof path, "%s/mrcal-samples/opencv8-0.cameramodel", dir);
     dltcal_model m;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_model_read(&m, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_read(path, &m, &err), DLTCAL_OK);
     ck_assert(m.intrinsics[0] == 2073.872915 && m.intrinsics[11] == 0.001407513313);
     ck_assert(m.imagersize[0] == 6016 && m.imagersize[1] == 4016);
     dltcal_model_free(&m);
@@ -243,7 +243,7 @@ START_TEST(test_model_rejects)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dltcal_model m;
         dltcal_error err = {0};
-        int st = dltcal_model_read_string(&m, cases[i].text, strlen(cases[i].text), "m", &err);
+        int st = dltcal_model_parse(cases[i].text, strlen(cases[i].text), "m", &m, &err);
         ck_assert_msg(st == cases[i].status, "%s: status %d: %s", cases[i].what, st, err.message);
         ck_assert_msg(strstr(err.message, cases[i].where) && strstr(err.message, cases[i].words),
                       "%s: the message '%s' should say '%s' and '%s'", cases[i].what,
@@ -258,27 +258,27 @@ START_TEST(test_projection_text)
     dltcal_projection P;
     dltcal_error err = {0};
     static const char ok[] = "# P\n1 0 0 0\n0 1 0 0 # row 2\n0 0 1 5\n";
-    ck_assert_int_eq(dltcal_projection_read_string(&P, ok, sizeof ok - 1, "p", &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_projection_parse(ok, sizeof ok - 1, "p", &P, &err), DLTCAL_OK);
     ck_assert(P.m[2][3] == 5 && P.m[1][1] == 1);
     /* 11 numbers are the DLT coefficients L1..L11, with P34 = 1. */
     static const char eleven[] = "1000 0 320 4 0 1000 240 5 0 0 0.5\n";
-    ck_assert_int_eq(dltcal_projection_read_string(&P, eleven, sizeof eleven - 1, "p", &err),
+    ck_assert_int_eq(dltcal_projection_parse(eleven, sizeof eleven - 1, "p", &P, &err),
                      DLTCAL_OK);
     ck_assert(P.m[0][3] == 4 && P.m[1][3] == 5 && P.m[2][2] == 0.5 && P.m[2][3] == 1);
     static const char ten[] = "1 0 0 0 0 1 0 0 0 0\n";
-    expect_error(dltcal_projection_read_string(&P, ten, sizeof ten - 1, "p", &err),
+    expect_error(dltcal_projection_parse(ten, sizeof ten - 1, "p", &P, &err),
                  DLTCAL_EPARSE, &err, "p:", "10 numbers");
     static const char nul[] = "1000 0 32\0" "0 0 0 1000 240 0 0 0 1 5";
-    expect_error(dltcal_projection_read_string(&P, nul, sizeof nul - 1, "p", &err),
+    expect_error(dltcal_projection_parse(nul, sizeof nul - 1, "p", &P, &err),
                  DLTCAL_EPARSE, &err, "p:1:", "NUL byte");
     static const char thirteen[] = "1 0 0 0\n0 1 0 0\n0 0 1 5\n7\n";
-    expect_error(dltcal_projection_read_string(&P, thirteen, sizeof thirteen - 1, "p", &err),
+    expect_error(dltcal_projection_parse(thirteen, sizeof thirteen - 1, "p", &P, &err),
                  DLTCAL_EPARSE, &err, "p:4:", "13th");
     static const char word[] = "1 0 0 0\n0 one 0 0\n0 0 1 5\n";
-    expect_error(dltcal_projection_read_string(&P, word, sizeof word - 1, "p", &err),
+    expect_error(dltcal_projection_parse(word, sizeof word - 1, "p", &P, &err),
                  DLTCAL_EPARSE, &err, "p:2:", "'one'");
     static const char nan[] = "1 0 0 0 0 1 0 0 0 0 1 nan\n";
-    expect_error(dltcal_projection_read_string(&P, nan, sizeof nan - 1, "p", &err),
+    expect_error(dltcal_projection_parse(nan, sizeof nan - 1, "p", &P, &err),
                  DLTCAL_EPARSE, &err, "p:1:", "not finite");
 }
 END_TEST
@@ -290,35 +290,35 @@ START_TEST(test_points_layout_detections)
     dltcal_views views;
     const char *p = write_tmp("pts.vnl", "# image X Y Z u v\n"
                                          "a.png 0 0 0 1 2\nb.png 1 0 0 3 4\na.png 0 1 0 5 6\n");
-    ck_assert_int_eq(dltcal_points_read(&views, p, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_points_read(p, &views, &err), DLTCAL_OK);
     ck_assert_uint_eq(views.nviews, 2);
     ck_assert_str_eq(views.views[0].name, "a.png");
     ck_assert_uint_eq(views.views[0].n, 2);
     ck_assert(views.views[0].image[1].u == 5 && views.views[0].origin[1].line == 4);
     dltcal_views_free(&views);
     p = write_tmp("one.vnl", "# X Y Z u v\n0 0 0 1 2\n");
-    ck_assert_int_eq(dltcal_points_read(&views, p, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_points_read(p, &views, &err), DLTCAL_OK);
     ck_assert_uint_eq(views.nviews, 1);
     ck_assert_str_eq(views.views[0].name, "");
     dltcal_views_free(&views);
     p = write_tmp("nox.vnl", "# image Y Z u v\na 0 0 1 2\n");
-    expect_error(dltcal_points_read(&views, p, &err), DLTCAL_EPARSE, &err, "nox.vnl", "'X'");
+    expect_error(dltcal_points_read(p, &views, &err), DLTCAL_EPARSE, &err, "nox.vnl", "'X'");
     p = write_tmp("badrow.vnl", "# X Y Z u v\n0 0 0 1 2\n0 0 0 1\n");
-    expect_error(dltcal_points_read(&views, p, &err), DLTCAL_EPARSE, &err, "badrow.vnl:3:", NULL);
+    expect_error(dltcal_points_read(p, &views, &err), DLTCAL_EPARSE, &err, "badrow.vnl:3:", NULL);
 
     /* Layouts. */
     dltcal_layout l;
     p = write_tmp("l.vnl", "# tag_id corner X Y Z\n3 1 1 0 0\n3 0 0 0 0\n");
-    ck_assert_int_eq(dltcal_layout_read(&l, p, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_read(p, &l, &err), DLTCAL_OK);
     ck_assert_ptr_nonnull(dltcal_layout_find(&l, 3, 1));
     ck_assert(dltcal_layout_find(&l, 3, 1)->X.x == 1);
     ck_assert_ptr_null(dltcal_layout_find(&l, 3, 2));
     dltcal_layout_free(&l);
     p = write_tmp("dup.vnl", "# tag_id corner X Y Z\n3 1 1 0 0\n4 0 0 0 0\n3 1 2 0 0\n");
-    expect_error(dltcal_layout_read(&l, p, &err), DLTCAL_EPARSE, &err, "dup.vnl:4:",
+    expect_error(dltcal_layout_read(p, &l, &err), DLTCAL_EPARSE, &err, "dup.vnl:4:",
                  "tag 3 corner 1 is given twice (also on line 2)");
     p = write_tmp("corner.vnl", "# tag_id corner X Y Z\n3 4 1 0 0\n");
-    expect_error(dltcal_layout_read(&l, p, &err), DLTCAL_EPARSE, &err, "corner.vnl:2:", "0 to 3");
+    expect_error(dltcal_layout_read(p, &l, &err), DLTCAL_EPARSE, &err, "corner.vnl:2:", "0 to 3");
 
     /* Detections: summary rows, tag rows, the conversion to mrcal's pixels. */
     static const char *det_text =
@@ -329,22 +329,22 @@ START_TEST(test_points_layout_detections)
         "empty.png 0 - - - - - - - - - - - - -\n";
     p = write_tmp("det.vnl", det_text);
     dltcal_detections d;
-    ck_assert_int_eq(dltcal_detections_read(&d, p, 0, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detections_read(p, 0, &d, &err), DLTCAL_OK);
     ck_assert_uint_eq(d.nimages, 2);
     ck_assert_uint_eq(d.images[0].ntags, 2);
     ck_assert_uint_eq(d.images[1].ntags, 0);
     ck_assert(d.images[0].tags[0].centre.u == 10 && d.images[0].tags[0].p[3].v == 7.5);
     ck_assert(d.images[0].tags[0].line == 3);
     dltcal_detections_free(&d);
-    ck_assert_int_eq(dltcal_detections_read(&d, p, 1, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detections_read(p, 1, &d, &err), DLTCAL_OK);
     ck_assert(d.images[0].tags[0].centre.u == 10.5); /* already mrcal's */
 
     /* The join: tag 9 is not in the layout (noted, not fatal); the empty
      * image still gets its (empty) view. */
     p = write_tmp("l2.vnl", "# tag_id corner X Y Z\n3 0 0 0 0\n3 1 1 0 0\n3 2 1 1 0\n3 3 0 1 0\n");
-    ck_assert_int_eq(dltcal_layout_read(&l, p, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_read(p, &l, &err), DLTCAL_OK);
     char *notes;
-    ck_assert_int_eq(dltcal_views_from_detections(&views, &d, &l, &notes), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_views_from_detections(&d, &l, &views, &notes), DLTCAL_OK);
     ck_assert_uint_eq(views.nviews, 2);
     ck_assert_uint_eq(views.views[0].n, 4);
     ck_assert_uint_eq(views.views[1].n, 0);
@@ -352,7 +352,7 @@ START_TEST(test_points_layout_detections)
     ck_assert_int_eq(views.views[0].origin[2].tag_id, 3);
     ck_assert_ptr_nonnull(notes);
     ck_assert_ptr_nonnull(strstr(notes, "tag 9 (line 4) is not in the layout"));
-    free(notes);
+    dltcal_free(notes);
     dltcal_views_free(&views);
     dltcal_detections_free(&d);
 
@@ -361,11 +361,11 @@ START_TEST(test_points_layout_detections)
                   "# path Ndetections hamming margin id xc yc xlb ylb xrb yrb xrt yrt xlt ylt\n"
                   "i.png - 0 100 3 10 20 1 2 3 4 5 6 7 8\n"
                   "i.png - 0 100 3 50 20 1 2 3 4 5 6 7 8\n");
-    ck_assert_int_eq(dltcal_detections_read(&d, p, 0, &err), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_views_from_detections(&views, &d, &l, &notes), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detections_read(p, 0, &d, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_views_from_detections(&d, &l, &views, &notes), DLTCAL_OK);
     ck_assert_uint_eq(views.views[0].n, 0);
     ck_assert_ptr_nonnull(strstr(notes, "tag 3 is detected twice (lines 2 and 3)"));
-    free(notes);
+    dltcal_free(notes);
     dltcal_views_free(&views);
     dltcal_detections_free(&d);
     dltcal_layout_free(&l);
@@ -374,10 +374,10 @@ START_TEST(test_points_layout_detections)
     p = write_tmp("baddet.vnl",
                   "# path Ndetections hamming margin id xc yc xlb ylb xrb yrb xrt yrt xlt ylt\n"
                   "i.png - 0 100 3 10 20 1 2 3 4 5 6 7 x\n");
-    expect_error(dltcal_detections_read(&d, p, 0, &err), DLTCAL_EPARSE, &err, "baddet.vnl:2:",
+    expect_error(dltcal_detections_read(p, 0, &d, &err), DLTCAL_EPARSE, &err, "baddet.vnl:2:",
                  "'ylt'");
     p = write_tmp("nocol.vnl", "# path id\ni.png 3\n");
-    expect_error(dltcal_detections_read(&d, p, 0, &err), DLTCAL_EPARSE, &err, "nocol.vnl",
+    expect_error(dltcal_detections_read(p, 0, &d, &err), DLTCAL_EPARSE, &err, "nocol.vnl",
                  "apriltag --vnlog");
 }
 END_TEST
@@ -415,13 +415,13 @@ START_TEST(test_detector)
     dltcal_detector *d;
     dltcal_detect_options opt = {0};
     opt.family = "tag99h99";
-    expect_error(dltcal_detector_create(&d, &opt, &err), DLTCAL_EUNSUPPORTED, &err, "detect",
+    expect_error(dltcal_detector_create(&opt, &d, &err), DLTCAL_EUNSUPPORTED, &err, "detect",
                  "unknown tag family 'tag99h99'");
     opt.family = NULL;
     opt.decimate = 0.5;
-    expect_error(dltcal_detector_create(&d, &opt, &err), DLTCAL_EINVAL, &err, "detect",
+    expect_error(dltcal_detector_create(&opt, &d, &err), DLTCAL_EINVAL, &err, "detect",
                  "decimate");
-    ck_assert_int_eq(dltcal_detector_create(&d, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detector_create(NULL, &d, &err), DLTCAL_OK);
     dltcal_tag_image img;
     expect_error(dltcal_detector_detect(d, "/nonexistent.png", &img, &err), DLTCAL_EIO, &err,
                  "/nonexistent.png", "cannot open");
@@ -460,7 +460,7 @@ START_TEST(test_out_of_memory)
     ck_assert_int_eq(setrlimit(RLIMIT_AS, &lim), 0);
     dltcal_views views;
     dltcal_error err = {0};
-    int st = dltcal_points_read(&views, path, &err);
+    int st = dltcal_points_read(path, &views, &err);
     ck_assert_msg(st == DLTCAL_ENOMEM, "status %d: %s", st, err.message);
     ck_assert_ptr_nonnull(strstr(err.message, "out of memory"));
 }
@@ -481,7 +481,7 @@ START_TEST(test_corners)
                               "b.png - - -\n"
                               "c.png 12 20 0\nc.png 35 25 0\nc.png 55 30 0\n"
                               "c.png 12 45 -1\nc.png 36 50 0\nc.png -1 55 0\n");
-    ck_assert_int_eq(dltcal_corners_read(&v, p, 0.5, 3, 2, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_corners_read(p, 0.5, 3, 2, &v, &err), DLTCAL_OK);
     ck_assert_uint_eq(v.nviews, 2); /* b.png has no board */
     ck_assert_str_eq(v.views[0].name, "a.png");
     ck_assert_uint_eq(v.views[0].n, 4);
@@ -497,23 +497,23 @@ START_TEST(test_corners)
     dltcal_views_free(&v);
     /* Without the level column every weight is 1. */
     p = write_tmp("nolevel.vnl", "# filename x y\na.png 1 2\na.png 3 4\n");
-    ck_assert_int_eq(dltcal_corners_read(&v, p, 1, 2, 1, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_corners_read(p, 1, 2, 1, &v, &err), DLTCAL_OK);
     ck_assert(v.views[0].n == 2 && v.views[0].weight[1] == 1);
     dltcal_views_free(&v);
 
     p = write_tmp("short.vnl", "# filename x y level\na.png 1 2 0\na.png 3 4 0\n");
-    expect_error(dltcal_corners_read(&v, p, 1, 3, 1, &err), DLTCAL_EPARSE, &err, "short.vnl:2:",
+    expect_error(dltcal_corners_read(p, 1, 3, 1, &v, &err), DLTCAL_EPARSE, &err, "short.vnl:2:",
                  "has 2 corner rows, but the board has 3");
     p = write_tmp("twice.vnl", "# filename x y\na.png 1 2\nb.png 3 4\na.png 5 6\n");
-    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "twice.vnl:4:",
+    expect_error(dltcal_corners_read(p, 1, 1, 1, &v, &err), DLTCAL_EPARSE, &err, "twice.vnl:4:",
                  "appears twice");
     p = write_tmp("long.vnl", "# filename x y\na.png 1 2\na.png 3 4\n");
-    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "long.vnl:3:",
+    expect_error(dltcal_corners_read(p, 1, 1, 1, &v, &err), DLTCAL_EPARSE, &err, "long.vnl:3:",
                  "more than the board's 1");
     p = write_tmp("legend.vnl", "# image u v\na.png 1 2\n");
-    expect_error(dltcal_corners_read(&v, p, 1, 1, 1, &err), DLTCAL_EPARSE, &err, "legend.vnl",
+    expect_error(dltcal_corners_read(p, 1, 1, 1, &v, &err), DLTCAL_EPARSE, &err, "legend.vnl",
                  "filename x y");
-    expect_error(dltcal_corners_read(&v, p, 0, 1, 1, &err), DLTCAL_EINVAL, &err, "legend.vnl",
+    expect_error(dltcal_corners_read(p, 0, 1, 1, &v, &err), DLTCAL_EINVAL, &err, "legend.vnl",
                  "positive spacing");
 }
 END_TEST
