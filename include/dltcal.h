@@ -25,6 +25,25 @@
  * Every function that can fail returns an int status: DLTCAL_OK (0) or a
  * negative DLTCAL_E* code; dltcal_strerror() says what a code means.
  *
+ * The API's conventions (dltcal_workflow.h keeps them too, and adds its
+ * files' suffixes):
+ *
+ *   Arguments  the inputs first (a count before its array; what a call
+ *              updates in place, as the views of dltcal_calibrate_lens(),
+ *              among them), then the outputs, each marked out in its
+ *              declaration (may be NULL where it says so):
+ *              dltcal_estimate(n, world, image, P, report).
+ *   Names      a computation is dltcal_VERB[_WHAT] (dltcal_calibrate_lens,
+ *              dltcal_project_world), what a type does dltcal_TYPE_VERB
+ *              (dltcal_pixels_transform); _from_X and _to_X convert (a
+ *              lens from a camera; a P to another tool's pixel
+ *              convention: _to_convention, _from_convention). Types are
+ *              dltcal_NOUN, macros DLTCAL_*, internal helpers
+ *              dltcal__name.
+ *
+ * 0.2.0's names (NEWS) stay in the shared library for programs linked
+ * against it, undeclared, until 1.0.
+ *
  * Contents, by topic (each function has a manual page by its own name,
  * `man dltcal_decompose`; `man 3 dltcal` is the overview):
  *
@@ -57,9 +76,9 @@ extern "C" {
  * Version and build configuration
  */
 #define DLTCAL_VERSION_MAJOR 0
-#define DLTCAL_VERSION_MINOR 2
+#define DLTCAL_VERSION_MINOR 3
 #define DLTCAL_VERSION_PATCH 0
-#define DLTCAL_VERSION_STRING "0.2.0"
+#define DLTCAL_VERSION_STRING "0.3.0"
 
 /* Build switches and capacities, one #ifndef each. They are read when the
  * library itself is compiled; defining them in a program that only links

@@ -9,7 +9,7 @@ cmake_minimum_required(VERSION 3.13)
 project(dltcal_example LANGUAGES CXX)
 
 if(NOT DEFINED DLTCAL_WANT)
-  set(DLTCAL_WANT 0.2)
+  set(DLTCAL_WANT 0.3)
 endif()
 find_package(dltcal ${DLTCAL_WANT} REQUIRED COMPONENTS workflow)
 message(STATUS "dltcal ${dltcal_VERSION} headers in ${dltcal_INCLUDE_DIRS}")

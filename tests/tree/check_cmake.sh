@@ -7,10 +7,9 @@
 # staged tree, built with the shared and with the static libraries, and
 # run. The version policy is the SONAME's (cmake/dltcalConfigVersion.cmake.in):
 # a request for MAJOR.y is met by any later release of the same major, not
-# below the ABI's first release (0.2). Checked on the installed file (for
-# 0.2.0: 0.2, 0.2.0 and the ranges 0.2...<0.3, 0.1...0.3 accepted; 0.2.1,
-# 0.1, 0.3, 1.0 and the range 0.3...0.5 refused) and on a copy that says
-# 0.5.3 (0.2, 0.5 accepted; 0.1, 0.6, 1.0 refused); the baseline and the
+# below the ABI's first release (0.2). Checked on the installed file (the
+# cases below) and on a copy that says 0.5.3 (0.2, 0.5 accepted; 0.1, 0.6,
+# 1.0 refused); the baseline and the
 # SONAME agree with debian/*.symbols; and a tree without the workflow
 # library fails the workflow component by name.
 set -u
@@ -114,12 +113,16 @@ expect_version() {
 }
 cfg=$stage$libdir/cmake/dltcal
 since=$(sed -n 's/^set(_dltcal_abi_since \(.*\))$/\1/p' "$cfg/dltcalConfigVersion.cmake")
-if [ "$ver" = 0.2.0 ]; then
-    for want in 0.2 0.2.0 0.2...\<0.3 0.1...0.3; do expect_version "$cfg" "$want" accepted; done
-    for want in 0.2.1 0.1 0.1.9 0 0.3 1.0 0.3...0.5 1...2; do expect_version "$cfg" "$want" refused; done
-else
-    echo "SKIP cmake: the cases of the installed version file are written for 0.2.0, not $ver"
-fi
+# The installed version (for 0.3.0: 0.2, 0.2.0, 0.3, 0.3.0 and the ranges
+# 0.2...<0.5, 0.1...0.3 accepted; 0.3.1, 0.1, 0.1.9, 0, 0.4, 1.0 and the
+# ranges 0.4...0.5, 1...2 refused).
+next=$maj.$((min + 1))
+for want in "$since" "$since.0" "$maj.$min" "$ver" "$since...<$maj.$((min + 2))" "0.1...$maj.$min"; do
+    expect_version "$cfg" "$want" accepted
+done
+for want in "$maj.$min.$((pat + 1))" 0.1 0.1.9 0 "$next" 1.0 "$next...$maj.$((min + 2))" 1...2; do
+    expect_version "$cfg" "$want" refused
+done
 # A later release of the same ABI, 0.5.3, as a copy of the installed file.
 later=$tmp/later
 mkdir -p "$later"
