@@ -29,98 +29,6 @@
 /* The cameras a body's mask holds. */
 #if DLTCAL_RIG_MAX_CAMERAS > 64
 #error "DLTCAL_RIG_MAX_CAMERAS is at most 64"
-/* --- the start: rig_start.c (points, wands), rig_board.c (boards),
- * rig_graph.c (the camera graph) ---------------------------------------- */
-
-#define DLTCAL__RIG_MIN_SHARED 8 /* marks a pair needs (the essential matrix) */
-#define DLTCAL__RIG_MIN_RESECT 6 /* triangulated marks a resection needs */
-#define DLTCAL__RIG_MIN_VIEW 4   /* marks of a board a view needs */
-
-/* How two cameras a < b are related. */
-typedef struct {
-    double R[3][3], t[3]; /* x_b = R x_a + t: camera b's frame from camera
-                           * a's (|t| = 1 from an essential matrix) */
-    double weight;        /* how well the pair is determined; 0: not */
-    size_t shared;        /* marks (points, wands) or instants (boards) the
-                           * two see */
-    size_t wand;          /* of those marks, wand ends */
-    int status;           /* DLTCAL_OK when R, t hold; else why not */
-} dltcal__rig_pair;
-
-/* The weights the spanning tree can take (check_rig_start measures them):
- * the shared marks; their number times the median angle between the two
- * rays (the parallax); the essential system's s8 / s1 (how far the
- * solution stands from the next one). */
-enum {
-    DLTCAL__RIG_WEIGHT_SHARED,
-    DLTCAL__RIG_WEIGHT_PARALLAX,
-    DLTCAL__RIG_WEIGHT_SPECTRUM
-};
-
-/* The start's working state (its arrays in the workspace). */
-typedef struct {
-    dltcal_rig *rig;
-    dltcal_rig_report *rep;
-    dltcal__rig_pair *pair;  /* [ncams (ncams - 1) / 2] */
-    dltcal_point2 *ray;      /* [nobs]: each observation's undistorted ray
-                              * (NaN where there is none) */
-    dltcal_point3 *mark;     /* [nobs]: mark m of body b at b.first + m
-                              * (NaN while not triangulated) */
-    double *scratch;         /* [5 nobs] */
-    int weight_kind;         /* DLTCAL__RIG_WEIGHT_* */
-    size_t ref;              /* the camera whose frame is the world's */
-    const dltcal_pose *given; /* [ncams]: the poses as the caller gave them
-                              * (the held ones are kept); given[ref] is the
-                              * reference camera's pose in the end */
-    unsigned char placed[DLTCAL_RIG_MAX_CAMERAS];
-    unsigned char parent[DLTCAL_RIG_MAX_CAMERAS]; /* in the tree; itself
-                              * for the first camera placed */
-} dltcal__rig_start;
-
-/* The pair a < b of n cameras' index in the pair table. */
-size_t dltcal__rig_pair_index(size_t n, size_t a, size_t b);
-
-/* The pair of cameras a and b (either order). */
-dltcal__rig_pair *dltcal__rig_pair_of(const dltcal__rig_start *s, size_t a,
-                                      size_t b);
-
-/* The groups of cameras: those joined by pairs sharing at least `least`
- * (and whatever joins the caller adds through join, which may be NULL:
- * it returns 1 when camera c joins the group of mask members). Each
- * camera's component is set (0 for camera 0's group, then by the lowest
- * camera of each). Returns the number of groups. */
-int dltcal__rig_components(dltcal__rig_start *s, size_t least,
-                           int (*join)(const dltcal__rig_start *s, size_t c,
-                                       dltcal__rig_mask members));
-
-/* The pair with the heaviest relation (ties: the first in the table);
- * 0 if no pair is related. */
-int dltcal__rig_best_pair(const dltcal__rig_start *s, size_t *a, size_t *b);
-
-/* The heaviest relation from a placed camera p to an unplaced c (ties: the
- * lowest c, then p). Returns 0 if there is none. */
-int dltcal__rig_next_edge(const dltcal__rig_start *s, size_t *c, size_t *p);
-
-/* Camera c's pose from placed camera p's and their pair's relation, its
- * translation times scale. */
-void dltcal__rig_pose_along(const dltcal__rig_start *s, size_t p, size_t c,
-                            double scale);
-
-/* The rig moved so that camera s->ref has the pose s->given[s->ref], its
- * scale times scale: every camera, every board body taking part and, with
- * marks, every mark of s->mark. */
-void dltcal__rig_to_frame(dltcal__rig_start *s, double scale, int marks);
-
-/* The board path of the start (rig_board.c): the cameras posed through
- * the boards' views, every board posed. Returns DLTCAL_OK or the failure
- * (report filled). */
-int dltcal__rig_start_boards(dltcal__rig_start *s);
-
-/* The start with the pair weight weight_kind (dltcal_rig_start is
- * DLTCAL__RIG_WEIGHT_... of rig_start.c); for the tests that measure them. */
-int dltcal__rig_start_weighted(dltcal_rig *rig, void *work, size_t work_size,
-                               dltcal_rig_report *report, int weight_kind);
-
 #endif
 typedef unsigned long long dltcal__rig_mask;
 
@@ -318,6 +226,10 @@ int dltcal__rig_best_pair(const dltcal__rig_start *s, size_t *a, size_t *b);
 /* The heaviest relation from a placed camera p to an unplaced c (ties: the
  * lowest c, then p). Returns 0 if there is none. */
 int dltcal__rig_next_edge(const dltcal__rig_start *s, size_t *c, size_t *p);
+
+/* Camera a placed first: at the origin, looking down +z (the tree's
+ * root, its own parent). */
+void dltcal__rig_place_first(dltcal__rig_start *s, size_t a);
 
 /* Camera c's pose from placed camera p's and their pair's relation, its
  * translation times scale. */

@@ -226,13 +226,7 @@ static int place(boards *B)
         s->rep->bad_camera = 0;
         return DLTCAL_ETOOFEW;
     }
-    for (int i = 0; i < 3; i++) {
-        rig->cams[a].pose.t[i] = 0;
-        for (int j = 0; j < 3; j++)
-            rig->cams[a].pose.R[i][j] = i == j;
-    }
-    s->placed[a] = 1;
-    s->parent[a] = (unsigned char)a;
+    dltcal__rig_place_first(s, a);
     c = b;
     p = a;
     do {

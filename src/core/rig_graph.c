@@ -135,6 +135,18 @@ int dltcal__rig_next_edge(const dltcal__rig_start *s, size_t *c, size_t *p)
     return found;
 }
 
+void dltcal__rig_place_first(dltcal__rig_start *s, size_t a)
+{
+    dltcal_pose *pose = &s->rig->cams[a].pose;
+    for (int i = 0; i < 3; i++) {
+        pose->t[i] = 0;
+        for (int j = 0; j < 3; j++)
+            pose->R[i][j] = i == j;
+    }
+    s->placed[a] = 1;
+    s->parent[a] = (unsigned char)a;
+}
+
 void dltcal__rig_pose_along(const dltcal__rig_start *s, size_t p, size_t c,
                             double scale)
 {

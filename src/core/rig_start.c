@@ -445,13 +445,7 @@ static DLTCAL__NOINLINE int place_cameras(dltcal__rig_start *s)
         s->placed[k] = 0;
     if (!dltcal__rig_best_pair(s, &a, &b))
         return why_no_pair(s);
-    for (int i = 0; i < 3; i++) {
-        rig->cams[a].pose.t[i] = 0;
-        for (int j = 0; j < 3; j++)
-            rig->cams[a].pose.R[i][j] = i == j;
-    }
-    s->placed[a] = 1;
-    s->parent[a] = (unsigned char)a;
+    dltcal__rig_place_first(s, a);
     dltcal__rig_pose_along(s, a, b, 1);
     s->placed[b] = 1;
     s->parent[b] = (unsigned char)a;
