@@ -286,6 +286,8 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then PYTHON=$(PYTHON) \
+	    tests/lib/run_counted.sh mutants-apply tests/tree/mutants.sh --check; fi
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)

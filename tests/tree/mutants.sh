@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
 #
-# mutants.sh [--fast] [LIST]: the mutation harness (make mutants, make
-# mutants-fast). Each mutant of LIST (default tests/tree/mutants.txt) is one
+# mutants.sh [--fast | --check] [LIST]: the mutation harness (make mutants,
+# make mutants-fast). Each mutant of LIST (default tests/tree/mutants.txt) is one
 # deliberate bug: texts that must each occur exactly once in one file, and
 # what replaces them. The tree is copied once into a scratch directory (the real
 # tree is never touched); there each mutant is applied alone, the suites it
@@ -14,15 +14,19 @@
 # run once unmutated: if that fails, nothing can be judged (exit 2).
 # --fast takes only the mutants marked "fast: yes". Exit 0 when every
 # mutant was killed, 1 otherwise.
+# --check (make check, a second): builds and runs nothing, only says that
+# every mutant still applies: each pattern occurs exactly once in its file
+# of the source tree and each suite named exists (a FAIL line each, or one
+# ok line), so that the list cannot rot while the code moves under it.
 #
 # Suite names: check_NAME (build/tests/.../check_NAME), cli (check_cli.sh),
 # examples (run_examples.sh), exports (check_exports.sh).
 set -u
-fast=0
-if [ "${1:-}" = --fast ]; then
-    fast=1
-    shift
-fi
+fast=0 check=0
+case ${1:-} in
+--fast) fast=1; shift ;;
+--check) check=1; shift ;;
+esac
 src=$(pwd)
 list=${1:-$src/tests/tree/mutants.txt}
 PYTHON=${PYTHON:-/usr/bin/python3}
@@ -34,18 +38,6 @@ SUITE_TIMEOUT=${SUITE_TIMEOUT:-900}
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 tree=$scratch/tree
-mkdir -p "$tree"
-# The sources as they are in the working tree, and the build outputs (so
-# that each mutant rebuilds only what depends on its file).
-tar -C "$src" --exclude=./build --exclude=./.git -cf - . | tar -C "$tree" -xf -
-if [ -d "$src/build" ]; then
-    tar -C "$src" --exclude=./build/asan --exclude=./build/nolapack \
-        --exclude=./build/fuzz --exclude=./build/firmware --exclude=./build/demo \
-        -cf - build | tar -C "$tree" -xf -
-fi
-# The tests find the third-party data at ../shared/data.
-[ -d "$src/../shared" ] && ln -s "$(cd "$src/../shared" && pwd)" "$scratch/shared"
-
 # The mutants, one per line: name, file, suites and the (from, to) pairs,
 # separated by tabs, the pairs as a Python literal (read by apply).
 parsed=$scratch/list
@@ -96,6 +88,48 @@ for b in blocks:
     print("\t".join([b["name"], b["file"], b["suites"],
                      repr([tuple(p) for p in b["pairs"]])]))
 EOF
+
+# --check: each pattern counted in the source tree itself.
+if [ $check = 1 ]; then
+    tab=$(printf '\t')
+    bad=0 n=0
+    while IFS=$tab read -r name file suites pairs; do
+        n=$((n + 1))
+        msg=$("$PYTHON" - "$src/$file" "$pairs" "$file" 2>&1 <<'EOF'
+import ast, os, sys
+path, pairs = sys.argv[1], ast.literal_eval(sys.argv[2])
+if not os.path.isfile(path):
+    sys.exit("no file %s" % sys.argv[3])
+text = open(path).read()
+for old, new in pairs:
+    if text.count(old) != 1:
+        sys.exit("pattern found %d times in %s: %r" % (text.count(old), sys.argv[3], old))
+EOF
+        ) || { echo "FAIL mutants: $name: $msg"; bad=1; }
+        for s in $suites; do
+            case $s in
+            check_*) [ -n "$(ls "$src"/tests/*/"$s".c "$src"/tests/*/*/"$s".c 2>/dev/null)" ] ||
+                     { echo "FAIL mutants: $name: no suite $s (tests/*/$s.c)"; bad=1; } ;;
+            cli | exports | hostile | rig | examples) ;;
+            *) echo "FAIL mutants: $name: unknown suite $s"; bad=1 ;;
+            esac
+        done
+    done < "$parsed"
+    [ $bad = 0 ] && echo "ok   mutants: the $n mutants of $(basename "$list") apply (each pattern once, each suite there)"
+    exit $bad
+fi
+
+mkdir -p "$tree"
+# The sources as they are in the working tree, and the build outputs (so
+# that each mutant rebuilds only what depends on its file).
+tar -C "$src" --exclude=./build --exclude=./.git -cf - . | tar -C "$tree" -xf -
+if [ -d "$src/build" ]; then
+    tar -C "$src" --exclude=./build/asan --exclude=./build/nolapack \
+        --exclude=./build/fuzz --exclude=./build/firmware --exclude=./build/demo \
+        -cf - build | tar -C "$tree" -xf -
+fi
+# The tests find the third-party data at ../shared/data.
+[ -d "$src/../shared" ] && ln -s "$(cd "$src/../shared" && pwd)" "$scratch/shared"
 
 # apply FILE PAIRS: replace the one occurrence of each pair's from by its
 # to, in turn. Fails, naming the count, unless each occurs exactly once.
