@@ -115,10 +115,6 @@ static void every_path(rig *r, int want, const char *what)
 START_TEST(test_mirrored_real)
 {
     const char *dir = tu_data_dir();
-    if (!dir) {
-        printf("  SKIPPED: %s not found (heikkila-oulu, gatech-ps3-dlt)\n", DLTCAL_DATA);
-        return;
-    }
     static rig r[3];
     static const char *const names[3] = {"heikkila", "pic_a", "pic_b"};
     for (int k = 0; k < 3; k++) {
@@ -317,11 +313,14 @@ START_TEST(test_good_consensus)
             for (size_t k = 0; k < 5; k++)
                 ck_assert_int_eq(r.outlier[11 + 37 * k], 1);
         }
+}
+END_TEST
+
+/* The same on the real rigs: a world point sent to 1e10, a pixel moved. */
+START_TEST(test_good_consensus_real)
+{
+    static rig r;
     const char *dir = tu_data_dir();
-    if (!dir) {
-        printf("  SKIPPED: %s not found (heikkila-oulu, gatech-ps3-dlt)\n", DLTCAL_DATA);
-        return;
-    }
     static const char *const names[3] = {"heikkila", "pic_a", "pic_b"};
     for (int k = 0; k < 3; k++) {
         ck_assert(load_rig(dir, k, &r));
@@ -389,12 +388,13 @@ START_TEST(test_gross_world_outlier)
     synthetic_rig(3, 575, &r, &cam);
     gross_outlier(&r, 4, DLTCAL_LENS_PINHOLE, "synthetic pinhole");
     gross_outlier(&r, 300, DLTCAL_LENS_OPENCV4, "synthetic opencv4");
-    const char *dir = tu_data_dir();
-    if (!dir) {
-        printf("  SKIPPED: %s not found (heikkila-oulu)\n", DLTCAL_DATA);
-        return;
-    }
-    ck_assert(load_rig(dir, 0, &r));
+}
+END_TEST
+
+START_TEST(test_gross_world_outlier_real)
+{
+    static rig r;
+    ck_assert(load_rig(tu_data_dir(), 0, &r));
     gross_outlier(&r, 4, DLTCAL_LENS_PINHOLE, "heikkila pinhole");
     gross_outlier(&r, 4, DLTCAL_LENS_OPENCV4, "heikkila opencv4");
 }
@@ -598,12 +598,29 @@ START_TEST(test_world_scales)
 }
 END_TEST
 
+/* Whether the real rigs (../shared/data: no licence lets us store them
+ * here) are there for test: a SKIP line, counted, for each test left out. */
+static int have_rigs(const char *test, int gatech_too)
+{
+    char what[128];
+    snprintf(what, sizeof what, "%s: Heikkila's rig", test);
+    if (!tu_need(tu_data("heikkila-oulu/data3d.txt"), what))
+        return 0;
+    snprintf(what, sizeof what, "%s: the Georgia Tech photographs", test);
+    return !gatech_too || tu_need(tu_data("gatech-ps3-dlt/pts3d.txt"), what);
+}
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("honest");
     TCase *tc = tcase_create("honest");
     tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, test_mirrored_real);
+    if (have_rigs("test_mirrored_real", 1))
+        tcase_add_test(tc, test_mirrored_real);
+    if (have_rigs("test_good_consensus_real", 1))
+        tcase_add_test(tc, test_good_consensus_real);
+    if (have_rigs("test_gross_world_outlier_real", 0))
+        tcase_add_test(tc, test_gross_world_outlier_real);
     tcase_add_test(tc, test_mirrored_synthetic);
     tcase_add_test(tc, test_consensus_below_half);
     tcase_add_test(tc, test_consensus_below_half_planar);

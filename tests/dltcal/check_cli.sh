@@ -419,7 +419,9 @@ awk 'BEGIN {
         printf "syn %.17g %.17g %.17g %.17g %.17g\n", X, Y, Z, u, v
     } }' > honest-syn.vnl
 awk 'NR > 1 { $6 = 479 - $6 } 1' honest-syn.vnl > honest-synm.vnl
-data=$src/../shared/data
+# The real rigs (Heikkila's, the Georgia Tech photographs) are optional
+# (../shared/data: no licence lets us store them); without them the rig
+# with a bad field below is the synthetic one.
 if [ -f "$data/heikkila-oulu/data3d.txt" ] && [ -f "$data/gatech-ps3-dlt/pts3d.txt" ]; then
     g=$data/gatech-ps3-dlt
     { echo "# image X Y Z u v"
@@ -433,7 +435,9 @@ if [ -f "$data/heikkila-oulu/data3d.txt" ] && [ -f "$data/gatech-ps3-dlt/pts3d.t
          BEGIN { print "# image X Y Z u v" }' "$data/heikkila-oulu/data3d.txt" > honest-rig.vnl
     mirrored="honest-mirror.vnl honest-synm.vnl"
 else
-    echo "ok   cli: (the real mirrored rigs skipped: no ../shared/data)"
+    missing=$data/heikkila-oulu/data3d.txt
+    [ -f "$missing" ] && missing=$data/gatech-ps3-dlt/pts3d.txt
+    skip "the real mirrored rigs" "$missing"
     awk 'NR != 6' honest-syn.vnl | sed 's/^syn/heikkila/' > honest-rig.vnl
     mirrored=honest-synm.vnl
 fi

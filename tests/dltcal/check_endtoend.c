@@ -312,8 +312,7 @@ END_TEST
  * reference detection found, its corners within 0.2 px. */
 START_TEST(test_apriltag_regression_images)
 {
-    const char *dir = tu_data_dir();
-    ck_assert_ptr_nonnull(dir);
+    const char *dir = DLTCAL_TESTDATA;
     static const char *const names[3] = {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c",
                                          "34139872896_defdb2f8d9_c"};
     dltcal_detect_options opt = {0};
@@ -376,8 +375,7 @@ static Suite *suite(void)
     have_mrcal_calibrate = tu_need("/usr/bin/mrcal-calibrate-cameras",
                                    "the mrcal half of test_rendered_flat_board");
     tcase_add_test(tc, test_rendered_flat_board);
-    tu_add_test_if(tc, test_apriltag_regression_images, tu_data("apriltag-test"),
-                   "AprilTag's regression images");
+    tcase_add_test(tc, test_apriltag_regression_images);
     suite_add_tcase(s, tc);
     return s;
 }

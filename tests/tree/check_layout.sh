@@ -322,6 +322,38 @@ else
     say ok "DEVELOPERS.md's layout table names every folder ($(tr '\n' ' ' < "$tmp/dirs"| sed 's/ $//'))"
 fi
 
+# --- the stored data sets, and skips ----------------------------------------
+# Each folder of tests/data with a SHA256SUMS (another project's data set)
+# has its bytes and a licence file; and no test reports a skip but as a SKIP
+# line (tu_need or tu_skip in C, "SKIP ..." in scripts), never as a pass.
+bad=
+for sums in tests/data/*/SHA256SUMS; do
+    d=${sums%/SHA256SUMS}
+    (cd "$d" && sha256sum --quiet -c SHA256SUMS > /dev/null 2>&1) || bad="$bad $d (SHA256SUMS)"
+    ls "$d"/LICENSE* > /dev/null 2>&1 || bad="$bad $d (no LICENSE file)"
+done
+if [ -n "$bad" ]; then
+    say FAIL "tests/data:$bad"
+else
+    say ok "tests/data: $(ls tests/data/*/SHA256SUMS | wc -l) data sets of other projects, each with its licence, match their SHA256SUMS"
+fi
+# skips_as_passes FILE...: lines that print a skip otherwise.
+skips_as_passes() {
+    { grep -n -E 'printf *\(" *SKIP' "$@"; grep -n -i -E '(echo|print)[ (]*"ok[^"]*skip' "$@"; } \
+        2> /dev/null | grep -v -e '^tests/lib/testutil\.c:' -e '^tests/tree/check_layout\.sh:'
+}
+bad=$(skips_as_passes $(git ls-files 'tests/*.c' 'tests/*.sh' 'tests/*.py' 2> /dev/null | grep -v '^tests/fuzz/corpus/'))
+printf '    printf("  SKIPPED: no data\\n");\n' > "$tmp/planted.c"
+printf 'echo "ok   cli: (skipped: no data)"\n' > "$tmp/planted.sh"
+[ "$(skips_as_passes "$tmp/planted.c" "$tmp/planted.sh" | wc -l)" = 2 ] ||
+    say FAIL "check_layout.sh: the skip check misses a planted printf and echo"
+if [ -n "$bad" ]; then
+    say FAIL "a skip reported as a pass (use tu_need or tu_skip, or a SKIP line):"
+    printf '%s\n' "$bad"
+else
+    say ok "every skip of the tests is a SKIP line"
+fi
+
 # --- stale text --------------------------------------------------------------
 stale=$( (grep -n -i -e "seed's" -e 'DESIGN\.md' include/*.h man/man*/* README.md
           grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"') 2> /dev/null)

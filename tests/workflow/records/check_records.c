@@ -167,8 +167,7 @@ END_TEST
 
 START_TEST(test_model_samples)
 {
-    const char *dir = tu_data_dir();
-    ck_assert_ptr_nonnull(dir);
+    const char *dir = DLTCAL_TESTDATA;
     static const char *const files[] = {
         "cam0.opencv8.cameramodel", "cam1.opencv8.cameramodel", "cam0.splined.cameramodel",
         "pinhole-narrow-yawed-left.cameramodel", "pinhole-narrow-yawed-right.cameramodel",
@@ -395,17 +394,26 @@ START_TEST(test_image_size)
 }
 END_TEST
 
-/* Real photographs: a JPEG and a PNG of ../shared/data. */
-START_TEST(test_image_size_real)
+/* Real photographs: JPEGs of OpenCV's and AprilTag's (tests/data), a
+ * PNG of Bouguet's (../shared/data, optional). */
+static void size_is(const char *path, unsigned want_w, unsigned want_h)
 {
     dltcal_error err = {0};
     unsigned w, h;
-    const char *path = tu_data("gatech-ps3-dlt/pic_a.jpg");
     ck_assert_msg(dltcal_image_size(path, &w, &h, &err) == DLTCAL_OK, "%s", err.message);
-    ck_assert(w == 1072 && h == 712);
-    path = tu_data("bouguet-calib-example/Image1.png");
-    ck_assert_msg(dltcal_image_size(path, &w, &h, &err) == DLTCAL_OK, "%s", err.message);
-    ck_assert(w == 640 && h == 480);
+    ck_assert_msg(w == want_w && h == want_h, "%s: %u x %u", path, w, h);
+}
+
+START_TEST(test_image_size_real)
+{
+    size_is(DLTCAL_TESTDATA "/opencv-left/left01.jpg", 640, 480);
+    size_is(DLTCAL_TESTDATA "/apriltag-test/34085369442_304b6bafd9_c.jpg", 799, 533);
+}
+END_TEST
+
+START_TEST(test_image_size_real_png)
+{
+    size_is(tu_data("bouguet-calib-example/Image1.png"), 640, 480);
 }
 END_TEST
 
@@ -526,14 +534,14 @@ static Suite *suite(void)
     tcase_add_test(tc, test_vnlog);
     tcase_add_test(tc, test_missing_files);
     tcase_add_test(tc, test_model_round_trip);
-    tu_add_test_if(tc, test_model_samples, tu_data("mrcal-samples"), "mrcal's sample models");
+    tcase_add_test(tc, test_model_samples);
     tcase_add_test(tc, test_model_rejects);
     tcase_add_test(tc, test_projection_text);
     tcase_add_test(tc, test_points_layout_detections);
     tcase_add_test(tc, test_image_size);
-    if (tu_need(tu_data("gatech-ps3-dlt/pic_a.jpg"), "a JPEG photograph") &&
-        tu_need(tu_data("bouguet-calib-example/Image1.png"), "a PNG photograph"))
-        tcase_add_test(tc, test_image_size_real);
+    tcase_add_test(tc, test_image_size_real);
+    tu_add_test_if(tc, test_image_size_real_png, tu_data("bouguet-calib-example/Image1.png"),
+                   "a PNG photograph");
     tcase_add_test(tc, test_detector);
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     tu_skip("test_out_of_memory: the sanitizers' allocators need far more address space "
