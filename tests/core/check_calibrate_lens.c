@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_calibrate_lens.c: dltcal_calibrate_lens (distortion issue, tests 2
- * and 3): synthetic views of a 3D rig through mrcal_project with
- * LENSMODEL_OPENCV5, planted outliers, the reported uncertainty against the
- * truth and against Monte Carlo; held parameters and poses; every status. */
+/* check_calibrate_lens.c: dltcal_calibrate_lens (src/core/calibrate_lens.c)
+ * recovers a lens camera from views of a 3D target within the sigmas it
+ * reports, finds planted outliers without cutting good points, and names
+ * every bad input by its status. Synthetic views of a 3D rig through
+ * mrcal_project with LENSMODEL_OPENCV5, the sigmas against the truth and
+ * against Monte Carlo, held parameters and poses. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

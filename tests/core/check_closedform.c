@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_closedform.c: the closed forms on their own, on exact data, without
- * a refinement after them that would hide their errors (tests issue, item
- * 3): Zhang's K from exact homographies, the homography and the DLT from
- * exact points, the decomposition of a composed P, and RANSAC's inlier
- * mask before any cut. Calls the internal functions (-Isrc/core; the
- * suites link the static library). */
+/* check_closedform.c: each closed form is exact on exact data by itself,
+ * with no refinement after it to hide an error: Zhang's K from exact
+ * homographies, the homography and the DLT from exact points, the
+ * decomposition of a composed P, and RANSAC's inlier mask before any cut.
+ * Calls the internal functions (-Isrc/core; the suites link the static
+ * library). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

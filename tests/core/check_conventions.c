@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_conventions.c: pixel conventions and the DLT coefficient forms. */
+/* check_conventions.c: each pixel convention's transform (DLTdv, DLTcal,
+ * easyWand, Argus) is exact and its own inverse, on pixels and on P; a rig
+ * calibrated in y-up pixels decomposes right only once converted; the 11
+ * and 8 DLT coefficients are P and the homography, exactly. */
 #include <check.h>
 #include <math.h>
 #include <string.h>

@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_decompose.c: the seed's closed form, its two solutions, compose. */
+/* check_decompose.c: dltcal_decompose (src/core/decompose.c) undoes
+ * dltcal_compose: the closed form's solution that reproduces P (chosen by
+ * the sign of det P33) is the camera, with a proper rotation, and its twin
+ * is returned beside it, never in its place. */
 #include <check.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_estimate.c: the normalized DLT against mrcal's projection. */
+/* check_estimate.c: dltcal_estimate (src/core/estimate.c and the passes it
+ * calls) recovers the P of cameras projected by mrcal, with and without
+ * skew, far from the origin as near it, whatever the order of the points;
+ * its fast paths (the 4x4 reduction, the SIMD clones, the planarity
+ * verdict) give what the full 12x12 path and plain loops give. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_honest.c: the silent wrong answers of issue 11 (items 1, 3, 7, 18,
- * 20) on every calibration path of the library: mirrored rigs (real and
- * synthetic), a consensus of less than half a view, a plane or a line
- * with gross outliers judged on the consensus, a gross world outlier,
- * the start that --fix holds, weights that underflow, P and the world at
- * extreme scales. The real rigs are skipped, and say so, when
- * ../shared/data is absent. */
+/* check_honest.c: no calibration path of the core gives a silent wrong
+ * answer: a mirrored rig is DLTCAL_EMIRRORED on every path, a consensus of
+ * less than half a view is DLTCAL_EOUTLIERS, a plane or a line with gross
+ * outliers is judged on its consensus, a gross world outlier is cut, the
+ * start that --fix holds is kept, weights that underflow and P or the world
+ * at extreme scales are named or handled. The real rigs (Heikkila's, the
+ * Georgia Tech photographs: ../shared/data, optional) are tests of their
+ * own, a SKIP line each without the data. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

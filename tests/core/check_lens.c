@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_lens.c: mrcal's lens models in the core (distortion issue, test 1:
- * dltcal equals mrcal_project to 1e-9 px), and their analytic Jacobians
- * against central differences and against mrcal's. */
+/* check_lens.c: the core's lens models are mrcal's: dltcal_project_camframe
+ * equals mrcal_project to 1e-9 px for every model, and its analytic
+ * Jacobians agree with central differences and with mrcal's. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_nullspace.c: the built-in 12x12 solver against LAPACK's dgesvd
- * (firmware issue, test 2): random systems and the normalized DLT systems
- * of the core tests' scenes; the null vectors agree to 1e-12 up to sign.
- * Then the 4x4 reduction (reduced.c) against the 12x12 spectrum. */
+/* check_nullspace.c: the built-in 12x12 solver (nullspace.c), which the
+ * firmware uses instead of LAPACK, finds the null vector dgesvd finds, to
+ * 1e-12 up to sign, on random systems and on the normalized DLT systems of
+ * the core tests' scenes; and the 4x4 reduction (reduced.c) agrees with the
+ * 12x12 spectrum. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

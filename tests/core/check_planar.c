@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_planar.c: the planar method, dltcal_calibrate_planar (planar
- * issue): Zhang's own data against his published result and against
- * OpenCV's; synthetic boards through mrcal_project, clean and with planted
- * outliers; every degeneracy named. */
+/* check_planar.c: dltcal_calibrate_planar (calibrate_planar.c, planar.c)
+ * gives Zhang's published calibration on his own data and OpenCV's on the
+ * same points, recovers synthetic boards seen through mrcal_project, clean
+ * and with planted outliers, and names every degeneracy by its status.
+ * Zhang's data is optional (../shared/data): that test is a SKIP line
+ * without it. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,8 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_realdata.c: published data with published answers (core issue,
- * test 7; distortion issue, test 4). Skipped, and says so, when
- * ../shared/data is absent. */
+/* check_realdata.c: on real data with a published answer the core gives
+ * that answer: the Georgia Tech handout's M and camera centre, OpenCV's
+ * calibrateCamera on the same photographs' pixels (tests/data/gatech), and
+ * OpenCV's distortion on Heikkila's rig (tests/data/heikkila). The data is
+ * optional (../shared/data, no licence to store it here): each test is a
+ * SKIP line without it. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

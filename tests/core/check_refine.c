@@ -1,7 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_refine.c: the Levenberg-Marquardt refinement (core issue, test 6)
- * and the options of dltcal_calibrate. */
+/* check_refine.c: the refinement of dltcal_calibrate reaches mrcal's
+ * optimum on stored noisy rigs (tests/data/refine), is never worse than
+ * its start, stops at the minimum, computes only what is asked for, gives
+ * the same bytes on every instruction set, and keeps each option of
+ * dltcal_calibrate. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

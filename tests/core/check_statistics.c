@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_statistics.c: residuals and predicted spreads against Monte Carlo
- * (core issue, test 5). */
+/* check_statistics.c: the residuals and the predicted spreads (sigmas)
+ * that the core reports agree with the spread of seeded Monte Carlo draws,
+ * at 0.1, 1 and 5 px of noise. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_status.c: every status code, provoked (core issue, test 3). */
+/* check_status.c: every status code of dltcal.h has an input that provokes
+ * it, and the report names the point or view at fault. Spans the core. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_triangulate.c: triangulation from several calibrated cameras. */
+/* check_triangulate.c: dltcal_triangulate and its batch form put noise-free
+ * points back exactly from 2 to 8 cameras (3x4 P or lens cameras), use
+ * every camera's two rows, reach the minimum, report the residuals by
+ * their definitions and sigmas that match a Monte Carlo spread, and name
+ * each failure (unseen, behind, parallel rays). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_endtoend.c: rendered images through dltcal detect and through the
- * apriltag command, then dltcal calibrate (command-line issue, test 1: the
- * test that catches a pixel-convention slip), and AprilTag's own
- * regression images (test 3). */
+/* check_endtoend.c: a slip of the pixel convention cannot pass: images
+ * rendered from known cameras, detected by dltcal detect and by the
+ * apriltag command and calibrated by dltcal calibrate, give the cameras
+ * back; and dltcal's detector finds every tag of AprilTag's own regression
+ * photographs (tests/data/apriltag-test) where the library's own test
+ * expects it. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>

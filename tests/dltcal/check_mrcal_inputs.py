@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-"""check_mrcal_inputs.py BUILD: mrcal's own tools on dltcal's models (issue
-13, item 4). dltcal calibrate --corners-cache writes mrcal's
-optimization_inputs into the camera's model; on two boards (mrcal's
+"""check_mrcal_inputs.py BUILD: mrcal's own tools take dltcal's models as
+their own: the optimization_inputs that dltcal calibrate --corners-cache
+writes into the camera's model give, in mrcal, dltcal's RMS, outliers and
+optimum. On two boards (mrcal's
 synthetic OPENCV8 board, no outliers; OpenCV's left images, OPENCV5, with
 outliers cut):
 

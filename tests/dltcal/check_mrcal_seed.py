@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-"""check_mrcal_seed.py BUILD: dltcal as the seed of mrcal's calibration (the
-planar issue, test 3), on synthetic chessboard corners of a known
+"""check_mrcal_seed.py BUILD: dltcal's calibration is a start from which
+mrcal's calibration reaches the true camera, on synthetic chessboard corners of a known
 LENSMODEL_OPENCV8 camera made by mrcal's synthesizer
 (tests/data/mrcal-board/make_board.py):
 

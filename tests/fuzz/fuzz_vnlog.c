@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* fuzz_vnlog.c: the vnlog reader on any input. */
+/* fuzz_vnlog.c: the vnlog reader takes any input without a crash, a leak
+ * or an undefined operation (ASan, UBSan). */
 #include <stddef.h>
 #include "dltcal_workflow.h"
 

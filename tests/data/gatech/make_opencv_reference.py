@@ -3,7 +3,7 @@
 # Copyright (c) 2026 The dltcal authors
 """make_opencv_reference.py: OpenCV's calibration of the Georgia Tech pixel
 sets (pts3d.txt with pts2d-pic_a.txt and pts2d-pic_b.txt), the reference of
-check_realdata's test_gatech_pixels (tests issue, item 6).
+check_realdata's test_gatech_pixels.
 
 Run once, by hand, with Debian's python3-opencv:
     tests/data/gatech/make_opencv_reference.py ../shared/data/gatech-ps3-dlt \

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
 """make_opencv_reference.py: OpenCV's calibration of Heikkila's 3D rig, the
-reference of check_realdata's distortion test (distortion issue, test 4).
+reference of check_realdata's test_heikkila_distortion.
 
 Run once, by hand, with Debian's python3-opencv:
     tests/data/heikkila/make_opencv_reference.py ../shared/data/heikkila-oulu \

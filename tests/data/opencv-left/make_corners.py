@@ -2,9 +2,8 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
 """make_corners.py: the chessboard corners of OpenCV's left01..left14 images
-(../shared/data/opencv-left), found once with Debian's python3-opencv, in
-mrcal's corners format for `dltcal calibrate --corners-cache` (the planar
-issue, test 2). mrgingham finds only square grids; this board has 9 x 6
+(tests/data/opencv-left), found once with Debian's python3-opencv, in
+mrcal's corners format for `dltcal calibrate --corners-cache`. mrgingham finds only square grids; this board has 9 x 6
 inner corners. Run by hand:
 
     tests/data/opencv-left/make_corners.py ../shared/data/opencv-left \

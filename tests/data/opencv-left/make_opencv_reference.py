@@ -2,8 +2,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
 """make_opencv_reference.py: OpenCV's calibrateCamera on exactly the corners
-dltcal calibrates from, for check_cli.sh's real-board checks (tests issue,
-item 6): OpenCV's left01..14 (tests/data/opencv-left/corners.vnl, 9 x 6,
+dltcal calibrates from, for check_cli.sh's real-board checks: OpenCV's left01..14 (tests/data/opencv-left/corners.vnl, 9 x 6,
 25 mm) and Bouguet's 20 views (corners_opencv_sb.txt of
 ../shared/data/bouguet-calib-example, 12 x 13, 30 mm). Run once, by hand:
 

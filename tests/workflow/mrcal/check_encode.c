@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_encoders.c: the containers of mrcal's optimization_inputs
- * (src/workflow/encode.h): .npy headers byte for byte as numpy 1.24 writes
+/* check_encode.c: the containers of mrcal's optimization_inputs
+ * (src/workflow/mrcal/: npy.c, zipstore.c, base85.c, optinputs.c) are byte
+ * for byte what numpy and Python write: .npy headers as numpy 1.24 writes
  * them, CRC-32 check values, base85 against Python's base64.b85encode
  * (vectors printed by it, and a seeded random round trip through
  * base64.b85decode in Debian's python3), the zip's records; and
- * dltcal_optimization_inputs(): its observations decoded here (outliers and
- * missing corners at weight -1), and its errors. */
+ * dltcal_optimization_inputs()'s observations decode to the views
+ * (outliers and missing corners at weight -1), and its errors. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>

@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_models.c: our .cameramodel files in mrcal's readers and mrcal's in
- * ours (command-line issue, test 2). The extrinsics convention is checked
- * against mrcal's own rotation (mrcal_R_from_r, mrcal.R_from_r) and
- * projection of posed points, never against dltcal's Rodrigues code. */
+/* check_model.c: dltcal's .cameramodel files (src/workflow/mrcal/model.c)
+ * read in mrcal's readers as they were written, and mrcal's in ours; the
+ * extrinsics are mrcal's rt_cam_ref, checked against mrcal's own rotation
+ * (mrcal_R_from_r, mrcal.R_from_r) and projection of posed points, never
+ * against dltcal's Rodrigues code. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>

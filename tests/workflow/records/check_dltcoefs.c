@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_dltfiles.c: the DLT coefficient files of the motion-capture tools. */
+/* check_dltcoefs.c: the DLT coefficient files and camera profiles of the
+ * motion-capture tools (src/workflow/records/dltcoefs.c, profile.c) are
+ * read as DLTdv and Argus write them and written so that they read back
+ * exactly, in every pixel convention; what a file cannot hold is refused
+ * by name. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>

@@ -1,7 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_workflow.c: the workflow library's readers and writers, and every
- * bad input named (command-line issue, tests 2 and 4). */
+/* check_records.c: the readers of dltcal's own records
+ * (src/workflow/records/: vnlog, layouts, points, detections, corners,
+ * projections; and models and image sizes beside them) read what the
+ * writers write and real files of other programs, and name every bad input
+ * by file and line; out of memory is a status, not a crash. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>
