@@ -8,7 +8,8 @@
 #                   files, the dltcal command and dltcal-render, and the
 #                   Python module when python3-dev and python3-numpy are there
 #   make python     the Python module dltcal (in $(BUILD)/python)
-#   make check      the test suite (installs missing Debian packages first;
+#   make check      the test suite (demo, check, firmware and bench install
+#                   the Debian packages they miss first: tools/deps.sh GOAL;
 #                   DLTCAL_NO_DEPS=1: not)
 #   make check SANITIZE=1   the same under ASan + UBSan, in build/asan
 #   make check SANITIZE=thread   under ThreadSanitizer, in build/tsan
@@ -99,11 +100,19 @@ DLTCAL = $(BUILD)/dltcal
 all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL) \
      $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render
 
-# DLTCAL_NO_DEPS=1 (make or environment): tools/deps.sh is not run, for the
-# Debian package build (no root, no network; its Build-Depends bring them).
+# tools/deps.sh GOAL installs what a goal needs (demo, check, firmware,
+# bench: make deps-GOAL). DLTCAL_NO_DEPS=1 (make or environment): it is not
+# run, for the Debian package build (no root, no network; its Build-Depends
+# bring them) and for a machine set up by hand.
 DLTCAL_NO_DEPS ?= 0
-deps:
-	@if [ "$(DLTCAL_NO_DEPS)" != 1 ]; then tools/deps.sh; fi
+deps: deps-check
+ifneq ($(DLTCAL_NO_DEPS),1)
+deps-%:
+	@tools/deps.sh $*
+else
+deps-%:
+	@:
+endif
 
 # One compile rule for every host object; each group sets OBJ_CFLAGS.
 $(BUILD)/obj/%.o: %.c Makefile
@@ -259,7 +268,7 @@ $(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o
 # first pass runs them under the sanitizers.
 CHECK_COUNTS ?=
 CHECK_IO ?= 1
-check: deps
+check: deps-check
 	@mkdir -p $(BUILD)
 	@rm -f $(abspath $(BUILD))/check-counts.txt
 	@$(MAKE) --no-print-directory check-run CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt
@@ -288,6 +297,8 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then PYTHON=$(PYTHON) \
 	    tests/lib/run_counted.sh mutants-apply tests/tree/mutants.sh --check; fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	    tests/lib/run_counted.sh check_deps.sh tests/tree/check_deps.sh; fi
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
@@ -326,8 +337,7 @@ $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SO
 # weighed: 1.22 to 1.38 times where the full size gave 1.50 to 1.65).
 BENCH_QUICK ?= 0
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
-bench:
-	@tools/deps.sh bench
+bench: deps-bench
 	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens
 	$(BUILD)/bench
 	@echo
@@ -396,7 +406,7 @@ clean:
 # ---------------------------------------------------------------------------
 # The demo: the main job on built-in data.
 
-demo: deps
+demo: deps-demo
 	@$(MAKE) --no-print-directory $(DLTCAL) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@rm -rf $(BUILD)/demo
 	@$(BUILD)/dltcal-demo $(DLTCAL) $(BUILD)/demo
@@ -492,8 +502,7 @@ $(foreach p,$(FW_PROGS),$(call FW_PROG,$(1),$(p)))
 endef
 $(foreach t,$(FW_TARGETS),$(eval $(call FW_RULES,$(t))))
 
-firmware:
-	@tools/deps.sh firmware
+firmware: deps-firmware
 	@$(MAKE) --no-print-directory firmware-build
 
 # The budgets, then each program run in QEMU; make bench runs them again
