@@ -98,7 +98,8 @@ WF_SO  = $(BUILD)/libdltcal_workflow.so.$(VERSION)
 DLTCAL = $(BUILD)/dltcal
 
 all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL) \
-     $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render
+     $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render $(BUILD)/env.sh \
+     $(BUILD)/dltcal-uninstalled.pc $(BUILD)/dltcal_workflow-uninstalled.pc
 
 # tools/deps.sh GOAL installs what a goal needs (demo, check, firmware,
 # bench: make deps-GOAL). DLTCAL_NO_DEPS=1 (make or environment): it is not
@@ -167,6 +168,26 @@ $(BUILD)/%.pc: %.pc.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+# The build tree used where it is (. build/env.sh): pkg-config prefers
+# NAME-uninstalled.pc on PKG_CONFIG_PATH, which names the source tree's
+# headers and the build's libraries, with an rpath to them.
+$(BUILD)/%-uninstalled.pc: override PREFIX = $(CURDIR)
+$(BUILD)/%-uninstalled.pc: override LIBDIR = $(abspath $(BUILD))
+$(BUILD)/%-uninstalled.pc: override INCDIR = $(CURDIR)/include
+$(BUILD)/%-uninstalled.pc: %.pc.in FORCE
+	@mkdir -p $(@D)
+	@$(PC_SED) $< | sed 's|^Libs: -L$${libdir}|& -Wl,-rpath,$${libdir}|' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+# env.sh: sourced, it puts dltcal first on PATH, LD_LIBRARY_PATH,
+# PYTHONPATH, MANPATH and PKG_CONFIG_PATH: the build tree's
+# ($(BUILD)/env.sh) or an installed tree's ($(PREFIX)/share/dltcal/env.sh).
+ENV_SED = sed -e 's|@BINDIR@|$(1)|; s|@LIBDIR@|$(2)|; s|@PYTHONDIR@|$(3)|' \
+              -e 's|@MANDIR@|$(4)|; s|@PCDIR@|$(5)|; s|@WHERE@|$(6)|; s|@SELF@|$(7)|'
+$(BUILD)/env.sh: env.sh.in Makefile
+	@mkdir -p $(@D)
+	@$(call ENV_SED,$(abspath $(BUILD)),$(abspath $(BUILD)),$(abspath $(BUILD))/python,$(CURDIR)/man,$(abspath $(BUILD)),from its build tree $(CURDIR),$(abspath $(BUILD))/env.sh) $< > $@
+$(BUILD)/installed-env.sh: env.sh.in FORCE
+	@$(call ENV_SED,$(PREFIX)/bin,$(LIBDIR),$(PYTHONDIR),$(MANDIR),$(LIBDIR)/pkgconfig,installed in $(PREFIX),$(PREFIX)/share/dltcal/env.sh) $< > $@
 $(BUILD)/cmake/%.cmake: cmake/%.cmake.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp
@@ -218,8 +239,15 @@ all: $(PY_ALL)
 
 python: $(PY_MOD) $(PY_PURE)
 $(PY_OBJ): OBJ_CFLAGS = $(WARN) -Wno-pedantic -Iinclude $(PY_INCS) -fPIC
+# In the build tree the module finds the libraries two folders up (an
+# rpath: PYTHONPATH=$(BUILD)/python is enough); the copy make install puts
+# in place has none (Debian refuses one) and finds them where ld.so looks.
 $(PY_MOD): $(PY_OBJ) $(LIB_SO) $(WF_SO)
 	@mkdir -p $(@D)
+	$(CC) -shared $(CFLAGS) $(LDFLAGS) -o $@ $(PY_OBJ) -L$(BUILD) -ldltcal_workflow -ldltcal \
+	    -Wl,-rpath,'$$ORIGIN/../..'
+PY_MOD_DIST = $(BUILD)/obj/python/$(notdir $(PY_MOD))
+$(PY_MOD_DIST): $(PY_OBJ) $(LIB_SO) $(WF_SO)
 	$(CC) -shared $(CFLAGS) $(LDFLAGS) -o $@ $(PY_OBJ) -L$(BUILD) -ldltcal_workflow -ldltcal
 $(BUILD)/python/dltcal/%.py: python/dltcal/%.py
 	@mkdir -p $(@D)
@@ -376,7 +404,7 @@ $(BUILD)/bench: $(BUILD)/obj/tools/bench/bench.o $(LIB_A)
 
 # ---------------------------------------------------------------------------
 
-install: all $(CMAKE_FILES)
+install: all $(CMAKE_FILES) $(BUILD)/installed-env.sh $(if $(PY_ALL),$(PY_MOD_DIST))
 	install -d $(DESTDIR)$(INCDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(PREFIX)/bin \
 	    $(DESTDIR)$(LIBDIR)/cmake/dltcal \
 	    $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)
@@ -398,7 +426,16 @@ install: all $(CMAKE_FILES)
 	install -m 644 LICENSE README.md $(DESTDIR)$(DOCDIR)/
 	@if [ -n "$(PY_ALL)" ]; then set -x; install -d $(DESTDIR)$(PYTHONDIR)/dltcal && \
 	    install -m 644 $(PY_PURE) $(DESTDIR)$(PYTHONDIR)/dltcal/ && \
-	    install -m 755 $(PY_MOD) $(DESTDIR)$(PYTHONDIR)/dltcal/; fi
+	    install -m 755 $(PY_MOD_DIST) $(DESTDIR)$(PYTHONDIR)/dltcal/; fi
+	install -d $(DESTDIR)$(DOCDIR)/examples/rig
+	install -m 644 examples/README.md $(DESTDIR)$(DOCDIR)/examples/
+	install -m 644 examples/rig/* $(DESTDIR)$(DOCDIR)/examples/rig/
+	@if [ "$(PREFIX)" != /usr ]; then set -x; install -d $(DESTDIR)$(PREFIX)/share/dltcal && \
+	    install -m 644 $(BUILD)/installed-env.sh $(DESTDIR)$(PREFIX)/share/dltcal/env.sh; fi
+	@# The convention where ld.so's cache holds LIBDIR (/usr/local/lib): the
+	@# new libraries are found at once. Not into a DESTDIR, nor as a user.
+	@if [ -z "$(DESTDIR)" ] && [ "$$(id -u)" = 0 ] && command -v ldconfig > /dev/null; then \
+	    set -x; ldconfig; fi
 
 clean:
 	rm -rf build
