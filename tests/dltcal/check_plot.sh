@@ -1,9 +1,15 @@
 #!/bin/sh
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-# check_plot.sh BUILD: dltcal plot residuals draws PNG and SVG files with
-# gnuplot, whole or not at all, names what is wrong, and says so when
-# gnuplot is missing.
+# check_plot.sh BUILD: dltcal plot residuals draws a picture that can be
+# read and quoted: each image's panel framed to its imager (u, v in px,
+# y down, equal scales, ticks that do not run together), its RMS in its
+# title (the summary's rms_px; the histogram's sigma per axis is that over
+# sqrt(2)), a reference arrow, short names, outliers that hide nothing
+# (every vector cut at a tenth of the image, its length written); PNG and
+# SVG written whole or not at all, image names that cannot run commands;
+# without -o a text of 80 columns and at most 24 lines for a few images;
+# and every refusal named.
 set -u
 dltcal=${1:-build}/dltcal
 tmp=$(mktemp -d)
@@ -28,16 +34,91 @@ else
 fi
 if $dltcal plot residuals "$tmp/res.vnl" --scale 20 -o "$tmp/r.svg" 2> "$tmp/err" &&
         grep -q '<svg' "$tmp/r.svg" && grep -q 'vectors 20 times' "$tmp/r.svg" &&
-        grep -q 'cam1.pgm' "$tmp/r.svg" && grep -q 'Gaussian of sigma' "$tmp/r.svg"; then
+        grep -q 'cam1.pgm' "$tmp/r.svg" && grep -q 'the Gaussian of sigma' "$tmp/r.svg"; then
     ok "an SVG with the scale, both images and the histogram's Gaussian"
 else
     fail "SVG: $(cat "$tmp/err")"
 fi
-if $dltcal plot residuals "$tmp/res.vnl" > "$tmp/text" 2> "$tmp/err" &&
-        grep -q 'residuals: vectors' "$tmp/text"; then
-    ok "without -o: drawn as text on the standard output"
+# The inliers' RMS of each image, sqrt(sum(du^2 + dv^2) / n), as the
+# summary's rms_px: in the text and in the panels' titles.
+rms=$(awk 'NR > 1 && $9 == 0 { s[$1] += $5 * $5 + $6 * $6; n[$1]++ }
+    END { for (i in s) printf "%s %.3f\n", i, sqrt(s[i] / n[i]) }' "$tmp/res.vnl" | sort)
+# Without -o: text for a terminal, and no gnuplot needed for it.
+if env PATH=/nonexistent "$dltcal" plot residuals "$tmp/res.vnl" > "$tmp/text" 2> "$tmp/err" &&
+        [ "$(wc -l < "$tmp/text")" -le 24 ] &&
+        [ "$(awk '{ if (length > m) m = length } END { print m + 0 }' "$tmp/text")" -le 80 ] &&
+        [ "$(awk '$2 == 100 && $3 == 1 { print $1, $4 }' "$tmp/text" | sort)" = "$rms" ]; then
+    ok "without -o: $(wc -l < "$tmp/text") lines of at most 80 columns, each image's RMS, no gnuplot"
 else
-    fail "text: $(cat "$tmp/err")"
+    fail "text: $(cat "$tmp/text" "$tmp/err")"
+fi
+# The picture's script (--script): each panel framed to its imager.
+"$dltcal" plot residuals "$tmp/res.vnl" --imagersize 1280 960 --script > "$tmp/s.gp" 2> "$tmp/err"
+if [ "$(grep -c -x -e 'set xrange \[0:1280\]' -e 'set yrange \[960:0\]' "$tmp/s.gp")" = 4 ] &&
+        grep -q -x 'set size ratio -1' "$tmp/s.gp" &&
+        [ "$(grep -c -x -e "set xlabel 'u (px)'" -e "set ylabel 'v (px)'" "$tmp/s.gp")" = 4 ] &&
+        grep -q -x "set ylabel 'count'" "$tmp/s.gp" && ! grep -q 'size?' "$tmp/s.gp"; then
+    ok "each panel is its imager, 0..W by H..0 (y down), equal scales, u and v in px; counts"
+else
+    fail "framing: $(grep -e range -e label -e ratio "$tmp/s.gp" | head) $(cat "$tmp/err")"
+fi
+# Ticks that do not run together: at most 7 labels along each axis.
+if awk '/^set [xy]tics [0-9]/ { if ($3 < 1280 / 7) bad = 1; n++ } END { exit !(n == 4 && !bad) }' \
+        "$tmp/s.gp"; then
+    ok "at most 7 tick labels along each axis ($(sed -n 's/^set xtics //p' "$tmp/s.gp" | head -n 1) px apart)"
+else
+    fail "ticks: $(grep tics "$tmp/s.gp")"
+fi
+# The RMS in each title; the histogram's sigma is the RMS over sqrt(2).
+titles=$(sed -n "s/^set title '\(.*\)'\.': RMS \([0-9.]*\) px.*/\1 \2/p" "$tmp/s.gp" |
+    awk '{ printf "%s %.3f\n", $1, $2 }' | sort)
+hist=$(sed -n 's/.*sigma \([0-9.]*\) px per axis = RMS \([0-9.]*\) .*/\1 \2/p' "$tmp/s.gp")
+if [ "$titles" = "$rms" ] &&
+        echo "$hist" | awk '{ d = $1 * sqrt(2) - $2; exit !(NF == 2 && d * d <= 1e-5 * $2 * $2) }'; then
+    ok "each title gives its image's RMS; the histogram's sigma per axis is RMS / sqrt(2) ($hist)"
+else
+    fail "RMS: '$titles' against '$rms'; histogram '$hist'"
+fi
+# A reference arrow of a round length, and the outliers (13.9 px, some
+# 35 times the noise) cut at a tenth of the image, circled, their length
+# written: no vector reaches further, the frame stays the imager's.
+if grep -q "^set arrow 1 from graph .* rto first [0-9.]*, first 0 " "$tmp/s.gp" &&
+        grep -q "^set label 1 '[125]0*\.*[0-9]* px'\|^set label 1 '0\.0*[125] px'" "$tmp/s.gp" &&
+        awk '/^\$img.* << EOD$/ { on = 1; next } /^EOD$/ { on = 0 }
+             on { l = sqrt($3 * $3 + $4 * $4); if (l > 128 * (1 + 1e-9)) bad = 1; n++ }
+             END { exit !(n == 200 && !bad) }' "$tmp/s.gp" &&
+        [ "$(grep -c "^set label '13.9 px' .* tc rgb 'red'" "$tmp/s.gp")" = 2 ] &&
+        grep -q 'with points pt 6' "$tmp/s.gp"; then
+    ok "a reference arrow ($(sed -n "s/^set label 1 '\([^']*\)'.*/\1/p" "$tmp/s.gp" | head -n 1)); outliers circled, cut at a tenth of the image, their length written"
+else
+    fail "arrow or outliers: $(grep -e arrow -e label "$tmp/s.gp")"
+fi
+# Short names: the folder all images share is left out; a long name keeps
+# its end, whole UTF-8 characters.
+d=/data/lab/2026-03-14/session_017/rig_b
+long="rear_camera_of_the_rig_\303\251t\303\251_\303\251t\303\251_\303\251t\303\251.png"
+awk -v d=$d -v l="$long" 'NR == 1 { print; next }
+    { $1 = d "/" ($1 == "cam0.pgm" ? "front.png" : l); print }' "$tmp/res.vnl" > "$tmp/long.vnl"
+"$dltcal" plot residuals "$tmp/long.vnl" --script > "$tmp/long.gp" 2> "$tmp/err"
+if grep -q "^set title 'front.png'" "$tmp/long.gp" && ! grep -q "session_017" "$tmp/long.gp" &&
+        grep "^set title '\.\.\." "$tmp/long.gp" | iconv -f UTF-8 -t UTF-8 > /dev/null 2>&1 &&
+        grep -q "^set title '\.\.\..*\.png'" "$tmp/long.gp"; then
+    ok "short names: $(sed -n "s/^set title '\([^']*\)'\..*/\1/p" "$tmp/long.gp" | tr '\n' ' ')"
+else
+    fail "names: $(grep title "$tmp/long.gp")"
+fi
+# The size from the image file when it can be read; the points' extent,
+# said so, when not.
+{ printf 'P5\n640 480\n255\n'; head -c 307200 /dev/zero; } > "$tmp/small.pgm"
+awk -v f="$tmp/small.pgm" 'NR == 1 || $1 == "cam0.pgm" { if (NR > 1) { $1 = f; $3 /= 2; $4 /= 2 }
+    print }' "$tmp/res.vnl" > "$tmp/small.vnl"
+"$dltcal" plot residuals "$tmp/small.vnl" --script > "$tmp/small.gp" 2> "$tmp/err"
+"$dltcal" plot residuals "$tmp/res.vnl" --script > "$tmp/nosize.gp" 2>> "$tmp/err"
+if grep -q -x 'set xrange \[0:640\]' "$tmp/small.gp" && grep -q -x 'set yrange \[480:0\]' "$tmp/small.gp" &&
+        ! grep -q 'size?' "$tmp/small.gp" && [ "$(grep -c 'outliers (size?)' "$tmp/nosize.gp")" = 2 ]; then
+    ok "the imager's size from the image file; without it the points' extent, titled 'size?'"
+else
+    fail "sizes: $(grep -e range -e title "$tmp/small.gp" "$tmp/nosize.gp") $(cat "$tmp/err")"
 fi
 check_refused() { # what status words -- command...
     what=$1 want=$2 words=$3
@@ -64,18 +145,19 @@ check_refused "plot what?" 2 "dltcal plot residuals FILE" -- \
     $dltcal plot corners "$tmp/res.vnl"
 # Image names reach the gnuplot script (calibrate --residuals writes the
 # images' file names): none may run a command. Each would have touched a
-# file in $tmp/pwned-* when gnuplot expanded it.
-p="$tmp/pwned"
+# file pw-* in the folder gnuplot runs in, $tmp (the names are short, so
+# that the titles keep them whole).
+dltcal_abs=$(cd "$(dirname "$dltcal")" && pwd)/dltcal
 { echo "# image point u v du dv error_px weight outlier"
-  for n in "a\`touch\${IFS}$p-backquote\`b" "x\";system(\"touch\${IFS}$p-system\");\"" \
-           "it's'.system('touch\${IFS}$p-quote').'" "@GPVAL_TERM" \
-           "\`touch\${IFS}$p-bare\`" "\"\`touch\${IFS}$p-dq\`\""; do
+  for n in "a\`touch\${IFS}pw-bq\`b" "x\";system(\"touch\${IFS}pw-s\");\"" \
+           "s'.system('touch\${IFS}pw-q').'" "@GPVAL_TERM" \
+           "\`touch\${IFS}pw-bare\`" "\"\`touch\${IFS}pw-dq\`\""; do
       echo "$n 1 100 100 0.1 -0.1 0.14 1 0"; done; } > "$tmp/hostile.vnl"
-if $dltcal plot residuals "$tmp/hostile.vnl" -o "$tmp/hostile.svg" 2> "$tmp/err" &&
-        ! ls "$tmp"/pwned-* > /dev/null 2>&1 &&
+if (cd "$tmp" && "$dltcal_abs" plot residuals hostile.vnl -o hostile.svg) 2> "$tmp/err" &&
+        ! ls "$tmp"/pw-* > /dev/null 2>&1 &&
         [ "$(grep -c 'points, 0 outliers' "$tmp/hostile.svg")" -eq 6 ] &&
         grep -q 'system(&quot;touch\|system("touch' "$tmp/hostile.svg" &&
-        grep -q "it's'.system" "$tmp/hostile.svg"; then
+        grep -q "s'.system('touch" "$tmp/hostile.svg" && grep -q 'a`touch${IFS}pw-bq`b' "$tmp/hostile.svg"; then
     ok "image names with backquotes, quotes and system(): drawn as text, nothing run"
 else
     fail "hostile names: $(ls "$tmp") $(cat "$tmp/err")"

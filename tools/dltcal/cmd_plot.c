@@ -12,26 +12,42 @@
 
 static const char help[] =
     "usage: dltcal plot residuals RESIDUALS [-o FILE.png|FILE.svg] [--scale S]\n"
+    "                             [--imagersize W H] [--script]\n"
     "\n"
     "Draw the residuals that 'dltcal calibrate --residuals FILE' writes (a vnlog\n"
-    "'# image point u v du dv error_px weight outlier'): for each image the\n"
-    "residual vectors over the image, S times their length (by default the\n"
-    "largest inlier is drawn a twentieth of the image long; the title says S),\n"
-    "outliers in red; and the histogram of the inliers' du and dv against the\n"
-    "Gaussian their noise predicts. gnuplot (Debian's gnuplot-nox) draws it:\n"
-    "into FILE.png or FILE.svg with -o (written whole or not at all), else as\n"
-    "text on the standard output.\n";
+    "'# image point u v du dv error_px weight outlier'). With -o, gnuplot\n"
+    "(Debian's gnuplot-nox) draws a picture, FILE.png or FILE.svg, written whole\n"
+    "or not at all: for each image a panel framed to its imager (u right, v\n"
+    "down, equal scales; the size read from the image file, else --imagersize\n"
+    "W H, else the points' extent, and the title then says 'size?'), titled\n"
+    "with its RMS sqrt(sum(du^2 + dv^2) / n) over the inliers, the summary's\n"
+    "rms_px; the residual vectors S times their length (by default a residual\n"
+    "of 3 RMS is a twentieth of the image long; a blue arrow shows the length\n"
+    "of a round number of pixels); a vector longer than a tenth of the image\n"
+    "cut there, its length written; the outliers in red, circled. And the\n"
+    "histogram of the inliers' du and dv against the Gaussian of their noise\n"
+    "per axis, sigma, which is the RMS over sqrt(2).\n"
+    "\n"
+    "--script prints the gnuplot script instead (for -o's terminal, else SVG),\n"
+    "to change and run: dltcal plot residuals R --script | gnuplot > r.svg.\n"
+    "\n"
+    "Without -o it prints the same as text for a terminal: a line per image\n"
+    "(points, outliers, RMS, largest inlier) and the histogram.\n";
 
 static const struct option longopts[] = {
     {"help", no_argument, NULL, 'h'},
     {"output", required_argument, NULL, 'o'},
     {"scale", required_argument, NULL, 's'},
+    {"imagersize", required_argument, NULL, 'I'},
+    {"script", no_argument, NULL, 'S'},
     {NULL, 0, NULL, 0},
 };
 
 typedef struct {
     const char *what, *input, *output;
     double scale;
+    int have_size, script;
+    unsigned size[2];
 } plot_args;
 
 /* Returns CLI_OK, CLI_USAGE (printed) or -1 (the help printed). */
@@ -47,6 +63,10 @@ static int parse_args(int argc, char **argv, plot_args *a)
             a->output = optarg;
         else if (c == 's')
             st = cli_positive("plot", "--scale", optarg, &a->scale);
+        else if (c == 'I')
+            a->have_size = 1, st = cli_imagersize("plot", argc, argv, a->size);
+        else if (c == 'S')
+            a->script = 1;
         else if (c == 1 && !a->what)
             a->what = optarg;
         else if (c == 1)
@@ -64,18 +84,16 @@ static int parse_args(int argc, char **argv, plot_args *a)
 /* gnuplot's terminal for the output's name; NULL if none fits. */
 static const char *terminal(const char *output)
 {
-    const char *dot = output ? strrchr(output, '.') : NULL;
-    if (!output)
-        return "dumb";
+    const char *dot = strrchr(output, '.');
     if (dot && strcmp(dot, ".png") == 0)
-        return "png";
+        return "pngcairo";
     if (dot && strcmp(dot, ".svg") == 0)
         return "svg";
     return NULL;
 }
 
-/* Run gnuplot on d, drawing into tmp (NULL: stdout). Returns CLI_OK or
- * CLI_USAGE (printed). */
+/* Run gnuplot on d, drawing into tmp. Returns CLI_OK or CLI_USAGE
+ * (printed). */
 static int run_gnuplot(const plot_data *d, const char *term, const char *tmp)
 {
     if (system("command -v gnuplot > /dev/null 2>&1") != 0) {
@@ -138,15 +156,20 @@ int cmd_plot(int argc, char **argv)
     int st = parse_args(argc, argv, &a);
     if (st)
         return st < 0 ? CLI_OK : st;
-    const char *term = terminal(a.output);
-    if (!term) {
+    const char *term = a.output ? terminal(a.output) : NULL;
+    if (a.output && !term) {
         cli_error("plot", "-o %s: give a .png or .svg file", a.output);
         return CLI_USAGE;
     }
     plot_data d;
-    if (plot_read(a.input, a.scale, &d) != CLI_OK)
+    if (plot_read(a.input, a.scale, a.have_size ? a.size : NULL, &d) != CLI_OK)
         return CLI_USAGE;
-    st = a.output ? draw_to_file(&d, term, a.output) : run_gnuplot(&d, term, NULL);
+    if (a.script)
+        plot_script(stdout, &d, term ? term : "svg", a.output);
+    else if (a.output)
+        st = draw_to_file(&d, term, a.output);
+    else
+        plot_text(stdout, &d, a.input);
     plot_free(&d);
     return st;
 }

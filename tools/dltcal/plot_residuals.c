@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* plot_residuals.c: the residuals read from their vnlog, and the gnuplot
- * script that draws them. */
+/* plot_residuals.c: the residuals read from their vnlog, each image's
+ * size, short name and statistics, and the scales of the drawing
+ * (plot_draw.c draws it). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -13,8 +14,8 @@
 void plot_free(plot_data *d)
 {
     for (size_t i = 0; i < d->nimages; i++)
-        free(d->names[i]);
-    free(d->names);
+        free(d->img[i].name);
+    free(d->img);
     free(d->p);
     memset(d, 0, sizeof *d);
 }
@@ -23,13 +24,14 @@ void plot_free(plot_data *d)
 static long image_index(plot_data *d, const char *name)
 {
     for (size_t i = d->nimages; i-- > 0;) /* rows come grouped: look back */
-        if (strcmp(d->names[i], name) == 0)
+        if (strcmp(d->img[i].name, name) == 0)
             return (long)i;
-    char **names = realloc(d->names, (d->nimages + 1) * sizeof *names);
-    if (!names)
+    plot_image *img = realloc(d->img, (d->nimages + 1) * sizeof *img);
+    if (!img)
         return -1;
-    d->names = names;
-    if (!(names[d->nimages] = strdup(name)))
+    d->img = img;
+    memset(&img[d->nimages], 0, sizeof *img);
+    if (!(img[d->nimages].name = strdup(name)))
         return -1;
     return (long)d->nimages++;
 }
@@ -60,26 +62,123 @@ static int read_row(dltcal_vnlog *v, const int col[6], plot_data *d, size_t *cap
     return CLI_OK;
 }
 
-/* The noise of the inliers, and a scale that draws the largest inlier
- * residual a twentieth of the image's extent long. */
-static void measure(plot_data *d, double scale)
+/* The largest 1, 2 or 5 times a power of ten that is at most x (x > 0). */
+static double nice_floor(double x)
 {
-    double ss = 0, big = 0, umax = 1, vmax = 1;
-    size_t n = 0;
-    for (size_t i = 0; i < d->n; i++) {
-        const plot_point *p = &d->p[i];
-        umax = fmax(umax, p->u), vmax = fmax(vmax, p->v);
-        if (p->outlier)
-            continue;
-        ss += p->du * p->du + p->dv * p->dv;
-        big = fmax(big, hypot(p->du, p->dv));
-        n++;
-    }
-    d->sigma = n ? sqrt(ss / (2.0 * (double)n)) : 0;
-    d->scale = scale > 0 ? scale : big > 0 ? 0.05 * fmax(umax, vmax) / big : 1;
+    const double p = pow(10, floor(log10(x))), m = x / p;
+    return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
 }
 
-int plot_read(const char *path, double scale, plot_data *d)
+static int by_value(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The inliers' typical 2D residual, robustly: sqrt(2) times 1.4826 times
+ * the median of |du| and |dv| (the RMS for Gaussian noise, whatever a few
+ * large residuals kept as inliers do). 0 when there is none. */
+static double robust_rms(const plot_data *d)
+{
+    double *a = malloc(2 * d->n * sizeof *a), med = 0;
+    size_t m = 0;
+    for (size_t k = 0; a && k < d->n; k++)
+        if (!d->p[k].outlier)
+            a[m++] = fabs(d->p[k].du), a[m++] = fabs(d->p[k].dv);
+    if (m) {
+        qsort(a, m, sizeof *a, by_value);
+        med = m % 2 ? a[m / 2] : (a[m / 2 - 1] + a[m / 2]) / 2;
+    }
+    free(a);
+    return sqrt(2) * 1.4826 * med;
+}
+
+/* Each image's points, outliers, RMS and largest inlier; the pooled
+ * noise; the scale (a residual of 3 times the robust RMS is drawn a
+ * twentieth of the largest imager long, so that neither outliers nor
+ * large residuals kept as inliers shrink the others) and the reference
+ * arrow (the 1-2-5 length at most that residual). */
+static void measure(plot_data *d, double scale)
+{
+    double ss = 0, extent = 1;
+    size_t n = 0;
+    for (size_t k = 0; k < d->n; k++) {
+        const plot_point *p = &d->p[k];
+        plot_image *im = &d->img[p->image];
+        const double e2 = p->du * p->du + p->dv * p->dv;
+        im->n++;
+        if (p->outlier) {
+            im->nout++, d->nout++;
+            continue;
+        }
+        im->rms += e2, ss += e2, n++;
+        im->worst = fmax(im->worst, sqrt(e2));
+    }
+    for (size_t i = 0; i < d->nimages; i++) {
+        plot_image *im = &d->img[i];
+        const size_t nin = im->n - im->nout;
+        im->rms = nin ? sqrt(im->rms / (double)nin) : 0;
+        extent = fmax(extent, fmax(im->w, im->h));
+    }
+    d->rms = n ? sqrt(ss / (double)n) : 0;
+    d->sigma = d->rms / sqrt(2);
+    const double typical = robust_rms(d) > 0 ? robust_rms(d) : d->rms;
+    d->scale = scale > 0 ? scale : typical > 0 ? 0.05 * extent / (3 * typical) : 1;
+    d->ref = nice_floor(typical > 0 ? 3 * typical : 1);
+}
+
+/* Each image's size: from its file, else size (--imagersize), else the
+ * extent of its points rounded up to a hundred pixels. */
+static void image_sizes(plot_data *d, const unsigned *size)
+{
+    for (size_t i = 0; i < d->nimages; i++) {
+        plot_image *im = &d->img[i];
+        dltcal_error err = {0};
+        im->size_from = PLOT_SIZE_FILE;
+        if (dltcal_image_size(im->name, &im->w, &im->h, &err) == DLTCAL_OK)
+            continue;
+        im->size_from = size ? PLOT_SIZE_OPTION : PLOT_SIZE_POINTS;
+        im->w = size ? size[0] : 0, im->h = size ? size[1] : 0;
+    }
+    for (size_t k = 0; k < d->n; k++) {
+        plot_image *im = &d->img[d->p[k].image];
+        if (im->size_from == PLOT_SIZE_POINTS) {
+            im->w = (unsigned)fmax(im->w, 100 * ceil((d->p[k].u + 0.5) / 100));
+            im->h = (unsigned)fmax(im->h, 100 * ceil((d->p[k].v + 0.5) / 100));
+        }
+    }
+}
+
+/* Short names: without the folder all names share, and at most 32
+ * bytes ("..." and the end of a longer one, from a whole UTF-8
+ * character). */
+static void image_labels(plot_data *d)
+{
+    size_t common = d->nimages ? strlen(d->img[0].name) : 0;
+    for (size_t i = 1; i < d->nimages; i++) {
+        size_t k = 0;
+        while (k < common && d->img[i].name[k] == d->img[0].name[k])
+            k++;
+        common = k;
+    }
+    while (common > 0 && d->img[0].name[common - 1] != '/')
+        common--;
+    for (size_t i = 0; i < d->nimages; i++) {
+        plot_image *im = &d->img[i];
+        const char *s = im->name + common;
+        const size_t len = strlen(s);
+        im->label = s;
+        if (len > 32) {
+            const char *end = s + len - 29;
+            while (((unsigned char)*end & 0xc0) == 0x80) /* a whole UTF-8 character */
+                end++;
+            snprintf(im->short_name, sizeof im->short_name, "...%s", end);
+            im->label = im->short_name;
+        }
+    }
+}
+
+int plot_read(const char *path, double scale, const unsigned *size, plot_data *d)
 {
     static const char *const names[6] = {"image", "u", "v", "du", "dv", "outlier"};
     memset(d, 0, sizeof *d);
@@ -104,91 +203,12 @@ int plot_read(const char *path, double scale, plot_data *d)
         st = CLI_USAGE;
     }
     dltcal_vnlog_close(v);
-    if (st == CLI_OK)
-        measure(d, scale);
-    else
+    if (st != CLI_OK) {
         plot_free(d);
-    return st;
-}
-
-/* Image i's inliers (outl 0) or outliers (1) as a datablock of u v du dv
- * (scaled). Returns how many. */
-static size_t vectors(FILE *f, const plot_data *d, size_t i, int outl)
-{
-    size_t n = 0;
-    fprintf(f, "$img%zu_%d << EOD\n", i, outl);
-    for (size_t k = 0; k < d->n; k++) {
-        const plot_point *p = &d->p[k];
-        if (p->image == i && p->outlier == outl && ++n)
-            fprintf(f, "%.9g %.9g %.9g %.9g\n", p->u, p->v, d->scale * p->du,
-                    d->scale * p->dv);
+        return st;
     }
-    fprintf(f, "EOD\n");
-    return n;
-}
-
-/* Image i's panel: its inliers in black, its outliers in red. */
-static void panel(FILE *f, const plot_data *d, size_t i)
-{
-    const size_t nin = vectors(f, d, i, 0), nout = vectors(f, d, i, 1);
-    /* The name is the image's file name: quoted, it cannot become code
-     * (gnuplot runs `...` and system() in a script). */
-    fputs("set title ", f);
-    if (cli_put_quoted(f, DLTCAL_QUOTE_GNUPLOT, d->names[i]) != 0)
-        fputs("'?'", f);
-    fprintf(f, ".': %zu points, %zu outliers' noenhanced\nplot ", nin + nout, nout);
-    if (nin)
-        fprintf(f, "$img%zu_0 using 1:2:3:4 with vectors lc rgb 'black'%s", i,
-                nout ? ", " : "");
-    if (nout)
-        fprintf(f, "$img%zu_1 using 1:2:3:4 with vectors lc rgb 'red' lw 2", i);
-    fprintf(f, "\n");
-}
-
-/* The histogram of the inliers' du and dv, in bins of sigma / 4 over
- * +-5 sigma, and the Gaussian that sigma predicts for as many values. */
-static void histogram(FILE *f, const plot_data *d)
-{
-    enum { NB = 40 };
-    double count[NB] = {0};
-    const double w = d->sigma > 0 ? d->sigma / 4 : 1, lo = -NB / 2 * w;
-    size_t n = 0;
-    for (size_t k = 0; k < d->n; k++) {
-        const plot_point *p = &d->p[k];
-        const double e[2] = {p->du, p->dv};
-        for (int j = 0; j < 2 && !p->outlier; j++, n++) {
-            const double b = floor((e[j] - lo) / w);
-            if (b >= 0 && b < NB)
-                count[(int)b]++;
-        }
-    }
-    fprintf(f, "$hist << EOD\n");
-    for (int b = 0; b < NB; b++)
-        fprintf(f, "%.9g %.9g\n", lo + (b + 0.5) * w, count[b]);
-    fprintf(f, "EOD\n");
-    fprintf(f, "s = %.9g\nN = %zu\nw = %.9g\n", d->sigma > 0 ? d->sigma : 1, n, w);
-}
-
-void plot_script(FILE *f, const plot_data *d, const char *terminal, const char *output)
-{
-    const size_t panels = d->nimages + 1;
-    const size_t cols = panels < 3 ? panels : 3, rows = (panels + cols - 1) / cols;
-    histogram(f, d);
-    fprintf(f, "set terminal %s size %zu,%zu\n", terminal, cols * 560, rows * 440);
-    if (output) {
-        fputs("set output ", f);
-        cli_put_quoted(f, DLTCAL_QUOTE_GNUPLOT, output);
-        fputc('\n', f);
-    }
-    fprintf(f, "set multiplot layout %zu,%zu title 'residuals: vectors %.3g times "
-               "their length; outliers in red'\n", rows, cols, d->scale);
-    fprintf(f, "set yrange [*:*] reverse\nset size ratio -1\nunset key\n");
-    for (size_t i = 0; i < d->nimages; i++)
-        panel(f, d, i);
-    fprintf(f, "set yrange [*:*] noreverse\nset size noratio\nset key top right\n");
-    fprintf(f, "set title 'du and dv of the inliers (px), and the Gaussian of sigma "
-               "%.3g px'\n", d->sigma);
-    fprintf(f, "plot $hist using 1:2 with boxes title 'counts', "
-               "N * w / (s * sqrt(2 * pi)) * exp(-x * x / (2 * s * s)) lw 2 "
-               "title 'predicted'\nunset multiplot\n");
+    image_sizes(d, size);
+    image_labels(d);
+    measure(d, scale);
+    return CLI_OK;
 }
