@@ -15,7 +15,7 @@
 #   make check SANITIZE=thread   under ThreadSanitizer, in build/tsan
 #   make bench      the benchmark (and the firmware sizes)
 #   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
-#   make demo       the rendered-rig demo; make fuzz: each parser fuzzed
+#   make demo       the rendered-rig demo; make fuzz: 8 of the 15 readers fuzzed
 #   make install    PREFIX (default /usr/local), LIBDIR and DESTDIR honoured;
 #                   also the CMake package files in $(LIBDIR)/cmake/dltcal
 #                   and the Python module under PYTHONDIR
@@ -327,6 +327,8 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	    tests/lib/run_counted.sh mutants-apply tests/tree/mutants.sh --check; fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/lib/run_counted.sh check_deps.sh tests/tree/check_deps.sh; fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	    tests/lib/run_counted.sh check_manuals.sh tests/tree/check_manuals.sh; fi
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
@@ -433,9 +435,10 @@ install: all $(CMAKE_FILES) $(BUILD)/installed-env.sh $(if $(PY_ALL),$(PY_MOD_DI
 	@if [ "$(PREFIX)" != /usr ]; then set -x; install -d $(DESTDIR)$(PREFIX)/share/dltcal && \
 	    install -m 644 $(BUILD)/installed-env.sh $(DESTDIR)$(PREFIX)/share/dltcal/env.sh; fi
 	@# The convention where ld.so's cache holds LIBDIR (/usr/local/lib): the
-	@# new libraries are found at once. Not into a DESTDIR, nor as a user.
-	@if [ -z "$(DESTDIR)" ] && [ "$$(id -u)" = 0 ] && command -v ldconfig > /dev/null; then \
-	    set -x; ldconfig; fi
+	@# new libraries are found at once. Not into a DESTDIR, nor as a user,
+	@# nor into a folder that ld.so does not search (a private PREFIX).
+	@if [ -z "$(DESTDIR)" ] && [ "$$(id -u)" = 0 ] && command -v ldconfig > /dev/null && \
+	    ldconfig -N -X -v 2> /dev/null | grep -q '^$(LIBDIR):'; then set -x; ldconfig; fi
 
 clean:
 	rm -rf build
@@ -551,7 +554,8 @@ firmware-sizes: $(FW_ELFS)
 	@$(PYTHON) tools/firmware/budget.py $(FW_DIR) $(FW_TARGETS)
 
 # ---------------------------------------------------------------------------
-# Fuzzing (libFuzzer, Debian's clang): one target per parser, the library
+# Fuzzing (libFuzzer, Debian's clang): a target for each of 8 of the 15
+# readers (tests/fuzz/README.md says which are not fuzzed yet), the library
 # built with coverage and ASan + UBSan.
 
 FUZZ_DIR     = $(BUILD)/fuzz

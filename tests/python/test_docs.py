@@ -2,7 +2,8 @@
 # Copyright (c) 2026 The dltcal authors
 """The documentation runs as written: the README's Python session and the
 module's example (doctest), the example script of dltcal-python(7) on
-mrcal's corners, and a docstring for every public function."""
+mrcal's corners (with and without its plot), and a docstring for every
+public function."""
 import doctest
 import os
 import re
@@ -76,3 +77,20 @@ def test_man_page_example(tmp_path):
     assert abs(m.intrinsics()[1][0] - 1761.2) <= 5
     assert (tmp_path / "residuals.svg").stat().st_size > 1000
     assert re.search(r"RMS [0-9.]+ px", r.stdout)
+
+
+def test_man_page_example_without_a_plot(tmp_path):
+    """Without its third argument the script draws nothing and exits 0 (it
+    opened a window, and exited 1 where there is no display)."""
+    pytest.importorskip("mrcal")
+    pytest.importorskip("gnuplotlib")
+    script = tmp_path / "calibrate.py"
+    script.write_text(man_example())
+    corners = os.path.join(ROOT, "tests", "data", "mrcal-board", "corners.vnl")
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    r = subprocess.run([sys.executable, str(script), corners, str(tmp_path / "c.cameramodel")],
+                       capture_output=True, text=True, timeout=120, env=env)
+    print(r.stdout, r.stderr)
+    assert r.returncode == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.cameramodel", "calibrate.py"]

@@ -6,7 +6,7 @@
 #   - src/core/ includes no <stdio.h>, <stdlib.h> or <string.h> and calls no
 #     heap or stdio function (freestanding.c, the memcpy family for builds
 #     without libc, excepted); BUILD/libdltcal.a references none either;
-#   - the firmware recipe of README.md and dltcal(3) is one command, the
+#   - the firmware recipe of dltcal-firmware(7) and dltcal(3) is one command, the
 #     same in both, and it compiles for the Cortex-M7 exactly the core's
 #     files, which then link into the firmware programs;
 #   - every exported function of both headers opens a manual page by its
@@ -186,17 +186,17 @@ if [ -d "$build/obj/src/workflow/io" ]; then
 fi
 
 # --- the firmware recipe, as written --------------------------------------
-# The ```sh block after "To build the core into your own firmware" in
-# README.md, and the literal block of dltcal(3)'s "Firmware", continuation
-# lines joined.
-awk '/To build the core into your own firmware/{s=1} s && /^```sh$/{on=1; next}
-     on && /^```$/{exit} on' README.md | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.readme"
+# The literal block of dltcal-firmware(7)'s "Your own firmware" (without
+# its prompt) and that of dltcal(3)'s "Firmware", continuation lines joined.
+awk '/^\.Ss Your own firmware/{s=1} s && /^\.Bd -literal/{on=1; next} on && /^\.Ed/{exit} on' \
+    man/man7/dltcal-firmware.7 | sed 's/\\e/\\/g; s/^\$ //' |
+    sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.readme"
 awk '/^\.Ss Firmware/{s=1} s && /^\.Bd -literal/{on=1; next} on && /^\.Ed/{exit} on' \
     man/man3/dltcal.3 | sed 's/\\e/\\/g' | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.man"
 if [ "$(wc -l < "$tmp/recipe.readme")" -ne 1 ]; then
-    say FAIL "README.md: the firmware recipe is not one command in a \`\`\`sh block"
+    say FAIL "dltcal-firmware(7): the firmware recipe is not one command in a literal block"
 elif ! cmp -s "$tmp/recipe.readme" "$tmp/recipe.man"; then
-    say FAIL "the firmware recipes differ: README.md / dltcal(3):"
+    say FAIL "the firmware recipes differ: dltcal-firmware(7) / dltcal(3):"
     cat "$tmp/recipe.readme" "$tmp/recipe.man"
 elif ! command -v arm-none-eabi-gcc > /dev/null 2>&1; then
     echo "SKIP the firmware recipe: arm-none-eabi-gcc is not installed (tools/deps.sh firmware)"
@@ -233,7 +233,7 @@ else
                 fi
             done
             [ "$linked" = 2 ] &&
-                say ok "the firmware recipe of README.md and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files), linked with -flto and without"
+                say ok "the firmware recipe of dltcal-firmware(7) and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files), linked with -flto and without"
         fi
     else
         say FAIL "the firmware recipe fails: $recipe"; cat "$tmp/fw.log"
@@ -356,10 +356,12 @@ fi
 
 # --- stale text --------------------------------------------------------------
 stale=$( (grep -n -i -e "seed's" -e 'DESIGN\.md' include/*.h man/man*/* README.md
-          grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"') 2> /dev/null)
+          grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"'
+          grep -n -i -E '(each|every|per) parser' README.md DEVELOPERS.md Makefile \
+              tests/fuzz/README.md man/man*/*) 2> /dev/null)
 if [ -n "$stale" ]; then
-    say FAIL "stale text (the seed's closed form, DESIGN.md):"; echo "$stale"
+    say FAIL "stale text (the seed's closed form, DESIGN.md, fuzzing 'each parser'):"; echo "$stale"
 else
-    say ok "no \"the seed's\" closed form and no DESIGN.md in include/, man/, README.md, tools/dltcal/"
+    say ok "no \"the seed's\" closed form, no DESIGN.md, no 'each parser' fuzzed (8 of 15 are) in the documents"
 fi
 exit $failed

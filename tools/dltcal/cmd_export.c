@@ -17,7 +17,11 @@ static const char help[] =
     "\n"
     "Write the cameras of the .cameramodel files MODEL... into another program's\n"
     "file (FILE, or standard output without -o), whole or not at all, every\n"
-    "number with 17 significant digits. FORMAT is one of:\n" CLI_FORMAT_HELP
+    "number with 17 significant digits (a double's exact round trip), but\n"
+    "COLMAP's cx and cy: its pixel origin is the corner of the top-left pixel,\n"
+    "so they are ours + 0.5, added in long double and written with 21 digits,\n"
+    "so that import subtracts 0.5 back to the same double. FORMAT is one of:\n"
+    CLI_FORMAT_HELP
     "colmap needs -o (cameras.txt; images.txt is written beside it). What a\n"
     "format cannot hold exactly (a lens model it lacks) is refused by name.\n"
     "--rms RMS: OpenCV's avg_reprojection_error. Camera names are the models'\n"
