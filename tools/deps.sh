@@ -31,7 +31,7 @@ BUILD="make gcc libc6-dev pkg-config liblapack-dev libmrcal-dev libapriltag-dev 
 DEMO="$BUILD gnuplot-nox"
 CHECK="$BUILD check python3 python3-dev python3-numpy python3-mrcal mrcal \
 python3-numpysane python3-gnuplotlib python3-pytest python3-yaml python3-opencv \
-mandoc groff-base clang libclang-rt-14-dev apriltag vnlog locales gnuplot-nox cmake g++"
+mandoc groff-base man-db clang libclang-rt-14-dev apriltag vnlog locales gnuplot-nox cmake g++"
 FIRMWARE="make python3 gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf \
 qemu-system-arm qemu-system-misc"
 BENCH="$BUILD python3 python3-dev python3-numpy python3-mrcal mrcal python3-opencv $FIRMWARE"

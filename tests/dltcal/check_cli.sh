@@ -552,4 +552,16 @@ awk 'NR > 1 { $2 *= 1e-145; $3 *= 1e-145; $4 *= 1e-145 } 1' honest-syn.vnl > hon
 expect "a world of spread 1e-145 is refused, not solved wrongly" 1 "out of range" -- \
     "$dltcal" calibrate --points honest-tiny.vnl
 check "a world of spread 1e-145: status invalid" all_status out invalid
+# export into a folder that is not there names it and how to make it
+# (COLMAP's sparse/cameras.txt); import makes its --outdir.
+"$dltcal" calibrate --points honest-syn.vnl --imagersize 640 480 -o honest-x.cameramodel \
+    > /dev/null 2>&1
+expect "export -o into a missing folder names it" 2 \
+    "there is no folder nosuch/sparse \(make it first: mkdir -p nosuch/sparse\)" -- \
+    "$dltcal" export --format colmap honest-x.cameramodel -o nosuch/sparse/cameras.txt
+check "export into a missing folder makes nothing" sh -c '! [ -e nosuch ]'
+"$dltcal" export --format opencv honest-x.cameramodel -o honest-x.yml 2> /dev/null
+expect "import makes its --outdir" 0 EMPTY -- \
+    "$dltcal" import --format opencv honest-x.yml --outdir new-dir
+check "import wrote into the folder it made" test -s new-dir/honest-x.cameramodel
 exit $failed

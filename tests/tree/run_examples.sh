@@ -1,37 +1,57 @@
 #!/bin/sh
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-# run_examples.sh BUILD: the documentation runs as written.
-#   - the C program in the EXAMPLES of each section-3 page, and the README's
-#     C example, compiled against BUILD's libraries and run; where the text
-#     says what it prints ("It prints" and a .Dl line; the README's block
-#     after "prints:") the output must be exactly that;
-#   - the README's `make demo` output, from BUILD/dltcal-demo;
-#   - the README's dltcal session, run line by line from the source tree,
-#     each command's output compared with the README's;
-#   - the session is the same in the README, `dltcal --help` and dltcal(1);
-#   - every command in the EXAMPLES of each section-1 page exits 0.
+# run_examples.sh BUILD: every example of README.md and of the manuals runs
+# as written and prints what the text shows.
+#   - Every session ("$ " lines) of README.md and of the section 1, 5 and 7
+#     pages (tests/tree/examples.py reads them), run line by line from the
+#     top of a scratch copy of the tree (the source tree's files linked,
+#     examples/ copied, so that nothing is written into the tree), with
+#     BUILD/env.sh sourced (dltcal on PATH), Debian's python3 first, a
+#     scratch HOME; `cd`, `.` and `export` lines hold for the rest of their
+#     block. Each command's output must be what the text shows after it
+#     (nothing, if it shows nothing): exactly in the LAPACK build
+#     (EXAMPLES_EXACT=1), numbers to 1e-9 in the others (the built-in solver
+#     converges to the same camera, not to the same last bit).
+#   - A block that names a file in its first lines ("/* example.c:",
+#     "# calibrate.py") is written to that file first; `make install ...`
+#     runs for real (into the scratch HOME), any other `make` line as
+#     `make -n`; a command whose program is missing is a SKIP line.
+#   - A block that nothing runs fails: a README.md block that is neither a
+#     session, the C example, a Python doctest (tests/python) nor the
+#     demo's output, and a page's literal block that starts with a command
+#     but has no prompt.
+#   - The C programs in the EXAMPLES of each section-3 page, and the
+#     README's C example, compiled against BUILD's libraries and run; where
+#     the page says what it prints ("It prints" and a .Dl line), exactly.
+#   - The README's `make demo` output, from BUILD/dltcal-demo, exactly.
+#   - The session is the same in the README, `dltcal --help` and dltcal(1).
 # A command with pipes is run stage by stage through files (see run_line):
 # every stage's exit status counts, as with pipefail, and none is killed by
 # SIGPIPE because a later one (head) stopped reading.
-# LIBS: what to link the C examples with.
+# LIBS: what to link the C examples with; SAN_FLAGS: the sanitizers' flags;
+# SANITIZE, WITH_LAPACK: make's, for the make lines.
 set -u
 build=${1:-build}
+src=$(pwd)
+abs_build=$(cd "$build" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cc=${CC:-cc}
 libs=${LIBS:-"$build/libdltcal_workflow.a $build/libdltcal.a -lmrcal -lapriltag -lapriltag-utils -lm -llapack"}
 SAN=${SAN_FLAGS:-}
+exact=${EXAMPLES_EXACT:-0}
 failed=0
 
 say() { echo "$1 $2"; [ "$1" = FAIL ] && failed=1; return 0; }
 
-# same GOT WANT: the same lines and fields; numbers may differ in their last
-# digits (1e-9 relative: builds with and without LAPACK converge to the
-# same camera, not to the same last bit). An empty WANT fails: it is a
-# README block that was not found, not an output to agree with.
+# same GOT WANT: the same lines; with EXAMPLES_EXACT=1 the same bytes, else
+# numbers may differ in their last digits (1e-9 relative).
 same() {
-    [ -s "$2" ] || { echo "(the README's block is empty)" >&2; return 1; }
+    if [ "$exact" = 1 ]; then
+        cmp -s "$1" "$2"
+        return
+    fi
     awk 'FILENAME == ARGV[1] { want[FNR] = $0; n = FNR; next }
         { if (FNR > n) exit 1
           k = split(want[FNR], w); m = split($0, g)
@@ -47,24 +67,26 @@ same() {
 }
 
 # stages LINE: the commands of the pipeline LINE, one per line: split at
-# each | outside quotes that is not part of ||.
+# each | outside quotes and $( ) that is not part of ||.
 stages() {
     printf '%s\n' "$1" | awk '{
-        s = ""; q = ""
+        s = ""; q = ""; depth = 0
         for (i = 1; i <= length($0); i++) {
             c = substr($0, i, 1)
             if (q != "") { if (c == q) q = ""; s = s c; continue }
             if (c == "\047" || c == "\"") { q = c; s = s c; continue }
+            if (c == "$" && substr($0, i + 1, 1) == "(") { depth++; s = s "$("; i++; continue }
+            if (c == ")" && depth > 0) { depth--; s = s c; continue }
             if (c == "|" && substr($0, i + 1, 1) == "|") { s = s "||"; i++; continue }
-            if (c == "|") { print s; s = ""; continue }
+            if (c == "|" && depth == 0) { print s; s = ""; continue }
             s = s c
         }
         print s }'
 }
 
-# run_line LINE OUT ERR: LINE as sh would run it, but each stage of its
-# pipeline in turn, its input the previous stage's output (a file); fails
-# naming the first stage that exits non-zero. stdout in OUT, stderr in ERR.
+# run_line LINE OUT ERR: LINE as sh would run it after the block's prelude,
+# but each stage of its pipeline in turn, its input the previous stage's
+# output (a file); fails naming the first stage that exits non-zero.
 run_line() {
     stages "$1" > "$tmp/stages"
     : > "$tmp/stage.in"
@@ -72,7 +94,7 @@ run_line() {
     k=0
     while IFS= read -r stage; do
         k=$((k + 1))
-        if ! sh -c "$stage" < "$tmp/stage.in" > "$tmp/stage.out" 2>> "$3"; then
+        if ! sh -c ". '$tmp/prelude'; $stage" < "$tmp/stage.in" > "$tmp/stage.out" 2>> "$3"; then
             echo "(stage $k of the pipeline exits non-zero: $stage)" >> "$3"
             return 1
         fi
@@ -81,13 +103,129 @@ run_line() {
     mv "$tmp/stage.in" "$2"
 }
 
-nothing() { [ ! -s "$1" ]; } # nothing GOT WANT: GOT is empty
+# The README's paths are those of the default build, build/; for another
+# BUILD (build/asan, build/nolapack) they are moved there.
+here() { sed "s|build/|$build/|g"; }
+
+# The scratch tree: the source tree's entries linked, examples/ copied.
+mkdir -p "$tmp/tree" "$tmp/home"
+for f in "$src"/* "$src"/.[!.]*; do
+    [ -e "$f" ] || continue
+    case ${f##*/} in examples | .git) ;; *) ln -s "$f" "$tmp/tree/${f##*/}" ;; esac
+done
+cp -r "$src/examples" "$tmp/tree/examples"
+module_built=0
+ls "$build"/python/dltcal/_dltcal*.so > /dev/null 2>&1 && module_built=1
+
+new_block() {
+    cat > "$tmp/prelude" <<EOF
+HOME='$tmp/home'; export HOME
+PATH='$abs_build':/usr/local/bin:/usr/bin:/bin; export PATH
+. '$abs_build/env.sh'
+cd '$tmp/tree'
+EOF
+    block_skip=
+}
+
+# needs COMMAND: why the command cannot run here, or nothing.
+needs() {
+    first=${1%% *}
+    case $first in
+    python3) [ "$module_built" = 1 ] || { echo "the Python module is not built in $build"; return; } ;;
+    make | cd | . | export | "$build"/*) return ;;
+    esac
+    sh -c ". '$tmp/prelude'; command -v '$first'" < /dev/null > /dev/null 2>&1 ||
+        echo "$first is not installed"
+}
+
+# one_command COMMAND WANT: run it as the text says; 0 if it prints WANT.
+one_command() {
+    : > "$tmp/got"
+    : > "$tmp/err"
+    case $1 in
+    "cd "* | ". "* | "export "*)
+        printf '%s\n' "$1" >> "$tmp/prelude"
+        sh -c ". '$tmp/prelude'" < /dev/null > "$tmp/got" 2> "$tmp/err" ;;
+    "make "*install*)
+        run_line "make -C '$src' --no-print-directory -s BUILD='$build' SANITIZE='${SANITIZE:-0}' WITH_LAPACK='${WITH_LAPACK:-1}' ${1#make }" \
+            "$tmp/got" "$tmp/err" ;;
+    "make"*)
+        run_line "make -n -C '$src' BUILD='$build' ${1#make} > /dev/null" "$tmp/got" "$tmp/err" ;;
+    "cc "*)
+        run_line "$cc $SAN ${1#cc }" "$tmp/got" "$tmp/err" ;;
+    *)
+        run_line "$1" "$tmp/got" "$tmp/err" ;;
+    esac || return 1
+    if [ -s "$2" ]; then same "$tmp/got" "$2"; else [ ! -s "$tmp/got" ]; fi
+}
+
+# The fenced block of README.md after the first line matching $1.
+readme_block() {
+    awk -v start="$1" 'index($0, start) {s=1; next}
+        s && /^```/ {if (on) exit; on=1; next} s && on' README.md
+}
+
+# The demo first (the sessions read its files): it prints what the README
+# says it prints.
+readme_block "beside its truth:" | here > "$tmp/demo.want"
+[ -s "$tmp/demo.want" ] || say FAIL "README.md: no block after 'beside its truth:'"
+if [ -s "$tmp/demo.want" ] && "$build/dltcal-demo" "$build/dltcal" "$build/demo" > "$tmp/demo.out" 2>&1 &&
+        cmp -s "$tmp/demo.out" "$tmp/demo.want"; then
+    say ok "README.md make demo"
+else
+    say FAIL "README.md: make demo prints"; cat "$tmp/demo.out"
+    echo "but the README says"; cat "$tmp/demo.want"
+fi
+
+# Run the plan of tests/tree/examples.py.
+python3 tests/tree/examples.py README.md man/man1/*.1 man/man5/*.5 man/man7/*.7 > "$tmp/plan" ||
+    say FAIL "tests/tree/examples.py cannot read the documents"
+printf 'B (end)\n' >> "$tmp/plan"
+block='' ncmd=0 bad=0 file='' cmd=''
+finish_command() {
+    [ -n "$cmd" ] || return 0
+    ncmd=$((ncmd + 1))
+    if [ -n "$block_skip" ]; then
+        :
+    elif why=$(needs "$cmd") && [ -n "$why" ]; then
+        if [ "${DLTCAL_REQUIRE_DATA:-}" = 1 ]; then
+            say FAIL "$block: \$ $cmd: $why, and DLTCAL_REQUIRE_DATA=1"; bad=1
+        else
+            echo "SKIP $block: $why (\$ $cmd, and the rest of its block)"
+        fi
+        block_skip=1
+    elif ! one_command "$cmd" "$tmp/want"; then
+        say FAIL "$block: \$ $cmd"
+        echo "prints:"; cat "$tmp/got" "$tmp/err" 2> /dev/null; echo "the text says:"; cat "$tmp/want"
+        bad=1
+    fi
+    cmd=
+}
+finish_block() {
+    finish_command
+    [ -n "$block" ] && [ $bad = 0 ] && [ -z "$block_skip" ] && [ $ncmd -gt 0 ] &&
+        say ok "$block ($ncmd commands)"
+    block=$1 ncmd=0 bad=0 file=
+    new_block
+}
+while IFS= read -r line; do
+    case $line in
+    "B "*) finish_block "${line#B }" ;;
+    "E "*) say FAIL "${line#E }" ;;
+    "F "*) finish_command
+           file=$(sh -c ". '$tmp/prelude'; pwd" < /dev/null)/${line#F }; : > "$file" ;;
+    "|"*) printf '%s\n' "${line#|}" >> "$file" ;;
+    "C "*) finish_command
+           cmd=$(printf '%s\n' "${line#C }" | here); : > "$tmp/want" ;;
+    ">"*) printf '%s\n' "${line#>}" | here >> "$tmp/want" ;;
+    esac
+done < "$tmp/plan"
 
 run_c() { # name source expected-output-file-or-empty
-    name=$1 src=$2 want=$3
+    name=$1 c_src=$2 want=$3
     # shellcheck disable=SC2086
     if ! $cc -std=c99 -Wall -Wextra -pedantic -Werror -Iinclude $SAN \
-            "$src" -o "$tmp/prog" $libs 2> "$tmp/cc.err"; then
+            "$c_src" -o "$tmp/prog" $libs 2> "$tmp/cc.err"; then
         say FAIL "$name: the example does not compile:"; cat "$tmp/cc.err"; return
     fi
     if ! "$tmp/prog" > "$tmp/out" 2> "$tmp/err"; then
@@ -111,85 +249,31 @@ for page in man/man3/*.3; do
     run_c "$page EXAMPLES" "$tmp/$base.c" "$want"
 done
 
-# The fenced block of README.md after the first line matching $1 (a C
-# example's block starts with ```c).
-readme_block() {
-    awk -v start="$1" 'index($0, start) {s=1; next}
-        s && /^```/ {if (on) exit; on=1; next} s && on' README.md
-}
-
+# The README's C example, against the static libraries (the session above
+# builds it with pkg-config).
 awk '/^## Use it from C/{s=1} s && /^```c$/{on=1; next} on && /^```$/{exit} on' \
     README.md > "$tmp/readme.c"
-awk '/^## Use it from C/{s=1} s && /prints:$/{p=1; next}
-     p && /^```$/{if (on) exit; on=1; next} p && on' README.md > "$tmp/readme.want"
-if [ -s "$tmp/readme.c" ]; then
-    run_c "README.md C example" "$tmp/readme.c" "$tmp/readme.want"
+awk '/^## Use it from C/{s=1} s && /^\$ build\/example$/{p=1; next}
+     p && /^```$/{exit} p' README.md > "$tmp/readme.want"
+if [ -s "$tmp/readme.c" ] && [ -s "$tmp/readme.want" ]; then
+    run_c "README.md C example (static)" "$tmp/readme.c" "$tmp/readme.want"
 else
-    say FAIL "README.md: no C example under '## Use it from C'"
+    say FAIL "README.md: no C example and its output under '## Use it from C'"
 fi
 
-# The README's paths are those of the default build, build/; for another
-# BUILD (build/asan, build/nolapack) they are moved there.
-here() { sed "s|build/|$build/|g"; }
-
-# The demo prints what the README says it prints.
-readme_block "beside its truth:" | here > "$tmp/demo.want"
-[ -s "$tmp/demo.want" ] || say FAIL "README.md: no block after 'beside its truth:'"
-if [ -s "$tmp/demo.want" ] && "$build/dltcal-demo" "$build/dltcal" "$build/demo" > "$tmp/demo.out" 2>&1 &&
-        cmp -s "$tmp/demo.out" "$tmp/demo.want"; then
-    say ok "README.md make demo"
-else
-    say FAIL "README.md: make demo prints"; cat "$tmp/demo.out"
-    echo "but the README says"; cat "$tmp/demo.want"
-fi
-
-# The README's session, run as written (its paths are the source tree's).
-readme_block "A session, in" > "$tmp/session.as-written"
-grep -q '^\$ ' "$tmp/session.as-written" ||
-    say FAIL "README.md: no session (no \$ lines in the block after 'A session, in')"
-here < "$tmp/session.as-written" > "$tmp/session"
-grep '^\$ ' "$tmp/session.as-written" | sed 's/^\$ //' > "$tmp/session.cmds"
-grep '^\$ ' "$tmp/session" | sed 's/^\$ //' > "$tmp/session.run"
-n=0
-ok=1
-while IFS= read -r line; do
-    n=$((n + 1))
-    # What the README shows after this command, up to the next one.
-    awk -v k="$n" '/^\$ /{c++; next} c == k' "$tmp/session" > "$tmp/want.$n"
-    # A command the README shows without output must print nothing.
-    if [ -s "$tmp/want.$n" ]; then agree=same; else agree=nothing; fi
-    if ! run_line "$line" "$tmp/got.$n" "$tmp/err.$n" ||
-            ! $agree "$tmp/got.$n" "$tmp/want.$n" 2>> "$tmp/err.$n"; then
-        say FAIL "README.md session: \$ $line"
-        echo "prints:"; cat "$tmp/got.$n" "$tmp/err.$n"; echo "the README says:"; cat "$tmp/want.$n"
-        ok=0
-    fi
-done < "$tmp/session.run"
-[ $ok = 1 ] && [ $n -gt 0 ] && say ok "README.md session ($n commands)"
-
-# The same session in dltcal --help and dltcal(1).
+# The same session in the README, dltcal --help and dltcal(1).
+readme_block "A session, in" | grep '^\$ ' | sed 's/^\$ //' > "$tmp/session.cmds"
 "$build/dltcal" --help | grep '^  \$ ' | sed 's/^  \$ //' > "$tmp/help.cmds"
 awk '/^\.Sh DESCRIPTION/{d=1} d && /^\.Bd -literal/{on=1; next} on && /^\.Ed/{exit} on' \
-    man/man1/dltcal.1 | sed 's/^\$ //' > "$tmp/man.cmds"
-if cmp -s "$tmp/session.cmds" "$tmp/help.cmds" && cmp -s "$tmp/session.cmds" "$tmp/man.cmds"; then
+    man/man1/dltcal.1 | grep '^\$ ' | sed 's/^\$ //' > "$tmp/man.cmds"
+if [ -s "$tmp/session.cmds" ] && cmp -s "$tmp/session.cmds" "$tmp/help.cmds" &&
+        cmp -s "$tmp/session.cmds" "$tmp/man.cmds"; then
     say ok "the session is the same in README.md, dltcal --help and dltcal(1)"
 else
     say FAIL "the sessions differ: README / --help / dltcal(1):"
     cat "$tmp/session.cmds"; echo --; cat "$tmp/help.cmds"; echo --; cat "$tmp/man.cmds"
 fi
 
-# Every command of the section-1 pages' EXAMPLES runs.
-for page in man/man1/*.1; do
-    awk '/^\.Sh EXAMPLES/{ex=1} ex && /^\.Bd -literal/{on=1; next}
-         on && /^\.Ed/{on=0} on && /^\$ /{sub(/^\$ /, ""); print}' "$page" |
-        sed 's/\\e/\\/g' | here > "$tmp/cmds"
-    [ -s "$tmp/cmds" ] || { say FAIL "$page: no EXAMPLES"; continue; }
-    bad=0
-    while IFS= read -r line; do
-        if ! run_line "$line" "$tmp/out" "$tmp/err"; then
-            say FAIL "$page EXAMPLES: \$ $line"; cat "$tmp/err"; bad=1
-        fi
-    done < "$tmp/cmds"
-    [ $bad = 0 ] && say ok "$page EXAMPLES"
-done
+# README.md stays short: what it is, the demo, install, an example each.
+[ "$(wc -l < README.md)" -lt 300 ] || say FAIL "README.md has $(wc -l < README.md) lines (under 300)"
 exit $failed

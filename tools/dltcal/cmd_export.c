@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "cmd_formats.h"
@@ -141,12 +142,31 @@ static char *images_beside(const char *cameras)
     return p;
 }
 
+/* Whether the folder of path exists (it is not made: a folder that is not
+ * there is more often a mistyped path than one to make). */
+static int folder_exists(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash || slash == path || strcmp(path, "-") == 0)
+        return 1;
+    char dir[4096];
+    struct stat s;
+    snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    if (stat(dir, &s) == 0 && S_ISDIR(s.st_mode))
+        return 1;
+    cli_error("export", "-o %s: there is no folder %s (make it first: mkdir -p %s)", path, dir,
+              dir);
+    return 0;
+}
+
 /* The cameras c[n] into a's file. */
 static int write_format(const export_args *a, const dltcal_xcamera *c, size_t n)
 {
     dltcal_error err = {0};
     int st = DLTCAL_OK;
     char *images = NULL;
+    if (!folder_exists(a->out))
+        return CLI_USAGE;
     if (n != 1 && (a->format == CLI_FMT_OPENCV || a->format == CLI_FMT_OPENCV_XML ||
                    a->format == CLI_FMT_ROS)) {
         cli_error("export", "%s holds one camera; %zu given", cli_format_name(a->format), n);

@@ -3,10 +3,12 @@
 /* cmd_import.c: dltcal import --format FORMAT FILE [--outdir DIR]: other
  * programs' camera files back into .cameramodel files. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -16,8 +18,9 @@ static const char help[] =
     "usage: dltcal import --format FORMAT FILE [--outdir DIR]\n"
     "\n"
     "Read the cameras of another program's FILE ('-': standard input) and write\n"
-    "each as DIR/NAME.cameramodel (DIR '.' by default), NAME the file's name for\n"
-    "the camera (OpenCV's files have none: FILE's name without its extension).\n"
+    "each as DIR/NAME.cameramodel (DIR '.' by default, made if missing), NAME the\n"
+    "file's name for the camera (OpenCV's files have none: FILE's name without\n"
+    "its extension).\n"
     "Prints the paths written. FORMAT is one of:\n" CLI_FORMAT_HELP
     "For colmap, FILE is cameras.txt; images.txt beside it, when there is one,\n"
     "gives one camera per image with its pose. Every camera is read and checked\n"
@@ -198,6 +201,11 @@ int cmd_import(int argc, char **argv)
     }
     if (st == CLI_OK)
         st = to_models(c, n, m);
+    if (st == CLI_OK && mkdir(a.outdir, 0777) != 0 && errno != EEXIST) {
+        cli_error("import", "--outdir %s: cannot make the directory: %s", a.outdir,
+                  strerror(errno));
+        st = CLI_USAGE;
+    }
     if (st == CLI_OK)
         st = write_models(a.outdir, c, m, n, strcmp(a.file, "-") ? a.file : "stdin");
     for (size_t i = 0; m && i < n; i++)
