@@ -362,10 +362,10 @@ $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
 # BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
-# benchmark keeps working; its figures are not the README's), except
-# bench_jobs.sh, whose speed-ups mean something only at its full size
-# (at 400 images and 2000 frames starting the process and its threads
-# weighed: 1.22 to 1.38 times where the full size gave 1.50 to 1.65).
+# benchmark keeps working; FIGURES.md's figures come from the full run),
+# except bench_jobs.sh, whose speed-ups mean something only at its full
+# size (below it, starting the process and its threads decides the ratio:
+# FIGURES.md has the measurement).
 BENCH_QUICK ?= 0
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
 bench: deps-bench
