@@ -354,6 +354,17 @@ else
     say ok "every skip of the tests is a SKIP line"
 fi
 
+# --- scripts that say how to run them are executable -------------------------
+# (tools/bench/*.py were written as commands in the README and were not.)
+bad=$(git ls-files -s 2> /dev/null | while read -r mode _ _ path; do
+    [ -f "$path" ] && [ "$mode" != 100755 ] && head -c 2 "$path" | grep -q '^#!' && printf ' %s' "$path"
+done)
+if [ -n "$bad" ]; then
+    say FAIL "scripts with a #! line that are not executable:$bad"
+else
+    say ok "every script with a #! line is executable"
+fi
+
 # --- stale text --------------------------------------------------------------
 stale=$( (grep -n -i -e "seed's" -e 'DESIGN\.md' include/*.h man/man*/* README.md
           grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"'
