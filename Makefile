@@ -318,7 +318,8 @@ check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
 check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
-	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) EXAMPLES_EXACT=$(WITH_LAPACK) \
+	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) \
+	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),$(WITH_LAPACK),0) \
 	    tests/lib/run_counted.sh run_examples.sh tests/tree/run_examples.sh $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi

@@ -127,11 +127,16 @@ EOF
     block_skip=
 }
 
-# needs COMMAND: why the command cannot run here, or nothing.
+# needs COMMAND: why the command cannot run here, or nothing; "always:"
+# first when it is a skip whatever DLTCAL_REQUIRE_DATA says (the module is
+# not built under the sanitizers: python3 is not instrumented).
 needs() {
     first=${1%% *}
     case $first in
-    python3) [ "$module_built" = 1 ] || { echo "the Python module is not built in $build"; return; } ;;
+    python3)
+        [ "$module_built" = 1 ] && return
+        [ "${SANITIZE:-0}" != 0 ] && { echo "always: the Python module is not built under SANITIZE"; return; }
+        echo "the Python module is not built in $build"; return ;;
     make | cd | . | export | "$build"/*) return ;;
     esac
     sh -c ". '$tmp/prelude'; command -v '$first'" < /dev/null > /dev/null 2>&1 ||
@@ -188,10 +193,10 @@ finish_command() {
     if [ -n "$block_skip" ]; then
         :
     elif why=$(needs "$cmd") && [ -n "$why" ]; then
-        if [ "${DLTCAL_REQUIRE_DATA:-}" = 1 ]; then
+        if [ "${DLTCAL_REQUIRE_DATA:-}" = 1 ] && [ "${why#always: }" = "$why" ]; then
             say FAIL "$block: \$ $cmd: $why, and DLTCAL_REQUIRE_DATA=1"; bad=1
         else
-            echo "SKIP $block: $why (\$ $cmd, and the rest of its block)"
+            echo "SKIP $block: ${why#always: } (\$ $cmd, and the rest of its block)"
         fi
         block_skip=1
     elif ! one_command "$cmd" "$tmp/want"; then
