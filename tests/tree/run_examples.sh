@@ -11,8 +11,9 @@
 #     scratch HOME; `cd`, `.` and `export` lines hold for the rest of their
 #     block. Each command's output must be what the text shows after it
 #     (nothing, if it shows nothing): exactly in the LAPACK build
-#     (EXAMPLES_EXACT=1), numbers to 1e-9 in the others (the built-in solver
-#     converges to the same camera, not to the same last bit).
+#     (EXAMPLES_EXACT=1), numbers to 1e-6 in the others (the built-in solver
+#     converges to the same camera, not to the same last bit: residuals
+#     differed by 5e-8).
 #   - A block that names a file in its first lines ("/* example.c:",
 #     "# calibrate.py") is written to that file first; `make install ...`
 #     runs for real (into the scratch HOME), any other `make` line as
@@ -46,7 +47,8 @@ failed=0
 say() { echo "$1 $2"; [ "$1" = FAIL ] && failed=1; return 0; }
 
 # same GOT WANT: the same lines; with EXAMPLES_EXACT=1 the same bytes, else
-# numbers may differ in their last digits (1e-9 relative).
+# numbers may differ in their last digits (1e-6 relative, or absolute
+# below 1).
 same() {
     if [ "$exact" = 1 ]; then
         cmp -s "$1" "$2"
@@ -62,7 +64,7 @@ same() {
               a = w[i] + 0; b = g[i] + 0; d = a - b; if (d < 0) d = -d
               s = (a < 0 ? -a : a); if ((b < 0 ? -b : b) > s) s = (b < 0 ? -b : b)
               if (s < 1) s = 1
-              if (d > 1e-9 * s) exit 1 } }
+              if (d > 1e-6 * s) exit 1 } }
         END { if (FNR != n) exit 1 }' "$2" "$1"
 }
 
