@@ -6,7 +6,7 @@
 #   - src/core/ includes no <stdio.h>, <stdlib.h> or <string.h> and calls no
 #     heap or stdio function (freestanding.c, the memcpy family for builds
 #     without libc, excepted); BUILD/libdltcal.a references none either;
-#   - the firmware recipe of README.md and dltcal(3) is one command, the
+#   - the firmware recipe of dltcal-firmware(7) and dltcal(3) is one command, the
 #     same in both, and it compiles for the Cortex-M7 exactly the core's
 #     files, which then link into the firmware programs;
 #   - every exported function of both headers opens a manual page by its
@@ -188,17 +188,17 @@ if [ -d "$build/obj/src/workflow/io" ]; then
 fi
 
 # --- the firmware recipe, as written --------------------------------------
-# The ```sh block after "To build the core into your own firmware" in
-# README.md, and the literal block of dltcal(3)'s "Firmware", continuation
-# lines joined.
-awk '/To build the core into your own firmware/{s=1} s && /^```sh$/{on=1; next}
-     on && /^```$/{exit} on' README.md | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.readme"
+# The literal block of dltcal-firmware(7)'s "Your own firmware" (without
+# its prompt) and that of dltcal(3)'s "Firmware", continuation lines joined.
+awk '/^\.Ss Your own firmware/{s=1} s && /^\.Bd -literal/{on=1; next} on && /^\.Ed/{exit} on' \
+    man/man7/dltcal-firmware.7 | sed 's/\\e/\\/g; s/^\$ //' |
+    sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.readme"
 awk '/^\.Ss Firmware/{s=1} s && /^\.Bd -literal/{on=1; next} on && /^\.Ed/{exit} on' \
     man/man3/dltcal.3 | sed 's/\\e/\\/g' | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' > "$tmp/recipe.man"
 if [ "$(wc -l < "$tmp/recipe.readme")" -ne 1 ]; then
-    say FAIL "README.md: the firmware recipe is not one command in a \`\`\`sh block"
+    say FAIL "dltcal-firmware(7): the firmware recipe is not one command in a literal block"
 elif ! cmp -s "$tmp/recipe.readme" "$tmp/recipe.man"; then
-    say FAIL "the firmware recipes differ: README.md / dltcal(3):"
+    say FAIL "the firmware recipes differ: dltcal-firmware(7) / dltcal(3):"
     cat "$tmp/recipe.readme" "$tmp/recipe.man"
 elif ! command -v arm-none-eabi-gcc > /dev/null 2>&1; then
     echo "SKIP the firmware recipe: arm-none-eabi-gcc is not installed (tools/deps.sh firmware)"
@@ -235,7 +235,7 @@ else
                 fi
             done
             [ "$linked" = 2 ] &&
-                say ok "the firmware recipe of README.md and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files), linked with -flto and without"
+                say ok "the firmware recipe of dltcal-firmware(7) and dltcal(3) builds the core for the Cortex-M7 ($(wc -l < "$tmp/got") files), linked with -flto and without"
         fi
     else
         say FAIL "the firmware recipe fails: $recipe"; cat "$tmp/fw.log"
@@ -324,12 +324,57 @@ else
     say ok "DEVELOPERS.md's layout table names every folder ($(tr '\n' ' ' < "$tmp/dirs"| sed 's/ $//'))"
 fi
 
+# --- the stored data sets, and skips ----------------------------------------
+# Each folder of tests/data with a SHA256SUMS (another project's data set)
+# has its bytes and a licence file; and no test reports a skip but as a SKIP
+# line (tu_need or tu_skip in C, "SKIP ..." in scripts), never as a pass.
+bad=
+for sums in tests/data/*/SHA256SUMS; do
+    d=${sums%/SHA256SUMS}
+    (cd "$d" && sha256sum --quiet -c SHA256SUMS > /dev/null 2>&1) || bad="$bad $d (SHA256SUMS)"
+    ls "$d"/LICENSE* > /dev/null 2>&1 || bad="$bad $d (no LICENSE file)"
+done
+if [ -n "$bad" ]; then
+    say FAIL "tests/data:$bad"
+else
+    say ok "tests/data: $(ls tests/data/*/SHA256SUMS | wc -l) data sets of other projects, each with its licence, match their SHA256SUMS"
+fi
+# skips_as_passes FILE...: lines that print a skip otherwise.
+skips_as_passes() {
+    { grep -n -E 'printf *\(" *SKIP' "$@"; grep -n -i -E '(echo|print)[ (]*"ok[^"]*skip' "$@"; } \
+        2> /dev/null | grep -v -e '^tests/lib/testutil\.c:' -e '^tests/tree/check_layout\.sh:'
+}
+bad=$(skips_as_passes $(git ls-files 'tests/*.c' 'tests/*.sh' 'tests/*.py' 2> /dev/null | grep -v '^tests/fuzz/corpus/'))
+printf '    printf("  SKIPPED: no data\\n");\n' > "$tmp/planted.c"
+printf 'echo "ok   cli: (skipped: no data)"\n' > "$tmp/planted.sh"
+[ "$(skips_as_passes "$tmp/planted.c" "$tmp/planted.sh" | wc -l)" = 2 ] ||
+    say FAIL "check_layout.sh: the skip check misses a planted printf and echo"
+if [ -n "$bad" ]; then
+    say FAIL "a skip reported as a pass (use tu_need or tu_skip, or a SKIP line):"
+    printf '%s\n' "$bad"
+else
+    say ok "every skip of the tests is a SKIP line"
+fi
+
+# --- scripts that say how to run them are executable -------------------------
+# (tools/bench/*.py were written as commands in the README and were not.)
+bad=$(git ls-files -s 2> /dev/null | while read -r mode _ _ path; do
+    [ -f "$path" ] && [ "$mode" != 100755 ] && head -c 2 "$path" | grep -q '^#!' && printf ' %s' "$path"
+done)
+if [ -n "$bad" ]; then
+    say FAIL "scripts with a #! line that are not executable:$bad"
+else
+    say ok "every script with a #! line is executable"
+fi
+
 # --- stale text --------------------------------------------------------------
 stale=$( (grep -n -i -e "seed's" -e 'DESIGN\.md' include/*.h man/man*/* README.md
-          grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"') 2> /dev/null)
+          grep -n -i -e "seed's" -e 'DESIGN\.md' tools/dltcal/*.c | grep '"'
+          grep -n -i -E '(each|every|per) parser' README.md DEVELOPERS.md Makefile \
+              tests/fuzz/README.md man/man*/*) 2> /dev/null)
 if [ -n "$stale" ]; then
-    say FAIL "stale text (the seed's closed form, DESIGN.md):"; echo "$stale"
+    say FAIL "stale text (the seed's closed form, DESIGN.md, fuzzing 'each parser'):"; echo "$stale"
 else
-    say ok "no \"the seed's\" closed form and no DESIGN.md in include/, man/, README.md, tools/dltcal/"
+    say ok "no \"the seed's\" closed form, no DESIGN.md, no 'each parser' fuzzed (8 of 15 are) in the documents"
 fi
 exit $failed
