@@ -8,13 +8,15 @@
 #                   files, the dltcal command and dltcal-render, and the
 #                   Python module when python3-dev and python3-numpy are there
 #   make python     the Python module dltcal (in $(BUILD)/python)
-#   make check      the test suite (installs missing Debian packages first;
+#   make check      the test suite (demo, check, firmware and bench install
+#                   the Debian packages they miss first: tools/deps.sh GOAL;
 #                   DLTCAL_NO_DEPS=1: not)
 #   make check SANITIZE=1   the same under ASan + UBSan, in build/asan
 #   make check SANITIZE=thread   under ThreadSanitizer, in build/tsan
 #   make bench      the benchmark (and the firmware sizes)
+#   make coverage   line and branch coverage of src/ by the suites (gcovr)
 #   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
-#   make demo       the rendered-rig demo; make fuzz: each parser fuzzed
+#   make demo       the rendered-rig demo; make fuzz: 8 of the 15 readers fuzzed
 #   make install    PREFIX (default /usr/local), LIBDIR and DESTDIR honoured;
 #                   also the CMake package files in $(LIBDIR)/cmake/dltcal
 #                   and the Python module under PYTHONDIR
@@ -75,18 +77,24 @@ endif
 WF_LIBS  = -lmrcal -lapriltag -lapriltag-utils -lyaml -lm -lpthread
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck)
 
-.PHONY: all deps check check-run bench install clean lint-man demo FORCE \
+.PHONY: all deps check check-run bench coverage install clean lint-man demo FORCE \
         firmware firmware-build firmware-sizes fuzz fuzz-replay mutants mutants-fast \
-        python
+        python abi-check
 
 # ---------------------------------------------------------------------------
 # The libraries. src/core/ is libdltcal (C99, no heap, no stdio: it builds
 # for firmware); src/workflow/ is libdltcal_workflow, on top of it.
 
-CORE_SRC = $(filter-out src/core/freestanding.c,$(wildcard src/core/*.c))
-WF_SRC   = $(wildcard src/workflow/*/*.c)
+# The names and argument orders of 0.2.0 that 0.3.0 changed (compat.c of
+# each library) are linked into the shared libraries only: they keep the
+# programs linked against 0.2.0 running (the SONAME's promise), and a
+# program built now uses the new names, statically or not.
+CORE_SRC = $(filter-out src/core/freestanding.c src/core/compat.c,$(wildcard src/core/*.c))
+WF_SRC   = $(filter-out src/workflow/compat/%,$(wildcard src/workflow/*/*.c))
 CORE_OBJ = $(CORE_SRC:%.c=$(BUILD)/obj/%.o)
 WF_OBJ   = $(WF_SRC:%.c=$(BUILD)/obj/%.o)
+CORE_COMPAT = $(BUILD)/obj/src/core/compat.o
+WF_COMPAT   = $(patsubst %.c,$(BUILD)/obj/%.o,$(wildcard src/workflow/compat/*.c))
 LIB_CFLAGS = $(WARN) -Iinclude -DDLTCAL_BUILD -DDLTCAL_WITH_LAPACK=$(WITH_LAPACK) \
              -fvisibility=hidden -fPIC $(SAN_FLAGS)
 
@@ -97,13 +105,22 @@ WF_SO  = $(BUILD)/libdltcal_workflow.so.$(VERSION)
 DLTCAL = $(BUILD)/dltcal
 
 all: $(LIB_A) $(LIB_SO) $(BUILD)/dltcal.pc $(WF_A) $(WF_SO) $(DLTCAL) \
-     $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render
+     $(BUILD)/dltcal_workflow.pc $(BUILD)/dltcal-render $(BUILD)/env.sh \
+     $(BUILD)/dltcal-uninstalled.pc $(BUILD)/dltcal_workflow-uninstalled.pc
 
-# DLTCAL_NO_DEPS=1 (make or environment): tools/deps.sh is not run, for the
-# Debian package build (no root, no network; its Build-Depends bring them).
+# tools/deps.sh GOAL installs what a goal needs (demo, check, firmware,
+# bench: make deps-GOAL). DLTCAL_NO_DEPS=1 (make or environment): it is not
+# run, for the Debian package build (no root, no network; its Build-Depends
+# bring them) and for a machine set up by hand.
 DLTCAL_NO_DEPS ?= 0
-deps:
-	@if [ "$(DLTCAL_NO_DEPS)" != 1 ]; then tools/deps.sh; fi
+deps: deps-check
+ifneq ($(DLTCAL_NO_DEPS),1)
+deps-%:
+	@tools/deps.sh $*
+else
+deps-%:
+	@:
+endif
 
 # One compile rule for every host object; each group sets OBJ_CFLAGS.
 $(BUILD)/obj/%.o: %.c Makefile
@@ -112,8 +129,8 @@ $(BUILD)/obj/%.o: %.c Makefile
 
 # The workflow's files name each other's headers by sub-layer ("io/io.h").
 WF_CFLAGS = $(LIB_CFLAGS) -Isrc/workflow
-$(CORE_OBJ): OBJ_CFLAGS = $(LIB_CFLAGS)
-$(WF_OBJ): OBJ_CFLAGS = $(WF_CFLAGS)
+$(CORE_OBJ) $(CORE_COMPAT): OBJ_CFLAGS = $(LIB_CFLAGS)
+$(WF_OBJ) $(WF_COMPAT): OBJ_CFLAGS = $(WF_CFLAGS)
 # mrcal-image.h needs C11 (anonymous unions), so this one file is not C99.
 $(BUILD)/obj/src/workflow/image/detect.o: OBJ_CFLAGS = \
     $(subst -std=c99,-std=gnu11,$(subst -pedantic,,$(WF_CFLAGS)))
@@ -122,10 +139,10 @@ $(LIB_A): $(CORE_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(LIB_SO): $(CORE_OBJ) src/core/libdltcal.map
+$(LIB_SO): $(CORE_OBJ) $(CORE_COMPAT) src/core/libdltcal.map
 	$(CC) -shared -Wl,-soname,libdltcal.so.$(MAJOR) \
 	    -Wl,--version-script,src/core/libdltcal.map $(SAN_FLAGS) $(CFLAGS) $(LDFLAGS) \
-	    -o $@ $(CORE_OBJ) $(CORE_LIBS) -lm
+	    -o $@ $(CORE_OBJ) $(CORE_COMPAT) $(CORE_LIBS) -lm
 	ln -sf libdltcal.so.$(VERSION) $(BUILD)/libdltcal.so.$(MAJOR)
 	ln -sf libdltcal.so.$(MAJOR) $(BUILD)/libdltcal.so
 
@@ -133,10 +150,10 @@ $(WF_A): $(WF_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(WF_SO): $(WF_OBJ) $(LIB_SO) src/core/libdltcal.map
+$(WF_SO): $(WF_OBJ) $(WF_COMPAT) $(LIB_SO) src/core/libdltcal.map
 	$(CC) -shared -Wl,-soname,libdltcal_workflow.so.$(MAJOR) \
 	    -Wl,--version-script,src/core/libdltcal.map $(SAN_FLAGS) $(CFLAGS) $(LDFLAGS) \
-	    -o $@ $(WF_OBJ) -L$(BUILD) -ldltcal $(WF_LIBS)
+	    -o $@ $(WF_OBJ) $(WF_COMPAT) -L$(BUILD) -ldltcal $(WF_LIBS)
 	ln -sf libdltcal_workflow.so.$(VERSION) $(BUILD)/libdltcal_workflow.so.$(MAJOR)
 	ln -sf libdltcal_workflow.so.$(MAJOR) $(BUILD)/libdltcal_workflow.so
 
@@ -158,6 +175,26 @@ $(BUILD)/%.pc: %.pc.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+# The build tree used where it is (. build/env.sh): pkg-config prefers
+# NAME-uninstalled.pc on PKG_CONFIG_PATH, which names the source tree's
+# headers and the build's libraries, with an rpath to them.
+$(BUILD)/%-uninstalled.pc: override PREFIX = $(CURDIR)
+$(BUILD)/%-uninstalled.pc: override LIBDIR = $(abspath $(BUILD))
+$(BUILD)/%-uninstalled.pc: override INCDIR = $(CURDIR)/include
+$(BUILD)/%-uninstalled.pc: %.pc.in FORCE
+	@mkdir -p $(@D)
+	@$(PC_SED) $< | sed 's|^Libs: -L$${libdir}|& -Wl,-rpath,$${libdir}|' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+# env.sh: sourced, it puts dltcal first on PATH, LD_LIBRARY_PATH,
+# PYTHONPATH, MANPATH and PKG_CONFIG_PATH: the build tree's
+# ($(BUILD)/env.sh) or an installed tree's ($(PREFIX)/share/dltcal/env.sh).
+ENV_SED = sed -e 's|@BINDIR@|$(1)|; s|@LIBDIR@|$(2)|; s|@PYTHONDIR@|$(3)|' \
+              -e 's|@MANDIR@|$(4)|; s|@PCDIR@|$(5)|; s|@WHERE@|$(6)|; s|@SELF@|$(7)|'
+$(BUILD)/env.sh: env.sh.in Makefile
+	@mkdir -p $(@D)
+	@$(call ENV_SED,$(abspath $(BUILD)),$(abspath $(BUILD)),$(abspath $(BUILD))/python,$(CURDIR)/man,$(abspath $(BUILD)),from its build tree $(CURDIR),$(abspath $(BUILD))/env.sh) $< > $@
+$(BUILD)/installed-env.sh: env.sh.in FORCE
+	@$(call ENV_SED,$(PREFIX)/bin,$(LIBDIR),$(PYTHONDIR),$(MANDIR),$(LIBDIR)/pkgconfig,installed in $(PREFIX),$(PREFIX)/share/dltcal/env.sh) $< > $@
 $(BUILD)/cmake/%.cmake: cmake/%.cmake.in FORCE
 	@mkdir -p $(@D)
 	@$(PC_SED) $< > $@.tmp
@@ -209,8 +246,15 @@ all: $(PY_ALL)
 
 python: $(PY_MOD) $(PY_PURE)
 $(PY_OBJ): OBJ_CFLAGS = $(WARN) -Wno-pedantic -Iinclude $(PY_INCS) -fPIC
+# In the build tree the module finds the libraries two folders up (an
+# rpath: PYTHONPATH=$(BUILD)/python is enough); the copy make install puts
+# in place has none (Debian refuses one) and finds them where ld.so looks.
 $(PY_MOD): $(PY_OBJ) $(LIB_SO) $(WF_SO)
 	@mkdir -p $(@D)
+	$(CC) -shared $(CFLAGS) $(LDFLAGS) -o $@ $(PY_OBJ) -L$(BUILD) -ldltcal_workflow -ldltcal \
+	    -Wl,-rpath,'$$ORIGIN/../..'
+PY_MOD_DIST = $(BUILD)/obj/python/$(notdir $(PY_MOD))
+$(PY_MOD_DIST): $(PY_OBJ) $(LIB_SO) $(WF_SO)
 	$(CC) -shared $(CFLAGS) $(LDFLAGS) -o $@ $(PY_OBJ) -L$(BUILD) -ldltcal_workflow -ldltcal
 $(BUILD)/python/dltcal/%.py: python/dltcal/%.py
 	@mkdir -p $(@D)
@@ -259,7 +303,7 @@ $(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o
 # first pass runs them under the sanitizers.
 CHECK_COUNTS ?=
 CHECK_IO ?= 1
-check: deps
+check: deps-check
 	@mkdir -p $(BUILD)
 	@rm -f $(abspath $(BUILD))/check-counts.txt
 	@$(MAKE) --no-print-directory check-run CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt
@@ -281,11 +325,21 @@ check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
 check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
+	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) \
+	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),$(WITH_LAPACK),0) \
 	    tests/lib/run_counted.sh run_examples.sh tests/tree/run_examples.sh $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
+	@if [ "$(WITH_LAPACK)$(SANITIZE)" = 10 ]; then \
+	    tests/lib/run_counted.sh check_abi.sh tests/tree/check_abi.sh $(BUILD); fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then PYTHON=$(PYTHON) \
+	    tests/lib/run_counted.sh mutants-apply tests/tree/mutants.sh --check; fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	    tests/lib/run_counted.sh check_deps.sh tests/tree/check_deps.sh; fi
+	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	    tests/lib/run_counted.sh check_manuals.sh tests/tree/check_manuals.sh; fi
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
@@ -301,12 +355,37 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
 	@$(MAKE) --no-print-directory lint-man
 
+# The shared libraries against the ABI of 0.2.0 (abi/*.abi, abidw of the
+# release's build): abidiff must find nothing but additions
+# (tests/tree/check_abi.sh, which first shows on planted faults that it
+# can fail; abigail-tools). make check runs it too, on the LAPACK build.
+abi-check: $(LIB_SO) $(WF_SO)
+	@tests/tree/check_abi.sh $(BUILD)
+
 # The .so stubs (a page per exported function) are checked by
 # tests/tree/check_layout.sh: mandoc calls any .so "fragile" at its warning level.
 lint-man:
 	@for m in man/man*/*.[0-9]; do grep -q '^\.so ' $$m && continue; \
 	    mandoc -Tlint -W warning $$m || exit 1; done
 	@echo "man pages: mandoc -Tlint clean"
+
+# ---------------------------------------------------------------------------
+# Coverage: the suites of check-run (the LAPACK pass) on a build with
+# --coverage in build/coverage, then gcovr's line and branch figures per
+# file into build/coverage/coverage.txt and FIGURES.md
+# (tests/tree/coverage.sh); it fails when a file of src/ is not reached.
+# --coverage goes in as SAN_FLAGS, which reach every compile and link of
+# the tree, the documentation's examples and the CMake example included.
+# Atomic counters: the threaded suites (--jobs, check_threads) otherwise
+# leave negative branch counts that gcov cannot parse.
+# -O1: at -O0 the Monte Carlo suites run several times slower.
+
+coverage: deps-coverage
+	@rm -rf build/coverage
+	@$(MAKE) --no-print-directory check-run BUILD=build/coverage \
+	    CFLAGS="-O1 -g" SAN_FLAGS="--coverage -fprofile-update=atomic" LDFLAGS="--coverage" \
+	    CHECK_COUNTS=$(abspath build)/coverage-counts.txt
+	@tests/tree/coverage.sh build/coverage
 
 # ---------------------------------------------------------------------------
 # Benchmark
@@ -318,18 +397,18 @@ $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
 
 # BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
-# benchmark keeps working; its figures are not the ones to quote), except
-# bench_jobs.sh, whose speed-ups mean something only at its full size
-# (at 400 images and 2000 frames starting the process and its threads
-# weighed). make bench writes its figures into FIGURES.md (its own
-# section; tools/bench/figures.py), BENCH_QUICK=1 into a copy in $(BUILD).
+# benchmark keeps working; FIGURES.md's figures come from the full run),
+# except bench_jobs.sh, whose speed-ups mean something only at its full
+# size (below it, starting the process and its threads decides the ratio:
+# FIGURES.md has the measurement). make bench writes its figures into
+# FIGURES.md (its own section; tools/bench/figures.py), BENCH_QUICK=1
+# into a copy in $(BUILD).
 BENCH_QUICK ?= 0
 BENCH_LOG = $(BUILD)/bench-log
 BENCH_FIGURES = $(if $(filter 1,$(BENCH_QUICK)),$(BUILD)/FIGURES.md,FIGURES.md)
 BENCH_RUN = tools/bench/run.sh $(BENCH_LOG)
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
-bench:
-	@tools/deps.sh bench
+bench: deps-bench
 	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens $(BUILD)/bench-triangulate \
 	    $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers $(BUILD)/bench-write
 	@$(PYTHON) tools/bench/figures.py start $(BENCH_LOG)
@@ -369,7 +448,7 @@ $(BUILD)/bench: $(BUILD)/obj/tools/bench/bench.o $(LIB_A)
 
 # ---------------------------------------------------------------------------
 
-install: all $(CMAKE_FILES)
+install: all $(CMAKE_FILES) $(BUILD)/installed-env.sh $(if $(PY_ALL),$(PY_MOD_DIST))
 	install -d $(DESTDIR)$(INCDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(PREFIX)/bin \
 	    $(DESTDIR)$(LIBDIR)/cmake/dltcal \
 	    $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)
@@ -391,7 +470,17 @@ install: all $(CMAKE_FILES)
 	install -m 644 LICENSE README.md $(DESTDIR)$(DOCDIR)/
 	@if [ -n "$(PY_ALL)" ]; then set -x; install -d $(DESTDIR)$(PYTHONDIR)/dltcal && \
 	    install -m 644 $(PY_PURE) $(DESTDIR)$(PYTHONDIR)/dltcal/ && \
-	    install -m 755 $(PY_MOD) $(DESTDIR)$(PYTHONDIR)/dltcal/; fi
+	    install -m 755 $(PY_MOD_DIST) $(DESTDIR)$(PYTHONDIR)/dltcal/; fi
+	install -d $(DESTDIR)$(DOCDIR)/examples/rig
+	install -m 644 examples/README.md $(DESTDIR)$(DOCDIR)/examples/
+	install -m 644 examples/rig/* $(DESTDIR)$(DOCDIR)/examples/rig/
+	@if [ "$(PREFIX)" != /usr ]; then set -x; install -d $(DESTDIR)$(PREFIX)/share/dltcal && \
+	    install -m 644 $(BUILD)/installed-env.sh $(DESTDIR)$(PREFIX)/share/dltcal/env.sh; fi
+	@# The convention where ld.so's cache holds LIBDIR (/usr/local/lib): the
+	@# new libraries are found at once. Not into a DESTDIR, nor as a user,
+	@# nor into a folder that ld.so does not search (a private PREFIX).
+	@if [ -z "$(DESTDIR)" ] && [ "$$(id -u)" = 0 ] && command -v ldconfig > /dev/null && \
+	    ldconfig -N -X -v 2> /dev/null | grep -q '^$(LIBDIR):'; then set -x; ldconfig; fi
 
 clean:
 	rm -rf build
@@ -399,7 +488,7 @@ clean:
 # ---------------------------------------------------------------------------
 # The demo: the main job on built-in data.
 
-demo: deps
+demo: deps-demo
 	@$(MAKE) --no-print-directory $(DLTCAL) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@rm -rf $(BUILD)/demo
 	@$(BUILD)/dltcal-demo $(DLTCAL) $(BUILD)/demo
@@ -495,8 +584,7 @@ $(foreach p,$(FW_PROGS),$(call FW_PROG,$(1),$(p)))
 endef
 $(foreach t,$(FW_TARGETS),$(eval $(call FW_RULES,$(t))))
 
-firmware:
-	@tools/deps.sh firmware
+firmware: deps-firmware
 	@$(MAKE) --no-print-directory firmware-build
 
 # The budgets, then each program run in QEMU; make bench runs them again
@@ -508,7 +596,8 @@ firmware-sizes: $(FW_ELFS)
 	@$(PYTHON) tools/firmware/budget.py $(FW_DIR) $(FW_TARGETS)
 
 # ---------------------------------------------------------------------------
-# Fuzzing (libFuzzer, Debian's clang): one target per parser, the library
+# Fuzzing (libFuzzer, Debian's clang): a target for each of 8 of the 15
+# readers (tests/fuzz/README.md says which are not fuzzed yet), the library
 # built with coverage and ASan + UBSan.
 
 FUZZ_DIR     = $(BUILD)/fuzz

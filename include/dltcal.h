@@ -25,6 +25,25 @@
  * Every function that can fail returns an int status: DLTCAL_OK (0) or a
  * negative DLTCAL_E* code; dltcal_strerror() says what a code means.
  *
+ * The API's conventions (dltcal_workflow.h keeps them too, and adds its
+ * files' suffixes):
+ *
+ *   Arguments  the inputs first (a count before its array; what a call
+ *              updates in place, as the views of dltcal_calibrate_lens(),
+ *              among them), then the outputs, each marked out in its
+ *              declaration (may be NULL where it says so):
+ *              dltcal_estimate(n, world, image, P, report).
+ *   Names      a computation is dltcal_VERB[_WHAT] (dltcal_calibrate_lens,
+ *              dltcal_project_world), what a type does dltcal_TYPE_VERB
+ *              (dltcal_pixels_transform); _from_X and _to_X convert (a
+ *              lens from a camera; a P to another tool's pixel
+ *              convention: _to_convention, _from_convention). Types are
+ *              dltcal_NOUN, macros DLTCAL_*, internal helpers
+ *              dltcal__name.
+ *
+ * 0.2.0's names (NEWS) stay in the shared library for programs linked
+ * against it, undeclared, until 1.0.
+ *
  * Contents, by topic (each function has a manual page by its own name,
  * `man dltcal_decompose`; `man 3 dltcal` is the overview):
  *
@@ -42,7 +61,9 @@
  *                           dltcal_calibrate_planar()
  *   Rigs                    dltcal_rig_camera, dltcal_triangulate();
  *                           pixel conventions and other tools' DLT
- *                           coefficients
+ *                           coefficients; calibrating several cameras
+ *                           together; scale, origin and axes
+ *                           (dltcal_align_*(), dltcal_rig_wand_lengths())
  */
 #ifndef DLTCAL_H
 #define DLTCAL_H
@@ -57,9 +78,9 @@ extern "C" {
  * Version and build configuration
  */
 #define DLTCAL_VERSION_MAJOR 0
-#define DLTCAL_VERSION_MINOR 2
+#define DLTCAL_VERSION_MINOR 3
 #define DLTCAL_VERSION_PATCH 0
-#define DLTCAL_VERSION_STRING "0.2.0"
+#define DLTCAL_VERSION_STRING "0.3.0"
 
 /* Build switches and capacities, one #ifndef each. They are read when the
  * library itself is compiled; defining them in a program that only links
@@ -848,8 +869,8 @@ DLTCAL_API int dltcal_triangulate_batch(size_t ncams, const dltcal_rig_camera *c
  *   bottom-left-0  (u, H - 1 - v): 0-based, y up
  * A y-up convention mirrors the image: a P in it decomposes into a camera
  * with det R = -1. Move such a P into dltcal's convention
- * (dltcal_projection_import()) before decomposing it; the conversion is
- * exact. dltcal_triangulate(3) says which tool uses which. */
+ * (dltcal_projection_from_convention()) before decomposing it; the
+ * conversion is exact. dltcal_triangulate(3) says which tool uses which. */
 #define DLTCAL_PIXELS_LIST(X)                                                  \
     X(DLTCAL_PIXELS_OPENCV, 0, "opencv", 0)                                    \
     X(DLTCAL_PIXELS_MATLAB, 1, "matlab", 0)                                    \
@@ -879,36 +900,38 @@ DLTCAL_API int dltcal_pixels_needs_height(dltcal_pixels conv);
 DLTCAL_API int dltcal_pixels_transform(dltcal_pixels conv, double height,
                                        double T[3][3] /* out */);
 
-/* n pixels from dltcal's convention into conv's (export) or back (import);
- * out may be in. Exact: the transforms are shifts and flips. Returns what
- * dltcal_pixels_transform() returns (and EINVAL for NULL arrays). */
-DLTCAL_API int dltcal_pixels_export(dltcal_pixels conv, double height, size_t n,
-                                    const dltcal_point2 *in,
-                                    dltcal_point2 *out /* out */);
-DLTCAL_API int dltcal_pixels_import(dltcal_pixels conv, double height, size_t n,
-                                    const dltcal_point2 *in,
-                                    dltcal_point2 *out /* out */);
+/* n pixels from dltcal's convention into conv's (_to_convention) or
+ * back (_from_convention); out may be in. Exact: the transforms are
+ * shifts and flips. Returns what dltcal_pixels_transform() returns (and
+ * EINVAL for NULL arrays). */
+DLTCAL_API int dltcal_point2_to_convention(dltcal_pixels conv, double height,
+                                           size_t n, const dltcal_point2 *in,
+                                           dltcal_point2 *out /* out */);
+DLTCAL_API int dltcal_point2_from_convention(dltcal_pixels conv, double height,
+                                             size_t n, const dltcal_point2 *in,
+                                             dltcal_point2 *out /* out */);
 
-/* A P into conv's pixels, P' = T P (export), or back, P = T^-1 P'
- * (import); out may be in. P34 is unchanged. Returns as above. */
-DLTCAL_API int dltcal_projection_export(dltcal_pixels conv, double height,
-                                        const dltcal_projection *in,
-                                        dltcal_projection *out /* out */);
-DLTCAL_API int dltcal_projection_import(dltcal_pixels conv, double height,
-                                        const dltcal_projection *in,
-                                        dltcal_projection *out /* out */);
+/* A P into conv's pixels, P' = T P (_to_convention), or back,
+ * P = T^-1 P' (_from_convention); out may be in. P34 is unchanged.
+ * Returns as above. */
+DLTCAL_API int dltcal_projection_to_convention(dltcal_pixels conv, double height,
+                                               const dltcal_projection *in,
+                                               dltcal_projection *out /* out */);
+DLTCAL_API int dltcal_projection_from_convention(dltcal_pixels conv, double height,
+                                                 const dltcal_projection *in,
+                                                 dltcal_projection *out /* out */);
 
 /* A plane's homography, row-major: [u v 1]^T ~ m [X Y 1]^T for the
  * plane's points (X, Y); up to a non-zero scale. */
 typedef struct { double m[3][3]; } dltcal_homography;
 
 /* The same for a homography. */
-DLTCAL_API int dltcal_homography_export(dltcal_pixels conv, double height,
-                                        const dltcal_homography *in,
-                                        dltcal_homography *out /* out */);
-DLTCAL_API int dltcal_homography_import(dltcal_pixels conv, double height,
-                                        const dltcal_homography *in,
-                                        dltcal_homography *out /* out */);
+DLTCAL_API int dltcal_homography_to_convention(dltcal_pixels conv, double height,
+                                               const dltcal_homography *in,
+                                               dltcal_homography *out /* out */);
+DLTCAL_API int dltcal_homography_from_convention(dltcal_pixels conv, double height,
+                                                 const dltcal_homography *in,
+                                                 dltcal_homography *out /* out */);
 
 /* The 11 DLT coefficients of the motion-capture tools:
  *   u = (L1 X + L2 Y + L3 Z + L4) / (L9 X + L10 Y + L11 Z + 1)
@@ -948,40 +971,61 @@ DLTCAL_API int dltcal_homography_from_dlt8(const double L[8],
  * observations and no memory per body beyond the caller's arrays. The
  * reduced camera system lives in a caller-owned workspace of
  * dltcal_rig_work_size() bytes. dltcal_rig_transform() moves a rig into
- * another frame (scale, origin, axes); the alignments below find that
- * frame from axis points, a plane, gravity or reference points.
+ * another frame (scale, origin, axes), such as one an alignment to axis
+ * points, a plane, gravity or reference points has found.
  *
- * The world frame: a camera whose pose is held (fix_pose) fixes it;
- * dltcal_rig_start() puts camera 0 at the origin looking down +z, and the
- * scale is the wand's (wands), the board's (boards), or camera 0 to its
- * first neighbour in the camera graph = 1 (points alone).
+ * The world frame: the cameras whose pose is held (fix_pose) fix it, and
+ * dltcal_rig_refine() needs one. dltcal_rig_start() builds the rig in the
+ * frame of its reference camera, the first camera held (its pose kept as
+ * given) or else camera 0 (put at the origin, its axes the world's). The
+ * unit is the wand's (wand_length), the board's (the unit of board[]), or,
+ * for points alone, the distance between the first two cameras held as
+ * given, else 1 from the reference camera to the camera it forms the
+ * best-determined pair with. dltcal_rig_refine() keeps that unit for
+ * points alone by a gauge (see there).
+ *
+ * Residuals are weighted (each times its weight): every cost, RMS and
+ * sigma_px below is of the weighted errors.
  */
 
 #ifndef DLTCAL_RIG_MAX_CAMERAS
-#define DLTCAL_RIG_MAX_CAMERAS 32
+#define DLTCAL_RIG_MAX_CAMERAS 32 /* at most 64 */
 #endif
 
 /* What a body is. */
 typedef enum {
-    DLTCAL_RIG_POINT = 0, /* a 3D point: x[0..3) = X Y Z */
+    DLTCAL_RIG_POINT = 0, /* a 3D point: x[0..3) = X Y Z; mark 0 */
     DLTCAL_RIG_WAND = 1,  /* a wand at one instant: x[0..3) its centre, x[3..6)
                            * the unit direction from end 0 to end 1; the
-                           * ends are centre -+ (wand_length / 2) direction */
+                           * ends (marks 0 and 1) are centre -+
+                           * (wand_length / 2) direction. The length is
+                           * fixed: 5 unknowns */
     DLTCAL_RIG_BOARD = 2  /* a board at one instant: x[0..3) a rotation
-                           * vector, x[3..6) a translation, board to world:
-                           * X_world = R(x[0..3)) X_board + x[3..6) */
+                           * vector (axis times angle, rad), x[3..6) a
+                           * translation, board to world:
+                           * X_world = R(x[0..3)) X_board + x[3..6); mark
+                           * m is the point board[m] */
 } dltcal_rig_body_kind;
 
 /* One body: what it is, where its observations are, and where it is. */
 typedef struct {
     /* in */
     dltcal_rig_body_kind kind;
-    size_t first, n;      /* its observations: obs[first .. first + n) */
+    size_t first, n;      /* its observations: obs[first .. first + n); the
+                           * bodies' ranges in the bodies' order, disjoint
+                           * (first >= the previous body's first + n) */
     /* in (the start of dltcal_rig_refine) / out */
-    double x[6];          /* see dltcal_rig_body_kind */
-    /* out */
-    int status;           /* DLTCAL_OK, or why it took no part (too few
-                           * cameras see it, the start could not place it) */
+    double x[6];          /* see dltcal_rig_body_kind (a point's x[3..6)
+                           * unused) */
+    /* in (dltcal_rig_refine) / out */
+    int status;           /* DLTCAL_OK: the body takes part. Else why it
+                           * does not: DLTCAL_EUNSEEN (too few cameras see
+                           * it to place or determine it; x is then NaN
+                           * after dltcal_rig_start). dltcal_rig_start sets
+                           * every body's; dltcal_rig_refine refines the
+                           * bodies whose status is DLTCAL_OK (a zeroed body
+                           * is) and sets DLTCAL_EUNSEEN on those its
+                           * observations no longer determine */
 } dltcal_rig_body;
 
 /* One observation: camera `camera` sees mark `mark` of a body at pixel q
@@ -996,50 +1040,63 @@ typedef struct {
 /* One camera of the rig. Zero it, then fill the inputs. */
 typedef struct {
     /* in / out */
-    dltcal_lens lens;     /* in: the starting intrinsics; out: the result */
+    dltcal_lens lens;     /* in: the starting intrinsics (fx, fy > 0; any
+                           * lens model; the skew at DLTCAL_PARAM_SKEW);
+                           * out: the result */
     dltcal_pose pose;     /* world to camera; in: the start of
                            * dltcal_rig_refine (dltcal_rig_start writes
-                           * it); out: the result */
+                           * it), or the held pose; out: the result */
     /* in */
     unsigned free;        /* bits 1u << DLTCAL_PARAM_*: the intrinsics
-                           * dltcal_rig_refine estimates; 0: all held (the
-                           * intrinsics are known) */
+                           * dltcal_rig_refine estimates (bits the lens
+                           * model lacks are ignored; the skew's counts);
+                           * 0: all held (the intrinsics are known) */
     int fix_pose;         /* nonzero: the pose is held (the world frame) */
     /* out */
-    int status;           /* DLTCAL_OK, or why the camera took no part */
+    int status;           /* DLTCAL_OK, or why the camera failed the call
+                           * (DLTCAL_ETOOFEW: too few observations) */
     size_t n_obs;         /* its observations used (outliers left out) */
     size_t n_outliers;    /* its observations rejected */
     double rms_px;        /* its RMS reprojection error,
                            * sqrt(sum(du^2 + dv^2) / n_obs) */
     double sigma[DLTCAL_NPARAMS]; /* 1-sigma of each intrinsic (0: held) */
     double sigma_rot[3];  /* 1-sigma of its orientation, as a small
-                           * rotation about the world's axes (rad) */
+                           * rotation about the world's axes (rad):
+                           * R = R_true Rot(e), e ~ sigma_rot; 0 if held */
     double sigma_centre[3]; /* 1-sigma of its centre C = -R^T t (world
-                           * unit), in the world's axes */
+                           * unit), in the world's axes; 0 if held (and
+                           * along the held line, see dltcal_rig_refine) */
     int component;        /* dltcal_rig_start: its group in the camera
-                           * graph (0, 1, ...: cameras in different groups
-                           * share nothing); 0 when connected */
+                           * graph (0 for camera 0's, then 1, 2, ... by
+                           * each group's lowest camera: cameras of
+                           * different groups cannot be related); 0 when
+                           * connected */
 } dltcal_rig_camera_state;
 
 /* The rig: cameras, bodies and observations. The caller owns every
  * array; nothing is kept between calls. */
 typedef struct {
-    size_t ncams;
+    size_t ncams;                    /* 1 .. DLTCAL_RIG_MAX_CAMERAS */
     dltcal_rig_camera_state *cams;   /* [ncams] */
     size_t nbodies;
     dltcal_rig_body *bodies;         /* [nbodies] */
     size_t nobs;
     const dltcal_rig_obs *obs;       /* [nobs], grouped by body */
     const double *weight;            /* [nobs] or NULL (all 1): each
-                                      * residual times its weight */
+                                      * residual times its weight (>= 0,
+                                      * finite; 0 leaves the observation
+                                      * out) */
     unsigned char *outlier;          /* [nobs] (out): 1 for each observation
-                                      * rejected; required with
-                                      * reject_outliers, else may be NULL */
+                                      * rejected by dltcal_rig_refine's cut,
+                                      * else 0 (cleared at its start);
+                                      * required with reject_outliers, else
+                                      * may be NULL */
     double wand_length;              /* wands: the distance between the
-                                      * ends (world unit) */
+                                      * ends (world unit, > 0) */
     size_t nboard;
     const dltcal_point3 *board;      /* [nboard]: boards, their points in
-                                      * the board's frame */
+                                      * the board's frame (a flat board:
+                                      * z = 0 for every point) */
 } dltcal_rig;
 
 /* Options of dltcal_rig_refine(). A zeroed struct (or NULL): no outlier
@@ -1050,89 +1107,353 @@ typedef struct {
                              * k_sigma of the noise, refine again while the
                              * set changes (as dltcal_calibrate_lens) */
     double k_sigma;         /* 0: 5 */
+    /* May be NULL. Called after every accepted step with the round (1,
+     * then one per change of the outlier marks), the step and the RMS so
+     * far (px). It must not touch the rig. */
     void (*progress)(void *ctx, int round, int iteration, double rms_px);
-    void *progress_ctx;     /* progress may be NULL */
+    void *progress_ctx;
 } dltcal_rig_options;
 
-/* What dltcal_rig_start() and dltcal_rig_refine() measured. */
+/* What dltcal_rig_start() and dltcal_rig_refine() measured. Zeroed, then
+ * filled as far as the call got, on failure too. */
 typedef struct {
     size_t n_obs;           /* observations used */
     size_t n_outliers;
-    int n_params;           /* parameters estimated (cameras and bodies) */
+    int n_params;           /* unknowns estimated (cameras and bodies) */
     double rms_px;          /* sqrt(sum(du^2 + dv^2) / n_obs) */
-    double rms_start_px;    /* ... at the start */
+    double rms_start_px;    /* ... at the start (dltcal_rig_start: of its
+                             * result, the same as rms_px) */
     double sigma_px;        /* the noise per coordinate the residuals show:
                              * sqrt(cost / (2 n_obs - n_params)) */
-    int iterations, rounds;
+    int iterations, rounds; /* Levenberg-Marquardt steps, all rounds; the
+                             * refinements run (1 without the cut) */
     int ncomponents;        /* groups of cameras (1: connected) */
     size_t bad_camera;      /* on a camera's failure: which */
-    size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR): which */
+    size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR,
+                             * DLTCAL_EDEGENERATE of a pair): which, lower
+                             * first */
     size_t bad_body;        /* on a body's failure: which */
 } dltcal_rig_report;
 
 /* Find every camera's pose and every body of rig without a guess, from the
  * cameras' starting intrinsics (rig->cams[i].lens) and the observations.
- * Points and wands: for each pair of cameras with enough shared marks,
- * the essential matrix by the normalized linear method on undistorted
- * rays, the pose among its four by cheirality; a spanning tree over the
- * cameras weighted by how well each pair is determined; the first pair's
- * marks triangulated, the cameras added in the tree's order by resection
- * on the marks already triangulated; wands scaled by the median of their
- * triangulated lengths. Boards: each view's board pose from its
- * homography (flat boards) or DLT, the cameras related through the
- * instants they share, the same spanning tree. Camera 0 is put at the
- * origin. Deterministic: the same input gives the same bits.
- * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs).
- * report (out, may be NULL). Returns DLTCAL_OK, or
- *   DLTCAL_EINVAL        a NULL pointer, a bad index or kind, a workspace
- *                        too small, more than DLTCAL_RIG_MAX_CAMERAS;
- *   DLTCAL_ENONFINITE    a non-finite pixel or intrinsic;
- *   DLTCAL_EDISCONNECTED the cameras form groups (each camera's component
- *                        says which; report->ncomponents how many);
- *   DLTCAL_ETOOFEW       a camera sees too few marks to be placed
- *                        (report->bad_camera);
+ *
+ * Every observation is undistorted into its ray with its camera's
+ * starting intrinsics. Points and wands: for each pair of cameras that
+ * shares at least 8 marks, the essential matrix by the normalized linear
+ * method on the rays, the pose among its four by cheirality; a maximum
+ * spanning tree over the cameras, each pair weighted by its shared marks
+ * times the median angle between their rays (measured the best of three
+ * weights; ties to the lower cameras), grown from its heaviest pair: that
+ * pair's marks triangulated with a unit baseline, then each camera in the
+ * tree's order resected on the marks triangulated so far (or, where that
+ * fails, posed along its tree edge, the baseline scaled by the median
+ * depth ratio of the marks the pair shares), the marks triangulated again
+ * after each. Wands: the scale from the median of the wands' triangulated
+ * lengths (one runaway end cannot move it). Boards: each view's board
+ * pose (a camera's observations of one board, at least 4 marks) by
+ * calibrated resection on its rays (a flat board through its homography,
+ * a 3D target by the DLT), two cameras related by the component-wise
+ * median of the relative poses of the instants they share, the same tree
+ * weighted by those instants, each board posed from the camera that sees
+ * most of its marks. Points and wands among boards are triangulated from
+ * the cameras the boards place. The frame and unit: see the banner above;
+ * the poses of cameras held are kept as given. Every body's status is set
+ * (DLTCAL_EUNSEEN, x NaN, for those not placed: a point or a wand end seen
+ * by fewer than two cameras, a board by none with 4 marks). fix_pose, free
+ * and the lenses are not changed. Deterministic: the same input gives the
+ * same bits.
+ *
+ * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs)
+ *   bytes, any alignment; the caller owns it; its contents are scratch.
+ * report (out, may be NULL).
+ *
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL        a NULL pointer, ncams 0 or above
+ *                        DLTCAL_RIG_MAX_CAMERAS, a camera index, mark or
+ *                        kind out of range, bodies' ranges out of order
+ *                        or beyond nobs, a lens model unknown, fx or fy
+ *                        not positive, a bit of free beyond the
+ *                        parameters, wands without a positive length,
+ *                        boards without board points, a weight negative
+ *                        or not finite, the workspace too small
+ *                        (report->bad_body, bad_camera say where);
+ *   DLTCAL_ENONFINITE    a non-finite pixel (report->bad_body) or
+ *                        intrinsic (report->bad_camera);
+ *   DLTCAL_EDISCONNECTED the cameras form groups that cannot be related
+ *                        (points, wands: pairs sharing 8 marks, or a
+ *                        camera that sees 6 marks two cameras of a group
+ *                        see; boards: a shared instant): each camera's
+ *                        component says which, report->ncomponents how
+ *                        many;
+ *   DLTCAL_ETOOFEW       a camera sees too few marks to be placed (fewer
+ *                        than 6 that another camera sees; no view of a
+ *                        board with 4 marks; no pair nor resection places
+ *                        it): report->bad_camera;
  *   DLTCAL_ECOPLANAR     the marks a pair shares are all in a plane or on
- *                        a line, and no other pair places those cameras
- *                        (report->bad_pair);
- *   DLTCAL_EDEGENERATE   the wand never moves in depth, or another
- *                        configuration that does not determine the rig. */
+ *                        a line, and no other pair nor a resection places
+ *                        those cameras (report->bad_pair);
+ *   DLTCAL_EDEGENERATE   the same for a pair whose shared marks are wand
+ *                        ends alone: the wand never moved in depth
+ *                        (report->bad_pair); or the wands' median length
+ *                        is 0;
+ *   DLTCAL_EMIRRORED     the marks of a pair (report->bad_pair) are behind
+ *                        the cameras in every solution (a mirrored pixel
+ *                        convention), and nothing else places them.
+ * On failure the cameras' poses and the bodies are unspecified. */
 DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
                                 dltcal_rig_report *report /* out, may be NULL */);
 
 /* Refine rig: the poses of the cameras not fix_pose, their free
- * intrinsics and every body, minimizing the (weighted) reprojection error
- * over every observation not an outlier (Levenberg-Marquardt, the bodies
- * eliminated by the Schur complement one at a time). Then each camera's
- * statistics and the 1-sigma of its free parameters from the inverse of
- * the reduced camera system, scaled by the fitted noise sigma_px.
- * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs).
+ * intrinsics and every body taking part (status DLTCAL_OK), minimizing
+ * the weighted reprojection error over every observation not an outlier.
+ *
+ * Levenberg-Marquardt on the reduced camera system: the bodies eliminated
+ * by the Schur complement one at a time (a pass costs time linear in the
+ * observations, times the square of the cameras that see one body), the
+ * system dense in work, the damping of dltcal_calibrate_lens (Gauss-
+ * Newton until a step fails). A step that puts more marks behind their
+ * cameras is refused. The unknowns: per camera not held, a rotation
+ * (left-multiplied, in its axes) and its centre; its free intrinsics; a
+ * point's X, a wand's centre and direction (2 angles; its length fixed),
+ * a board's rotation and translation. Bodies a body's observations no
+ * longer determine (a point or both wand ends seen by fewer than 2
+ * cameras, a board with fewer than 4 observations) are left out with
+ * DLTCAL_EUNSEEN.
+ *
+ * The gauge: the cameras held fix the frame, and at least one must be.
+ * Points alone (no wand nor board takes part) with a single camera held
+ * leave the scale free: the camera not held farthest from the held one
+ * keeps the component of its centre along the line between them as it
+ * was (its centre moves in the plane across that line; its sigma_centre
+ * along the line is then 0). Hold two cameras to fix the scale yourself.
+ * With every intrinsic free and points alone, cameras are determined up
+ * to a projective map unless there are 8 of them (zero skew is one
+ * constraint each): hold the principal points, or use a wand or boards.
+ *
+ * With opt->reject_outliers: refine, mark every observation whose error
+ * is beyond k_sigma sigma_px (never below 1e-6 px, so that noise-free
+ * data keep every one) or behind its camera, refine again while the marks
+ * change (at most 10 rounds); a good observation is cut with probability
+ * exp(-k^2/2) (3.7e-6 for k = 5). rig->outlier says which.
+ *
+ * Then each camera's statistics and the 1-sigma of its free parameters
+ * from the inverse of the undamped reduced camera system (the marginal
+ * covariance of the cameras' unknowns, the bodies' uncertainty in it),
+ * scaled by the fitted noise sigma_px: first order, honest while the
+ * noise keeps the problem linear (checked by Monte Carlo to 10 % at
+ * 0.25 px).
+ *
+ * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs)
+ *   bytes, nfree = 6 per camera not held plus each camera's free
+ *   intrinsics that its lens model has (the skew counts); the caller owns
+ *   it; its contents are scratch.
+ * opt (may be NULL), report (out, may be NULL).
+ *
  * Returns DLTCAL_OK, or
- *   DLTCAL_EINVAL      as dltcal_rig_start, or an outlier array missing
- *                      with opt->reject_outliers, or no camera held and no
- *                      other gauge;
- *   DLTCAL_ENONFINITE  a non-finite start or value met;
- *   DLTCAL_ETOOFEW     more parameters than residuals, or a camera or body
- *                      left with too few observations by the cut;
- *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees them;
- *   DLTCAL_EDIVERGED   the refinement did not converge. */
+ *   DLTCAL_EINVAL      as dltcal_rig_start, or a bad option (negative
+ *                      max_iterations, k_sigma negative or not finite), an
+ *                      outlier array missing with opt->reject_outliers, no
+ *                      camera held;
+ *   DLTCAL_ENONFINITE  a non-finite pixel, intrinsic, pose
+ *                      (report->bad_camera) or body state of a body taking
+ *                      part (report->bad_body; a wand's direction 0 too),
+ *                      or a non-finite cost met;
+ *   DLTCAL_ETOOFEW     a camera with unknowns left with no more residuals
+ *                      than unknowns (report->bad_camera, its status), or
+ *                      no more residuals than unknowns in all;
+ *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees
+ *                      them (a pose held wrongly, a mirrored convention);
+ *   DLTCAL_EDIVERGED   the refinement did not converge: the iteration cap
+ *                      reached while a step still gained more than 1e-6
+ *                      of the cost, no step found although the linear
+ *                      model predicted such a gain, or a focal length run
+ *                      to 0 or infinity.
+ * On DLTCAL_EINVAL and the input's DLTCAL_ENONFINITE nothing is written;
+ * on the others, rig holds the state the refinement reached (an answer
+ * only on DLTCAL_OK). */
 DLTCAL_API int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
                                  void *work, size_t work_size,
                                  dltcal_rig_report *report /* out, may be NULL */);
 
 /* Move rig into another frame: X' = s R X + t for every body and camera
- * (poses, centres; intrinsics unchanged; wand_length times s). R a
- * rotation (det +1, to 1e-9), s > 0. Returns DLTCAL_OK, DLTCAL_EINVAL
- * (NULL, R not a rotation, s not positive and finite). */
+ * (poses: R' = R_cam R^T, t' = s t_cam - R' t; centres C' = s R C + t;
+ * wands' directions rotated; boards' poses composed; intrinsics
+ * unchanged; wand_length times s; sigma_centre times s, the sigmas still
+ * about the old axes). R a rotation (R R^T = I to 1e-9, det +1), s > 0
+ * and finite, t finite. A rig with boards keeps the board's unit: s must
+ * be 1 (scale the board's points instead). Returns DLTCAL_OK, or
+ * DLTCAL_EINVAL (a NULL pointer, R not a rotation, s or t bad, s not 1
+ * with boards; nothing is changed). */
 DLTCAL_API int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
                                     const double t[3], double s);
 
 /* The bytes of workspace dltcal_rig_start() and dltcal_rig_refine() need
- * for a rig of ncams cameras with nfree free parameters of the cameras in
- * all (6 per free pose plus each camera's free intrinsics: the reduced
- * camera system is nfree x nfree) and nobs observations (the start gathers
- * each pair's shared marks there). The exact formula is in
- * dltcal_rig_start(3). 0 when it would overflow a size_t. */
+ * for a rig of ncams cameras, nfree rows of the reduced camera system (6
+ * per camera not held plus each camera's free intrinsics; the start asks
+ * 6 ncams) and nobs observations:
+ *     8 (256 ncams + nfree^2 + 4 nfree + 10 nobs) + 64
+ * (per camera its state, the reduced system and four vectors, per
+ * observation the rays, marks and trial states, and the alignment). 0 when
+ * it would overflow a size_t. */
 DLTCAL_API size_t dltcal_rig_work_size(size_t ncams, size_t nfree, size_t nobs);
+
+/* ===========================================================================
+ * Rigs: scale, origin and axes
+ *
+ * A rig comes out of dltcal_rig_start() in camera 0's frame. These find
+ * the change of frame X' = s R X + t that puts it in the lab's, from
+ * reference points of known coordinates (a similarity fit), 1 to 4 axis
+ * points, points on the floor, or a falling object's track;
+ * dltcal_rig_transform() applies it. Every frame found is right-handed:
+ * data that need a reflection (a y-up pixel file read as y-down, a
+ * left-handed survey) are DLTCAL_EMIRRORED, never a reflection returned.
+ * dltcal_rig_wand_lengths() measures the wand with the final cameras, for
+ * the scale and for the wand score.
+ */
+
+/* A change of frame, X' = s R X + t, and how well the data fitted it. */
+typedef struct {
+    double s;          /* scale, > 0 (1 where the function fits none) */
+    double R[3][3];    /* rotation, det +1: its rows are the new axes in
+                        * the old frame */
+    double t[3];       /* translation, in the new frame's unit */
+    size_t n;          /* points used */
+    double rms;        /* RMS residual (each function says of what), in
+                        * the new frame's unit */
+    double max;        /* the largest residual */
+    size_t max_index;  /* the point it belongs to */
+    double angle_deg;  /* dltcal_align_axes: how far the axis points are
+                        * from a right-angled frame (degrees); 0 for the
+                        * others */
+} dltcal_alignment;
+
+/* The similarity that best maps from[i] onto to[i] (Umeyama's least
+ * squares): to[i] ~ s R from[i] + t over n >= 3 point pairs, e.g. the
+ * rig's triangulated reference markers (from) and their surveyed
+ * coordinates (to). weight[n] (may be NULL: all 1): each pair's weight,
+ * >= 0; pairs of weight 0 take no part. a (out): the fit; its residuals
+ * are |to[i] - (s R from[i] + t)|, rms = sqrt(sum w r^2 / sum w), max
+ * over the pairs of positive weight. Points on a plane cannot tell a
+ * rotation from the reflection through that plane: they get the
+ * rotation. Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, a negative or non-finite weight;
+ *   DLTCAL_ETOOFEW      fewer than 3 pairs of positive weight;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate (of a pair that counts);
+ *   DLTCAL_EDEGENERATE  either set on a line or in one point, exactly or
+ *                       within the residual (the rotation about the line
+ *                       is not determined);
+ *   DLTCAL_EMIRRORED    the best fit is a reflection: the rotation's RMS
+ *                       residual is more than twice the reflection's (a
+ *                       mirrored frame: fix the convention, never the
+ *                       fit). a holds the rotation's fit. */
+DLTCAL_API int dltcal_align_similarity(size_t n, const dltcal_point3 *from,
+                                       const dltcal_point3 *to,
+                                       const double *weight /* may be NULL */,
+                                       dltcal_alignment *a /* out */);
+
+/* The frame of 1 to 4 axis points (easyWand's and Argus's): axis[0] the
+ * origin; axis[1] a point on the +x axis; axis[2] a point on the +y side
+ * of the x axis, in the x-y plane; axis[3] a point on the +z side of the
+ * x-y plane. x = axis[1] - axis[0]; y the part of axis[2] - axis[0] at
+ * right angles to x; z = x cross y (right-handed); with axis[3] the side
+ * of z is checked, not chosen. With fewer points the rest of the frame
+ * keeps the old one's as nearly as it can: 1 point moves the origin only;
+ * 2 points keep the old y axis as near as possible (the old z when the
+ * old y is within 6 degrees of x). s = 1; t = -R axis[0];
+ * a->angle_deg: the largest of |90 - the angle of x and axis[2] -
+ * axis[0]| and the angle of z and axis[3] - axis[0] (0 with 1 or 2
+ * points); rms and max are 0. Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, n = 0 or n > 4;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate;
+ *   DLTCAL_EDEGENERATE  axis[1] at the origin, axis[2] on the x axis, or
+ *                       axis[3] in the x-y plane;
+ *   DLTCAL_EMIRRORED    axis[3] on the -z side: the axis points (or the
+ *                       rig) are mirrored. */
+DLTCAL_API int dltcal_align_axes(size_t n, const dltcal_point3 *axis,
+                                 dltcal_alignment *a /* out */);
+
+/* The frame of points on a plane (the floor): the least-squares plane
+ * through n >= 3 points, z its normal turned towards the side of the
+ * plane where most of the ncentres >= 1 camera centres are (on a tie,
+ * where their signed distances sum positive), the origin at the points'
+ * centroid, x the old x axis laid into the plane (the old y where the old
+ * x is within 6 degrees of the normal), y = z cross x. s = 1; the
+ * residuals are the points' distances from the plane. Returns DLTCAL_OK,
+ * or
+ *   DLTCAL_EINVAL       a NULL pointer, ncentres = 0;
+ *   DLTCAL_ETOOFEW      n < 3;
+ *   DLTCAL_ENONFINITE   a non-finite coordinate;
+ *   DLTCAL_EDEGENERATE  the points on a line or in one point (no plane),
+ *                       or the cameras' signed distances sum to 0 (the
+ *                       side is not determined). */
+DLTCAL_API int dltcal_align_plane(size_t n, const dltcal_point3 *points,
+                                  size_t ncentres, const dltcal_point3 *centres,
+                                  dltcal_alignment *a /* out */);
+
+/* The frame of gravity: the track of a falling (thrown, swinging free)
+ * object, positions track[i] at times time[i] (seconds: frame / fps), a
+ * least-squares parabola X(t) = p + v t + g t^2 / 2 in each coordinate;
+ * z = -g / |g| (up), x the old x axis laid at right angles to it (the old
+ * y where the old x is within 6 degrees of g), y = z cross x; s = 1,
+ * t = 0 (the origin stays). A position with a NaN coordinate is a frame
+ * where the object was not seen: it is left out. The residuals are the
+ * positions' distances from the parabola. g (out, may be NULL): |g| in
+ * the rig's unit per s^2 (9.81 for metres: a check of the scale);
+ * sigma_g (out, may be NULL): its 1-sigma from the residuals. Returns
+ * DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer;
+ *   DLTCAL_ETOOFEW      fewer than 4 positions seen at distinct times: too
+ *                       short a track for a parabola and its residual;
+ *   DLTCAL_ENONFINITE   an infinite coordinate, a non-finite time;
+ *   DLTCAL_EDEGENERATE  the track does not accelerate: |g| not above 5
+ *                       times its sigma (or at rounding level). */
+DLTCAL_API int dltcal_align_gravity(size_t n, const double *time,
+                                    const dltcal_point3 *track,
+                                    dltcal_alignment *a /* out */,
+                                    double *g /* out, may be NULL */,
+                                    double *sigma_g /* out, may be NULL */);
+
+/* The wand's lengths as the final cameras measure them. */
+typedef struct {
+    size_t n;            /* wand instants with both ends triangulated */
+    size_t n_failed;     /* wand instants with an end not triangulated */
+    double mean, sd;     /* of the lengths (world unit; sd with n - 1) */
+    double median, min, max;
+    double score_pct;    /* 100 sd / mean: easyWand's and Argus's wand
+                          * score */
+    double scale;        /* rig->wand_length / median (0 when wand_length
+                          * is 0): the factor that gives the rig the wand's
+                          * length (dltcal_rig_transform); one runaway
+                          * instant does not move it, as it moves the
+                          * mean */
+} dltcal_rig_wand_stats;
+
+/* Measure the wand of rig with its cameras as they are: each body of kind
+ * DLTCAL_RIG_WAND has its two ends (marks 0 and 1) triangulated again from
+ * their pixels (dltcal_triangulate with opt, may be NULL; observations
+ * marked in rig->outlier, when it is not NULL, left out), never taken from
+ * the bodies' x (points the optimizer was told the length of would give a
+ * meaningless score).
+ * cams[rig->ncams] (out): the rig's cameras as dltcal_triangulate takes
+ *   them (lens cameras: rig->cams[k].lens and pose), written first; the
+ *   caller may triangulate more with them.
+ * lengths[rig->nbodies] (out): each wand instant's length, NaN for the
+ *   other bodies and for an instant with an end not triangulated.
+ * stats (out). The median is found without storage beyond lengths.
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL       a NULL pointer, ncams 0 or above
+ *                       DLTCAL_RIG_MAX_CAMERAS, a body's observations
+ *                       outside obs, a camera index out of range, a wand
+ *                       mark not 0 or 1, an end seen twice by one camera,
+ *                       a lens camera dltcal_triangulate refuses;
+ *   DLTCAL_ENONFINITE   a non-finite camera, an infinite pixel;
+ *   DLTCAL_ETOOFEW      no wand instant with both ends triangulated. */
+DLTCAL_API int dltcal_rig_wand_lengths(const dltcal_rig *rig,
+                                       dltcal_rig_camera *cams /* out */,
+                                       const dltcal_triangulate_options *opt,
+                                       double *lengths /* out */,
+                                       dltcal_rig_wand_stats *stats /* out */);
 
 #ifdef __cplusplus
 }

@@ -27,6 +27,7 @@
 #pragma GCC optimize("O3")
 #endif
 #include "bundle.h"
+#include "damping.h"
 #include "lens.h"
 #include "linalg.h"
 #include "portable.h"
@@ -57,33 +58,7 @@ typedef struct {
 DLTCAL__INLINE void project_point(int np, const double *p, const double xc[3],
                                   int jac, pt_eval *e)
 {
-    double q[2], dqdp[6], dqdi[2 * 12];
-    dltcal__lens_point(np, p, xc[0], xc[1], xc[2], q, jac ? dqdp : 0,
-                       jac ? dqdi : 0);
-    /* The skew acts on the distorted normalized y. */
-    const double s = p[DLTCAL_PARAM_SKEW];
-    const double fy = p[DLTCAL_PARAM_FY];
-    /* 0 for fy = 0, without a division under a condition (lens.h). */
-    const double fs = fy != 0 ? fy : 1, f1 = fy != 0;
-    const double yd = (q[1] - p[DLTCAL_PARAM_CY]) / fs * f1;
-    e->q[0] = q[0] + s * yd;
-    e->q[1] = q[1];
-    if (!jac)
-        return;
-    const double sf = s / fs * f1;
-    for (int k = 0; k < 3; k++) {
-        e->dp[0][k] = dqdp[k] + sf * dqdp[3 + k];
-        e->dp[1][k] = dqdp[3 + k];
-    }
-    for (int k = 0; k < NA; k++)
-        e->di[0][k] = e->di[1][k] = 0;
-    for (int k = 0; k < np; k++) {
-        e->di[0][k] = dqdi[k];
-        e->di[1][k] = dqdi[np + k];
-    }
-    for (int k = 4; k < np; k++)
-        e->di[0][k] += sf * e->di[1][k];
-    e->di[0][DLTCAL_PARAM_SKEW] = yd;
+    dltcal__lens_pixel(np, p, xc, jac, e->q, e->dp, e->di);
 }
 
 /* World point X (given relative to the centre c as d) into the camera:
@@ -807,71 +782,64 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
     }
 }
 
-/* The damping: mu, and the least it may fall to after good steps: 0
- * (Gauss-Newton) until a Gauss-Newton step fails, then small. A failed
- * Gauss-Newton step restarts Levenberg-Marquardt at 1e-3, as it always
- * started before: in the near-flat valleys of LENSMODEL_OPENCV8 (its
- * numerator and denominator trade against each other) full steps overshoot
- * along the curved valley, and this path keeps the minimum found there.
- *
- * The rational model (valley set) goes down tenfold only until its first
- * refused step; from there it damps by Nielsen's rule (a factor
- * max(1/3, 1 - (2 rho - 1)^3) after a step accepted with gain ratio rho,
- * nu times after one refused, nu doubling while they are, 2 again after
- * one accepted), down to MU_VALLEY: its valley's floor direction has an
- * eigenvalue of J^T J below 1e-12 of the diagonal, so MU_SMALL held the
- * steps along it to a damped gradient's (a crawl at a gain ratio of 1, to
- * the cap on some scenes), and tenfold steps alternated a refused step
- * with an accepted one where the valley curves. Measured on make bench's
- * OPENCV8 scenes (tools/bench/bench_lens.py, its 16 scenes of seeds 1-4):
- * fewer iterations on every scene but one. The other models keep the
- * tenfold rule (their answers to the bit). */
+/* The lens refinement's damping: damping.h's, but for the rational model
+ * (valley set), which goes down tenfold only until its first refused step
+ * and from there by Nielsen's rule (a factor max(1/3, 1 - (2 rho - 1)^3)
+ * after a step accepted with gain ratio rho, nu times after one refused,
+ * nu doubling while they are, 2 again after one accepted), down to
+ * MU_VALLEY: its valley's floor direction has an eigenvalue of J^T J below
+ * 1e-12 of the diagonal, so DLTCAL__MU_SMALL held the steps along it to a
+ * damped gradient's (a crawl at a gain ratio of 1, to the cap on some
+ * scenes), and tenfold steps alternated a refused step with an accepted
+ * one where the valley curves. Measured on make bench's OPENCV8 scenes
+ * (tools/bench/bench_lens.py, its 16 scenes of seeds 1-4): fewer
+ * iterations on every scene but one. The other models keep damping.h's
+ * rule (their answers to the bit). */
 typedef struct {
-    double mu, floor, small, nu;
+    dltcal__damping d;
+    double nu;
     int valley, refused;
 } damping;
 
-#define MU_SMALL 1e-12
 #define MU_VALLEY 1e-16
 
-/* The damping a refinement starts with: Gauss-Newton. */
 static damping damping_for(const pmap *L)
 {
-    const int valley = L->model == DLTCAL_LENS_OPENCV8;
-    const damping d = {0, 0, valley ? MU_VALLEY : MU_SMALL, 2, valley, 0};
+    const damping d = {{0, 0}, 2, L->model == DLTCAL_LENS_OPENCV8, 0};
     return d;
 }
 
-/* After a step accepted with gain ratio rho (actual over predicted
- * decrease): less damping while the linear model predicts the cost well,
- * more when it does not; in the valley after its first refused step by
- * Nielsen's factor. */
-static void damp_accepted(damping *d, double rho)
+/* After a step accepted with gain ratio rho. */
+static void damp_accepted(damping *v, double rho)
 {
-    if (d->valley && d->refused) {
+    dltcal__damping *d = &v->d;
+    if (!v->valley) {
+        dltcal__damp_accepted(d, rho);
+    } else if (v->refused) {
         const double t = 2 * rho - 1;
         double f = 1 - t * t * t;
         f = f < 1.0 / 3 ? 1.0 / 3 : f;
-        d->mu = d->mu * f < d->small ? d->floor : d->mu * f;
-        d->nu = 2;
+        d->mu = d->mu * f < MU_VALLEY ? d->floor : d->mu * f;
+        v->nu = 2;
     } else if (rho > 0.75) {
-        d->mu = d->mu * 0.1 < d->small ? d->floor : d->mu * 0.1;
+        d->mu = d->mu * 0.1 < MU_VALLEY ? d->floor : d->mu * 0.1;
     } else if (rho < 0.25) {
-        d->mu = d->mu > 0 ? d->mu * 10 : d->small;
+        d->mu = d->mu > 0 ? d->mu * 10 : MU_VALLEY;
     }
 }
 
 /* After a step refused. Returns 0 when the damping is beyond use. */
-static int damp_refused(damping *d)
+static int damp_refused(damping *v)
 {
-    if (d->mu > 0 && d->valley) {
-        d->refused = 1;
-        d->mu *= d->nu;
-        d->nu *= 2;
-    } else if (d->mu > 0) {
-        d->mu *= 10;
+    dltcal__damping *d = &v->d;
+    if (!v->valley)
+        return dltcal__damp_refused(d);
+    if (d->mu > 0) {
+        v->refused = 1;
+        d->mu *= v->nu;
+        v->nu *= 2;
     } else {
-        d->floor = d->small;
+        d->floor = MU_VALLEY;
         d->mu = 1e-3;
     }
     return d->mu < 1e16;
@@ -892,7 +860,7 @@ static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
 {
     do {
         double pred;
-        if (lm_step(L, nviews, views, ne, d->mu, p, pt, &pred) == 0) {
+        if (lm_step(L, nviews, views, ne, d->d.mu, p, pt, &pred) == 0) {
             *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
             ++*evals;
             if (*trial < ne->cost && *trial_behind <= behind) {

@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_calibrate_lens.c: dltcal_calibrate_lens (distortion issue, tests 2
- * and 3): synthetic views of a 3D rig through mrcal_project with
- * LENSMODEL_OPENCV5, planted outliers, the reported uncertainty against the
- * truth and against Monte Carlo; held parameters and poses; every status. */
+/* check_calibrate_lens.c: dltcal_calibrate_lens (src/core/calibrate_lens.c)
+ * recovers a lens camera from views of a 3D target within the sigmas it
+ * reports, finds planted outliers without cutting good points, and names
+ * every bad input by its status. Synthetic views of a 3D rig through
+ * mrcal_project with LENSMODEL_OPENCV5, the sigmas against the truth and
+ * against Monte Carlo, held parameters and poses. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -131,17 +133,7 @@ static void make_view(tu_rng *r, const dltcal_lens *lens, double outliers,
     memcpy(v->image, v->truth, v->n * sizeof v->image[0]);
     tu_add_noise(r, 0.3, v->n, v->image);
     memset(v->planted, 0, sizeof v->planted);
-    const size_t nout = (size_t)(outliers * (double)v->n + 0.5);
-    for (size_t k = 0; k < nout; k++) {
-        size_t i;
-        do
-            i = tu_index(r, v->n);
-        while (v->planted[i]);
-        const double a = tu_uniform(r, 0, 6.283185307179586), d = tu_uniform(r, 20, 80);
-        v->image[i].u += d * cos(a);
-        v->image[i].v += d * sin(a);
-        v->planted[i] = 1;
-    }
+    tu_plant_outliers(r, outliers, 20, 80, v->n, v->image, v->planted);
 }
 
 static void load_views(size_t nv, view_data *data, dltcal_lens_view *views)

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_closedform.c: the closed forms on their own, on exact data, without
- * a refinement after them that would hide their errors (tests issue, item
- * 3): Zhang's K from exact homographies, the homography and the DLT from
- * exact points, the decomposition of a composed P, and RANSAC's inlier
- * mask before any cut. Calls the internal functions (-Isrc/core; the
- * suites link the static library). */
+/* check_closedform.c: each closed form is exact on exact data by itself,
+ * with no refinement after it to hide an error: Zhang's K from exact
+ * homographies, the homography and the DLT from exact points, the
+ * decomposition of a composed P, and RANSAC's inlier mask before any cut.
+ * Calls the internal functions (-Isrc/core; the suites link the static
+ * library). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -294,12 +294,8 @@ static void outlier_scene(uint64_t seed, scene *s)
     tu_add_noise(&r, 0.3, NR, s->image);
     for (int i = 0; i < NR; i++) {
         s->planted[i] = i % 10 == 3;
-        if (s->planted[i]) {
-            const double a = tu_uniform(&r, 0, 6.283185307179586);
-            const double d = tu_uniform(&r, 12, 38);
-            s->image[i].u += d * cos(a);
-            s->image[i].v += d * sin(a);
-        }
+        if (s->planted[i])
+            tu_displace(&r, 12, 38, &s->image[i]);
     }
 }
 

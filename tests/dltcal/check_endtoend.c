@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_endtoend.c: rendered images through dltcal detect and through the
- * apriltag command, then dltcal calibrate (command-line issue, test 1: the
- * test that catches a pixel-convention slip), and AprilTag's own
- * regression images (test 3). */
+/* check_endtoend.c: a slip of the pixel convention cannot pass: images
+ * rendered from known cameras, detected by dltcal detect and by the
+ * apriltag command and calibrated by dltcal calibrate, give the cameras
+ * back; and dltcal's detector finds every tag of AprilTag's own regression
+ * photographs (tests/data/apriltag-test) where the library's own test
+ * expects it. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>
@@ -36,7 +38,7 @@ static void through(const char *dir, const char *detector, uint64_t seed)
     dltcal_layout rig;
     ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
     snprintf(path, sizeof path, "%s/rig.vnl", dir);
-    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &rig, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(seed, &rig, &truth), DLTCAL_OK);
     render_options opt = {0};
@@ -56,7 +58,7 @@ static void through(const char *dir, const char *detector, uint64_t seed)
     ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
     snprintf(path, sizeof path, "%s/est.cameramodel", dir);
     dltcal_model est;
-    ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+    ck_assert_msg(dltcal_model_read(path, &est, &err) == DLTCAL_OK, "%s", err.message);
     dltcal_camera a, b;
     ck_assert_int_eq(dltcal_model_to_camera(&truth, &a), DLTCAL_OK);
     ck_assert_int_eq(dltcal_model_to_camera(&est, &b), DLTCAL_OK);
@@ -114,7 +116,7 @@ START_TEST(test_rendered_shared_opencv5)
     dltcal_layout rig;
     ck_assert_int_eq(scene_rig(&rig), DLTCAL_OK);
     snprintf(path, sizeof path, "%s/rig.vnl", tmp);
-    ck_assert_int_eq(dltcal_layout_write(&rig, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &rig, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(30, &rig, &truth), DLTCAL_OK);
     double in[9];
@@ -147,7 +149,7 @@ START_TEST(test_rendered_shared_opencv5)
 
     snprintf(path, sizeof path, "%s/summary.vnl", tmp);
     dltcal_vnlog *v;
-    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &v, &err), DLTCAL_OK);
     static const char *const col[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
     int rows = 0;
     while (dltcal_vnlog_next(v, &err) == 1) {
@@ -174,7 +176,7 @@ START_TEST(test_rendered_shared_opencv5)
     for (int j = 0; j < NV; j++) {
         dltcal_model est, m;
         snprintf(path, sizeof path, "%s/models/view%d.cameramodel", tmp, j);
-        ck_assert_msg(dltcal_model_read(&est, path, &err) == DLTCAL_OK, "%s", err.message);
+        ck_assert_msg(dltcal_model_read(path, &est, &err) == DLTCAL_OK, "%s", err.message);
         ck_assert_str_eq(est.lensmodel, "LENSMODEL_OPENCV5");
         ck_assert_int_eq(scene_camera(30 + (uint64_t)j, &rig, &m), DLTCAL_OK);
         for (int k = 0; k < 3; k++)
@@ -211,7 +213,7 @@ START_TEST(test_rendered_flat_board)
             floor_.points[floor_.n++] = rig.points[i];
     ck_assert_uint_eq(floor_.n, 36 * 4);
     snprintf(path, sizeof path, "%s/floor.vnl", tmp);
-    ck_assert_int_eq(dltcal_layout_write(&floor_, path, NULL, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_layout_write(path, &floor_, NULL, &err), DLTCAL_OK);
     dltcal_model truth;
     ck_assert_int_eq(scene_camera(60, &rig, &truth), DLTCAL_OK);
     double in[8];
@@ -243,7 +245,7 @@ START_TEST(test_rendered_flat_board)
     ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
     snprintf(path, sizeof path, "%s/summary.vnl", tmp);
     dltcal_vnlog *v;
-    ck_assert_int_eq(dltcal_vnlog_open(&v, path, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_vnlog_open(path, &v, &err), DLTCAL_OK);
     static const char *const col[6] = {"fx", "fy", "cx", "cy", "k1", "k2"};
     double sigma[6] = {0};
     int rows = 0;
@@ -288,7 +290,7 @@ START_TEST(test_rendered_flat_board)
         ck_assert_msg(system(cmd) == 0, "failed: %s", cmd);
         dltcal_model m;
         snprintf(path, sizeof path, "%s/camera-0.cameramodel", tmp);
-        ck_assert_msg(dltcal_model_read(&m, path, &err) == DLTCAL_OK, "%s", err.message);
+        ck_assert_msg(dltcal_model_read(path, &m, &err) == DLTCAL_OK, "%s", err.message);
         printf("  mrcal-calibrate-cameras on dltcal corners: fx %.3f fy %.3f cx %.3f cy %.3f "
                "k1 %.5f (truth %.3f %.3f %.3f %.3f %.5f)\n", m.intrinsics[0], m.intrinsics[1],
                m.intrinsics[2], m.intrinsics[3], m.intrinsics[4], in[0], in[1], in[2], in[3],
@@ -312,8 +314,7 @@ END_TEST
  * reference detection found, its corners within 0.2 px. */
 START_TEST(test_apriltag_regression_images)
 {
-    const char *dir = tu_data_dir();
-    ck_assert_ptr_nonnull(dir);
+    const char *dir = DLTCAL_TESTDATA;
     static const char *const names[3] = {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c",
                                          "34139872896_defdb2f8d9_c"};
     dltcal_detect_options opt = {0};
@@ -321,7 +322,7 @@ START_TEST(test_apriltag_regression_images)
     opt.apriltag_jpeg = 1;
     dltcal_detector *det;
     dltcal_error err = {0};
-    ck_assert_int_eq(dltcal_detector_create(&det, &opt, &err), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_detector_create(&opt, &det, &err), DLTCAL_OK);
     double worst = 0;
     for (int i = 0; i < 3; i++) {
         char path[512];
@@ -376,8 +377,7 @@ static Suite *suite(void)
     have_mrcal_calibrate = tu_need("/usr/bin/mrcal-calibrate-cameras",
                                    "the mrcal half of test_rendered_flat_board");
     tcase_add_test(tc, test_rendered_flat_board);
-    tu_add_test_if(tc, test_apriltag_regression_images, tu_data("apriltag-test"),
-                   "AprilTag's regression images");
+    tcase_add_test(tc, test_apriltag_regression_images);
     suite_add_tcase(s, tc);
     return s;
 }

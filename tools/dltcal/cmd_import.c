@@ -3,10 +3,12 @@
 /* cmd_import.c: dltcal import --format FORMAT FILE [--outdir DIR]: other
  * programs' camera files back into .cameramodel files. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -16,8 +18,9 @@ static const char help[] =
     "usage: dltcal import --format FORMAT FILE [--outdir DIR]\n"
     "\n"
     "Read the cameras of another program's FILE ('-': standard input) and write\n"
-    "each as DIR/NAME.cameramodel (DIR '.' by default), NAME the file's name for\n"
-    "the camera (OpenCV's files have none: FILE's name without its extension).\n"
+    "each as DIR/NAME.cameramodel (DIR '.' by default, made if missing), NAME the\n"
+    "file's name for the camera (OpenCV's files have none: FILE's name without\n"
+    "its extension).\n"
     "Prints the paths written. FORMAT is one of:\n" CLI_FORMAT_HELP
     "For colmap, FILE is cameras.txt; images.txt beside it, when there is one,\n"
     "gives one camera per image with its pose. Every camera is read and checked\n"
@@ -93,15 +96,15 @@ static int read_format(const import_args *a, dltcal_xcamera **c, size_t *n)
     char *images;
     switch (a->format) {
     case CLI_FMT_OPENCV: /* YAML or XML: the content decides */
-    case CLI_FMT_OPENCV_XML: st = dltcal_import_opencv(a->file, c, n, &err); break;
-    case CLI_FMT_ROS: st = dltcal_import_ros(a->file, c, n, &err); break;
+    case CLI_FMT_OPENCV_XML: st = dltcal_opencv_read(a->file, n, c, &err); break;
+    case CLI_FMT_ROS: st = dltcal_ros_read(a->file, n, c, &err); break;
     case CLI_FMT_COLMAP:
         images = images_beside(a->file);
-        st = dltcal_import_colmap(a->file, images, c, n, &err);
+        st = dltcal_colmap_read(a->file, images, n, c, &err);
         free(images);
         break;
-    case CLI_FMT_KALIBR: st = dltcal_import_kalibr(a->file, c, n, &err); break;
-    case CLI_FMT_ANIPOSE: st = dltcal_import_anipose(a->file, c, n, &err); break;
+    case CLI_FMT_KALIBR: st = dltcal_kalibr_read(a->file, n, c, &err); break;
+    case CLI_FMT_ANIPOSE: st = dltcal_anipose_read(a->file, n, c, &err); break;
     default:
         snprintf(err.message, sizeof err.message, "no reader for this format");
         st = DLTCAL_EINVAL;
@@ -140,7 +143,7 @@ static int to_models(const dltcal_xcamera *c, size_t n, dltcal_model *m)
 {
     dltcal_error err = {0};
     for (size_t i = 0; i < n; i++)
-        if (dltcal_xcamera_to_model(&m[i], &c[i], &err) != DLTCAL_OK)
+        if (dltcal_xcamera_to_model(&c[i], &m[i], &err) != DLTCAL_OK)
             return cli_fail("import", &err);
     return CLI_OK;
 }
@@ -163,7 +166,7 @@ static int write_models(const char *dir, const dltcal_xcamera *c, const dltcal_m
             break;
         }
         snprintf(paths[i], len, "%s/%s.cameramodel", dir, c[i].name);
-        st = dltcal_model_write_batch(&b, &m[i], NULL, paths[i], comment, &err);
+        st = dltcal_model_write_batch(&b, paths[i], &m[i], NULL, comment, &err);
     }
     if (st == DLTCAL_OK)
         st = dltcal_file_batch_commit(&b, &err);
@@ -198,11 +201,16 @@ int cmd_import(int argc, char **argv)
     }
     if (st == CLI_OK)
         st = to_models(c, n, m);
+    if (st == CLI_OK && mkdir(a.outdir, 0777) != 0 && errno != EEXIST) {
+        cli_error("import", "--outdir %s: cannot make the directory: %s", a.outdir,
+                  strerror(errno));
+        st = CLI_USAGE;
+    }
     if (st == CLI_OK)
         st = write_models(a.outdir, c, m, n, strcmp(a.file, "-") ? a.file : "stdin");
     for (size_t i = 0; m && i < n; i++)
         dltcal_model_free(&m[i]);
     free(m);
-    free(c);
+    dltcal_free(c);
     return st;
 }

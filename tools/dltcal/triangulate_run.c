@@ -32,7 +32,7 @@ static int read_dlt(const tri_args *a, tri_rig *rig)
         rig->cams[i].P = P[i];
         rig->heights[i] = h;
     }
-    free(P);
+    dltcal_free(P);
     return st;
 }
 
@@ -41,7 +41,7 @@ static int read_model(const char *path, dltcal_rig_camera *c, double *height)
 {
     dltcal_model m;
     dltcal_error err = {0};
-    if (dltcal_model_read(&m, path, &err) != DLTCAL_OK)
+    if (dltcal_model_read(path, &m, &err) != DLTCAL_OK)
         return cli_fail("triangulate", &err);
     int st = dltcal_model_to_lens(&m, &c->lens, &c->pose);
     *height = m.imagersize[1];
@@ -96,14 +96,14 @@ int tri_read_cameras(const tri_args *a, tri_rig *rig)
 int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t)
 {
     dltcal_error err = {0};
-    if (dltcal_tracks_read(t, a->tracks, rig->ncams, &err) != DLTCAL_OK)
+    if (dltcal_tracks_read(a->tracks, rig->ncams, t, &err) != DLTCAL_OK)
         return cli_fail("triangulate", &err);
     const size_t n = t->nframes * t->npoints;
     for (size_t i = 0; i < n; i++)
         for (size_t k = 0; k < rig->ncams; k++) {
             dltcal_point2 *q = &t->q[i * rig->ncams + k];
             if (q->u == q->u &&
-                dltcal_pixels_import(a->pixels, rig->heights[k], 1, q, q) != DLTCAL_OK) {
+                dltcal_point2_from_convention(a->pixels, rig->heights[k], 1, q, q) != DLTCAL_OK) {
                 cli_error("triangulate", "camera %zu: the pixel convention %s needs its "
                           "image height", k + 1, dltcal_pixels_name(a->pixels));
                 return CLI_USAGE;
