@@ -9,9 +9,12 @@
 start empties LOGDIR and stamps it (date, commit, machine, load); write
 puts make bench's section into FIGURES (the committed FIGURES.md at the
 top of the tree, or a scratch copy for make bench BENCH_QUICK=1): between
-the lines <!-- bench begin --> and <!-- bench end -->, replacing what was
-there and keeping every other section of the file (the coverage section,
-say); the file and the markers are made when absent. The section holds
+the lines <!-- bench begin: written by make bench --> and
+<!-- bench end -->, replacing what was there and keeping every other
+section of the file (the coverage section, the prose that follows the
+tables); when the markers are absent the section goes before the first
+other section (the tables first), and the file is made when absent. The
+section holds
 the stamp, a table of every target line the programs printed (a line
 that says "target" and ends in "met" or "NOT met"), and each program's
 output as it printed it (tools/bench/run.sh keeps it in LOGDIR/NAME.txt,
@@ -25,14 +28,12 @@ import shutil
 import subprocess
 import sys
 
-BEGIN, END = "<!-- bench begin -->", "<!-- bench end -->"
-PREAMBLE = """# dltcal's figures
+BEGIN, END = "<!-- bench begin: written by make bench -->", "<!-- bench end -->"
+PREAMBLE = """# Figures
 
-What dltcal's programs measured, each section written by the program named
-in it (never by hand): the README and the comments in the code name the
-benchmark or the tool, the figures live here. Every time is CPU time;
-every section is stamped with the machine, the commit, the date and the
-load it was measured at.
+What dltcal measures of itself. `make bench` writes its tables into this
+file, stamped with the machine, the commit and the load (see
+DEVELOPERS.md, "Benchmark").
 """
 TITLES = {
     "dlt": "The DLT (build/bench): dltcal_estimate, dltcal_calibrate and the full dgesvd",
@@ -127,13 +128,20 @@ def section(logdir):
 
 def write(logdir, figures):
     old = open(figures).read() if os.path.exists(figures) else PREAMBLE
-    new = section(logdir)
-    if BEGIN in old and END in old:
-        head, rest = old.split(BEGIN, 1)
-        tail = rest.split(END, 1)[1]
-        text = head + new.rstrip("\n") + tail
+    new = section(logdir).rstrip("\n")
+    lines = old.split("\n")
+    begin = [i for i, l in enumerate(lines) if l.startswith("<!-- bench begin")]
+    end = [i for i, l in enumerate(lines) if l.startswith(END)]
+    if begin and end and end[0] > begin[0]:
+        lines[begin[0]:end[0] + 1] = [new]
     else:
-        text = old.rstrip("\n") + "\n\n" + new
+        # before the first other section: a marker or a heading after the title
+        at = next((i for i, l in enumerate(lines)
+                   if i > 0 and (l.startswith("<!-- ") or l.startswith("## "))), len(lines))
+        lines[at:at] = [new, ""]
+    text = "\n".join(lines)
+    if not text.endswith("\n"):
+        text += "\n"
     tmp = figures + ".tmp"
     with open(tmp, "w") as f:
         f.write(text)
