@@ -802,10 +802,18 @@ typedef struct {
 } damping;
 
 #define MU_VALLEY 1e-16
+/* The firmware programs (-Os off x86-64) keep damping.h's rule for every
+ * model: the pinhole program has no room for the valley's, and none of
+ * them refines the rational model. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+#define VALLEY 0
+#else
+#define VALLEY 1
+#endif
 
 static damping damping_for(const pmap *L)
 {
-    const damping d = {{0, 0}, 2, L->model == DLTCAL_LENS_OPENCV8, 0};
+    const damping d = {{0, 0}, 2, VALLEY && L->model == DLTCAL_LENS_OPENCV8, 0};
     return d;
 }
 
@@ -813,7 +821,7 @@ static damping damping_for(const pmap *L)
 static void damp_accepted(damping *v, double rho)
 {
     dltcal__damping *d = &v->d;
-    if (!v->valley) {
+    if (!VALLEY || !v->valley) {
         dltcal__damp_accepted(d, rho);
     } else if (v->refused) {
         const double t = 2 * rho - 1;
@@ -832,7 +840,7 @@ static void damp_accepted(damping *v, double rho)
 static int damp_refused(damping *v)
 {
     dltcal__damping *d = &v->d;
-    if (!v->valley)
+    if (!VALLEY || !v->valley)
         return dltcal__damp_refused(d);
     if (d->mu > 0) {
         v->refused = 1;
