@@ -3,11 +3,10 @@
 """dltcal.calibrate_lens, dltcal.calibrate_planar and their result."""
 import numpy as _np
 
-from . import _dltcal as _c
-from . import _floats, _lensmodel, _raise, _PARAMS, _SKEW
-from ._camera import Camera, _unrodrigues
-
-_VIEW_FIELDS = ("status", "n_used", "rms_px", "max_px", "max_index")
+from . import _dltcal
+from ._camera import Camera, _imagersize, unrodrigues
+from ._errors import raise_status
+from ._tables import DTYPES, PARAMS, SKEW, Report, floats, lensmodel as _lensmodel
 
 
 class Calibration:
@@ -25,44 +24,39 @@ class Calibration:
     outliers: a list of boolean arrays, one (N,) per view: True for each
       point rejected as an outlier.
     rms: the RMS reprojection error (px) of the points used.
-    report: the C report (views_used, n, n_outliers, n_params, rms_px,
-      max_px, max_view, max_index, rms_start_px, sigma_px, iterations,
-      ransac_iterations, rounds, sigma (13,)) and 'views', one dict per view
-      (status, n_used, rms_px, max_px, max_index, sigma_r (3,) rad,
-      sigma_t (3,)).
+    report: a dltcal.Report of the C report (views_used, bad_view, n,
+      n_outliers, n_params, rms_px, max_px, max_view, max_index,
+      rms_start_px, sigma_px, iterations, ransac_iterations, rounds, sigma
+      (13,)) and 'views', a Report per view (n, fix_pose, R, t, status,
+      n_used, rms_px, max_px, max_index, sigma_r (3,) rad, sigma_t (3,)).
     imagersize: (width, height) or None.
     to_mrcal(view=None): an mrcal.cameramodel; camera(view=None): a
     dltcal.Camera. With a view, the camera is posed in that view's board
     (world) frame; without, at the identity.
     """
 
-    def __init__(self, lensmodel, params, report, poses, stats, outliers, imagersize):
+    def __init__(self, lensmodel, lens, report, views, outliers, imagersize):
         n = _lensmodel(lensmodel)[1]
         self.lensmodel = lensmodel
-        self.intrinsics = params[:n].copy()
-        self.skew = float(params[_SKEW])
-        self.R = poses[:, :9].reshape(-1, 3, 3).copy()
-        self.t = poses[:, 9:].copy()
-        self.poses = _np.concatenate([_unrodrigues(self.R), self.t], axis=-1) \
-            if len(poses) else _np.zeros((0, 6))
+        self.intrinsics = lens["p"][:n].copy()
+        self.skew = float(lens["p"][SKEW])
+        self.R = views["R"].copy()
+        self.t = views["t"].copy()
+        self.poses = _np.concatenate([unrodrigues(self.R), self.t], axis=-1) \
+            if len(views) else _np.zeros((0, 6))
         self.outliers = outliers
-        self.rms = report["rms_px"]
-        names = list(_PARAMS[:n]) + ["skew"]
-        self.sigmas = {k: float(report["sigma"][_PARAMS.index(k)]) for k in names}
-        report["views"] = [dict({k: (int(s[i]) if k != "rms_px" and k != "max_px" else s[i])
-                                 for i, k in enumerate(_VIEW_FIELDS)},
-                                sigma_r=s[5:8].copy(), sigma_t=s[8:11].copy()) for s in stats]
-        for k in ("views_used", "bad_view", "n", "n_outliers", "n_params", "max_view",
-                  "max_index", "iterations", "ransac_iterations", "rounds"):
-            report[k] = int(report[k])
-        self.report = report
+        self.rms = float(report["rms_px"])
+        names = list(PARAMS[:n]) + ["skew"]
+        self.sigmas = {k: float(report["sigma"][PARAMS.index(k)]) for k in names}
+        self.report = Report(report, extra={"views": [Report(views[i, ...])
+                                                      for i in range(len(views))]})
         self.imagersize = imagersize
 
     def camera(self, view=None):
         """A dltcal.Camera: posed in view's board frame, or at the identity."""
         R, t = (None, None) if view is None else (self.R[view], self.t[view])
         return Camera(self.lensmodel, self.intrinsics, R, t, skew=self.skew,
-                      imagersize=self.imagersize, report=self.report, sigmas=self.sigmas)
+                      imagersize=self.imagersize)._reported(self.report, self.sigmas)
 
     def to_mrcal(self, view=None, imagersize=None):
         """The camera as an mrcal.cameramodel, posed as camera(view) is.
@@ -78,54 +72,53 @@ def _view(i, v):
     if not isinstance(v, (tuple, list)) or len(v) not in (2, 3):
         raise TypeError("views[%d]: expected (points (N, 3), pixels (N, 2)) or "
                         "(points, pixels, weights (N,))" % i)
-    p = _floats("views[%d] points" % i, v[0], ("N", 3), exact=True)
-    q = _floats("views[%d] pixels" % i, v[1], ("N", 2), exact=True)
-    w = None if len(v) == 2 or v[2] is None else \
-        _floats("views[%d] weights" % i, v[2], ("N",), exact=True)
-    if q.shape[0] != p.shape[0] or (w is not None and w.shape[0] != p.shape[0]):
-        raise ValueError("views[%d]: points %s, pixels %s%s: expected the same N" % (
-            i, p.shape, q.shape, "" if w is None else ", weights %s" % (w.shape,)))
-    return (p, q, w)
+    return (v[0], v[1], None if len(v) == 2 else v[2])
 
 
-def _fixed(fix, nparams):
+def _fixed(fix):
     bits = 0
     for name in ([fix] if isinstance(fix, str) else fix):
-        if name not in _PARAMS:
+        if name not in PARAMS:
             raise ValueError("fix: unknown parameter %r (expected some of %s)"
-                             % (name, ", ".join(_PARAMS)))
-        bits |= 1 << _PARAMS.index(name)
+                             % (name, ", ".join(PARAMS)))
+        bits |= 1 << PARAMS.index(name)
     return bits
+
+
+def _count(name, x):
+    if not isinstance(x, (int, _np.integer)) or isinstance(x, bool) or x < 0:
+        raise ValueError("%s: expected an integer >= 0, got %r" % (name, x))
+    return int(x)
 
 
 def _calibrate(planar, views, lensmodel, fix, shared_intrinsics, reject_outliers, seed,
                skew, start, max_iterations, ransac_px, confidence, ransac_max_iterations,
                k_sigma, skip_bad_views, imagersize):
     value, n = _lensmodel(lensmodel)
+    size = _imagersize(imagersize, "calibrate_planar" if planar else "calibrate_lens")
     vs = [_view(i, v) for i, v in enumerate(views)]
     if not shared_intrinsics:
         return [_calibrate(planar, [v], lensmodel, fix, True, reject_outliers, seed, skew,
                            start, max_iterations, ransac_px, confidence,
-                           ransac_max_iterations, k_sigma, skip_bad_views, imagersize)
+                           ransac_max_iterations, k_sigma, skip_bad_views, size)
                 for v in vs]
     if start is not None:
-        s = _np.zeros(len(_PARAMS))
-        s[:n] = _floats("start", start, (n,), exact=True)
+        s = _np.zeros(len(PARAMS))
+        s[:n] = floats(start, "start", (n,))
         start = s
-    for name, x in (("max_iterations", max_iterations),
-                    ("ransac_max_iterations", ransac_max_iterations), ("seed", seed)):
-        if not isinstance(x, (int, _np.integer)) or x < 0:
-            raise ValueError("%s: expected an integer >= 0, got %r" % (name, x))
-    opts = (value, int(bool(skew)), _fixed(fix, n), int(max_iterations),
-            int(bool(reject_outliers)), float(ransac_px), float(confidence),
-            int(ransac_max_iterations), float(k_sigma), int(seed), int(bool(skip_bad_views)))
-    status, params, report, (poses, stats, outliers) = _c.calibrate_views(
-        int(planar), vs, start, opts)
+    opt = _np.zeros((), DTYPES["lens_options"])
+    opt["lensmodel"], opt["free_skew"], opt["fixed"] = value, bool(skew), _fixed(fix)
+    opt["max_iterations"] = _count("max_iterations", max_iterations)
+    opt["ransac_max_iterations"] = _count("ransac_max_iterations", ransac_max_iterations)
+    opt["seed"] = _count("seed", seed)
+    opt["reject_outliers"], opt["skip_bad_views"] = bool(reject_outliers), bool(skip_bad_views)
+    opt["ransac_px"], opt["confidence"], opt["k_sigma"] = ransac_px, confidence, k_sigma
+    status, lens, report, views, outliers = _dltcal.calibrate_views(planar, vs, start, opt)
     if status:
-        bad = [i for i, s in enumerate(stats) if s[0] != 0]
-        view = int(report["bad_view"]) if bad else None
-        _raise(status, "calibrate_planar" if planar else "calibrate_lens", view=view)
-    return Calibration(lensmodel, params, report, poses, stats, outliers, imagersize)
+        view = int(report["bad_view"]) if _np.any(views["status"] != 0) else None
+        raise_status(status, "calibrate_planar" if planar else "calibrate_lens", view=view,
+                     report=Report(report))
+    return Calibration(lensmodel, lens, report, views, outliers, size)
 
 
 def calibrate_lens(views, lensmodel="LENSMODEL_OPENCV5", fix=(), shared_intrinsics=True,
@@ -215,9 +208,8 @@ def calibrate_planar(views, lensmodel="LENSMODEL_OPENCV5", fix=(), shared_intrin
 
 def _flat(i, v):
     """A view whose points are (N, 2) board coordinates, as (N, 3) with z = 0."""
-    if isinstance(v, (tuple, list)) and len(v) in (2, 3):
-        p = _np.asarray(v[0])
-        if p.ndim == 2 and p.shape[1] == 2:
-            p = _floats("views[%d] points" % i, p, ("N", 2), exact=True)
-            return (_np.concatenate([p, _np.zeros((len(p), 1))], axis=1),) + tuple(v[1:])
+    if isinstance(v, (tuple, list)) and len(v) in (2, 3) and _np.ndim(v[0]) == 2 and \
+            _np.shape(v[0])[1] == 2:
+        p = floats(v[0], "views[%d] points" % i, (-1, 2))
+        return (_np.concatenate([p, _np.zeros((len(p), 1))], axis=1),) + tuple(v[1:])
     return v

@@ -63,34 +63,11 @@ def rng():
 
 
 # --- the C library through ctypes -----------------------------------------
+# Every struct is an array of the module's own record dtype (python/records.h:
+# the struct's layout, by offsetof and sizeof), so that the layout is
+# declared once for the C, the Python and the tests.
 
-class LensWork(ctypes.Structure):
-    _fields_ = [("opaque", ctypes.c_double * 146)]
-
-
-class LensView(ctypes.Structure):
-    _fields_ = [("n", ctypes.c_size_t), ("world", ctypes.c_void_p), ("image", ctypes.c_void_p),
-                ("outlier", ctypes.c_void_p), ("weight", ctypes.c_void_p),
-                ("fix_pose", ctypes.c_int), ("R", ctypes.c_double * 9),
-                ("t", ctypes.c_double * 3), ("status", ctypes.c_int),
-                ("n_used", ctypes.c_size_t), ("rms_px", ctypes.c_double),
-                ("max_px", ctypes.c_double), ("max_index", ctypes.c_size_t),
-                ("sigma_r", ctypes.c_double * 3), ("sigma_t", ctypes.c_double * 3),
-                ("work_", LensWork)]
-
-
-class LensOptions(ctypes.Structure):
-    _fields_ = [("lensmodel", ctypes.c_int), ("free_skew", ctypes.c_int),
-                ("fixed", ctypes.c_uint), ("start", ctypes.c_void_p),
-                ("max_iterations", ctypes.c_int), ("reject_outliers", ctypes.c_int),
-                ("ransac_px", ctypes.c_double), ("confidence", ctypes.c_double),
-                ("ransac_max_iterations", ctypes.c_int), ("k_sigma", ctypes.c_double),
-                ("seed", ctypes.c_ulong), ("skip_bad_views", ctypes.c_int),
-                ("progress", ctypes.c_void_p), ("progress_ctx", ctypes.c_void_p)]
-
-
-class Lens(ctypes.Structure):
-    _fields_ = [("lensmodel", ctypes.c_int), ("p", ctypes.c_double * 13)]
+DT = dltcal._tables.DTYPES
 
 
 def _ptr(a):
@@ -102,7 +79,7 @@ class Reference:
 
     def __init__(self, path):
         self.lib = ctypes.CDLL(path)
-        assert ctypes.sizeof(LensView) == 1400, "dltcal_lens_view is not 1400 bytes"
+        assert DT["lens_view"].itemsize == 1400, "dltcal_lens_view is not 1400 bytes"
 
     def estimate(self, X, q):
         P = np.zeros((3, 4))
@@ -111,14 +88,15 @@ class Reference:
         return st, P
 
     def calibrate(self, X, q):
-        cam = np.zeros(17)
+        """dltcal_calibrate: (status, the camera record)."""
+        cam = np.zeros((), DT["camera"])
         X, q = np.ascontiguousarray(X, float), np.ascontiguousarray(q, float)
         st = self.lib.dltcal_calibrate(ctypes.c_size_t(len(X)), _ptr(X), _ptr(q), None,
                                        _ptr(cam), None)
         return st, cam
 
     def decompose(self, P):
-        cam, twin = np.zeros(17), np.zeros(17)
+        cam, twin = np.zeros((), DT["camera"]), np.zeros((), DT["camera"])
         P = np.ascontiguousarray(P, float)
         return self.lib.dltcal_decompose(_ptr(P), _ptr(cam), _ptr(twin)), cam, twin
 
@@ -130,18 +108,20 @@ class Reference:
         return st, q
 
     def calibrate_lens(self, views, model, seed, planar=False):
-        arrs, cviews = [], (LensView * len(views))()
+        arrs, cviews = [], np.zeros(len(views), DT["lens_view"])
         for v, (X, q) in zip(cviews, views):
             X, q = np.ascontiguousarray(X, float), np.ascontiguousarray(q, float)
             out = np.zeros(len(X), np.uint8)
             arrs.append((X, q, out))
-            v.n, v.world, v.image, v.outlier = len(X), X.ctypes.data, q.ctypes.data, out.ctypes.data
-        opt = LensOptions(lensmodel=model, reject_outliers=1, seed=seed)
-        lens = Lens()
+            v["n"], v["_world"], v["_image"], v["_outlier"] = (len(X), X.ctypes.data,
+                                                               q.ctypes.data, out.ctypes.data)
+        opt = np.zeros((), DT["lens_options"])
+        opt["lensmodel"], opt["reject_outliers"], opt["seed"] = model, 1, seed
+        lens = np.zeros((), DT["lens"])
         fn = self.lib.dltcal_calibrate_planar if planar else self.lib.dltcal_calibrate_lens
-        st = fn(ctypes.c_size_t(len(views)), cviews, ctypes.byref(opt), ctypes.byref(lens), None)
-        poses = [(np.array(v.R[:]).reshape(3, 3), np.array(v.t[:])) for v in cviews]
-        return st, np.array(lens.p[:]), poses, [a[2].astype(bool) for a in arrs]
+        st = fn(ctypes.c_size_t(len(views)), _ptr(cviews), _ptr(opt), _ptr(lens), None)
+        poses = [(v["R"].copy(), v["t"].copy()) for v in cviews]
+        return st, lens["p"].copy(), poses, [a[2].astype(bool) for a in arrs]
 
 
 @pytest.fixture(scope="session")
@@ -149,28 +129,30 @@ def ref():
     return Reference(os.path.join(BUILD, "libdltcal.so"))
 
 
-class RigCamera(ctypes.Structure):
-    _fields_ = [("has_lens", ctypes.c_int), ("P", ctypes.c_double * 12), ("lens", Lens),
-                ("pose", ctypes.c_double * 12)]
+def rig_cameras(cams):
+    """dltcal_rig_camera records of dltcal.Camera objects or P matrices."""
+    rig = np.zeros(len(cams), DT["rig_camera"])
+    for c, cam in zip(rig, cams):
+        if isinstance(cam, dltcal.Camera):
+            c["has_lens"] = 1
+            c["lensmodel"] = list(dltcal.lensmodels()).index(cam.lensmodel)
+            c["p"], c["R"], c["t"] = cam._params(), cam.R, cam.t
+        else:
+            c["P"] = cam
+    return rig
 
 
 def triangulate_c(ref, cams, q):
-    """dltcal_triangulate, point by point; cams are dltcal.Camera or P."""
-    rig = (RigCamera * len(cams))()
-    for c, cam in zip(rig, cams):
-        if isinstance(cam, dltcal.Camera):
-            c.has_lens = 1
-            c.lens.lensmodel = list(dltcal.lensmodels()).index(cam.lensmodel)
-            c.lens.p[:] = list(cam._params())
-            c.pose[:] = list(cam.R.ravel()) + list(cam.t)
-        else:
-            c.P[:] = list(np.ravel(cam))
+    """dltcal_triangulate, point by point; cams are dltcal.Camera or P.
+    (X, the dltcal_triangulation records)."""
+    rig = rig_cameras(cams)
     X = np.zeros((len(q), 3))
-    status = np.zeros(len(q), int)
+    res = np.zeros(len(q), DT["triangulation"])
     for i, qi in enumerate(q):
         qi = np.ascontiguousarray(qi, float)
         Xi = np.zeros(3)
-        status[i] = ref.lib.dltcal_triangulate(ctypes.c_size_t(len(cams)), rig, _ptr(qi), None,
-                                               _ptr(Xi), None, None)
-        X[i] = Xi
-    return X, status
+        ri = np.zeros((), DT["triangulation"])
+        ref.lib.dltcal_triangulate(ctypes.c_size_t(len(cams)), _ptr(rig), _ptr(qi), None,
+                                   _ptr(Xi), _ptr(ri), None)
+        X[i], res[i] = Xi, ri
+    return X, res

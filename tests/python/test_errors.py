@@ -3,6 +3,9 @@
 """Every status of the C library has its exception class, and each status
 the module can meet is raised, with the C message and, where the report
 names one, the point or the view."""
+import inspect
+import re
+
 import numpy as np
 import pytest
 
@@ -13,21 +16,37 @@ from conftest import lens_views, look_at, pinhole_view
 STATUSES = [s for s in _dltcal.statuses() if s[0] != 0]
 
 
+def class_name(word):
+    """The rule of dltcal/_errors.py: each part capitalized, then Error
+    (unless the word already ends in "error")."""
+    name = "".join(w.capitalize() for w in word.split("-"))
+    return name if name.endswith("Error") else name + "Error"
+
+
 def test_a_class_per_status():
-    assert len(STATUSES) >= 19
-    names = set()
-    for code, enum, word, message in STATUSES:
+    """The classes are written out in dltcal/_errors.py (not made at import
+    from the C list), one per status of DLTCAL_STATUS_LIST, named by the
+    rule, documented, and nothing else."""
+    assert len(STATUSES) >= 22
+    assert set(dltcal.STATUS_ERRORS) == {s[0] for s in STATUSES}
+    for code, enum, word, _message in STATUSES:
         cls = dltcal.STATUS_ERRORS[code]
         assert issubclass(cls, dltcal.Error) and cls.status == code and cls.name == word
-        assert getattr(dltcal, cls.__name__) is cls and message in cls.__doc__
-        names.add(cls.__name__)
-    for name in ("CoplanarError", "MirroredError", "TooFewPointsError", "NonFiniteError",
-                 "SingularError", "DegenerateError", "SolverFailedError", "TooFewViewsError",
-                 "ParallelBoardsError", "EdgeOnError", "UnseenError", "BehindCameraError",
-                 "ParallelRaysError", "InvalidError", "UnsupportedError",
-                 "OriginOnPrincipalPlaneError", "BadInputError", "OutOfMemoryError"):
-        assert name in names
+        assert cls.__name__ == class_name(word), (cls.__name__, word)
+        assert getattr(dltcal, cls.__name__) is cls and cls.__name__ in dltcal.__all__
+        assert cls.__doc__.startswith("%s (%s, %d): " % (word, enum, code)), cls.__doc__
+        assert len(cls.__doc__) >= 60 and cls.__module__ == "dltcal"
+    source = inspect.getsource(dltcal._errors)
+    assert "globals()" not in source and "type(" not in source
+    for cls in dltcal.STATUS_ERRORS.values():
+        assert re.search(r"^class %s\(Error\b" % cls.__name__, source, re.M), cls.__name__
+    defined = {c for c in vars(dltcal._errors).values()
+               if isinstance(c, type) and issubclass(c, dltcal.Error) and c is not dltcal.Error}
+    assert len(defined) == len(STATUSES)
     assert dltcal.TooFewError is dltcal.TooFewPointsError
+    for cls in (dltcal.InvalidError, dltcal.NonFiniteError, dltcal.BadInputError):
+        assert issubclass(cls, ValueError)
+    assert issubclass(dltcal.IoError, OSError) and issubclass(dltcal.OutOfMemoryError, MemoryError)
 
 
 @pytest.mark.parametrize("code", [s[0] for s in STATUSES])
@@ -35,9 +54,11 @@ def test_each_status_raises_its_class(code):
     """What the module raises for a status, the statuses it cannot meet
     (the workflow's files, the solver's failure) included."""
     with pytest.raises(dltcal.STATUS_ERRORS[code]) as e:
-        dltcal._raise(code, "what")
+        dltcal._errors.raise_status(code, "what", index=3, pair=(1, 2))
     assert e.value.status == code and e.value.message.startswith("what: ")
-    assert dltcal._MESSAGES[code] in str(e.value)
+    assert dict((s[0], s[3]) for s in STATUSES)[code] in str(e.value)
+    assert e.value.index == 3 and e.value.pair == (1, 2) and e.value.view is None
+    assert "point 3" in str(e.value) and "cameras 1 and 2" in str(e.value)
 
 
 def expect(cls, fn, *args, **kw):
@@ -143,7 +164,7 @@ def test_rig_statuses(rng):
     qb = np.stack([cams[0].project(X), cams[1].project(X), behind.project(X)], axis=1)
     e = expect(dltcal.BehindCameraError, dltcal.triangulate, cams[:2] + [behind], qb,
                strict=True)
-    assert e.camera == 2 and e.index == 0
+    assert e.camera == 2 and e.index == 0 and "camera 2" in str(e)
     # dltcal_triangulate_batch reports a singular P per point (its header
     # says it returns ESINGULAR for the call): strict raises it either way
     expect(dltcal.SingularError, dltcal.triangulate, [np.ones((3, 4)), cams[0]], q[:, :2],

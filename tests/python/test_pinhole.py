@@ -50,9 +50,10 @@ def test_decompose_compose_equal_c(rng, ref):
     (K, R, t), (K2, R2, t2) = dltcal.decompose(P, second=True)
     st, cam, twin = ref.decompose(P)
     assert st == 0
-    assert same(K[[0, 1, 0, 0, 1], [0, 1, 1, 2, 2]], cam[:5])
-    assert same(R.ravel(), cam[5:14]) and same(t, cam[14:])
-    assert same(R2.ravel(), twin[5:14]) and same(t2, twin[14:])
+    assert same(K[[0, 1, 0, 0, 1], [0, 1, 1, 2, 2]],
+                [cam[k] for k in ("fx", "fy", "skew", "cx", "cy")])
+    assert same(R, cam["R"]) and same(t, cam["t"])
+    assert same(R2, twin["R"]) and same(t2, twin["t"])
     assert abs(np.linalg.det(R) - 1) <= 1e-12
     P2 = dltcal.compose(K, R, t)
     assert np.max(np.abs(P2 / P2[2, 3] - P / P[2, 3])) <= 1e-9
@@ -65,8 +66,8 @@ def test_calibrate_equals_c(rng, ref):
     cam = dltcal.calibrate(X, q)
     st, c = ref.calibrate(X, q)
     assert st == 0
-    assert same(cam.intrinsics, c[[0, 1, 3, 4]]) and cam.skew == c[2]
-    assert same(cam.R.ravel(), c[5:14]) and same(cam.t, c[14:])
+    assert same(cam.intrinsics, [c[k] for k in ("fx", "fy", "cx", "cy")]) and cam.skew == c["skew"]
+    assert same(cam.R, c["R"]) and same(cam.t, c["t"])
     assert np.max(np.abs(cam.K - K_TRUE)) <= 5
     assert cam.report["rms_px"] <= 0.5 and cam.report["iterations"] >= 1
     assert cam.sigmas["fx"] > 0 and cam.report["sigma_fx"] == cam.sigmas["fx"]

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-"""triangulate: equal to dltcal_triangulate point by point, broadcasting
-over points, NaN for the unseen; cameras as dltcal.Camera (lens models), P
-matrices and mrcal models."""
+"""triangulate: equal to dltcal_triangulate point by point (every field of
+the report with full=True, the statuses alone by default), broadcasting
+over points, NaN for the unseen (and for masked pixels); cameras as
+dltcal.Camera (lens models), P matrices and mrcal models."""
 import numpy as np
 import pytest
 
@@ -26,9 +27,14 @@ def test_triangulate_equals_c_and_truth(rng, ref):
     q += rng.normal(0, 0.2, q.shape)
     q[3, 2] = np.nan
     q[5, 1:] = np.nan
-    Xt, rep = dltcal.triangulate(cams, q)
-    Xc, st = triangulate_c(ref, cams, q)
-    assert np.array_equal(st, rep["status"]) and Xt.tobytes() == Xc.tobytes()
+    Xt, rep = dltcal.triangulate(cams, q, full=True)
+    Xc, res = triangulate_c(ref, cams, q)
+    assert Xt.tobytes() == Xc.tobytes()
+    for name in res.dtype.names:
+        assert rep[name].tobytes() == res[name].tobytes(), name
+    X2, rep2 = dltcal.triangulate(cams, q)
+    assert X2.tobytes() == Xc.tobytes() and list(rep2) == ["status"]
+    assert np.array_equal(rep2["status"], res["status"])
     assert rep["status"][5] == dltcal.UnseenError.status and np.all(np.isnan(Xt[5]))
     assert rep["ncams"][3] == 3 and rep["ncams"][0] == 4
     ok = rep["status"] == 0
