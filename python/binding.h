@@ -121,5 +121,6 @@ PyObject *dltcal__py_result(int n, PyObject **outs, PyObject *status, npy_intp b
 
 /* The module's methods by file. */
 extern PyMethodDef dltcal__py_views_methods[];
+extern PyMethodDef dltcal__py_rig_methods[];
 
 #endif

@@ -5,8 +5,8 @@
  * libdltcal: its tables (statuses, lens models, parameters, the records'
  * dtypes), cameras checked and packed, the pinhole DLT (estimate,
  * decompose, compose, calibrate), projection and rotations. The lens
- * calibrations and triangulation are in views.c, what they share in
- * binding.c.
+ * calibrations and triangulation are in views.c, the rig in rig.c, what
+ * they share in binding.c.
  *
  * Every function converts and checks its own arguments by binding.c's
  * rule and prototypes, runs the library with the GIL released, and
@@ -585,6 +585,7 @@ PyMODINIT_FUNC PyInit__dltcal(void)
         return NULL;
     if (dltcal__py_records_init(m) < 0 ||
         PyModule_AddFunctions(m, dltcal__py_views_methods) < 0 ||
+        PyModule_AddFunctions(m, dltcal__py_rig_methods) < 0 ||
         PyModule_AddIntConstant(m, "MAX_CAMERAS", DLTCAL_RIG_MAX_CAMERAS) < 0) {
         Py_DECREF(m);
         return NULL;

@@ -56,11 +56,14 @@ from ._camera import Camera, from_mrcal
 from ._pinhole import estimate, decompose, compose, calibrate
 from ._views import Calibration, calibrate_lens, calibrate_planar
 from ._triangulate import project, triangulate
+from ._rig import (Rig, Alignment, calibrate_rig, align_similarity, align_axes, align_plane,
+                   align_gravity)
 
-__all__ = ["Error", "Camera", "Calibration", "Report", "estimate", "decompose", "compose",
-           "calibrate", "calibrate_lens", "calibrate_planar", "project", "triangulate",
-           "from_mrcal", "lensmodels", "param_names", "STATUS_ERRORS",
-           "TooFewError"] + _error_names
+__all__ = ["Error", "Camera", "Calibration", "Report", "Rig", "Alignment", "estimate",
+           "decompose", "compose", "calibrate", "calibrate_lens", "calibrate_planar",
+           "project", "triangulate", "calibrate_rig", "align_similarity", "align_axes",
+           "align_plane", "align_gravity", "from_mrcal", "lensmodels", "param_names",
+           "STATUS_ERRORS", "TooFewError"] + _error_names
 
 
 def lensmodels():

@@ -16,7 +16,7 @@ _MESSAGES = {code: text for code, _enum, _word, text in _dltcal.statuses()}
 # What an exception can say besides its message, and how the message says it.
 _DETAIL = (("where", "at %s of the leading dimensions"), ("view", "view %d"),
            ("camera", "camera %d"), ("pair", "cameras %d and %d"), ("body", "body %d"),
-           ("index", "point %d"), ("groups", "groups %s"))
+           ("observation", "observation %d"), ("index", "point %d"), ("groups", "groups %s"))
 
 
 class Error(Exception):
@@ -34,6 +34,7 @@ class Error(Exception):
                calibrate_rig: the one that failed)
       pair     calibrate_rig: the two cameras whose shared marks failed
       body     calibrate_rig: the body (point, wand instant, board instant)
+      observation  calibrate_rig: the row of observations
       groups   calibrate_rig (DisconnectedError): the cameras of each group
                of the camera graph, as lists
       report   the C report of the call that failed, when there is one
@@ -47,7 +48,7 @@ class Error(Exception):
         super().__init__(message)
         self.message = message
         self.index = self.where = self.view = self.camera = None
-        self.pair = self.body = self.groups = self.report = None
+        self.pair = self.body = self.observation = self.groups = self.report = None
         for key, value in detail.items():
             setattr(self, key, value)
 

@@ -156,3 +156,46 @@ def triangulate_c(ref, cams, q):
                                    _ptr(Xi), _ptr(ri), None)
         X[i], res[i] = Xi, ri
     return X, res
+
+
+def rig_c(ref, state, bodies, obs, wand_length=0.0, board=None, weight=None,
+          reject_outliers=True, start=True):
+    """dltcal_rig_start (if start), then dltcal_rig_refine, through ctypes on
+    the caller's record arrays (changed in place, as the library changes
+    them). Returns (status of the last call, its report record, the
+    outlier marks)."""
+    lib = ref.lib
+    lib.dltcal_rig_work_size.restype = ctypes.c_size_t
+    outlier = np.zeros(len(obs), np.uint8)
+    rig = np.zeros((), DT["rig"])
+    board = None if board is None else np.ascontiguousarray(board, float)
+    rig["ncams"], rig["_cams"] = len(state), state.ctypes.data
+    rig["nbodies"], rig["_bodies"] = len(bodies), bodies.ctypes.data
+    rig["nobs"], rig["_obs"] = len(obs), obs.ctypes.data
+    rig["_outlier"] = outlier.ctypes.data
+    if weight is not None:
+        weight = np.ascontiguousarray(weight, float)
+        rig["_weight"] = weight.ctypes.data
+    rig["wand_length"] = wand_length
+    if board is not None:
+        rig["nboard"], rig["_board"] = len(board), board.ctypes.data
+    nfree = 0
+    for s in state:
+        n = list(dltcal.lensmodels().values())[s["lensmodel"]]
+        nfree += (0 if s["fix_pose"] else 6) + sum(
+            (int(s["free"]) >> k) & 1 for k in range(13) if k < n or k == 12)
+    nc, no = ctypes.c_size_t(len(state)), ctypes.c_size_t(len(obs))
+    size = max(lib.dltcal_rig_work_size(nc, ctypes.c_size_t(6 * len(state)), no),
+               lib.dltcal_rig_work_size(nc, ctypes.c_size_t(nfree), no))
+    work = np.zeros(size, np.uint8)
+    rep = np.zeros((), DT["rig_report"])
+    opt = np.zeros((), DT["rig_options"])
+    opt["reject_outliers"] = reject_outliers
+    st = 0
+    if start:
+        st = lib.dltcal_rig_start(_ptr(rig), _ptr(work), ctypes.c_size_t(size), _ptr(rep))
+    if st == 0:
+        rep = np.zeros((), DT["rig_report"])
+        st = lib.dltcal_rig_refine(_ptr(rig), _ptr(opt), _ptr(work), ctypes.c_size_t(size),
+                                   _ptr(rep))
+    return st, rep, outlier
