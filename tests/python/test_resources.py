@@ -101,3 +101,25 @@ def test_gil_released_during_the_c_call(rng):
     print("GIL: %.3f s call, %d main-thread iterations, longest pause %.4f s"
           % (wall, ticks, gaps.max()))
     assert gaps.max() <= 0.5 * wall
+
+
+def test_triangulation_touches_only_its_outputs(rng):
+    """dltcal.triangulate of 10^5 points writes X and a status per point:
+    the page faults of a call stay within twice those arrays' pages (8646
+    a call when every call filled the full report, about 3 times them)."""
+    import resource
+    cams = [dltcal.Camera(intrinsics=[1200, 1190, 640, 470], R=R, t=t)
+            for R, t in (look_at(np.array(C)) for C in ([-1.0, 0, -4], [1.0, 0, -4]))]
+    X = rng.uniform(-0.5, 0.5, (100000, 3))
+    q = np.stack([c.project(X) for c in cams], axis=1)
+    dltcal.triangulate(cams, q)
+    faults = []
+    for _ in range(3):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        Xt, rep = dltcal.triangulate(cams, q)
+        faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+        del Xt, rep
+    pages = (100000 * (24 + 4)) // os.sysconf("SC_PAGE_SIZE")
+    print("triangulate, 10^5 points: %s page faults a call, the outputs %d pages"
+          % (faults, pages))
+    assert min(faults) <= 2 * pages
