@@ -4,7 +4,8 @@
 
 The C library libdltcal (normalized DLT, closed-form decomposition,
 Levenberg-Marquardt refinement, mrcal's lens models, Zhang's planar method,
-triangulation) as functions on numpy arrays, with results that convert to
+triangulation, rigs of several cameras calibrated together from points, a
+wand or boards) as functions on numpy arrays, with results that convert to
 and from mrcal.cameramodel when python3-mrcal is installed. The C code runs
 with the GIL released: threads calibrate in parallel.
 
@@ -20,20 +21,24 @@ Conventions (those of the C library and of mrcal):
   shapes   points (..., N, 3), pixels (..., N, 2), P (..., 3, 4):
            leading dimensions broadcast, as in numpy and mrcal.
 
-Inputs may be float64, float32 or integer arrays (or nested lists) of any
-memory layout; they are converted to C-contiguous float64. Anything else
-(complex, bool, object, long double) raises TypeError naming the argument; a
-wrong shape raises ValueError naming the argument and the shape expected.
+Inputs may be float64, float32 or integer arrays of 16 bits or more (or
+nested lists) of any memory layout; they are converted to C-contiguous
+float64. Anything else (complex, bool, object, long double, and 8-bit
+integers, which hold no pixel past 255: a value that wrapped before it came
+here would look valid) raises TypeError naming the argument; a wrong shape
+raises ValueError naming the argument and the shape expected. A masked
+array is refused (its mask would be ignored), but where a missing value has
+a meaning: in triangulate's pixels a masked u or v is an unseen camera, as
+NaN is.
 
-Masked arrays are refused (their masks would be ignored), but where a
-missing value has a meaning (triangulate's pixels: a masked u or v is an
-unseen camera, as NaN is); 8-bit integers too (they hold no pixel past
-255: a value that wrapped before it came here would look valid).
+A Camera is checked when it is made (finite, fx and fy > 0, R a rotation to
+1e-9, a whole imager size) and cannot change after: see Camera.
 
 A failure of the C library raises a subclass of dltcal.Error, one per
-status code (dltcal.CoplanarError, dltcal.MirroredError, ...): see Error.
-What a call measured is a dltcal.Report, a read-only mapping over the C
-library's own report record.
+status code (dltcal.CoplanarError, dltcal.MirroredError, ...), with what
+failed as attributes (the point, the view, the camera, the pair, the
+groups of cameras): see Error. What a call measured is a dltcal.Report, a
+read-only mapping over the C library's own report record.
 
 Example:
 
@@ -47,7 +52,8 @@ Example:
     >>> np.allclose(cam.K, K) and cam.report['rms_px'] < 1e-9
     True
 
-See also: dltcal(3), dltcal-python(7) (a calibration from mrcal's corners).
+See also: dltcal(3), dltcal-python(7) (a calibration from mrcal's corners,
+a rig from a wand, the rules of the binding).
 """
 from ._errors import *  # noqa: F401,F403 (the exception classes)
 from ._errors import Error, STATUS_ERRORS, TooFewError, __all__ as _error_names
