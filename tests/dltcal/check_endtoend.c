@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_endtoend.c: rendered images through dltcal detect and through the
- * apriltag command, then dltcal calibrate (command-line issue, test 1: the
- * test that catches a pixel-convention slip), and AprilTag's own
- * regression images (test 3). */
+/* check_endtoend.c: a slip of the pixel convention cannot pass: images
+ * rendered from known cameras, detected by dltcal detect and by the
+ * apriltag command and calibrated by dltcal calibrate, give the cameras
+ * back; and dltcal's detector finds every tag of AprilTag's own regression
+ * photographs (tests/data/apriltag-test) where the library's own test
+ * expects it. */
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>
@@ -312,8 +314,7 @@ END_TEST
  * reference detection found, its corners within 0.2 px. */
 START_TEST(test_apriltag_regression_images)
 {
-    const char *dir = tu_data_dir();
-    ck_assert_ptr_nonnull(dir);
+    const char *dir = DLTCAL_TESTDATA;
     static const char *const names[3] = {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c",
                                          "34139872896_defdb2f8d9_c"};
     dltcal_detect_options opt = {0};
@@ -376,8 +377,7 @@ static Suite *suite(void)
     have_mrcal_calibrate = tu_need("/usr/bin/mrcal-calibrate-cameras",
                                    "the mrcal half of test_rendered_flat_board");
     tcase_add_test(tc, test_rendered_flat_board);
-    tu_add_test_if(tc, test_apriltag_regression_images, tu_data("apriltag-test"),
-                   "AprilTag's regression images");
+    tcase_add_test(tc, test_apriltag_regression_images);
     suite_add_tcase(s, tc);
     return s;
 }
