@@ -32,7 +32,8 @@ def test_the_rig_example_prints_what_the_page_says(tmp_path):
     pytest.importorskip("mrcal")
     blocks = literal_blocks(page().split(".Sh EXAMPLES", 1)[1])
     script = next(b for b in blocks if b.startswith("#!/usr/bin/python3\n# rig.py"))
-    printed = blocks[blocks.index(script) + 1]
+    command, printed = blocks[blocks.index(script) + 1].split("\n", 1)
+    assert command == "$ python3 rig.py build"
     path = tmp_path / "rig.py"
     path.write_text(script)
     r = subprocess.run([sys.executable, str(path), str(tmp_path)], capture_output=True,
