@@ -6,7 +6,10 @@ board; noise-free back to the truth to 1e-9 and bit for bit what
 dltcal_rig_start and dltcal_rig_refine give through ctypes on the same
 input; every status the rig can meet raised as its class with its detail
 (the groups of a disconnected graph, the camera, the pair); the results
-as mrcal models; the alignments, the wand's lengths, a change of frame."""
+as mrcal models; the alignments (bit for bit the C's), the wand's lengths,
+a change of frame."""
+import ctypes
+
 import numpy as np
 import pytest
 
@@ -336,3 +339,53 @@ def test_boards_keep_their_unit():
         rig.transform(s=2.0)
     moved = rig.transform(np.eye(3), [0, 0, 1.0])
     assert np.max(np.abs(moved.centres - rig.centres - [0, 0, 1])) <= 1e-12
+
+
+def test_alignments_equal_c(ref):
+    """Each alignment bit for bit the C function's on the same points."""
+    rng = np.random.default_rng(9)
+    A = rng.uniform(-1, 1, (12, 3))
+    Rt = rotvec_matrix(np.array([0.2, 0.4, -0.3]))
+    B = 1.7 * A @ Rt.T + [0.3, -0.1, 2.0] + rng.normal(0, 1e-3, A.shape)
+    centres = rng.uniform(-1, 1, (3, 3)) + [0, 0, 3]
+    times = np.arange(20) / 50.0
+    track = np.outer(times, [0.3, 1.0, 0.2]) + 0.5 * np.outer(times ** 2, [0, 0, -9.81])
+    lib = ref.lib
+    for name, got, call in (
+            ("similarity", dltcal.align_similarity(A, B),
+             lambda a: lib.dltcal_align_similarity(ctypes.c_size_t(12), A.ctypes.data,
+                                                   B.ctypes.data, None, a.ctypes.data)),
+            ("axes", dltcal.align_axes(A[:4]),
+             lambda a: lib.dltcal_align_axes(ctypes.c_size_t(4), A.ctypes.data, a.ctypes.data)),
+            ("plane", dltcal.align_plane(A, centres),
+             lambda a: lib.dltcal_align_plane(ctypes.c_size_t(12), A.ctypes.data,
+                                              ctypes.c_size_t(3), centres.ctypes.data,
+                                              a.ctypes.data)),
+            ("gravity", dltcal.align_gravity(times, track),
+             lambda a: lib.dltcal_align_gravity(ctypes.c_size_t(20), times.ctypes.data,
+                                                track.ctypes.data, a.ctypes.data, None, None))):
+        a = np.zeros((), DT["alignment"])
+        assert call(a) == 0, name
+        assert got.record.tobytes() == a.tobytes(), name
+
+
+def test_wand_lengths_equal_c(ref):
+    t, rng = make(3, "LENSMODEL_PINHOLE", "wand", seed=11)
+    obs = t.obs.copy()
+    obs[:, 3:] += rng.normal(0, 0.3, (len(obs), 2))
+    rig = dltcal.calibrate_rig(starting(t, rng, off=False), obs, bodies="wand",
+                               wand_length=WAND)
+    w = rig.wand_lengths()
+    c = np.zeros((), DT["rig"])
+    outlier = rig._outlier.copy()
+    c["ncams"], c["_cams"] = len(rig._state), rig._state.ctypes.data
+    c["nbodies"], c["_bodies"] = len(rig._bodies), rig._bodies.ctypes.data
+    c["nobs"], c["_obs"] = len(rig._obs), rig._obs.ctypes.data
+    c["_outlier"], c["wand_length"] = outlier.ctypes.data, WAND
+    cams = np.zeros(3, DT["rig_camera"])
+    lengths = np.zeros(len(rig._bodies))
+    stats = np.zeros((), DT["wand_stats"])
+    assert ref.lib.dltcal_rig_wand_lengths(c.ctypes.data, cams.ctypes.data, None,
+                                           lengths.ctypes.data, stats.ctypes.data) == 0
+    assert w.record.tobytes() == stats.tobytes() and w["lengths"].tobytes() == lengths.tobytes()
+    assert 0.05 < w["score_pct"] < 1 and abs(w["median"] - WAND) <= 2e-3
