@@ -49,12 +49,13 @@ def _indices(col, what, limit=None):
 
 
 def _free_bits(free, cams):
-    """Each camera's free intrinsics as dltcal_rig_camera_state.free bits."""
-    per = free if (isinstance(free, (list, tuple)) and len(free) == len(cams) and len(cams) > 0
-                   and all(not isinstance(f, str) for f in free)
-                   and any(isinstance(f, (list, tuple)) for f in free)) else [free] * len(cams)
+    """Each camera's free intrinsics as dltcal_rig_camera_state.free bits:
+    free names them for every camera ('all', a name, a sequence of names)
+    or, as a list of such per camera, for each."""
+    per_camera = isinstance(free, list) and len(free) == len(cams) and \
+        all(isinstance(f, (list, tuple)) or f == "all" for f in free)
     bits = []
-    for k, (names, cam) in enumerate(zip(per, cams)):
+    for k, (names, cam) in enumerate(zip(free if per_camera else [free] * len(cams), cams)):
         n = len(cam.intrinsics)
         names = PARAMS[:n] if names == "all" else ([names] if isinstance(names, str) else names)
         b = 0
@@ -209,9 +210,10 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
     board: (M, 3) (or (M, 2), z = 0) the board's points in its own frame:
       required with boards; the board's unit is the rig's.
     free: the intrinsics estimated, by name (dltcal.param_names(): 'fx',
-      'cx', 'k1', ..., 'skew'), for every camera, or a list of such lists,
-      one per camera, or 'all' (every parameter of the camera's model,
-      not the skew); () (default): the intrinsics are known and held.
+      'cx', 'k1', ..., 'skew') or 'all' (every parameter of the camera's
+      model, not the skew), for every camera; or a list with one such per
+      camera ([(), 'all', ('fx', 'fy')]); () (default): the intrinsics are
+      known and held.
     fix_pose: the cameras whose pose is held (default camera 0): they fix
       the world frame; with points alone, hold two to fix the scale too.
     weights: (N,) each observation's weight (>= 0, relative 1/sigma), or

@@ -157,13 +157,37 @@ def test_known_start_refines_to_the_same():
     assert error(rig, t) <= 1e-12 and rig.report["start"]["n_obs"] == 0
 
 
-def test_mixed_bodies_and_weights():
-    t, rng = make(3, "LENSMODEL_PINHOLE", "wand")
-    kinds = ["wand"] * 40
-    rig = dltcal.calibrate_rig(starting(t, rng, off=False), t.obs, bodies=kinds,
-                               wand_length=WAND, weights=np.ones(len(t.obs)))
+def test_free_per_camera():
+    """Camera 0's intrinsics known, the others' free: back to the truth, and
+    the sigmas say which were estimated."""
+    t, rng = make(3, "LENSMODEL_OPENCV5", "wand")
+    cams = starting(t, rng)
+    cams[0] = cams[0].replace(intrinsics=t.cams[0][1])
+    rig = dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND,
+                               free=[(), "all", ("fx", "fy", "cx", "cy", "k1", "k2", "p1",
+                                                 "p2", "k3")])
     assert error(rig, t) <= 1e-9
-    assert np.array_equal(rig.bodies["kind"], np.ones(40))
+    assert all(v == 0 for v in rig.cameras[0].sigmas.values())
+    assert all(rig.cameras[1].sigmas[k] > 0 for k in ("fx", "k3"))
+    assert rig.cameras[1].sigmas["skew"] == 0
+    assert list(rig._state["free"]) == [0, 511, 511]
+
+
+def test_mixed_bodies_and_weights():
+    """Wands and background points together (a kind per body), weights."""
+    t, rng = make(3, "LENSMODEL_PINHOLE", "wand")
+    P = rng.uniform(-1, 1, (30, 3))
+    rows = [(k, 40 + b, 0, *mrcal.project(P[b] @ R.T + tt, m, p))
+            for b in range(30) for k, (m, p, R, tt) in enumerate(t.cams)]
+    obs = np.vstack([t.obs, rows])
+    kinds = ["wand"] * 40 + ["point"] * 30
+    rig = dltcal.calibrate_rig(starting(t, rng, off=False), obs, bodies=kinds,
+                               wand_length=WAND, weights=np.full(len(obs), 0.5))
+    assert error(rig, t) <= 1e-9
+    assert list(rig.bodies["kind"]) == [1] * 40 + [0] * 30
+    assert np.max(np.abs(rig.bodies["x"][40:, :3] - P)) <= 1e-9
+    with pytest.raises(ValueError, match="69 kinds for observations of 70 bodies"):
+        dltcal.calibrate_rig(starting(t, rng), obs, bodies=kinds[:-1], wand_length=WAND)
 
 
 # --- failures, each with its detail ----------------------------------------
