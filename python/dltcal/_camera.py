@@ -7,7 +7,7 @@ import numbers
 import numpy as _np
 
 from . import _dltcal
-from ._errors import raise_status
+from ._errors import InvalidError, UnsupportedError, raise_status
 from ._tables import LENSMODELS, PARAMS, SKEW, lensmodel as _lensmodel
 
 _EYE = _np.eye(3)
@@ -39,7 +39,7 @@ def _imagersize(size, what):
     for v in pair:
         f = float(v)
         if not (f == f and f > 0 and f < 2 ** 31 and f == int(f)):
-            raise_status(-1, "%s: imagersize %r: expected (width, height), whole numbers "
+            raise_status(InvalidError.status, "%s: imagersize %r: expected (width, height), whole numbers "
                          "of pixels > 0" % (what, tuple(pair)))
     return (int(pair[0]), int(pair[1]))
 
@@ -233,7 +233,7 @@ def from_mrcal(model):
         model = mrcal.cameramodel(model)
     lens, intrinsics = model.intrinsics()
     if lens not in LENSMODELS:
-        raise_status(-12, "from_mrcal: lens model %s" % lens)
+        raise_status(UnsupportedError.status, "from_mrcal: lens model %s" % lens)
     rt = _np.asarray(model.extrinsics_rt_fromref(), dtype=_np.float64)
     return Camera(lens, intrinsics, rodrigues(rt[:3]), rt[3:], imagersize=model.imagersize())
 

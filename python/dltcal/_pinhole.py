@@ -5,7 +5,7 @@ import numpy as _np
 
 from . import _dltcal
 from ._camera import Camera, _imagersize, pinhole_sigmas
-from ._errors import NonFiniteError, raise_status
+from ._errors import InvalidError, NonFiniteError, raise_status
 from ._tables import Report
 
 # The report mode of _dltcal.estimate and calibrate: the report with the
@@ -120,7 +120,7 @@ def compose(K, R, t):
     """
     P, status, bad = _dltcal.compose(K, R, t)
     if bad >= 0:
-        raise_status(-1, "compose: K: expected [[fx, skew, cx], [0, fy, cy], [0, 0, 1]]",
+        raise_status(InvalidError.status, "compose: K: expected [[fx, skew, cx], [0, fy, cy], [0, 0, 1]]",
                      where=_where(status, bad))
     return P
 

@@ -10,7 +10,8 @@ import numpy as _np
 
 from . import _dltcal
 from ._camera import Camera, as_camera, rodrigues
-from ._errors import DisconnectedError, raise_status
+from ._errors import (CoplanarError, DegenerateError, DisconnectedError, InvalidError,
+                      MirroredError, NonFiniteError, TooFewPointsError, raise_status)
 from ._tables import (DTYPES, LENSMODEL_NAMES, MAX_CAMERAS, PARAMS, SKEW, Report, floats,
                       lensmodel as _lensmodel)
 from ._triangulate import triangulate, triangulate_options
@@ -42,7 +43,7 @@ def _indices(col, what, limit=None):
         ok &= col < limit
     if not ok.all():
         i = int(_np.flatnonzero(~ok)[0])
-        raise_status(-1, "calibrate_rig: %s %r: expected a whole number >= 0%s"
+        raise_status(InvalidError.status, "calibrate_rig: %s %r: expected a whole number >= 0%s"
                      % (what, col[i], "" if limit is None else " below %d" % limit),
                      observation=i)
     return col.astype(_np.int64)
@@ -92,7 +93,7 @@ def _observations(observations, ncams):
     bad = ~_np.isfinite(o[:, 3:]).all(axis=1)
     if bad.any():
         i = int(_np.flatnonzero(bad)[0])
-        raise_status(-3, "calibrate_rig: pixel (%r, %r) (leave out what a camera does not "
+        raise_status(NonFiniteError.status, "calibrate_rig: pixel (%r, %r) (leave out what a camera does not "
                      "see)" % (o[i, 3], o[i, 4]), observation=i)
     return cam, body, mark, _np.ascontiguousarray(o[:, 3:])
 
@@ -102,7 +103,7 @@ def _check_marks(kinds, body, mark, nboard):
     bad = mark >= limit
     if bad.any():
         i = int(_np.flatnonzero(bad)[0])
-        raise_status(-1, "calibrate_rig: mark %d: %s" % (
+        raise_status(InvalidError.status, "calibrate_rig: mark %d: %s" % (
             mark[i], _MARKS[int(kinds[body[i]])] + (" (%d of them)" % nboard
                                                     if kinds[body[i]] == 2 else "")),
             observation=i, body=int(body[i]))
@@ -176,11 +177,12 @@ def _failed(stage, status, report, cams, behind):
         comp = cams["component"]
         detail["groups"] = [[int(k) for k in _np.flatnonzero(comp == g)]
                             for g in range(max(int(r["ncomponents"]), int(comp.max()) + 1))]
-    elif status == -2:
+    elif status == TooFewPointsError.status:
         detail["camera"] = int(r["bad_camera"])
-    elif status in (-4, -5, -7) and stage == "start" and r["bad_pair"][0] != r["bad_pair"][1]:
+    elif status in (CoplanarError.status, DegenerateError.status, MirroredError.status) and \
+            stage == "start" and r["bad_pair"][0] != r["bad_pair"][1]:
         detail["pair"] = (int(r["bad_pair"][0]), int(r["bad_pair"][1]))
-    elif status == -7:
+    elif status == MirroredError.status:
         detail["camera"] = behind()
     raise_status(status, what, **detail)
 
@@ -260,10 +262,10 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
     _check_marks(kinds, body, mark, 0 if board is None else len(board))
     if (kinds == 1).any() and not (isinstance(wand_length, numbers.Real) and
                                    0 < wand_length < _np.inf):
-        raise_status(-1, "calibrate_rig: wand_length %r: wands need their length, a number > 0"
+        raise_status(InvalidError.status, "calibrate_rig: wand_length %r: wands need their length, a number > 0"
                      % (wand_length,))
     if (kinds == 2).any() and board is None:
-        raise_status(-1, "calibrate_rig: boards need the board's points (board=)")
+        raise_status(InvalidError.status, "calibrate_rig: boards need the board's points (board=)")
     order = _np.argsort(body, kind="stable")
     obs = _np.zeros(len(order), DTYPES["rig_obs"])
     obs["camera"], obs["mark"], obs["q"] = cam[order], mark[order], q[order]

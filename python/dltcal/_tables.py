@@ -6,10 +6,8 @@ the C struct's), the reports made of those records, and the one rule by
 which arguments become arrays."""
 from collections.abc import Mapping
 
-import numpy as _np
-
 from . import _dltcal
-from ._errors import raise_status
+from ._errors import UnsupportedError, raise_status
 
 # {name: numpy dtype} of every C struct the module hands over; the tests
 # build their ctypes calls on the same dtypes.
@@ -28,7 +26,7 @@ def lensmodel(name, what="lensmodel"):
         raise TypeError("%s: expected a string such as 'LENSMODEL_OPENCV5', got %s"
                         % (what, type(name).__name__))
     if name not in LENSMODELS:
-        raise_status(-12, "%s %r (dltcal supports %s)" % (what, name, ", ".join(LENSMODELS)))
+        raise_status(UnsupportedError.status, "%s %r (dltcal supports %s)" % (what, name, ", ".join(LENSMODELS)))
     return LENSMODELS[name]
 
 
