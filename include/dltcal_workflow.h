@@ -64,6 +64,48 @@ typedef struct {
 } dltcal_error;
 
 /* ---------------------------------------------------------------------------
+ * Capacities: the most a reader takes of each kind of input, so that
+ * /dev/zero or an endless pipe is refused by name (DLTCAL_EPARSE: "FILE:
+ * more than N bytes, the most dltcal reads of KIND (DLTCAL_MAX_..._BYTES)")
+ * instead of being read until memory runs out. One #ifndef each, read
+ * when the library is compiled (as dltcal.h's).
+ *
+ *   DLTCAL_MAX_TRACKS_BYTES    tracks: vnlog, xypts.csv, DeepLabCut's
+ *                              CSV (each file). Default 2 GiB.
+ *   DLTCAL_MAX_RECORDS_BYTES   any other vnlog (points, corners,
+ *                              detections, layouts). Default 2 GiB.
+ *   DLTCAL_MAX_MODEL_BYTES     a .cameramodel (its optimization_inputs
+ *                              included). Default 1 GiB.
+ *   DLTCAL_MAX_CAMERAS_BYTES   a file of cameras: DLT coefficients, a P,
+ *                              a profile, OpenCV's, ROS's, Kalibr's,
+ *                              Anipose's, COLMAP's cameras.txt and
+ *                              images.txt. Default 256 MiB.
+ *   DLTCAL_MAX_XYZPTS_CELLS    the frames x points of an xyzpts.csv
+ *                              written from sparse tracks, at least (see
+ *                              dltcal_xyzpts_write()). Default 2^22.
+ *   DLTCAL_MAX_YAML_DEPTH      the nesting of YAML and TOML a reader
+ *                              follows. Default 32.
+ */
+#ifndef DLTCAL_MAX_TRACKS_BYTES
+#define DLTCAL_MAX_TRACKS_BYTES ((size_t)1 << 31)
+#endif
+#ifndef DLTCAL_MAX_RECORDS_BYTES
+#define DLTCAL_MAX_RECORDS_BYTES ((size_t)1 << 31)
+#endif
+#ifndef DLTCAL_MAX_MODEL_BYTES
+#define DLTCAL_MAX_MODEL_BYTES ((size_t)1 << 30)
+#endif
+#ifndef DLTCAL_MAX_CAMERAS_BYTES
+#define DLTCAL_MAX_CAMERAS_BYTES ((size_t)1 << 28)
+#endif
+#ifndef DLTCAL_MAX_XYZPTS_CELLS
+#define DLTCAL_MAX_XYZPTS_CELLS ((size_t)1 << 22)
+#endif
+#ifndef DLTCAL_MAX_YAML_DEPTH
+#define DLTCAL_MAX_YAML_DEPTH 32
+#endif
+
+/* ---------------------------------------------------------------------------
  * Memory
  */
 
@@ -747,47 +789,115 @@ DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
 
 /* ---------------------------------------------------------------------------
  * Tracks: points followed over frames by several cameras, for
- * triangulation. Two formats are read, told apart by their content: vnlog
+ * triangulation and the rig calibration. Three formats are read: vnlog
  * (`# frame point camera u v`: camera 1-based, frame and point whole
- * numbers, '-' for unseen) and DLTdv's and Argus's xypts.csv (a header
- * `pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,...` or Argus's `Track 1_cam_1_x,...`,
- * one row per frame numbered from 1, NaN or empty for unseen).
+ * numbers, '-' in u or v for unseen) and DLTdv's and Argus's xypts.csv (a
+ * header `pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,...` or Argus's
+ * `Track 1_cam_1_x,...`, one row per frame numbered from 1, NaN or empty
+ * for unseen), told apart by their content. dltcal-dlt(5) has the
+ * details.
+ *
+ * They are kept sparse, as a list of observations: memory grows with what
+ * the cameras saw, never with frames x points. The observations of one
+ * point in one frame (its cameras, ascending) are a sighting; sightings
+ * are in the order of their frame, then their point, so that a frame's
+ * are consecutive (frame_first) and a point's cameras are one range.
  */
 
+/* The formats, as dltcal_tracks.format says which was read. */
+typedef enum {
+    DLTCAL_TRACKS_VNLOG = 0,     /* # frame point camera u v */
+    DLTCAL_TRACKS_XYPTS = 1,     /* DLTdv's and Argus's xypts.csv */
+    DLTCAL_TRACKS_DEEPLABCUT = 2 /* DeepLabCut's CSV, a file per camera */
+} dltcal_tracks_format;
+
+/* One camera's pixel of a point. */
 typedef struct {
-    size_t nframes, npoints, ncams;
-    long *frame;        /* [nframes]: their numbers, ascending */
-    long *point;        /* [npoints]: their numbers, ascending (xypts: 1..) */
-    dltcal_point2 *q;   /* [nframes][npoints][ncams]: the pixels as read, in
-                         * the file's own pixel convention; NaN: unseen */
-    int xypts;          /* 1: read from an xypts.csv, 0: from vnlog */
+    unsigned camera;     /* 0-based: the camera's place in the camera list */
+    dltcal_point2 q;     /* the pixel as read, in the file's own pixel
+                          * convention; finite */
+} dltcal_track_obs;
+
+/* One point in one frame, and the cameras that saw it. */
+typedef struct {
+    size_t frame, point; /* indices into dltcal_tracks.frame and .point */
+    size_t first, n;     /* its observations: obs[first .. first + n),
+                          * n >= 1, cameras ascending, each at most once */
+} dltcal_sighting;
+
+/* Tracks. Every array is the library's (dltcal_tracks_free()). */
+typedef struct {
+    size_t ncams;
+    size_t nframes;
+    long *frame;             /* [nframes]: the frames' numbers, ascending:
+                              * every frame the file names (xypts: 1 to its
+                              * rows), seen or not */
+    size_t *frame_first;     /* [nframes + 1]: frame f's sightings are
+                              * sighting[frame_first[f] .. frame_first[f+1]) */
+    size_t npoints;
+    long *point;             /* [npoints]: the points' numbers, ascending
+                              * (xypts: the N of ptN; DeepLabCut: 1, 2, ...
+                              * in the order the first file names them) */
+    char **point_name;       /* [npoints], or NULL: DeepLabCut's names
+                              * ("bodypart", or "individual/bodypart") */
+    size_t nsightings;
+    dltcal_sighting *sighting; /* [nsightings]: by frame, then point */
+    size_t nobs;
+    dltcal_track_obs *obs;   /* [nobs]: by sighting */
+    dltcal_tracks_format format;
 } dltcal_tracks;
 
 /* Read tracks of ncams cameras from path ("-": standard input), or from
- * len bytes of text. t (out): owned by the caller (dltcal_tracks_free).
- * Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_ENOMEM, DLTCAL_EINVAL, or
- * DLTCAL_EPARSE naming file and line (a camera outside 1..ncams, an
- * observation given twice, a column that is not ptN_camC_X/Y, rows of the
- * wrong width, a NUL byte, no observations). */
+ * len bytes of text, vnlog or xypts.csv. t (out): owned by the caller
+ * (dltcal_tracks_free), zeroed on failure. Returns DLTCAL_OK,
+ * DLTCAL_EIO, DLTCAL_ENOMEM, DLTCAL_EINVAL (a NULL pointer, ncams 0 or
+ * above 65535), or DLTCAL_EPARSE naming file and line (a camera outside
+ * 1..ncams, an observation given twice, a '-' in frame, point or camera,
+ * a non-finite pixel, an xypts column that is not ptN_camC_X/Y, given
+ * twice or missing, a point's name without its number, rows of the wrong
+ * width, a blank line between frames, a NUL byte, no observations, a file
+ * larger than DLTCAL_MAX_TRACKS_BYTES). */
 DLTCAL_API int dltcal_tracks_read(const char *path, size_t ncams,
                                   dltcal_tracks *t /* out */, dltcal_error *err);
 DLTCAL_API int dltcal_tracks_parse(const char *text, size_t len,
                                    const char *name, size_t ncams,
                                    dltcal_tracks *t /* out */,
                                    dltcal_error *err);
+
+/* Free what t holds and zero it (NULL is accepted). */
 DLTCAL_API void dltcal_tracks_free(dltcal_tracks *t);
 
-/* Write DLTdv's xyzpts.csv (header pt1_X,pt1_Y,pt1_Z,...) and xyzres.csv
- * (pt1_dltres,...: the DLTdv residual, sqrt(sum / (2n - 3))) of the
- * triangulated tracks: X and res [nframes][npoints]; NaN where a point's
- * status is not DLTCAL_OK. Either path may be NULL (not written); each is
- * written whole or not at all, at 17 digits. Returns DLTCAL_OK,
- * DLTCAL_EINVAL, DLTCAL_ENOMEM or DLTCAL_EIO. */
+/* The sighting of point index point in frame index frame, or
+ * t->nsightings when there is none (a binary search in the frame's). */
+DLTCAL_API size_t dltcal_tracks_find(const dltcal_tracks *t, size_t frame,
+                                     size_t point);
+
+/* Write DLTdv's xyzpts.csv (header pt1_X,pt1_Y,pt1_Z,... for every point
+ * of t, by its number) and xyzres.csv (pt1_dltres,...: the DLTdv
+ * residual, sqrt(sum / (2n - 3))) of the triangulated sightings: X and
+ * res [t->nsightings]. DLTdv reads a row as a frame: the rows are the
+ * frames from min(1, t->frame[0]) to the last, NaN where a frame or a
+ * point was not triangulated (status not DLTCAL_OK). Either path may be
+ * NULL (not written); both are written whole or neither
+ * (dltcal_file_batch_commit()), at 17 digits. This table is frames x points, however sparse the
+ * tracks: it is refused (DLTCAL_EINVAL, named) above
+ * max(DLTCAL_MAX_XYZPTS_CELLS, 64 t->nsightings) cells. Returns
+ * DLTCAL_OK, DLTCAL_EINVAL, DLTCAL_ENOMEM or DLTCAL_EIO. */
 DLTCAL_API int dltcal_xyzpts_write(const char *xyzpts, const char *xyzres,
                                    const dltcal_tracks *t,
                                    const dltcal_point3 *X,
                                    const dltcal_triangulation *res,
                                    dltcal_error *err);
+
+/* The same into the batch b (dltcal_file_batch_add()): in place only when
+ * b is committed, with a command's other outputs. On failure b is given
+ * up. Returns what dltcal_xyzpts_write() returns. */
+DLTCAL_API int dltcal_xyzpts_write_batch(dltcal_file_batch *b, const char *xyzpts,
+                                         const char *xyzres,
+                                         const dltcal_tracks *t,
+                                         const dltcal_point3 *X,
+                                         const dltcal_triangulation *res,
+                                         dltcal_error *err);
 
 /* A wand of known length: the distance between points a and b (indices
  * into t->point) in every frame where both were triangulated. */
@@ -800,8 +910,9 @@ typedef struct {
                          * the rig's scale */
 } dltcal_wand;
 
-/* Measure the wand. Returns DLTCAL_OK, DLTCAL_EINVAL (bad arguments, a == b)
- * or DLTCAL_ETOOFEW (no frame has both ends). */
+/* Measure the wand from the triangulated sightings X and res
+ * [t->nsightings]. Returns DLTCAL_OK, DLTCAL_EINVAL (bad arguments,
+ * a == b) or DLTCAL_ETOOFEW (no frame has both ends). */
 DLTCAL_API int dltcal_wand_measure(const dltcal_tracks *t, const dltcal_point3 *X,
                                    const dltcal_triangulation *res, size_t a,
                                    size_t b, double length,

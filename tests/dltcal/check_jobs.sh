@@ -113,7 +113,7 @@ if [ "$(cat t1/exit)" = 0 ] && [ "$(grep -c ' ok$' t1/stdout)" = 1160 ] &&
 else
     fail "triangulate --jobs 1: exit $(cat t1/exit): $(cat t1/stderr; head -3 t1/stdout)"
 fi
-for j in 2 3 7 64 256; do # 256: more jobs than the 16 blocks of 25 frames
+for j in 2 3 7 64 256; do # 256: more jobs than the 5 blocks of 256 sightings
     tri $j t$j
     if diff -r t1 t$j > /dev/null; then
         ok "triangulate --jobs $j: stdout, stderr, exit, xyzpts as --jobs 1"

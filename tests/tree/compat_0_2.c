@@ -336,27 +336,80 @@ static void records(void)
         "dltcal_projection_parse");
 }
 
-static int same_tracks(const dltcal_tracks *a, const dltcal_tracks *b)
+/* 1 if 0.2.0's dense table a holds the sparse tracks b: every
+ * observation in its cell, NaN in every other. */
+static int same_tracks(const dltcal__v0_tracks *a, const dltcal_tracks *b)
 {
-    return a->nframes == b->nframes && a->npoints == b->npoints && a->ncams == b->ncams &&
-           !memcmp(a->q, b->q, a->nframes * a->npoints * a->ncams * sizeof *a->q);
+    if (a->nframes != b->nframes || a->npoints != b->npoints || a->ncams != b->ncams ||
+        memcmp(a->frame, b->frame, a->nframes * sizeof *a->frame) ||
+        memcmp(a->point, b->point, a->npoints * sizeof *a->point))
+        return 0;
+    size_t seen = 0;
+    for (size_t i = 0; i < a->nframes * a->npoints * a->ncams; i++)
+        seen += a->q[i].u == a->q[i].u;
+    for (size_t s = 0; s < b->nsightings; s++)
+        for (size_t o = b->sighting[s].first; o < b->sighting[s].first + b->sighting[s].n; o++) {
+            const size_t cell = b->sighting[s].frame * a->npoints + b->sighting[s].point;
+            if (memcmp(&a->q[cell * a->ncams + b->obs[o].camera], &b->obs[o].q,
+                       sizeof b->obs[o].q))
+                return 0;
+        }
+    return seen == b->nobs;
+}
+
+/* 0.2.0's xyzpts and wand, a value per cell (NaN where no sighting),
+ * against 0.3.0's, a value per sighting. */
+static void tracks_out(const dltcal__v0_tracks *t0, const dltcal_tracks *t1)
+{
+    dltcal_error e = {0};
+    const size_t cells = t0->nframes * t0->npoints;
+    dltcal_point3 X0[8], X1[8];
+    dltcal_triangulation r0[8] = {{0}}, r1[8] = {{0}};
+    for (size_t i = 0; i < cells && i < 8; i++) {
+        X0[i] = (dltcal_point3){0.5 * (double)i, 1, 2 + (double)i * (double)i};
+        r0[i].status = DLTCAL_EUNSEEN;
+    }
+    for (size_t s = 0; s < t1->nsightings && s < 8; s++) {
+        const size_t cell = t1->sighting[s].frame * t1->npoints + t1->sighting[s].point;
+        r0[cell].status = r1[s].status = DLTCAL_OK;
+        r0[cell].dltdv_res_px = r1[s].dltdv_res_px = 0.25 * (double)s;
+        X1[s] = X0[cell];
+    }
+    int ok = cells <= 8 &&
+             dltcal__v0_xyzpts_write(path("xyz0.csv"), path("res0.csv"), t0, X0, r0, &e) ==
+                 DLTCAL_OK &&
+             dltcal_xyzpts_write(path("xyz1.csv"), path("res1.csv"), t1, X1, r1, &e) ==
+                 DLTCAL_OK;
+    say(ok && same_file("xyz0.csv", "xyz1.csv") && same_file("res0.csv", "res1.csv"),
+        "dltcal_xyzpts_write", "dltcal_xyzpts_write");
+    dltcal_wand w0, w1;
+    ok = dltcal__v0_wand_measure(t0, X0, r0, 0, 1, 2, &w0) == DLTCAL_OK &&
+         dltcal_wand_measure(t1, X1, r1, 0, 1, 2, &w1) == DLTCAL_OK;
+    say(ok && !memcmp(&w0, &w1, sizeof w0) && w0.frames == 2, "dltcal_wand_measure",
+        "dltcal_wand_measure");
 }
 
 static void tracks(void)
 {
     dltcal_error e = {0};
-    static const char text[] = "# frame point camera u v\n1 1 1 10 20\n1 1 2 30 40\n2 1 1 11 21\n";
+    static const char text[] = "# frame point camera u v\n1 1 1 10 20\n1 1 2 30 40\n"
+                               "1 2 1 12 22\n1 2 2 32 42\n2 1 1 11 21\n2 1 2 31 41\n"
+                               "2 2 2 33 43\n2 2 1 13 23\n3 1 1 14 24\n";
     put("tracks.vnl", text);
-    dltcal_tracks t0, t1;
+    dltcal__v0_tracks t0;
+    dltcal_tracks t1;
     int ok = dltcal__v0_tracks_read(&t0, path("tracks.vnl"), 2, &e) == DLTCAL_OK &&
              dltcal_tracks_read(path("tracks.vnl"), 2, &t1, &e) == DLTCAL_OK;
     say(ok && same_tracks(&t0, &t1), "dltcal_tracks_read", "dltcal_tracks_read");
-    dltcal_tracks_free(&t0);
+    if (ok)
+        tracks_out(&t0, &t1);
+    dltcal__v0_tracks_free(&t0);
+    say(t0.q == NULL && t0.nframes == 0, "dltcal_tracks_free", "dltcal_tracks_free");
     dltcal_tracks_free(&t1);
     ok = dltcal__v0_tracks_parse(&t0, text, sizeof text - 1, "t", 2, &e) == DLTCAL_OK &&
          dltcal_tracks_parse(text, sizeof text - 1, "t", 2, &t1, &e) == DLTCAL_OK;
     say(ok && same_tracks(&t0, &t1), "dltcal_tracks_parse", "dltcal_tracks_parse");
-    dltcal_tracks_free(&t0);
+    dltcal__v0_tracks_free(&t0);
     dltcal_tracks_free(&t1);
 }
 

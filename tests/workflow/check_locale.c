@@ -79,7 +79,7 @@ START_TEST(test_readers)
     dltcal_tracks t;
     static const char xy[] = "pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,pt1_cam2_Y\n1.5,2.5,3.5,4.5\n";
     ck_assert_int_eq(dltcal_tracks_parse(xy, sizeof xy - 1, "x", 2, &t, &err), DLTCAL_OK);
-    ck_assert(t.q[1].v == 4.5);
+    ck_assert(t.nobs == 2 && t.obs[1].q.v == 4.5);
     dltcal_tracks_free(&t);
 }
 END_TEST

@@ -158,6 +158,33 @@ void cli_jobs_run(int jobs, size_t n, size_t grain, cli_job fn, void *ctx, const
                   const char *what);
 
 /* ---------------------------------------------------------------------------
+ * cli_outputs.c: a subcommand's files, checked before anything is
+ * computed (every subcommand: its inputs and outputs, added as their
+ * names are known).
+ */
+
+/* The files of one run. A zeroed one is empty; cli_files_free frees it. */
+typedef struct {
+    size_t n, cap;
+    struct cli_file *f;
+    int failed;          /* out of memory: cli_files_check says so */
+} cli_files;
+
+/* Add path (NULL: nothing), read (output 0) or written (1); what names
+ * it in messages: the option or operand ("--xyzpts", "TRACKS"). path and
+ * what must outlive fs. */
+void cli_files_add(cli_files *fs, const char *path, const char *what, int output);
+
+/* No output may be an input or another output: the same file (the same
+ * device and inode, symlinks and hard links followed; for a file not
+ * there yet, the same folder and name) refuses the run, naming both; so
+ * does "-" as two inputs or two outputs (one standard input, one
+ * standard output). Inputs named twice are harmless. Returns CLI_OK or
+ * CLI_USAGE (printed). */
+int cli_files_check(const char *sub, cli_files *fs);
+void cli_files_free(cli_files *fs);
+
+/* ---------------------------------------------------------------------------
  * cli_target.c: a target layout and its detections.
  */
 

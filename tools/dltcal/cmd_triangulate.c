@@ -100,7 +100,14 @@ static int take_option(int c, int argc, char **argv, tri_args *a)
     switch (c) {
     case OPT_DLT: a->dlt = optarg; return CLI_OK;
     case OPT_MODELS: a->models = optarg; return CLI_OK;
-    case OPT_XYZPTS: a->xyzpts = optarg; return CLI_OK;
+    case OPT_XYZPTS:
+        if (strcmp(optarg, "-") == 0) {
+            cli_error("triangulate", "--xyzpts -: standard output holds the vnlog; give "
+                      "xyzpts.csv a file's name");
+            return CLI_USAGE;
+        }
+        a->xyzpts = optarg;
+        return CLI_OK;
     case OPT_LINEAR: a->opt.linear = 1; return CLI_OK;
     case OPT_WAND: return wand_arg(optarg, a);
     case OPT_JOBS: return cli_jobs_option("triangulate", optarg, &a->jobs);
@@ -159,13 +166,21 @@ int cmd_triangulate(int argc, char **argv)
         return st < 0 ? CLI_OK : st;
     tri_rig rig = {0};
     dltcal_tracks t = {0};
-    st = tri_read_cameras(&a, &rig);
+    cli_files fs = {0};
+    st = tri_camera_files(&a, &rig, &fs);
+    cli_files_add(&fs, a.tracks, "TRACKS", 0);
+    if (st == CLI_OK)
+        st = tri_output_files(&a, &rig, &fs);
+    if (st == CLI_OK)
+        st = cli_files_check("triangulate", &fs);
+    if (st == CLI_OK)
+        st = tri_read_cameras(&a, &rig);
     if (st == CLI_OK)
         st = tri_read_tracks(&a, &rig, &t);
     if (st == CLI_OK)
         st = tri_run(&a, &rig, &t);
+    cli_files_free(&fs);
     dltcal_tracks_free(&t);
-    free(rig.cams);
-    free(rig.heights);
+    tri_rig_free(&rig);
     return st;
 }

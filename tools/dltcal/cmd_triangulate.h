@@ -19,15 +19,24 @@ typedef struct {
     int jobs;                      /* --jobs N: frames triangulated at once */
 } tri_args;
 
-/* The cameras, and each one's image height (for the pixel convention). */
+/* The cameras, each one's image height (for the pixel convention) and
+ * model file, and the names of the outputs. */
 typedef struct {
     size_t ncams;
     dltcal_rig_camera *cams;
     double *heights;
+    const char **path;  /* [ncams]: --models' files (NULL with --dlt) */
+    char *list;         /* --models' copy, which path points into */
+    char *xyzres;       /* --xyzpts's xyzres.csv */
 } tri_rig;
 
-/* Each returns CLI_OK, or CLI_USAGE with the error printed. */
+/* Each returns CLI_OK, or CLI_USAGE with the error printed. The files
+ * first (before anything is read): the cameras' into fs and rig->path,
+ * the outputs' into fs and rig->xyzres. */
+int tri_camera_files(const tri_args *a, tri_rig *rig /* out */, cli_files *fs);
+int tri_output_files(const tri_args *a, tri_rig *rig /* out */, cli_files *fs);
 int tri_read_cameras(const tri_args *a, tri_rig *rig /* out */);
+void tri_rig_free(tri_rig *rig);
 int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t /* out */);
 
 /* Triangulate, print the vnlog, write --xyzpts, report --wand. Returns

@@ -9,6 +9,11 @@
  * Removed at 1.0. tests/tree/check_abi.sh compares them with
  * abi/libdltcal_workflow.abi and calls each as a 0.2.0 program does
  * (tests/tree/compat_0_2.c). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "compat/compat.h"
 
 DLTCAL__V0_LIST(DLTCAL__V0_BIND)
@@ -129,16 +134,126 @@ int dltcal__v0_model_write_batch(dltcal_file_batch *b, const dltcal_model *m,
     return dltcal_model_write_batch(b, path, m, solve, comment, err);
 }
 
-int dltcal__v0_tracks_read(dltcal_tracks *t, const char *path, size_t ncams,
-                           dltcal_error *err)
+/* 0.2.0's dense table of the sparse tracks s, into t. */
+static int densify(dltcal_tracks *s, dltcal__v0_tracks *t, int st)
 {
-    return dltcal_tracks_read(path, ncams, t, err);
+    memset(t, 0, sizeof *t);
+    if (st != DLTCAL_OK)
+        return st;
+    const size_t per = s->npoints * s->ncams;
+    const size_t cells = s->nframes * per;
+    if (s->npoints && (per / s->npoints != s->ncams || cells / per != s->nframes)) {
+        dltcal_tracks_free(s);
+        return DLTCAL_ENOMEM;
+    }
+    t->nframes = s->nframes;
+    t->npoints = s->npoints;
+    t->ncams = s->ncams;
+    t->xypts = s->format == DLTCAL_TRACKS_XYPTS;
+    t->frame = s->frame;
+    t->point = s->point;
+    s->frame = s->point = NULL;
+    t->q = malloc((cells ? cells : 1) * sizeof *t->q);
+    for (size_t i = 0; t->q && i < cells; i++)
+        t->q[i].u = t->q[i].v = NAN;
+    for (size_t k = 0; t->q && k < s->nsightings; k++) {
+        const dltcal_sighting *g = &s->sighting[k];
+        for (size_t o = g->first; o < g->first + g->n; o++)
+            t->q[(g->frame * s->npoints + g->point) * s->ncams + s->obs[o].camera] =
+                s->obs[o].q;
+    }
+    dltcal_tracks_free(s);
+    if (t->q)
+        return DLTCAL_OK;
+    dltcal__v0_tracks_free(t);
+    return DLTCAL_ENOMEM;
 }
 
-int dltcal__v0_tracks_parse(dltcal_tracks *t, const char *text, size_t len,
+int dltcal__v0_tracks_read(dltcal__v0_tracks *t, const char *path, size_t ncams,
+                           dltcal_error *err)
+{
+    dltcal_tracks s;
+    return densify(&s, t, dltcal_tracks_read(path, ncams, &s, err));
+}
+
+int dltcal__v0_tracks_parse(dltcal__v0_tracks *t, const char *text, size_t len,
                             const char *name, size_t ncams, dltcal_error *err)
 {
-    return dltcal_tracks_parse(text, len, name, ncams, t, err);
+    dltcal_tracks s;
+    return densify(&s, t, dltcal_tracks_parse(text, len, name, ncams, &s, err));
+}
+
+void dltcal__v0_tracks_free(dltcal__v0_tracks *t)
+{
+    if (!t)
+        return;
+    free(t->frame);
+    free(t->point);
+    free(t->q);
+    memset(t, 0, sizeof *t);
+}
+
+/* The sparse tracks whose sighting f * npoints + p is cell (f, p) of t,
+ * so that 0.2.0's X and res, a value per cell, index them; nothing is
+ * copied but the frame's offsets. */
+static int sparse_view(const dltcal__v0_tracks *t, dltcal_tracks *s)
+{
+    memset(s, 0, sizeof *s);
+    const size_t n = t->nframes * t->npoints;
+    if (t->npoints && n / t->npoints != t->nframes)
+        return DLTCAL_ENOMEM;
+    s->ncams = t->ncams;
+    s->nframes = t->nframes;
+    s->frame = t->frame;
+    s->npoints = t->npoints;
+    s->point = t->point;
+    s->nsightings = n;
+    s->frame_first = malloc((t->nframes + 1) * sizeof *s->frame_first);
+    s->sighting = malloc((n ? n : 1) * sizeof *s->sighting);
+    if (!s->frame_first || !s->sighting) {
+        free(s->frame_first);
+        free(s->sighting);
+        return DLTCAL_ENOMEM;
+    }
+    for (size_t f = 0; f <= t->nframes; f++)
+        s->frame_first[f] = f * t->npoints;
+    for (size_t i = 0; i < n; i++)
+        s->sighting[i] = (dltcal_sighting){i / t->npoints, i % t->npoints, 0, 0};
+    return DLTCAL_OK;
+}
+
+int dltcal__v0_xyzpts_write(const char *xyzpts, const char *xyzres,
+                            const dltcal__v0_tracks *t, const dltcal_point3 *X,
+                            const dltcal_triangulation *res, dltcal_error *err)
+{
+    dltcal_tracks s;
+    if (!t)
+        return dltcal_xyzpts_write(xyzpts, xyzres, NULL, X, res, err);
+    if (sparse_view(t, &s) != DLTCAL_OK) {
+        if (err)
+            snprintf(err->message, sizeof err->message, "xyzpts: out of memory");
+        return DLTCAL_ENOMEM;
+    }
+    const int st = dltcal_xyzpts_write(xyzpts, xyzres, &s, X, res, err);
+    free(s.frame_first);
+    free(s.sighting);
+    return st;
+}
+
+int dltcal__v0_wand_measure(const dltcal__v0_tracks *t, const dltcal_point3 *X,
+                            const dltcal_triangulation *res, size_t a, size_t b,
+                            double length, dltcal_wand *w)
+{
+    dltcal_tracks s;
+    if (!t)
+        return DLTCAL_EINVAL;
+    int st = sparse_view(t, &s);
+    if (st != DLTCAL_OK)
+        return st;
+    st = dltcal_wand_measure(&s, X, res, a, b, length, w);
+    free(s.frame_first);
+    free(s.sighting);
+    return st;
 }
 
 int dltcal__v0_xcamera_from_model(dltcal_xcamera *c, const dltcal_model *m,

@@ -23,11 +23,21 @@
     X(model_from_lens) X(model_write_board) X(projection_read)                \
     X(corners_read) X(points_read) X(layout_read) X(layout_write)             \
     X(detections_read) X(detector_create) X(views_from_detections)            \
-    X(model_write_batch) X(tracks_read) X(tracks_parse)                       \
-    X(xcamera_from_model) X(xcamera_to_model)
+    X(model_write_batch) X(tracks_read) X(tracks_parse) X(tracks_free)        \
+    X(xyzpts_write) X(wand_measure) X(xcamera_from_model) X(xcamera_to_model)
 
 #define DLTCAL__V0_BIND(name)                                                  \
     __asm__(".symver dltcal__v0_" #name ", dltcal_" #name "@DLTCAL_0");
+
+/* 0.2.0's tracks: a dense frames x points x cameras table (0.3.0's are
+ * sparse), as dltcal_tracks_read@DLTCAL_0 fills it. */
+typedef struct {
+    size_t nframes, npoints, ncams;
+    long *frame;        /* [nframes]: their numbers, ascending */
+    long *point;        /* [npoints]: their numbers, ascending */
+    dltcal_point2 *q;   /* [nframes][npoints][ncams]; NaN: unseen */
+    int xypts;          /* 1: read from an xypts.csv, 0: from vnlog */
+} dltcal__v0_tracks;
 
 /* Kept names, 0.2.0's arguments. */
 DLTCAL_API int dltcal__v0_vnlog_open(dltcal_vnlog **out, const char *path,
@@ -77,11 +87,22 @@ DLTCAL_API int dltcal__v0_model_write_batch(dltcal_file_batch *b,
                                             const char *path,
                                             const char *comment,
                                             dltcal_error *err);
-DLTCAL_API int dltcal__v0_tracks_read(dltcal_tracks *t, const char *path,
+DLTCAL_API int dltcal__v0_tracks_read(dltcal__v0_tracks *t, const char *path,
                                       size_t ncams, dltcal_error *err);
-DLTCAL_API int dltcal__v0_tracks_parse(dltcal_tracks *t, const char *text,
+DLTCAL_API int dltcal__v0_tracks_parse(dltcal__v0_tracks *t, const char *text,
                                        size_t len, const char *name,
                                        size_t ncams, dltcal_error *err);
+DLTCAL_API void dltcal__v0_tracks_free(dltcal__v0_tracks *t);
+DLTCAL_API int dltcal__v0_xyzpts_write(const char *xyzpts, const char *xyzres,
+                                       const dltcal__v0_tracks *t,
+                                       const dltcal_point3 *X,
+                                       const dltcal_triangulation *res,
+                                       dltcal_error *err);
+DLTCAL_API int dltcal__v0_wand_measure(const dltcal__v0_tracks *t,
+                                       const dltcal_point3 *X,
+                                       const dltcal_triangulation *res,
+                                       size_t a, size_t b, double length,
+                                       dltcal_wand *w);
 DLTCAL_API int dltcal__v0_xcamera_from_model(dltcal_xcamera *c,
                                              const dltcal_model *m,
                                              const char *name,

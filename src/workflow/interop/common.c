@@ -191,7 +191,7 @@ int dltcal__fmt_slurp(const char *path, char **text, size_t *len, const char **n
                       dltcal_error *err)
 {
     *name = strcmp(path, "-") ? path : "stdin";
-    int st = dltcal__slurp(path, text, len, err);
+    int st = dltcal__slurp(path, DLTCAL__INPUT_CAMERAS, text, len, err);
     if (st != DLTCAL_OK)
         return st;
     st = dltcal__no_nul(*text, *len, *name, err);

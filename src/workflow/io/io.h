@@ -24,11 +24,33 @@
 int dltcal__fail(dltcal_error *err, int status, const char *where, long line,
             const char *fmt, ...) DLTCAL__PRINTF(5, 6);
 
-/* Read all of path ("-": standard input) into a NUL-terminated buffer.
- * *text (out): malloc'ed, owned by the caller; *len its length.
- * Returns DLTCAL_OK, DLTCAL_EIO (with the system's reason) or
+/* The kinds of input a reader takes whole, and the most of each
+ * (dltcal_workflow.h's capacities): X(ID, limit, macro, what). */
+#define DLTCAL__INPUT_KINDS(X)                                                 \
+    X(TRACKS, DLTCAL_MAX_TRACKS_BYTES, "DLTCAL_MAX_TRACKS_BYTES", "tracks")     \
+    X(RECORDS, DLTCAL_MAX_RECORDS_BYTES, "DLTCAL_MAX_RECORDS_BYTES", "a vnlog")  \
+    X(MODEL, DLTCAL_MAX_MODEL_BYTES, "DLTCAL_MAX_MODEL_BYTES", "a .cameramodel") \
+    X(CAMERAS, DLTCAL_MAX_CAMERAS_BYTES, "DLTCAL_MAX_CAMERAS_BYTES",            \
+      "a file of cameras")
+
+#define DLTCAL__INPUT_ENUM_(id, limit, macro, what) DLTCAL__INPUT_##id,
+typedef enum { DLTCAL__INPUT_KINDS(DLTCAL__INPUT_ENUM_) } dltcal__input_kind;
+#undef DLTCAL__INPUT_ENUM_
+
+/* The most dltcal reads of kind (bytes). */
+size_t dltcal__input_limit(dltcal__input_kind kind);
+
+/* DLTCAL_EPARSE "name: more than N bytes, the most dltcal reads of KIND
+ * (MACRO)". */
+int dltcal__input_too_big(dltcal__input_kind kind, const char *name, dltcal_error *err);
+
+/* Read all of path ("-": standard input) into a NUL-terminated buffer,
+ * at most dltcal__input_limit(kind) bytes. *text (out): malloc'ed, owned
+ * by the caller; *len its length. Returns DLTCAL_OK, DLTCAL_EIO (with the
+ * system's reason), DLTCAL_EPARSE (too big: dltcal__input_too_big()) or
  * DLTCAL_ENOMEM. */
-int dltcal__slurp(const char *path, char **text, size_t *len, dltcal_error *err);
+int dltcal__slurp(const char *path, dltcal__input_kind kind, char **text, size_t *len,
+                  dltcal_error *err);
 
 /* Writing files whole (filewrite.c). dltcal__file_stage: check path as
  * dltcal_file_write() does (symlinks followed into target[PATH_MAX], out;
@@ -47,11 +69,11 @@ int dltcal__file_stdout(const void *data, size_t size, dltcal_error *err);
 typedef int (*dltcal__parser)(void *out, const char *text, size_t len,
                               const char *name, dltcal_error *err);
 
-/* Read all of path ("-": standard input) and parse it: parse(out, text,
- * len, path or "stdin", err). Returns the status of dltcal__slurp() or of
- * parse. */
-int dltcal__read_parse(const char *path, dltcal__parser parse, void *out,
-                       dltcal_error *err);
+/* Read all of path ("-": standard input), at most the limit of kind, and
+ * parse it: parse(out, text, len, path or "stdin", err). Returns the
+ * status of dltcal__slurp() or of parse. */
+int dltcal__read_parse(const char *path, dltcal__input_kind kind, dltcal__parser parse,
+                       void *out, dltcal_error *err);
 
 /* Numbers as C reads and writes them, whatever locale the caller set
  * (setlocale(LC_ALL, "") under de_DE would read "1.5" as 1 and write

@@ -405,7 +405,7 @@ static int parse_model(void *m, const char *text, size_t len, const char *name,
 int dltcal_model_read(const char *path, dltcal_model *m, dltcal_error *err)
 {
     memset(m, 0, sizeof *m);
-    return dltcal__read_parse(path, parse_model, m, err);
+    return dltcal__read_parse(path, DLTCAL__INPUT_MODEL, parse_model, m, err);
 }
 
 void dltcal_model_free(dltcal_model *m)

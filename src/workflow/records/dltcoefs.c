@@ -147,7 +147,7 @@ int dltcal_dlt_read(const char *path, int rows, size_t *ncams, double **coefs,
     dlt_out o = {rows, ncams, coefs};
     if (!path)
         return dltcal__fail(err, DLTCAL_EINVAL, "dlt", 0, "invalid argument: no path");
-    return dltcal__read_parse(path, parse_dlt, &o, err);
+    return dltcal__read_parse(path, DLTCAL__INPUT_CAMERAS, parse_dlt, &o, err);
 }
 
 static int dlt_write_c(const char *path, int rows, size_t ncams, const double *coefs,

@@ -74,5 +74,5 @@ static int parse_projection(void *P, const char *text, size_t len, const char *n
 int dltcal_projection_read(const char *path, dltcal_projection *P,
                            dltcal_error *err)
 {
-    return dltcal__read_parse(path, parse_projection, P, err);
+    return dltcal__read_parse(path, DLTCAL__INPUT_CAMERAS, parse_projection, P, err);
 }

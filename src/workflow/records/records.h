@@ -2,9 +2,10 @@
  * Copyright (c) 2026 The dltcal authors */
 /* records.h: what the readers of dltcal's own records share
  * (src/workflow/records/: vnlog, layouts, correspondences, corners,
- * detections, tracks, P, DLT coefficients, camera profiles): a vnlog
- * opened with its columns found, and a dltcal_views built point by
- * point. Uses io/. Internal header; never installed. */
+ * detections, tracks, P, DLT coefficient files, camera profiles): a
+ * vnlog opened with its columns found, a dltcal_views built point by
+ * point, CSV fields, and tracks built from what their readers found.
+ * Uses io/. Internal header; never installed. */
 #ifndef DLTCAL_WF_RECORDS_H
 #define DLTCAL_WF_RECORDS_H
 
@@ -31,5 +32,35 @@ int dltcal__views_add(dltcal_views *v, void *capacity, const char *image,
                  const dltcal_point3 *X, const dltcal_point2 *q,
                  const dltcal_origin *o, size_t *last);
 void dltcal__views_end(void *capacity);
+
+/* The next field of a CSV line at s, up to eol (the line's end, its
+ * newline excluded): [*f, *fe) its text without the quotes around it (a
+ * doubled quote inside is left doubled) and without blanks at either end.
+ * Returns where the field after it starts: past eol after the last. */
+const char *dltcal__csv_field(const char *s, const char *eol, const char **f,
+                              const char **fe);
+
+/* Tracks (tracks.c): an observation as a reader finds it, before the
+ * tracks are built. seen 0: it only names its frame and point (a vnlog's
+ * '-', an xypts.csv's NaN), which the tracks list then. */
+typedef struct {
+    long frame, point;
+    unsigned cam;
+    int seen;
+    long line;          /* for messages */
+    dltcal_point2 q;
+} dltcal__track_entry;
+
+/* Build t from e[n] (sorted first, unless it is, by frame, point, camera
+ * and line): the frames and points every entry names, the sightings and
+ * observations of the seen ones. Returns DLTCAL_OK, DLTCAL_ENOMEM, or
+ * DLTCAL_EPARSE (named: an observation given twice, none at all); t is
+ * then the caller's to free. */
+int dltcal__tracks_build(dltcal__track_entry *e, size_t n, size_t ncams,
+                         const char *name, dltcal_tracks *t, dltcal_error *err);
+
+/* malloc(n * elem) (1 byte for n 0), with the hint of huge pages; NULL
+ * when out of memory or n * elem would overflow. */
+void *dltcal__tracks_alloc(size_t n, size_t elem);
 
 #endif

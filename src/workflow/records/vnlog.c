@@ -20,6 +20,7 @@ struct dltcal_vnlog {
     int owned;
     size_t len, pos;   /* text[0..len) read; the next line starts at pos */
     size_t cap;        /* of an owned text (which holds a NUL at len) */
+    size_t taken;      /* bytes read from f so far (at most the limit) */
     long line;         /* number of the current line */
     int ncols;
     char *legend[MAX_COLUMNS];
@@ -39,6 +40,8 @@ static int refill(dltcal_vnlog *v, dltcal_error *err)
     if (dltcal__reserve((void **)&v->text, &v->cap, rest + CHUNK + 1, 1) != 0)
         return dltcal__fail(err, DLTCAL_ENOMEM, v->name, 0, "out of memory");
     size_t want = v->cap - rest - 1, got = fread(v->text + rest, 1, want, v->f);
+    if ((v->taken += got) > dltcal__input_limit(DLTCAL__INPUT_RECORDS))
+        return dltcal__input_too_big(DLTCAL__INPUT_RECORDS, v->name, err);
     v->len += got;
     v->text[v->len] = 0;
     if (got < want) {
