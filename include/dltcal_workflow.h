@@ -794,8 +794,8 @@ DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
  * numbers, '-' in u or v for unseen) and DLTdv's and Argus's xypts.csv (a
  * header `pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,...` or Argus's
  * `Track 1_cam_1_x,...`, one row per frame numbered from 1, NaN or empty
- * for unseen), told apart by their content. dltcal-dlt(5) has the
- * details.
+ * for unseen), told apart by their content; and DeepLabCut's CSV, one file
+ * per camera (dltcal_deeplabcut_read()). dltcal-dlt(5) has the details.
  *
  * They are kept sparse, as a list of observations: memory grows with what
  * the cameras saw, never with frames x points. The observations of one
@@ -863,6 +863,32 @@ DLTCAL_API int dltcal_tracks_parse(const char *text, size_t len,
                                    const char *name, size_t ncams,
                                    dltcal_tracks *t /* out */,
                                    dltcal_error *err);
+
+/* Read DeepLabCut's CSV of each of ncams cameras, paths[ncams] (one file
+ * per camera, "-" for standard input at most once), or texts[ncams] of
+ * lens[ncams] bytes named names[ncams]: the header rows scorer, (in
+ * multi-animal projects) individuals, bodyparts and coords, then a row per
+ * frame: its number, then x, y and likelihood of each point. A point is a
+ * body part, or an individual's body part ("individual/bodypart"),
+ * matched across the files by its name; it is unseen in a frame where x
+ * or y is empty or NaN, or its likelihood is NaN or below min_likelihood
+ * (0: keep every point DeepLabCut wrote). t (out) as dltcal_tracks_read().
+ * Returns the statuses of dltcal_tracks_read(); DLTCAL_EPARSE also for a
+ * header that is not DeepLabCut's (the message says which row), a column
+ * given twice, a point without its x, y or likelihood, a frame number that
+ * is not a whole number (DeepLabCut's labelled-data files, indexed by
+ * image, are not tracks), a frame given twice; DLTCAL_EINVAL also for
+ * min_likelihood negative or not finite. */
+DLTCAL_API int dltcal_deeplabcut_read(size_t ncams, const char *const *paths,
+                                      double min_likelihood,
+                                      dltcal_tracks *t /* out */,
+                                      dltcal_error *err);
+DLTCAL_API int dltcal_deeplabcut_parse(size_t ncams, const char *const *texts,
+                                       const size_t *lens,
+                                       const char *const *names,
+                                       double min_likelihood,
+                                       dltcal_tracks *t /* out */,
+                                       dltcal_error *err);
 
 /* Free what t holds and zero it (NULL is accepted). */
 DLTCAL_API void dltcal_tracks_free(dltcal_tracks *t);

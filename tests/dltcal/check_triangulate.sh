@@ -170,4 +170,44 @@ expect "[resources] ... and their xyzpts.csv (25 M cells of NaN) refused by name
     'frames 1 to 5000 x 5000 points.*mostly empty' -- \
     "$dltcal" triangulate --dlt rig.csv --xyzpts diag_xyzpts.csv diag.vnl
 [ -e diag_xyzpts.csv ] || [ -s out ] && fail "[resources] the refused xyzpts.csv: $(ls diag*; head -2 out)"
+# --- [tracks] DeepLabCut's CSV, a file per camera ------------------------
+# dlc K: camera K's file: nose (likelihood 0.9, 0.3 in frame 1) and a
+# tail whose name holds an escape sequence (for the ## lines).
+dlc() {
+    printf 'scorer,s,s,s,s,s,s\nbodyparts,nose,nose,nose,"t\033[2Jail","t\033[2Jail","t\033[2Jail"\n'
+    printf 'coords,x,y,likelihood,x,y,likelihood\n'
+    awk -v k="$1" 'BEGIN { for (f = 0; f < 3; f++) {
+        X = 0.1 * f; Y = 0.2; Z = 0.3
+        printf "%d,%.9f,%.9f,%s", f, 1000 * (X - (k - 1)) / (Z + 5) + 640, 1000 * Y / (Z + 5) + 480,
+               f == 1 ? "0.3" : "0.9"
+        X = -0.2; Y = 0.1 * f; Z = 0.5
+        printf ",%.9f,%.9f,0.95\n", 1000 * (X - (k - 1)) / (Z + 5) + 640, 1000 * Y / (Z + 5) + 480 } }'
+}
+dlc 1 > c1.csv
+dlc 2 > c2.csv
+expect "[tracks] DeepLabCut's CSV of two cameras" 0 EMPTY -- \
+    "$dltcal" triangulate --dlt rig.csv --min-likelihood 0.5 c1.csv c2.csv
+if [ "$(grep -c ' ok$' out)" = 5 ] && ! grep -q '^1 1 ' out && grep -qx '## point 1: nose' out &&
+        grep -qx '## point 2: t\\x1b\[2Jail' out; then
+    ok "[tracks] ... 5 points ok, nose below 0.5 unseen, the names in ## lines, controls shown as \\xNN"
+else
+    fail "[tracks] DeepLabCut: $(cat out)"
+fi
+expect "[tracks] DeepLabCut: a file per camera, counted" 2 '1 TRACKS files for 2|3 TRACKS files for 2' -- \
+    "$dltcal" triangulate --dlt rig.csv c1.csv c2.csv c1.csv
+expect "[tracks] DeepLabCut: one file alone says what it is" 2 "c1.csv:1: DeepLabCut's CSV holds one camera's" -- \
+    "$dltcal" triangulate --dlt rig.csv c1.csv
+expect "[tracks] --min-likelihood without DeepLabCut's files" 2 'min-likelihood is for DeepLabCut' -- \
+    "$dltcal" triangulate --dlt rig.csv --min-likelihood 0.5 t.vnl
+expect "[tracks] --min-likelihood 2 refused" 2 'a likelihood is 0 to 1' -- \
+    "$dltcal" triangulate --dlt rig.csv --min-likelihood 2 c1.csv c2.csv
+expect "[tracks] DeepLabCut: standard input twice" 2 "both '-'" -- \
+    "$dltcal" triangulate --dlt rig.csv - - < c1.csv
+sed '2s/"t/"t\
+/g' c1.csv > newline.csv
+expect "[tracks] DeepLabCut: a line break inside a name refused at its line" 2 'newline.csv:2: a quoted field does not close' -- \
+    "$dltcal" triangulate --dlt rig.csv newline.csv c2.csv
+sed '4s/^0,/labeled-data\/v\/img0.png,/' c1.csv > lab.csv
+expect "[tracks] DeepLabCut's labelled data (by image) refused at the row" 2 'lab.csv:4: the frame .labeled-data' -- \
+    "$dltcal" triangulate --dlt rig.csv lab.csv c2.csv
 exit $failed

@@ -14,7 +14,8 @@ static const char help[] =
     "usage: dltcal triangulate (--dlt FILE [--pixels CONV] [--imagersize W H] |\n"
     "                           --models MODEL,MODEL,...)\n"
     "                          [--wand A,B,LENGTH] [--xyzpts FILE] [--linear]\n"
-    "                          [--sigma-px S] [--jobs N] TRACKS\n"
+    "                          [--sigma-px S] [--jobs N] [--min-likelihood P]\n"
+    "                          TRACKS | DLC_CSV...\n"
     "\n"
     "Triangulate the points of TRACKS, frame by frame, from the cameras of\n"
     "--dlt FILE (the 11 DLT coefficients of DLTdv, DLTcal, easyWand or Argus:\n"
@@ -22,7 +23,10 @@ static const char help[] =
     "any supported lens model, posed in one world frame). TRACKS is a vnlog\n"
     "'# frame point camera u v' (camera: 1-based position in the camera list)\n"
     "or DLTdv's and Argus's xypts.csv (a header pt1_cam1_X,pt1_cam1_Y,...,\n"
-    "one row per frame, NaN or empty for unseen), told apart by content.\n"
+    "one row per frame, NaN or empty for unseen), told apart by content; or\n"
+    "DeepLabCut's CSV, one file per camera in the cameras' order (its body\n"
+    "parts, matched by name, are points 1, 2, ... named in '## point' lines;\n"
+    "--min-likelihood P: a point below P is unseen; default 0).\n"
     "\n"
     "The pixels of TRACKS, and the DLT coefficients, are in the convention\n"
     "--pixels CONV: opencv (the default: 0-based pixel centres, y down),\n"
@@ -33,7 +37,7 @@ static const char help[] =
     "\n"
     "Each point is triangulated from every camera that sees it (the linear\n"
     "solution, then refined to the least reprojection error unless --linear).\n"
-    "Standard output is a vnlog, one row per frame and point:\n"
+    "Standard output is a vnlog, one row per frame and point a camera saw:\n"
     "  frame point X Y Z ncams rms_px dltdv_res_px sigma_X sigma_Y sigma_Z\n"
     "  max_ray_angle_deg status\n"
     "rms_px is sqrt(sum(du^2 + dv^2) / n) over the n cameras; dltdv_res_px is\n"
@@ -63,7 +67,8 @@ static const char help[] =
     X(OPT_XYZPTS, "xyzpts", required_argument)        \
     X(OPT_LINEAR, "linear", no_argument)              \
     X(OPT_SIGMA, "sigma-px", required_argument)       \
-    X(OPT_JOBS, "jobs", required_argument)
+    X(OPT_JOBS, "jobs", required_argument)            \
+    X(OPT_MIN_LIKELIHOOD, "min-likelihood", required_argument)
 
 #define OPT_ENUM_(value, name, has_arg) value,
 #define OPT_ENTRY_(value, name, has_arg) {name, has_arg, NULL, value},
@@ -112,6 +117,14 @@ static int take_option(int c, int argc, char **argv, tri_args *a)
     case OPT_WAND: return wand_arg(optarg, a);
     case OPT_JOBS: return cli_jobs_option("triangulate", optarg, &a->jobs);
     case OPT_SIGMA: return cli_positive("triangulate", "--sigma-px", optarg, &a->opt.sigma_px);
+    case OPT_MIN_LIKELIHOOD:
+        a->have_min = 1;
+        if (cli_at_least("triangulate", "--min-likelihood", optarg, 0, &a->min_likelihood))
+            return CLI_USAGE;
+        if (a->min_likelihood <= 1)
+            return CLI_OK;
+        cli_error("triangulate", "--min-likelihood %s: a likelihood is 0 to 1", optarg);
+        return CLI_USAGE;
     case OPT_IMAGERSIZE:
         a->have_size = 1;
         return cli_imagersize("triangulate", argc, argv, a->size);
@@ -125,11 +138,17 @@ static int take_option(int c, int argc, char **argv, tri_args *a)
     return CLI_USAGE;
 }
 
-/* Returns CLI_OK, CLI_USAGE (printed) or -1 (the help printed). */
+/* Returns CLI_OK, CLI_USAGE (printed) or -1 (the help printed).
+ * a->tracks is malloc'ed (the caller frees it). */
 static int parse_args(int argc, char **argv, tri_args *a)
 {
     memset(a, 0, sizeof *a);
     a->jobs = cli_jobs_default();
+    a->tracks = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *a->tracks);
+    if (!a->tracks) {
+        cli_error("triangulate", "out of memory");
+        return CLI_USAGE;
+    }
     optind = 0;
     int c;
     while ((c = cli_getopt("triangulate", argc, argv, "-:h", longopts)) != -1) {
@@ -137,17 +156,24 @@ static int parse_args(int argc, char **argv, tri_args *a)
             fputs(help, stdout);
             return -1;
         }
-        if (c == 1 ? cli_operand("triangulate", "TRACKS file", &a->tracks, optarg)
-                   : c == '?' || take_option(c, argc, argv, a))
+        if (c == 1)
+            a->tracks[a->ntracks++] = optarg;
+        else if (c == '?' || take_option(c, argc, argv, a))
             return CLI_USAGE;
+    }
+    if (a->have_min && a->ntracks == 1) {
+        cli_error("triangulate", "--min-likelihood is for DeepLabCut's CSV, a file per "
+                  "camera");
+        return CLI_USAGE;
     }
     if (!a->dlt == !a->models) {
         cli_error("triangulate", "give the cameras: --dlt FILE or --models MODEL,...");
         return CLI_USAGE;
     }
-    if (!a->tracks) {
-        cli_error("triangulate", "no TRACKS file (a vnlog '# frame point camera u v' or "
-                  "an xypts.csv; '-' for standard input)");
+    if (!a->ntracks) {
+        cli_error("triangulate", "no TRACKS file (a vnlog '# frame point camera u v', "
+                  "an xypts.csv, or DeepLabCut's CSV of each camera; '-' for standard "
+                  "input)");
         return CLI_USAGE;
     }
     if (a->dlt && dltcal_pixels_needs_height(a->pixels) && !a->have_size) {
@@ -162,13 +188,16 @@ int cmd_triangulate(int argc, char **argv)
 {
     tri_args a;
     int st = parse_args(argc, argv, &a);
-    if (st)
+    if (st) {
+        free(a.tracks);
         return st < 0 ? CLI_OK : st;
+    }
     tri_rig rig = {0};
     dltcal_tracks t = {0};
     cli_files fs = {0};
     st = tri_camera_files(&a, &rig, &fs);
-    cli_files_add(&fs, a.tracks, "TRACKS", 0);
+    for (size_t k = 0; k < a.ntracks; k++)
+        cli_files_add(&fs, a.tracks[k], "TRACKS", 0);
     if (st == CLI_OK)
         st = tri_output_files(&a, &rig, &fs);
     if (st == CLI_OK)
@@ -182,5 +211,6 @@ int cmd_triangulate(int argc, char **argv)
     cli_files_free(&fs);
     dltcal_tracks_free(&t);
     tri_rig_free(&rig);
+    free(a.tracks);
     return st;
 }

@@ -8,7 +8,12 @@
 #include "cli.h"
 
 typedef struct {
-    const char *dlt, *models, *tracks, *xyzpts;
+    const char *dlt, *models, *xyzpts;
+    const char **tracks;           /* [ntracks]: the TRACKS operands (one
+                                    * file, or DeepLabCut's, one per camera) */
+    size_t ntracks;
+    double min_likelihood;         /* --min-likelihood (DeepLabCut's) */
+    int have_min;
     dltcal_pixels pixels;          /* --pixels (opencv by default) */
     unsigned size[2];
     int have_size;                 /* --imagersize given */
@@ -39,8 +44,9 @@ int tri_read_cameras(const tri_args *a, tri_rig *rig /* out */);
 void tri_rig_free(tri_rig *rig);
 int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t /* out */);
 
-/* Triangulate, print the vnlog, write --xyzpts, report --wand. Returns
- * CLI_OK, CLI_PARTIAL (no point could be triangulated) or CLI_USAGE. */
+/* Triangulate, print the vnlog (DeepLabCut's point names first, as ##
+ * lines), write --xyzpts, report --wand. Returns CLI_OK, CLI_PARTIAL (no
+ * point could be triangulated) or CLI_USAGE. */
 int tri_run(const tri_args *a, const tri_rig *rig, const dltcal_tracks *t);
 
 #endif

@@ -149,7 +149,16 @@ void tri_rig_free(tri_rig *rig)
 int tri_read_tracks(const tri_args *a, const tri_rig *rig, dltcal_tracks *t)
 {
     dltcal_error err = {0};
-    if (dltcal_tracks_read(a->tracks, rig->ncams, t, &err) != DLTCAL_OK)
+    if (a->ntracks > 1 && a->ntracks != rig->ncams) {
+        cli_error("triangulate", "%zu TRACKS files for %zu cameras: DeepLabCut's CSV is a "
+                  "file per camera, in the cameras' order", a->ntracks, rig->ncams);
+        return CLI_USAGE;
+    }
+    const int st = a->ntracks > 1
+                       ? dltcal_deeplabcut_read(a->ntracks, a->tracks, a->min_likelihood, t,
+                                                &err)
+                       : dltcal_tracks_read(a->tracks[0], rig->ncams, t, &err);
+    if (st != DLTCAL_OK)
         return cli_fail("triangulate", &err);
     for (size_t i = 0; i < t->nobs; i++) {
         dltcal_track_obs *o = &t->obs[i];
@@ -377,7 +386,14 @@ static size_t triangulate_all(tri_job *job)
  * CLI_USAGE (printed: it could not be written). */
 static int print_rows(const tri_job *job)
 {
-    const size_t nb = (job->t->nsightings + job->per - 1) / job->per;
+    const dltcal_tracks *t = job->t;
+    const size_t nb = (t->nsightings + job->per - 1) / job->per;
+    for (size_t p = 0; t->point_name && p < t->npoints; p++) {
+        printf("## point %ld: ", t->point[p]); /* a name is text from outside */
+        if (cli_put_quoted(stdout, DLTCAL_QUOTE_TERMINAL, t->point_name[p]) != 0)
+            fputs("(a name that could not be shown)", stdout);
+        putchar('\n');
+    }
     fputs(legend, stdout);
     for (size_t b = 0; b < nb; b++)
         fwrite(job->blocks[b].text, 1, job->blocks[b].len, stdout);

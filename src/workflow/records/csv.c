@@ -31,3 +31,11 @@ const char *dltcal__csv_field(const char *s, const char *eol, const char **f,
     *fe = e;
     return comma ? comma + 1 : eol + 1;
 }
+
+int dltcal__csv_open_quote(const char *s, const char *eol)
+{
+    int odd = 0;
+    for (; s < eol; s++)
+        odd ^= *s == '"';
+    return odd;
+}

@@ -40,6 +40,11 @@ void dltcal__views_end(void *capacity);
 const char *dltcal__csv_field(const char *s, const char *eol, const char **f,
                               const char **fe);
 
+/* 1 if [s, eol) holds an odd number of double quotes: a quoted field
+ * that runs past the line's end (a line break inside a field, which the
+ * readers do not take: a row is a line). */
+int dltcal__csv_open_quote(const char *s, const char *eol);
+
 /* Tracks (tracks.c): an observation as a reader finds it, before the
  * tracks are built. seen 0: it only names its frame and point (a vnlog's
  * '-', an xypts.csv's NaN), which the tracks list then. */

@@ -400,6 +400,9 @@ static int xypts_header(const char *p, const char *eol, size_t ncams, xycol **co
     size_t cap = 0, n = 0;
     *cols = NULL;
     int st = DLTCAL_OK;
+    if (dltcal__csv_open_quote(p, eol))
+        return dltcal__fail(err, DLTCAL_EPARSE, name, 1,
+                            "a quoted field does not close on its line");
     for (const char *s = p; s <= eol && st == DLTCAL_OK; n++) {
         const char *f, *fe;
         s = dltcal__csv_field(s, eol, &f, &fe);
@@ -575,6 +578,10 @@ int dltcal_tracks_parse(const char *text, size_t len, const char *name, size_t n
     while (i < len && isspace((unsigned char)text[i]))
         i++;
     const int xy = !(i < len && text[i] == '#');
+    if (len - i >= 7 && memcmp(text + i, "scorer,", 7) == 0)
+        return dltcal__fail(err, DLTCAL_EPARSE, name, 1,
+                            "DeepLabCut's CSV holds one camera's tracks: give every "
+                            "camera's file (dltcal_deeplabcut_read())");
     int st = xy ? read_xypts(text, len, name, ncams, t, err)
                 : read_vnlog(text, len, name, ncams, t, err);
     if (st != DLTCAL_OK)
