@@ -75,16 +75,35 @@ static int pnm_size(header *hd, unsigned long wh[2])
     return DLTCAL_OK;
 }
 
-/* Walk the markers to the first start-of-frame. */
+/* The next JPEG marker: fill bytes 0xFF before it skipped (JPEG allows
+ * any number), then its code; -1 at the end, or at a byte that is not
+ * 0xFF where a marker must be (libjpeg warns of "extraneous bytes" and
+ * reads on, but OpenCV takes the warning for an error: so does this). */
+static int jpeg_marker(FILE *f)
+{
+    int c = getc(f);
+    if (c != 0xFF)
+        return -1;
+    while (c == 0xFF)
+        c = getc(f);
+    return c == EOF || c == 0 ? -1 : c;
+}
+
+/* Walk the markers to the first start-of-frame, as the decoder does:
+ * fill bytes skipped, the markers that have no length (RSTn, TEM) stepped
+ * over, the start of scan or the end before any frame an error. */
 static int jpeg_size(header *hd, unsigned long wh[2])
 {
-    unsigned char m[9];
+    unsigned char m[7];
     fseek(hd->f, 2, SEEK_SET);
-    while (fread(m, 1, 4, hd->f) == 4 && m[0] == 0xFF) {
-        const unsigned marker = m[1], len = be16(m + 2);
-        if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-            marker != 0xCC) {
-            if (fread(m, 1, 5, hd->f) != 5)
+    for (int c; (c = jpeg_marker(hd->f)) >= 0;) {
+        if ((c >= 0xD0 && c <= 0xD7) || c == 0x01)
+            continue;
+        if (c == 0xDA || c == 0xD9 || c == 0xD8 || fread(m, 1, 2, hd->f) != 2)
+            break;
+        const unsigned len = be16(m);
+        if (c >= 0xC0 && c <= 0xCF && c != 0xC4 && c != 0xC8 && c != 0xCC) {
+            if (len < 8 || fread(m, 1, 5, hd->f) != 5)
                 break;
             wh[1] = be16(m + 1);
             wh[0] = be16(m + 3);

@@ -225,26 +225,47 @@ START_TEST(test_hostile_tiff)
 }
 END_TEST
 
-/* OpenCV's own files: the size cv2.imread reads back. */
+/* OpenCV's own files, JPEGs with fill and stray bytes before their
+ * markers (issue 23, item 7: refused as "no JPEG start of frame", read by
+ * cv2 and FreeImage), and every image of the test data and the fuzz
+ * corpus: the size cv2.imread reads back. */
 START_TEST(test_opencv_files)
 {
-    char cmd[512], path[512];
-    snprintf(cmd, sizeof cmd, "%s tests/workflow/image/imagesize_reference.py %s", PYTHON, tmpdir);
+    char cmd[1024], path[1024], line[1100];
+    snprintf(cmd, sizeof cmd, "%s tests/workflow/image/imagesize_reference.py %s "
+             "tests/fuzz/corpus/imagesize tests/data '%s'", PYTHON, tmpdir, tu_data_dir());
     ck_assert_msg(system(cmd) == 0, "%s failed", cmd);
     snprintf(path, sizeof path, "%s/manifest.txt", tmpdir);
     FILE *f = fopen(path, "r");
     ck_assert_ptr_nonnull(f);
-    char name[128];
-    unsigned w, h, count = 0, kinds = 0;
-    while (fscanf(f, "%127s %u %u", name, &w, &h) == 3) {
-        snprintf(path, sizeof path, "%s/%s", tmpdir, name);
-        expect_size(path, w, h);
+    unsigned w, h, count = 0, kinds = 0, padded = 0, found = 0;
+    int at = 0;
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = 0;
+        at = 0;
+        const int refused = sscanf(line, "- - %n", &at) == 0 && at > 0;
+        if (!refused && sscanf(line, "%u %u %n", &w, &h, &at) != 2)
+            continue;
+        const char *name = line + at;
+        if (name[0] == '/')
+            snprintf(path, sizeof path, "%s", name);
+        else
+            snprintf(path, sizeof path, "%s/%s", tmpdir, name);
+        if (refused)
+            expect_refused(path, DLTCAL_EPARSE, "no JPEG start of frame");
+        else
+            expect_size(path, w, h);
         kinds |= strstr(name, ".bmp") ? 1u : strstr(name, ".tif") ? 2u : 4u;
+        padded += strstr(name, "fill") || strstr(name, "stray");
+        found += name[0] == '/';
         count++;
     }
     fclose(f);
     ck_assert_uint_ge(count, 50);
     ck_assert_uint_eq(kinds, 7);
+    ck_assert_uint_eq(padded, 3);
+    printf("  imagesize: %u images as cv2 reads them, %u of them found in the test data\n",
+           count, found);
 }
 END_TEST
 
