@@ -252,9 +252,11 @@ DLTCAL_API void dltcal_model_free(dltcal_model *m);
 /* Write m to path, every number with 17 significant digits, so that mrcal's
  * readers get back exactly these doubles. The file is written whole or not
  * at all: to a temporary name in the same directory, then renamed. comment
- * (may be NULL) is written as '#' lines at the top. path "-" writes to
- * standard output. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EINVAL (a
- * non-finite number, or nintrinsics < 4). */
+ * (may be NULL) is written as '#' lines at the top, one per line of it,
+ * each quoted for a terminal (DLTCAL_QUOTE_TERMINAL: a control cannot end
+ * the comment). path "-" writes to standard output. Returns DLTCAL_OK,
+ * DLTCAL_EIO, DLTCAL_EINVAL (a non-finite number, nintrinsics < 4, or a
+ * lens model mrcal does not know with nintrinsics). */
 DLTCAL_API int dltcal_model_write(const char *path, const dltcal_model *m,
                                   const char *comment, dltcal_error *err);
 
@@ -276,15 +278,17 @@ DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
  * pose as rt_cam_ref. The skew has no place in mrcal's models and is
  * dropped; *skew_lost (may be NULL) receives it. m->intrinsics is
  * allocated (dltcal_model_free). Returns DLTCAL_OK, DLTCAL_EINVAL (an
- * unknown lens model) or DLTCAL_ENOMEM. */
+ * unknown lens model, a number not finite, fx or fy not positive, R not a
+ * rotation to 1e-9) or DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_model_from_lens(const dltcal_lens *lens,
                                       const dltcal_pose *pose, unsigned width,
                                       unsigned height, dltcal_model *m /* out */,
                                       double *skew_lost /* out, may be NULL */);
 
-/* The lens (skew 0) and pose of m. Returns DLTCAL_OK, or
+/* The lens (skew 0) and pose of m. Returns DLTCAL_OK,
  * DLTCAL_EUNSUPPORTED for a lens model the core lacks (the splined and
- * CAHVOR families, ...). */
+ * CAHVOR families, ...), or DLTCAL_EINVAL for what is not a camera (a
+ * number not finite, fx or fy not positive). */
 DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m,
                                     dltcal_lens *lens /* out */,
                                     dltcal_pose *pose /* out */);
@@ -749,6 +753,15 @@ DLTCAL_API int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv,
                                         size_t ncams, const dltcal_projection *P,
                                         dltcal_error *err);
 
+/* The same into the batch b (dltcal_file_batch_add()): in place only when
+ * b is committed, with a command's other outputs. On failure b is given
+ * up. Returns what dltcal_dlt_write_cameras() returns. */
+DLTCAL_API int dltcal_dlt_write_cameras_batch(dltcal_file_batch *b, const char *path,
+                                              dltcal_pixels conv, size_t nheights,
+                                              const double *heights, size_t ncams,
+                                              const dltcal_projection *P,
+                                              dltcal_error *err);
+
 /* One camera's profile, the row Argus, easyWand and DLTdv 8 read with the
  * DLT coefficients of undistorted pixels: cam# f w h cx cy AR k1 k2 t1 t2
  * k3 (dltcal-dlt(5) says what each tool makes of each field). The
@@ -786,6 +799,11 @@ DLTCAL_API int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width,
 DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
                                     const dltcal_profile *profiles,
                                     dltcal_error *err);
+
+/* The same into the batch b, as dltcal_dlt_write_cameras_batch(). */
+DLTCAL_API int dltcal_profile_write_batch(dltcal_file_batch *b, const char *path,
+                                          size_t n, const dltcal_profile *profiles,
+                                          dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * Tracks: points followed over frames by several cameras, for

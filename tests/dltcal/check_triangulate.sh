@@ -84,7 +84,7 @@ for case in "zero.csv:column 2" "rank2.csv:column 2" "tiny.csv:column 2"; do
         "$dltcal" triangulate --dlt "$f" t.vnl
     [ -s out ] && fail "[cameras] --dlt $f: printed rows: $(head -3 out)"
 done
-expect "[cameras] --models with fx = 0: camera 2 named, exit 2" 2 'camera 2 \(fx0.cameramodel\):' -- \
+expect "[cameras] --models with fx = 0: the model named, exit 2" 2 'fx0.cameramodel: not a camera' -- \
     "$dltcal" triangulate --models cam1.cameramodel,fx0.cameramodel t.vnl
 [ -s out ] && fail "[cameras] fx = 0: printed rows: $(head -3 out)"
 expect "[cameras] --models: the good rig triangulates" 0 EMPTY -- \

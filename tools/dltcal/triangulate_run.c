@@ -47,6 +47,11 @@ static int read_model(const char *path, dltcal_rig_camera *c, double *height)
     int st = dltcal_model_to_lens(&m, &c->lens, &c->pose);
     *height = m.imagersize[1];
     dltcal_model_free(&m);
+    if (st == DLTCAL_EINVAL) {
+        cli_error("triangulate", "%s: not a camera: its intrinsics must be finite, fx and fy "
+                  "positive", path);
+        return CLI_USAGE;
+    }
     if (st != DLTCAL_OK) {
         cli_error("triangulate", "%s: %s (%s)", path, dltcal_strerror(st), m.lensmodel);
         return CLI_USAGE;

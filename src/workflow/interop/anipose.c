@@ -34,7 +34,7 @@ static void write_anipose(FILE *f, const void *ctx)
         double d[8];
         dltcal__fmt_dist(&c->lens, d);
         fprintf(f, "%s[cam_%zu]\nname = ", i ? "\n" : "", i);
-        dltcal__fmt_quoted(f, c->name);
+        (void)dltcal__quote_put(f, DLTCAL_QUOTE_TOML, c->name); /* checked */
         fprintf(f, "\nsize = [%u, %u]\nmatrix = [", c->imagersize[0], c->imagersize[1]);
         for (int r = 0; r < 3; r++) {
             fputs(r ? ", " : "", f);
@@ -56,7 +56,7 @@ int dltcal_anipose_write(const char *path, size_t n, const dltcal_xcamera *c,
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV5);
-    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "anipose", err);
+    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "anipose", DLTCAL_QUOTE_TOML, err);
     const anipose_out o = {c, n};
     return st != DLTCAL_OK ? st : dltcal__fmt_write(path, write_anipose, &o, err);
 }

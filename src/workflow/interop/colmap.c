@@ -92,12 +92,18 @@ int dltcal_colmap_write(const char *cameras_path, const char *images_path,
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV5) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV8);
-    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "colmap", err);
+    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "colmap", DLTCAL__NAMES_NONE, err);
     if (st == DLTCAL_OK)
         st = check_names(c, n, err);
     if (st != DLTCAL_OK)
         return st;
     const colmap_out o = {c, n};
-    st = dltcal__fmt_write(cameras_path, write_cameras, &o, err);
-    return st != DLTCAL_OK ? st : dltcal__fmt_write(images_path, write_images, &o, err);
+    dltcal_file_batch b = {0}; /* both files or neither */
+    st = dltcal__fmt_write_batch(&b, cameras_path, write_cameras, &o, err);
+    if (st == DLTCAL_OK)
+        st = dltcal__fmt_write_batch(&b, images_path, write_images, &o, err);
+    if (st == DLTCAL_OK)
+        st = dltcal_file_batch_commit(&b, err);
+    dltcal_file_batch_abort(&b);
+    return st;
 }

@@ -97,7 +97,7 @@ static int camera_params(lines *t, int m, dltcal_xcamera *c, dltcal_error *err)
     k[3] = (double)(x[3 - f] - 0.5L);
     for (int i = 0; i < nd; i++)
         d[i] = (double)x[4 - f + i];
-    dltcal__fmt_lens(&c->lens, k, d, nd == 0 ? 0 : nd < 4 ? 4 : (size_t)nd);
+    dltcal__fmt_lens(&c->lens, k, d, nd == 0 ? 0 : nd < 4 ? 4 : (size_t)nd, 0);
     return DLTCAL_OK;
 }
 
@@ -201,7 +201,14 @@ static int read_images(lines *t, const dltcal_xcamera *cams, const long *ids, si
         int st = image_line(t, cams, ids, ncams, x, err);
         if (st != DLTCAL_OK)
             return st;
-        next_line(t); /* the 2D points, not needed */
+        /* the 2D points (not needed), X Y POINT3D_ID each: a line that is
+         * not (another image's, when the points lines are missing) would
+         * be swallowed */
+        if (next_line(t) && t->ntok % 3 != 0)
+            return dltcal__fail(err, DLTCAL_EPARSE, t->name, t->line,
+                                "the line after an image holds its 2D points, X Y "
+                                "POINT3D_ID each; %zu fields (an image takes two lines, "
+                                "the second empty when it has no points)", t->ntok);
     }
     if (*n == 0)
         return dltcal__fail(err, DLTCAL_EPARSE, t->name, 0, "no image");
@@ -255,10 +262,5 @@ int dltcal_colmap_read(const char *cameras_path, const char *images_path,
     void *saved = dltcal__locale_c();
     int st = import_c(cameras_path, images_path, c, n, err);
     dltcal__locale_restore(saved);
-    if (st != DLTCAL_OK) {
-        free(*c);
-        *c = NULL;
-        *n = 0;
-    }
-    return st;
+    return dltcal__fmt_read_done(cameras_path, st, c, n, err);
 }

@@ -62,8 +62,18 @@ static int nonfinite(const dltcal_xcamera *c)
     return -1;
 }
 
+/* 1 if c's name can be written as names says. */
+static int name_fits(const char *name, int names)
+{
+    size_t need;
+    if (names == DLTCAL__NAMES_NONE)
+        return 1;
+    return dltcal_quote((dltcal_quote_lang)names, name, strlen(name), NULL, 0, &need) !=
+           DLTCAL_EUNSUPPORTED;
+}
+
 int dltcal__fmt_check(const dltcal_xcamera *c, size_t n, size_t maxn, unsigned lenses,
-                      const char *fmt, dltcal_error *err)
+                      const char *fmt, int names, dltcal_error *err)
 {
     if (n < 1 || n > maxn)
         return dltcal__fail(err, DLTCAL_EINVAL, fmt, 0,
@@ -84,12 +94,58 @@ int dltcal__fmt_check(const dltcal_xcamera *c, size_t n, size_t maxn, unsigned l
             return dltcal__fail(err, DLTCAL_EUNSUPPORTED, fmt, 0,
                                 "%s: the format has no lens model like %s", c[i].name,
                                 lname ? lname : "this one");
-        for (const char *s = c[i].name; *s; s++)
-            if ((unsigned char)*s < 0x20 || *s == 0x7f)
-                return dltcal__fail(err, DLTCAL_EINVAL, fmt, 0,
-                                    "camera %zu: a control character in its name", i);
+        if (dltcal__fmt_control(c[i].name))
+            return dltcal__fail(err, DLTCAL_EINVAL, fmt, 0,
+                                "camera %zu: a control character in its name", i + 1);
+        if (!name_fits(c[i].name, names))
+            return dltcal__fail(err, DLTCAL_EUNSUPPORTED, fmt, 0,
+                                "camera %zu: the format cannot hold its name '%s' (it "
+                                "holds UTF-8 text)", i + 1, c[i].name);
+        if (!(c[i].lens.p[DLTCAL_PARAM_FX] > 0) || !(c[i].lens.p[DLTCAL_PARAM_FY] > 0))
+            return dltcal__fail(err, DLTCAL_EINVAL, fmt, 0,
+                                "%s: fx %.17g, fy %.17g: a focal length must be positive",
+                                c[i].name, c[i].lens.p[DLTCAL_PARAM_FX],
+                                c[i].lens.p[DLTCAL_PARAM_FY]);
         if (c[i].imagersize[0] == 0 || c[i].imagersize[1] == 0)
             return dltcal__fail(err, DLTCAL_EINVAL, fmt, 0, "%s: no image size", c[i].name);
+    }
+    return DLTCAL_OK;
+}
+
+int dltcal__fmt_control(const char *s)
+{
+    for (const unsigned char *u = (const unsigned char *)s; *u; u++)
+        if (*u < 0x20 || *u == 0x7f || (u[0] == 0xC2 && u[1] >= 0x80 && u[1] <= 0x9F))
+            return 1;
+    return 0;
+}
+
+int dltcal__fmt_read_done(const char *path, int st, dltcal_xcamera **c, size_t *n,
+                          dltcal_error *err)
+{
+    if (st == DLTCAL_OK)
+        st = dltcal__fmt_read_check(path, *c, *n, err);
+    if (st != DLTCAL_OK) {
+        free(*c);
+        *c = NULL;
+        *n = 0;
+    }
+    return st;
+}
+
+int dltcal__fmt_read_check(const char *path, dltcal_xcamera *c, size_t n, dltcal_error *err)
+{
+    const char *name = strcmp(path, "-") ? path : "stdin";
+    for (size_t i = 0; i < n; i++) {
+        if (dltcal__fmt_control(c[i].name))
+            return dltcal__fail(err, DLTCAL_EPARSE, name, 0,
+                                "camera %zu: a control character in its name (a line break "
+                                "or an escape sequence would reach the terminal)", i + 1);
+        const double fx = c[i].lens.p[DLTCAL_PARAM_FX], fy = c[i].lens.p[DLTCAL_PARAM_FY];
+        if (!(fx > 0) || !(fy > 0))
+            return dltcal__fail(err, DLTCAL_EPARSE, name, 0,
+                                "camera %zu (%s): fx %.17g, fy %.17g: a focal length must "
+                                "be positive", i + 1, c[i].name, fx, fy);
     }
     return DLTCAL_OK;
 }
@@ -101,20 +157,11 @@ void dltcal__fmt_float(FILE *f, double x)
     fprintf(f, strpbrk(buf, ".eEn") ? "%s" : "%s.0", buf);
 }
 
-void dltcal__fmt_quoted(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\')
-            fputc('\\', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
-}
 
-/* write(f, ctx) into memory, then to path; in the caller's locale. */
-static int write_c(const char *path, dltcal__fmt_writer write, const void *ctx,
-                   dltcal_error *err)
+/* write(f, ctx) into memory, then to path (or into the batch b); in the
+ * caller's locale. */
+static int write_c(dltcal_file_batch *b, const char *path, dltcal__fmt_writer write,
+                   const void *ctx, dltcal_error *err)
 {
     char *text = NULL;
     size_t len = 0;
@@ -127,18 +174,24 @@ static int write_c(const char *path, dltcal__fmt_writer write, const void *ctx,
         free(text);
         return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
     }
-    int st = dltcal_file_write(path, text, len, err);
+    int st = dltcal__file_put(b, path, text, len, err);
     free(text);
+    return st;
+}
+
+int dltcal__fmt_write_batch(dltcal_file_batch *b, const char *path,
+                            dltcal__fmt_writer write, const void *ctx, dltcal_error *err)
+{
+    void *saved = dltcal__locale_c();
+    int st = write_c(b, path, write, ctx, err);
+    dltcal__locale_restore(saved);
     return st;
 }
 
 int dltcal__fmt_write(const char *path, dltcal__fmt_writer write, const void *ctx,
                       dltcal_error *err)
 {
-    void *saved = dltcal__locale_c();
-    int st = write_c(path, write, ctx, err);
-    dltcal__locale_restore(saved);
-    return st;
+    return dltcal__fmt_write_batch(NULL, path, write, ctx, err);
 }
 
 void dltcal__fmt_dist(const dltcal_lens *l, double d[8])
@@ -148,23 +201,34 @@ void dltcal__fmt_dist(const dltcal_lens *l, double d[8])
         d[k] = 4 + k < n ? l->p[4 + k] : 0;
 }
 
-int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t nd)
+void dltcal__fmt_smallest(dltcal_lens *l)
 {
-    double all[8] = {0};
-    if (nd != 0 && nd != 4 && nd != 5 && nd != 8)
-        return DLTCAL_EUNSUPPORTED;
-    memcpy(all, d, nd * sizeof *d);
-    memset(l, 0, sizeof *l);
-    memcpy(l->p, k, 4 * sizeof *k);
-    memcpy(l->p + 4, all, sizeof all);
+    const int n = dltcal_lensmodel_nparams(l->lensmodel);
     int used = 0;
-    for (int i = 0; i < 8; i++)
-        if (all[i] != 0)
-            used = i + 1;
+    for (int i = 4; i < n && i < 12; i++)
+        if (l->p[i] != 0)
+            used = i - 3;
     l->lensmodel = used == 0   ? DLTCAL_LENS_PINHOLE
                    : used <= 4 ? DLTCAL_LENS_OPENCV4
                    : used == 5 ? DLTCAL_LENS_OPENCV5
                                : DLTCAL_LENS_OPENCV8;
+}
+
+int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t nd,
+                     int by_count)
+{
+    if (nd != 0 && nd != 4 && nd != 5 && nd != 8)
+        return DLTCAL_EUNSUPPORTED;
+    memset(l, 0, sizeof *l);
+    memcpy(l->p, k, 4 * sizeof *k);
+    memcpy(l->p + 4, d, nd * sizeof *d);
+    l->lensmodel = nd == 8 ? DLTCAL_LENS_OPENCV8 : nd == 5 ? DLTCAL_LENS_OPENCV5
+                                                           : DLTCAL_LENS_OPENCV4;
+    int zeros = 1; /* the file says which: 4, 5 or 8; all zeros PINHOLE */
+    for (size_t i = 0; i < nd; i++)
+        zeros &= d[i] == 0;
+    if (!by_count || zeros)
+        dltcal__fmt_smallest(l);
     return DLTCAL_OK;
 }
 

@@ -13,15 +13,32 @@
 /* The lens models a format holds, as bits 1u << dltcal_lensmodel. */
 #define DLTCAL__LENSBIT(m) (1u << (m))
 
+/* A format that writes no names (the others quote them for their
+ * language, a dltcal_quote_lang). */
+#define DLTCAL__NAMES_NONE (-1)
+
 /* DLTCAL_OK, or the first reason why c[n] cannot go into format fmt
  * exactly: n outside 1..maxn, a non-finite number, a skew other than 0, a
- * lens model outside lenses, an image size of 0; where names the format. */
+ * lens model outside lenses, fx or fy not positive, an image size of 0, a
+ * name with a control character or one the format cannot hold (names: a
+ * dltcal_quote_lang, or DLTCAL__NAMES_NONE); where names the format. */
 int dltcal__fmt_check(const dltcal_xcamera *c, size_t n, size_t maxn,
-                      unsigned lenses, const char *fmt, dltcal_error *err);
+                      unsigned lenses, const char *fmt, int names, dltcal_error *err);
 
-/* s as a double-quoted YAML or TOML string (\" and \\ escaped; the
- * checks refuse control characters). */
-void dltcal__fmt_quoted(FILE *f, const char *s);
+/* 1 if s holds a control character (C0, DEL, or C1 in UTF-8). */
+int dltcal__fmt_control(const char *s);
+
+/* What a user gives in a file is checked for what a camera is, after
+ * each reader (path's cameras c[n]; their numbers are finite when read):
+ * fx and fy positive, no control character in a name. DLTCAL_OK or
+ * DLTCAL_EPARSE naming the camera. */
+int dltcal__fmt_read_check(const char *path, dltcal_xcamera *c, size_t n,
+                           dltcal_error *err);
+
+/* A reader's end: dltcal__fmt_read_check() when st is DLTCAL_OK; on
+ * failure *c freed, *c NULL and *n 0. Returns the status. */
+int dltcal__fmt_read_done(const char *path, int st, dltcal_xcamera **c, size_t *n,
+                          dltcal_error *err);
 
 /* x with 17 significant digits, always as a float ("1000.0", not
  * "1000": Kalibr's reader refuses an integer focal length). */
@@ -35,15 +52,27 @@ typedef void (*dltcal__fmt_writer)(FILE *f, const void *ctx);
 int dltcal__fmt_write(const char *path, dltcal__fmt_writer write, const void *ctx,
                       dltcal_error *err);
 
+/* The same into the batch b (b NULL: dltcal__fmt_write()); on failure b
+ * is given up. */
+int dltcal__fmt_write_batch(dltcal_file_batch *b, const char *path,
+                            dltcal__fmt_writer write, const void *ctx, dltcal_error *err);
+
 /* The distortion coefficients of a lens as k1 k2 p1 p2 k3 k4 k5 k6 (zeros
  * where the model has none) into d[8]. */
 void dltcal__fmt_dist(const dltcal_lens *l, double d[8]);
 
 /* The lens of fx fy cx cy and nd coefficients d (OpenCV's order; nd 0, 4,
- * 5 or 8), with the smallest model that projects the same: all zeros
- * PINHOLE, k3 = 0 (and k4..k6 = 0) OPENCV4, k4..k6 = 0 OPENCV5. Returns
+ * 5 or 8): with by_count, the model nd says (all zeros PINHOLE: OpenCV's
+ * files, whose length says which the writer meant); else the smallest
+ * model that projects the same: all zeros PINHOLE, k3 = 0 (and k4..k6 =
+ * 0) OPENCV4, k4..k6 = 0 OPENCV5 (the formats of fixed length). Returns
  * DLTCAL_OK, or DLTCAL_EUNSUPPORTED for another nd. */
-int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t nd);
+int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t nd,
+                     int by_count);
+
+/* l's lens model lowered to the smallest that projects the same (as
+ * dltcal__fmt_lens without by_count). */
+void dltcal__fmt_smallest(dltcal_lens *l);
 
 /* Append a zeroed camera to *c (*n of *cap). NULL when out of memory. */
 dltcal_xcamera *dltcal__fmt_push(dltcal_xcamera **c, size_t *n, size_t *cap);

@@ -73,7 +73,8 @@ int dltcal_kalibr_write(const char *path, size_t n, const dltcal_xcamera *c,
 {
     const unsigned lenses = DLTCAL__LENSBIT(DLTCAL_LENS_PINHOLE) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4);
-    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "kalibr (pinhole-radtan)", err);
+    int st = dltcal__fmt_check(c, n, (size_t)-1, lenses, "kalibr (pinhole-radtan)",
+                               DLTCAL__NAMES_NONE, err);
     const kalibr_out o = {c, n};
     return st != DLTCAL_OK ? st : dltcal__fmt_write(path, write_kalibr, &o, err);
 }
@@ -94,9 +95,14 @@ static int chain(dltcal__yaml *y, yaml_node_t *node, const double rta[6], double
                          T[4 * i + 2] * T[4 * j + 2];
             worst = fmax(worst, fabs(dot - (i == j)));
         }
+    const double det = T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
+                       T[2] * (T[4] * T[9] - T[5] * T[8]);
     if (n != 16 || T[12] != 0 || T[13] != 0 || T[14] != 0 || T[15] != 1 || !(worst <= 1e-9))
         return dltcal__fail(err, DLTCAL_EPARSE, y->name, dltcal__yaml_line(node),
                             "T_cn_cnm1: not a 4x4 rigid transform");
+    if (!(det > 0))
+        return dltcal__fail(err, DLTCAL_EPARSE, y->name, dltcal__yaml_line(node),
+                            "T_cn_cnm1: a reflection (det %.3g), not a rotation", det);
     double Ra[3][3], Rb[3][3];
     dltcal_rodrigues_to_matrix(rta, Ra);
     for (int i = 0; i < 3; i++) {
@@ -156,13 +162,34 @@ static int read_cam(dltcal__yaml *y, yaml_node_t *cam, const dltcal_xcamera *pre
         st = chain(y, T, prev->rt, c->rt, err);
     if (st != DLTCAL_OK)
         return st;
-    dltcal__fmt_lens(&c->lens, k, d, 4);
+    dltcal__fmt_lens(&c->lens, k, d, 4, 0);
     c->imagersize[0] = (unsigned)wh[0];
     c->imagersize[1] = (unsigned)wh[1];
     return DLTCAL_OK;
 }
 
-/* cam0, cam1, ... of the document, until one is missing. */
+/* A camN beyond the chain's n cameras (issue 22, item 18: cam0 and cam2
+ * imported cam0 alone): named. */
+static int gap(dltcal__yaml *y, size_t n, dltcal_error *err)
+{
+    const yaml_node_t *root = dltcal__yaml_root(y);
+    for (yaml_node_pair_t *p = root->data.mapping.pairs.start;
+         p < root->data.mapping.pairs.top; p++) {
+        yaml_node_t *k = yaml_document_get_node(&y->doc, p->key);
+        const char *t = dltcal__yaml_text(k);
+        if (!t || strncmp(t, "cam", 3) != 0 || !t[3] ||
+            strspn(t + 3, "0123456789") != strlen(t + 3) || strlen(t + 3) > 9 ||
+            strtoul(t + 3, NULL, 10) < n)
+            continue;
+        return dltcal__fail(err, DLTCAL_EPARSE, y->name, dltcal__yaml_line(k),
+                            "%s, but no cam%zu: Kalibr's chain relates each camera to the "
+                            "one before (T_cn_cnm1), so none can be missing", t, n);
+    }
+    return DLTCAL_OK;
+}
+
+/* cam0, cam1, ... of the document, until one is missing; a camN after
+ * that is an error. */
 static int read_chain(dltcal__yaml *y, dltcal_xcamera **c, size_t *n, dltcal_error *err)
 {
     size_t cap = 0;
@@ -171,7 +198,9 @@ static int read_chain(dltcal__yaml *y, dltcal_xcamera **c, size_t *n, dltcal_err
         yaml_node_t *cam;
         snprintf(key, sizeof key, "cam%zu", *n);
         int st = dltcal__yaml_get(y, dltcal__yaml_root(y), key, *n == 0, &cam, err);
-        if (st != DLTCAL_OK || !cam)
+        if (st == DLTCAL_OK && !cam)
+            return gap(y, *n, err);
+        if (st != DLTCAL_OK)
             return st;
         dltcal_xcamera *x = dltcal__fmt_push(c, n, &cap);
         if (!x)
@@ -194,10 +223,5 @@ int dltcal_kalibr_read(const char *path, size_t *n, dltcal_xcamera **c,
         return st;
     st = read_chain(&y, c, n, err);
     dltcal__yaml_free(&y);
-    if (st != DLTCAL_OK) {
-        free(*c);
-        *c = NULL;
-        *n = 0;
-    }
-    return st;
+    return dltcal__fmt_read_done(path, st, c, n, err);
 }

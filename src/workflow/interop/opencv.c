@@ -67,7 +67,8 @@ int dltcal_opencv_write(const char *path, const dltcal_xcamera *c, double rms,
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV5) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV8);
-    int st = dltcal__fmt_check(c, 1, 1, lenses, xml ? "opencv-xml" : "opencv", err);
+    int st = dltcal__fmt_check(c, 1, 1, lenses, xml ? "opencv-xml" : "opencv",
+                               DLTCAL__NAMES_NONE, err);
     if (st != DLTCAL_OK)
         return st;
     if (!isnan(rms) && !(rms >= 0 && isfinite(rms)))
@@ -121,7 +122,7 @@ int dltcal__cv_camera(const char *name, long lk, const double K[9], size_t nk, l
         return dltcal__fail(err, DLTCAL_EPARSE, name, lk,
                             "camera_matrix: not [fx s cx; 0 fy cy; 0 0 1]");
     const double k[4] = {K[0], K[4], K[2], K[5]};
-    if (dltcal__fmt_lens(&c->lens, k, d, nd) != DLTCAL_OK)
+    if (dltcal__fmt_lens(&c->lens, k, d, nd, 1) != DLTCAL_OK)
         return dltcal__fail(err, DLTCAL_EUNSUPPORTED, name, ld,
                             "distortion_coefficients: %zu of them (dltcal reads 0, 4, 5 "
                             "or 8%s)", nd, nd == 12 || nd == 14 ? "; no dltcal lens model "
@@ -189,11 +190,7 @@ int dltcal_opencv_read(const char *path, size_t *n, dltcal_xcamera **c,
     st = cam ? read_text(text, len, name, cam, err)
              : dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
     free(text);
-    if (st != DLTCAL_OK) {
-        free(cam);
-        return st;
-    }
     *c = cam;
-    *n = 1;
-    return DLTCAL_OK;
+    *n = cam ? 1 : 0;
+    return dltcal__fmt_read_done(path, st, c, n, err);
 }

@@ -30,7 +30,7 @@ static void write_ros(FILE *f, const void *ctx)
     dltcal__fmt_dist(&c->lens, d);
     fprintf(f, "image_width: %u\nimage_height: %u\ncamera_name: ", c->imagersize[0],
             c->imagersize[1]);
-    dltcal__fmt_quoted(f, c->name[0] ? c->name : "camera");
+    (void)dltcal__quote_put(f, DLTCAL_QUOTE_YAML, c->name[0] ? c->name : "camera");
     fputc('\n', f);
     matrix(f, "camera_matrix", 3, 3, K);
     fprintf(f, "distortion_model: %s\n", rational ? "rational_polynomial" : "plumb_bob");
@@ -45,7 +45,7 @@ int dltcal_ros_write(const char *path, const dltcal_xcamera *c, dltcal_error *er
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV4) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV5) |
                             DLTCAL__LENSBIT(DLTCAL_LENS_OPENCV8);
-    int st = dltcal__fmt_check(c, 1, 1, lenses, "ros", err);
+    int st = dltcal__fmt_check(c, 1, 1, lenses, "ros", DLTCAL_QUOTE_YAML, err);
     return st != DLTCAL_OK ? st : dltcal__fmt_write(path, write_ros, c, err);
 }
 
@@ -60,6 +60,7 @@ static int read_ros(dltcal__yaml *y, dltcal_xcamera *c, dltcal_error *err)
         st = dltcal__cv_read(y, root, c, err);
     if (st != DLTCAL_OK)
         return st;
+    dltcal__fmt_smallest(&c->lens); /* plumb_bob has 5, whatever the lens */
     const char *m = dltcal__yaml_text(model);
     const int nd = dltcal_lensmodel_nparams(c->lens.lensmodel) - 4;
     const int ok = m && (strcmp(m, "plumb_bob") == 0 ? nd <= 5
@@ -75,5 +76,6 @@ static int read_ros(dltcal__yaml *y, dltcal_xcamera *c, dltcal_error *err)
 
 int dltcal_ros_read(const char *path, size_t *n, dltcal_xcamera **c, dltcal_error *err)
 {
-    return dltcal__yaml_import_one(path, read_ros, c, n, err);
+    return dltcal__fmt_read_done(path, dltcal__yaml_import_one(path, read_ros, c, n, err), c,
+                                 n, err);
 }

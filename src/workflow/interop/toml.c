@@ -44,15 +44,70 @@ static void blanks(toml *t, int nl)
     }
 }
 
-/* A quoted string ("..." with \" and \\, or '...') into buf[64]. */
+/* The code point of \uXXXX (digits 4) or \UXXXXXXXX (8) at t->p, after
+ * the u; -1 when it is not one (or a surrogate, or past U+10FFFF). */
+static long hex_escape(toml *t, int digits)
+{
+    long cp = 0;
+    for (int k = 0; k < digits; k++, t->p++) {
+        const char c = t->p < t->end ? *t->p : 0;
+        const int d = c >= '0' && c <= '9'   ? c - '0'
+                      : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                      : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                             : -1;
+        if (d < 0)
+            return -1;
+        cp = cp * 16 + d;
+    }
+    return cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF) ? -1 : cp;
+}
+
+/* cp as UTF-8 into buf[*n..64). Returns 0, or -1 when it does not fit. */
+static int utf8(long cp, char *buf, size_t *n)
+{
+    unsigned char u[4];
+    const size_t k = cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4;
+    static const unsigned char lead[5] = {0, 0, 0xC0, 0xE0, 0xF0};
+    for (size_t i = k; i-- > 1; cp >>= 6)
+        u[i] = (unsigned char)(0x80 | (cp & 0x3F));
+    u[0] = (unsigned char)(lead[k] | cp);
+    if (*n + k >= 64)
+        return -1;
+    memcpy(buf + *n, u, k);
+    *n += k;
+    return 0;
+}
+
+/* One escape of a basic string at t->p (after the backslash), TOML's
+ * all: \b \t \n \f \r \" \\ \uXXXX \UXXXXXXXX (python3-toml writes \t),
+ * into buf[*n..64). */
+static int escape(toml *t, char *buf, size_t *n, dltcal_error *err)
+{
+    static const char from[] = "btnfr\"\\", to[] = "\b\t\n\f\r\"\\";
+    const char c = t->p < t->end ? *t->p++ : 0;
+    const char *k = c ? strchr(from, c) : NULL;
+    const long cp = k ? to[k - from] : c == 'u' ? hex_escape(t, 4) : c == 'U' ? hex_escape(t, 8) : -1;
+    if (cp == 0)
+        return fail(t, "a NUL in a string (\\u0000)", err);
+    if (cp < 0)
+        return fail(t, "not one of TOML's string escapes (\\b \\t \\n \\f \\r \\\" "
+                       "\\\\ \\uXXXX \\UXXXXXXXX)", err);
+    return utf8(cp, buf, n) == 0 ? DLTCAL_OK : fail(t, "a string longer than 63 bytes", err);
+}
+
+/* A quoted string ("..." with TOML's escapes, or '...' as it is) into
+ * buf[64]. */
 static int string(toml *t, char *buf, dltcal_error *err)
 {
     const char q = *t->p++;
     size_t n = 0;
     while (t->p < t->end && *t->p != q && *t->p != '\n') {
         if (q == '"' && *t->p == '\\') {
-            if (++t->p >= t->end || (*t->p != '"' && *t->p != '\\'))
-                return fail(t, "a string escape dltcal does not read", err);
+            t->p++;
+            const int st = escape(t, buf, &n, err);
+            if (st != DLTCAL_OK)
+                return st;
+            continue;
         }
         if (n + 1 >= 64)
             return fail(t, "a string longer than 63 bytes", err);
@@ -154,7 +209,7 @@ static int camera(toml *t, const table *b, dltcal_xcamera *c, dltcal_error *err)
         return dltcal__fail(err, DLTCAL_EPARSE, t->name, b->line,
                             "[%s]: rotation and translation need 3 numbers each", b->name);
     const double k[4] = {K[0], K[4], K[2], K[5]};
-    if (dltcal__fmt_lens(&c->lens, k, v[K_DIST].x, v[K_DIST].n) != DLTCAL_OK)
+    if (dltcal__fmt_lens(&c->lens, k, v[K_DIST].x, v[K_DIST].n, 0) != DLTCAL_OK)
         return dltcal__fail(err, DLTCAL_EUNSUPPORTED, t->name, b->line,
                             "[%s]: %zu distortions (dltcal reads 0, 4, 5 or 8)", b->name,
                             v[K_DIST].n);
@@ -286,10 +341,5 @@ int dltcal_anipose_read(const char *path, size_t *n, dltcal_xcamera **c,
     t.line = 1;
     st = parse(&t, c, n, err);
     free(text);
-    if (st != DLTCAL_OK) {
-        free(*c);
-        *c = NULL;
-        *n = 0;
-    }
-    return st;
+    return dltcal__fmt_read_done(path, st, c, n, err);
 }

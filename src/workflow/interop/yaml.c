@@ -6,11 +6,47 @@
 
 #include "interop/fmt.h"
 
+/* The nesting of text's collections, event by event, up to
+ * DLTCAL_MAX_YAML_DEPTH: libyaml's loader takes time quadratic in the
+ * depth (100 KB of '[' took 5 s), its event parser stops here at once.
+ * Returns DLTCAL_OK (or a parse error, which the load names), or
+ * DLTCAL_EPARSE past the limit. */
+static int depth_ok(const char *text, size_t len, const char *name, dltcal_error *err)
+{
+    yaml_parser_t p;
+    yaml_event_t e;
+    if (!yaml_parser_initialize(&p))
+        return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
+    int depth = 0, st = DLTCAL_OK;
+    while (yaml_parser_parse(&p, &e)) {
+        const yaml_event_type_t type = e.type;
+        const long line = (long)e.start_mark.line + 1;
+        yaml_event_delete(&e);
+        depth += type == YAML_SEQUENCE_START_EVENT || type == YAML_MAPPING_START_EVENT;
+        depth -= type == YAML_SEQUENCE_END_EVENT || type == YAML_MAPPING_END_EVENT;
+        if (depth > DLTCAL_MAX_YAML_DEPTH) {
+            st = dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                              "nested deeper than %d (DLTCAL_MAX_YAML_DEPTH): not a camera "
+                              "file", DLTCAL_MAX_YAML_DEPTH);
+            break;
+        }
+        if (type == YAML_STREAM_END_EVENT)
+            break;
+    }
+    yaml_parser_delete(&p);
+    return st;
+}
+
 int dltcal__yaml_load(dltcal__yaml *y, const char *text, size_t len, const char *name,
                       dltcal_error *err)
 {
     yaml_parser_t p;
     y->name = name;
+    memset(&y->doc, 0, sizeof y->doc);
+    int st = depth_ok(text, len, name, err);
+    if (st != DLTCAL_OK)
+        return st;
     if (!yaml_parser_initialize(&p))
         return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
     yaml_parser_set_input_string(&p, (const unsigned char *)text, len);

@@ -142,7 +142,10 @@ int dltcal__file_stage(const char *path, const void *bytes, size_t size, int syn
         return dltcal__fail(err, DLTCAL_EIO, path, 0, "cannot create a file beside it: %s",
                             strerror(e));
     }
-    int bad = write_all(fd, bytes, size) != 0 || (sync && fsync(fd) != 0);
+    /* a file replaced keeps its permissions (a private 0600 stays so) */
+    struct stat old;
+    int bad = stat(target, &old) == 0 && fchmod(fd, old.st_mode & 07777) != 0;
+    bad = bad || write_all(fd, bytes, size) != 0 || (sync && fsync(fd) != 0);
 #if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
     /* not synced now (a batch syncs them all later): start the writing of
      * the bytes, so that the sync has less to wait for (only a hint) */
@@ -159,6 +162,13 @@ int dltcal__file_stage(const char *path, const void *bytes, size_t size, int syn
     }
     *tmp = name;
     return DLTCAL_OK;
+}
+
+int dltcal__file_put(dltcal_file_batch *b, const char *path, const void *data, size_t size,
+                     dltcal_error *err)
+{
+    return b ? dltcal_file_batch_add(b, path, data, size, err)
+             : dltcal_file_write(path, data, size, err);
 }
 
 int dltcal_file_write(const char *path, const void *bytes, size_t size,

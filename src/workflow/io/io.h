@@ -64,6 +64,11 @@ int dltcal__file_stage(const char *path, const void *bytes, size_t size, int syn
                        dltcal_error *err);
 int dltcal__file_stdout(const void *data, size_t size, dltcal_error *err);
 
+/* size bytes for path: into the batch b (dltcal_file_batch_add()), or,
+ * b NULL, written at once (dltcal_file_write()). */
+int dltcal__file_put(dltcal_file_batch *b, const char *path, const void *data, size_t size,
+                     dltcal_error *err);
+
 /* The parser of a reader: reads text[len] (NUL-terminated) into out;
  * name is the file's name for messages. */
 typedef int (*dltcal__parser)(void *out, const char *text, size_t len,

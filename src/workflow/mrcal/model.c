@@ -15,7 +15,7 @@
 
 /* Values nested deeper than this are refused (a fuzzer's list of lists). */
 #define MAX_DEPTH 32
-#define MAX_KEYS 64
+#define MAX_KEYS 4096 /* a model has a dozen: more is not one */
 
 typedef struct {
     const char *s;
@@ -296,7 +296,7 @@ static int value(parser *p, dltcal_model *m, int which, long line)
         return st;
     if (which != K_INTR)
         return fixed_list(p, m, which, line, list, count);
-    free(m->intrinsics); /* given twice past MAX_KEYS keys: the last wins */
+    free(m->intrinsics); /* (a key given twice is refused by key_value) */
     m->intrinsics = list;
     m->nintrinsics = count;
     return DLTCAL_OK;
@@ -335,9 +335,15 @@ static int check_model(parser *p, const dltcal_model *m, const long seen_line[NR
     return DLTCAL_OK;
 }
 
-/* One 'key': value pair; a key seen before is an error. */
-static int key_value(parser *p, dltcal_model *m, char keys[MAX_KEYS][64], int *nkeys,
-                     long seen_line[NREQUIRED])
+/* The keys seen so far. */
+typedef struct {
+    char (*key)[64];
+    size_t n, cap;
+} key_set;
+
+/* One 'key': value pair; a key seen before is an error, however many
+ * came between (issue 22, item 24: past 64 keys one was taken). */
+static int key_value(parser *p, dltcal_model *m, key_set *keys, long seen_line[NREQUIRED])
 {
     char key[64];
     int st;
@@ -345,11 +351,14 @@ static int key_value(parser *p, dltcal_model *m, char keys[MAX_KEYS][64], int *n
         return fail(p, DLTCAL_EPARSE, "the file ends before the closing '}'", NULL);
     if ((st = string(p, key, sizeof key)) != DLTCAL_OK)
         return st;
-    for (int k = 0; k < *nkeys; k++)
-        if (strcmp(keys[k], key) == 0)
+    for (size_t k = 0; k < keys->n; k++)
+        if (strcmp(keys->key[k], key) == 0)
             return fail(p, DLTCAL_EPARSE, "a duplicate key", key);
-    if (*nkeys < MAX_KEYS)
-        snprintf(keys[(*nkeys)++], sizeof keys[0], "%s", key);
+    if (keys->n == MAX_KEYS)
+        return fail(p, DLTCAL_EPARSE, "more than 4096 keys: not a camera model", NULL);
+    if (dltcal__reserve((void **)&keys->key, &keys->cap, keys->n + 1, sizeof *keys->key))
+        return fail(p, DLTCAL_ENOMEM, "out of memory", NULL);
+    memcpy(keys->key[keys->n++], key, sizeof key);
     if ((st = expect(p, ':', "after a key")) != DLTCAL_OK)
         return st;
     int which = -1;
@@ -361,22 +370,29 @@ static int key_value(parser *p, dltcal_model *m, char keys[MAX_KEYS][64], int *n
     return value(p, m, which, p->line);
 }
 
-static int parse(parser *p, dltcal_model *m)
+static int parse_pairs(parser *p, dltcal_model *m, long seen_line[NREQUIRED])
 {
-    long seen_line[NREQUIRED] = {0, 0, 0, 0};
-    char keys[MAX_KEYS][64];
-    int nkeys = 0, st;
-    if ((st = expect(p, '{', "at the start of a camera model")) != DLTCAL_OK)
-        return st;
-    while (peek(p) != '}') {
-        if ((st = key_value(p, m, keys, &nkeys, seen_line)) != DLTCAL_OK)
-            return st;
+    key_set keys = {0};
+    int st = expect(p, '{', "at the start of a camera model");
+    while (st == DLTCAL_OK && peek(p) != '}') {
+        if ((st = key_value(p, m, &keys, seen_line)) != DLTCAL_OK)
+            break;
         int c = peek(p);
         if (c == ',')
             p->i++;
         else if (c != '}')
-            return fail(p, DLTCAL_EPARSE, "expected ',' or '}' after a value", NULL);
+            st = fail(p, DLTCAL_EPARSE, "expected ',' or '}' after a value", NULL);
     }
+    free(keys.key);
+    return st;
+}
+
+static int parse(parser *p, dltcal_model *m)
+{
+    long seen_line[NREQUIRED] = {0, 0, 0, 0};
+    int st = parse_pairs(p, m, seen_line);
+    if (st != DLTCAL_OK)
+        return st;
     p->i++;
     if (peek(p) >= 0)
         return fail(p, DLTCAL_EPARSE, "text after the closing '}'", NULL);
@@ -456,6 +472,27 @@ static void put_list(text *t, const double *x, int n)
     put(t, " ]");
 }
 
+/* comment as '#' lines, one per line of it, each quoted for a terminal
+ * (dltcal_quote()): a carriage return, which Python's reader takes for
+ * a line break, or any other control cannot end the comment. */
+static int put_comment(text *t, const char *comment)
+{
+    for (const char *c = comment; *c;) {
+        const size_t k = strcspn(c, "\n");
+        size_t need = 0;
+        (void)dltcal_quote(DLTCAL_QUOTE_TERMINAL, c, k, NULL, 0, &need);
+        char *q = malloc(need + 1);
+        if (!q || dltcal_quote(DLTCAL_QUOTE_TERMINAL, c, k, q, need + 1, &need) != DLTCAL_OK) {
+            free(q);
+            return DLTCAL_ENOMEM;
+        }
+        put(t, "# %s\n", q);
+        free(q);
+        c += k + (c[k] == '\n');
+    }
+    return t->failed ? DLTCAL_ENOMEM : DLTCAL_OK;
+}
+
 /* The model as text, with inputs (NULL: none) as its optimization_inputs,
  * into the batch b, or alone when b is NULL. */
 static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char *inputs,
@@ -463,6 +500,13 @@ static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char
 {
     if (m->nintrinsics < 4 || !m->intrinsics)
         return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "a model needs at least 4 intrinsics");
+    /* written inside the Python dict as it is: a name mrcal knows only */
+    mrcal_lensmodel_t model;
+    if (!memchr(m->lensmodel, 0, sizeof m->lensmodel) ||
+        !mrcal_lensmodel_from_name(&model, m->lensmodel) ||
+        mrcal_lensmodel_num_params(&model) != m->nintrinsics)
+        return dltcal__fail(err, DLTCAL_EINVAL, path, 0,
+                            "not a lens model of mrcal's with %d intrinsics", m->nintrinsics);
     for (int i = 0; i < m->nintrinsics; i++)
         if (!isfinite(m->intrinsics[i]))
             return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "intrinsic %d is not finite", i);
@@ -470,14 +514,9 @@ static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char
         if (!isfinite(m->extrinsics[i]))
             return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "extrinsic %d is not finite", i);
     text t = {0};
-    if (comment) {
-        const char *c = comment;
-        while (*c) {
-            const char *e = strchr(c, '\n');
-            size_t k = e ? (size_t)(e - c) : strlen(c);
-            put(&t, "# %.*s\n", (int)k, c);
-            c += k + (e ? 1 : 0);
-        }
+    if (comment && put_comment(&t, comment) != DLTCAL_OK) {
+        free(t.s);
+        return dltcal__fail(err, DLTCAL_ENOMEM, path, 0, "out of memory");
     }
     put(&t, "{\n    'lensmodel':  '%s',\n\n", m->lensmodel);
     put(&t, "    # intrinsics are fx,fy,cx,cy,distortion0,distortion1,....\n");
@@ -550,13 +589,41 @@ int dltcal_model_write_batch(dltcal_file_batch *b, const char *path,
     return st;
 }
 
+/* What a camera is, at the API's edge: the model's intrinsics finite with
+ * fx and fy positive, and (pose not NULL) R a rotation to 1e-9 and t
+ * finite. */
+static int camera_ok(const double *p, int n, const dltcal_pose *pose)
+{
+    for (int k = 0; k < n; k++)
+        if (!isfinite(p[k]))
+            return 0;
+    if (!(p[DLTCAL_PARAM_FX] > 0) || !(p[DLTCAL_PARAM_FY] > 0))
+        return 0;
+    if (!pose)
+        return 1;
+    const double(*R)[3] = pose->R;
+    for (int i = 0; i < 3; i++) {
+        if (!isfinite(pose->t[i]))
+            return 0;
+        for (int j = 0; j < 3; j++) {
+            const double d = R[i][0] * R[j][0] + R[i][1] * R[j][1] + R[i][2] * R[j][2];
+            if (!(fabs(d - (i == j)) <= 1e-9))
+                return 0;
+        }
+    }
+    const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+                       R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+                       R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+    return fabs(det - 1) <= 1e-9;
+}
+
 int dltcal_model_from_lens(const dltcal_lens *lens, const dltcal_pose *pose,
                            unsigned width, unsigned height, dltcal_model *m,
                            double *skew_lost)
 {
     memset(m, 0, sizeof *m);
     const char *name = dltcal_lensmodel_name(lens->lensmodel);
-    if (!name)
+    if (!name || !camera_ok(lens->p, DLTCAL_NPARAMS, pose))
         return DLTCAL_EINVAL;
     const int np = dltcal_lensmodel_nparams(lens->lensmodel);
     m->intrinsics = malloc((size_t)np * sizeof *m->intrinsics);
@@ -585,6 +652,11 @@ int dltcal_model_to_lens(const dltcal_model *m, dltcal_lens *lens,
     if (dltcal_lensmodel_from_name(m->lensmodel, &model) != DLTCAL_OK ||
         m->nintrinsics != dltcal_lensmodel_nparams(model))
         return DLTCAL_EUNSUPPORTED;
+    if (!camera_ok(m->intrinsics, m->nintrinsics, NULL))
+        return DLTCAL_EINVAL;
+    for (int i = 0; i < 6; i++)
+        if (!isfinite(m->extrinsics[i]))
+            return DLTCAL_EINVAL;
     memset(lens, 0, sizeof *lens);
     lens->lensmodel = model;
     for (int k = 0; k < m->nintrinsics; k++)

@@ -150,8 +150,9 @@ int dltcal_dlt_read(const char *path, int rows, size_t *ncams, double **coefs,
     return dltcal__read_parse(path, DLTCAL__INPUT_CAMERAS, parse_dlt, &o, err);
 }
 
-static int dlt_write_c(const char *path, int rows, size_t ncams, const double *coefs,
-                     dltcal_error *err) {
+static int dlt_write_c(dltcal_file_batch *b, const char *path, int rows, size_t ncams,
+                       const double *coefs, dltcal_error *err)
+{
     if (!path || !coefs || ncams == 0 || (rows != 11 && rows != 8))
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "dlt", 0,
                             "invalid argument");
@@ -169,19 +170,25 @@ static int dlt_write_c(const char *path, int rows, size_t ncams, const double *c
             n += (size_t)snprintf(text + n, cap - n, "%.17g%c",
                                   coefs[c * (size_t)rows + (size_t)r],
                                   c + 1 < ncams ? ',' : '\n');
-    int st = dltcal_file_write(path, text, n, err);
+    int st = dltcal__file_put(b, path, text, n, err);
     free(text);
     return st;
 }
 
-/* The writer in the C locale, whatever the caller's (see internal.h). */
+/* The writer in the C locale, whatever the caller's (see io.h). */
+static int dlt_write(dltcal_file_batch *b, const char *path, int rows, size_t ncams,
+                     const double *coefs, dltcal_error *err)
+{
+    void *saved = dltcal__locale_c();
+    const int st = dlt_write_c(b, path, rows, ncams, coefs, err);
+    dltcal__locale_restore(saved);
+    return st;
+}
+
 int dltcal_dlt_write(const char *path, int rows, size_t ncams, const double *coefs,
                      dltcal_error *err)
 {
-    void *saved = dltcal__locale_c();
-    const int st = dlt_write_c(path, rows, ncams, coefs, err);
-    dltcal__locale_restore(saved);
-    return st;
+    return dlt_write(NULL, path, rows, ncams, coefs, err);
 }
 
 /* Camera i's image height from heights[nheights] (one for all, or one per
@@ -239,9 +246,9 @@ int dltcal_dlt_read_cameras(const char *path, dltcal_pixels conv, size_t nheight
     return DLTCAL_OK;
 }
 
-int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv, size_t nheights,
-                             const double *heights, size_t ncams,
-                             const dltcal_projection *P, dltcal_error *err)
+static int write_cameras(dltcal_file_batch *b, const char *path, dltcal_pixels conv,
+                         size_t nheights, const double *heights, size_t ncams,
+                         const dltcal_projection *P, dltcal_error *err)
 {
     if (!path || !P || ncams == 0)
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "dlt", 0,
@@ -260,7 +267,27 @@ int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv, size_t nheigh
             dltcal__fail(err, st, path, 0, "camera %zu: %s", i + 1, dltcal_strerror(st));
     }
     if (st == DLTCAL_OK)
-        st = dltcal_dlt_write(path, 11, ncams, L, err);
+        st = dlt_write(b, path, 11, ncams, L, err);
     free(L);
+    return st;
+}
+
+int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv, size_t nheights,
+                             const double *heights, size_t ncams,
+                             const dltcal_projection *P, dltcal_error *err)
+{
+    return write_cameras(NULL, path, conv, nheights, heights, ncams, P, err);
+}
+
+int dltcal_dlt_write_cameras_batch(dltcal_file_batch *b, const char *path,
+                                   dltcal_pixels conv, size_t nheights,
+                                   const double *heights, size_t ncams,
+                                   const dltcal_projection *P, dltcal_error *err)
+{
+    if (!b)
+        return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "dlt", 0, "invalid argument");
+    const int st = write_cameras(b, path, conv, nheights, heights, ncams, P, err);
+    if (st != DLTCAL_OK)
+        dltcal_file_batch_abort(b);
     return st;
 }

@@ -101,8 +101,8 @@ static void row_of(const dltcal_profile *p, double row[11])
         row[k] = r[k];
 }
 
-static int profile_write_c(const char *path, size_t n, const dltcal_profile *p,
-                           dltcal_error *err)
+static int profile_write_c(dltcal_file_batch *b, const char *path, size_t n,
+                           const dltcal_profile *p, dltcal_error *err)
 {
     size_t cap = 64 + n * 12 * 26, len = 0;
     char *buf = malloc(cap);
@@ -116,13 +116,13 @@ static int profile_write_c(const char *path, size_t n, const dltcal_profile *p,
             len += (size_t)snprintf(buf + len, cap - len, " %.17g", row[k]);
         len += (size_t)snprintf(buf + len, cap - len, "\n");
     }
-    const int st = dltcal_file_write(path, buf, len, err);
+    const int st = dltcal__file_put(b, path, buf, len, err);
     free(buf);
     return st;
 }
 
-int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profiles,
-                         dltcal_error *err)
+static int profile_write(dltcal_file_batch *b, const char *path, size_t n,
+                         const dltcal_profile *profiles, dltcal_error *err)
 {
     if (!path || !profiles || n == 0)
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
@@ -136,7 +136,24 @@ int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profi
                                     "camera %zu: a number that is not finite", i + 1);
     }
     void *saved = dltcal__locale_c();
-    const int st = profile_write_c(path, n, profiles, err);
+    const int st = profile_write_c(b, path, n, profiles, err);
     dltcal__locale_restore(saved);
+    return st;
+}
+
+int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profiles,
+                         dltcal_error *err)
+{
+    return profile_write(NULL, path, n, profiles, err);
+}
+
+int dltcal_profile_write_batch(dltcal_file_batch *b, const char *path, size_t n,
+                               const dltcal_profile *profiles, dltcal_error *err)
+{
+    const int st = b ? profile_write(b, path, n, profiles, err)
+                     : dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
+                                    "invalid argument");
+    if (st != DLTCAL_OK && b)
+        dltcal_file_batch_abort(b);
     return st;
 }

@@ -338,6 +338,48 @@ static const struct {
     {colmap_in, "1 PINHOLE 0 480 500 500 320 240\n", DLTCAL_EPARSE, "positive integers"},
     {colmap_in, "1 PINHOLE 640 480 500 x 320 240\n", DLTCAL_EPARSE, "field 6: not a finite"},
     {colmap_in, "# only a comment\n", DLTCAL_EPARSE, "no camera"},
+    /* issue 22, item 13: impossible focal lengths, each format */
+    {dltcal_opencv_read, CV_HEAD "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
+     "  data: [0, 0, 320, 0, 500, 240, 0, 0, 1]\n" CV_D, DLTCAL_EPARSE,
+     "camera 1 (): fx 0, fy 500: a focal length must be positive"},
+    {dltcal_opencv_read, XML_HEAD XML_SIZE XML_MAT("camera_matrix", "3", "3", "d",
+     "500. 0. 320. 0. -500. 240. 0. 0. 1.") XML_D XML_END, DLTCAL_EPARSE, "fy -500"},
+    {dltcal_ros_read, "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n"
+     "  cols: 3\n  data: [-1, 0, 320, 0, 500, 240, 0, 0, 1]\n" ROS_D, DLTCAL_EPARSE, "fx -1"},
+    {colmap_in, "1 PINHOLE 640 480 0 500 320 240\n", DLTCAL_EPARSE, "fx 0, fy 500"},
+    {colmap_in, "1 SIMPLE_PINHOLE 640 480 -7 320 240\n", DLTCAL_EPARSE, "fx -7, fy -7"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"a\"\nsize = [640, 480]\n"
+     "matrix = [[-500.0, 0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]]\n"
+     "distortions = [0.1, 0.0, 0.0, 0.0, 0.0]\n" ANI_RT, DLTCAL_EPARSE, "fx -500"},
+    {dltcal_kalibr_read, "cam0:\n  camera_model: pinhole\n  intrinsics: [0.0, 500.0, 320.0, "
+     "240.0]\n  distortion_model: radtan\n  distortion_coeffs: [0.1, 0, 0, 0]\n"
+     "  resolution: [640, 480]\n", DLTCAL_EPARSE, "fx 0, fy 500"},
+    /* issue 22, item 17: control characters in a camera's name */
+    {dltcal_ros_read, "image_width: 640\nimage_height: 480\n" CV_K ROS_D
+     "camera_name: \"\\e[2Jcam\"\n", DLTCAL_EPARSE, "camera 1: a control character in its name"},
+    {dltcal_ros_read, "image_width: 640\nimage_height: 480\n" CV_K ROS_D
+     "camera_name: \"cam\\nfake line\"\n", DLTCAL_EPARSE, "a control character"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"\\u001b[31mred\"\nsize = [640, 480]\n"
+     "matrix = [[500.0, 0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]]\n"
+     "distortions = [0.1, 0.0, 0.0, 0.0, 0.0]\n" ANI_RT, DLTCAL_EPARSE, "a control character"},
+    {colmap_in, "1 PINHOLE 640 480 500 500 320 240\n", DLTCAL_OK, ""},
+    /* issue 23, item 7: every TOML basic-string escape (python3-toml writes \t) */
+    {dltcal_anipose_read, "[cam_0]\nname = \"caf\\u00e9 \\U0001F600 \\\"q\\\" \\\\\"\nsize = [640, 480]\n"
+     "matrix = [[500.0, 0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]]\n"
+     "distortions = [0.1, 0.0, 0.0, 0.0, 0.0]\n" ANI_RT "[metadata]\nnote = \"a\\tb\\r\\n\\b\\f\"\n",
+     DLTCAL_OK, ""},
+    {dltcal_anipose_read, "[cam_0]\nname = \"\\uD800\"\n", DLTCAL_EPARSE, "not one of TOML's"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"\\x41\"\n", DLTCAL_EPARSE, "not one of TOML's"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"\\U00110000\"\n", DLTCAL_EPARSE, "not one of TOML's"},
+    {dltcal_anipose_read, "[cam_0]\nname = \"a\\u0000b\"\n", DLTCAL_EPARSE, "a NUL in a string"},
+    /* issue 22, item 18: Kalibr's cameras after a gap in the chain */
+    {dltcal_kalibr_read, KALIBR0 "cam2:\n" KALIBR_CAM, DLTCAL_EPARSE,
+     ":7: cam2, but no cam1: Kalibr's chain"},
+    {dltcal_kalibr_read, KALIBR0 "cam1:\n  T_cn_cnm1:\n  - [-1, 0, 0, 0]\n  - [0, 1, 0, 0]\n"
+     "  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n" KALIBR_CAM, DLTCAL_EPARSE, "a reflection"},
+    /* issue 22, item 10: YAML nested deep (libyaml's loader is quadratic in it) */
+    {dltcal_opencv_read, "a: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
+     DLTCAL_EPARSE, ":1: nested deeper than 32"},
 };
 
 /* Each broken file gives its status and says what is wrong; the NUL byte
@@ -506,6 +548,76 @@ START_TEST(test_locale)
 }
 END_TEST
 
+/* Issue 22, item 18: an images.txt whose images lack their 2D points
+ * lines swallowed every other image; the line after an image must be its
+ * points. */
+START_TEST(test_colmap_points_lines)
+{
+    static const char two[] = "1 1 0 0 0 0 0 0 1 a.png\n2 1 0 0 0 0 0 0 1 b.png\n";
+    static const char good[] = "1 1 0 0 0 0 0 0 1 a.png\n\n2 1 0 0 0 0 0 0 1 b.png\n"
+                               "1.5 2.5 -1 3 4 7\n";
+    dltcal_error e = {0};
+    dltcal_xcamera *c = NULL;
+    size_t n = 0;
+    put(path, COLMAP_CAM, strlen(COLMAP_CAM));
+    put(images, two, strlen(two));
+    ck_assert_int_eq(dltcal_colmap_read(path, images, &n, &c, &e), DLTCAL_EPARSE);
+    ck_assert_msg(strstr(e.message, "images.txt:2: the line after an image holds its 2D "
+                                    "points, X Y POINT3D_ID each; 10 fields"),
+                  "%s", e.message);
+    put(images, good, strlen(good));
+    ck_assert_int_eq(dltcal_colmap_read(path, images, &n, &c, &e), DLTCAL_OK);
+    ck_assert_uint_eq(n, 2);
+    ck_assert_str_eq(c[1].name, "b.png");
+    dltcal_free(c);
+}
+END_TEST
+
+/* Issue 22, item 19: OPENCV5 with k3 = 0 came back OPENCV4 through
+ * OpenCV's file (whose length says the model); the formats of one fixed
+ * length give back the smallest model that projects the same. */
+START_TEST(test_model_kept)
+{
+    tu_rng r;
+    tu_seed(&r, 19);
+    dltcal_xcamera c = camera(&r, DLTCAL_LENS_OPENCV5, "a"), *back;
+    c.lens.p[8] = 0; /* k3 */
+    dltcal_error e = {0};
+    size_t n;
+    for (int xml = 0; xml <= 1; xml++) {
+        ck_assert_int_eq(dltcal_opencv_write(path, &c, NAN, xml, &e), DLTCAL_OK);
+        ck_assert_int_eq(dltcal_opencv_read(path, &n, &back, &e), DLTCAL_OK);
+        same_lens(&c, back);
+        dltcal_free(back);
+    }
+    ck_assert_int_eq(dltcal_anipose_write(path, 1, &c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_anipose_read(path, &n, &back, &e), DLTCAL_OK);
+    ck_assert_int_eq(back->lens.lensmodel, DLTCAL_LENS_OPENCV4);
+    ck_assert(memcmp(back->lens.p, c.lens.p, sizeof c.lens.p) == 0);
+    dltcal_free(back);
+    /* the writers refuse what is not a camera (item 13: exported again) */
+    c.lens.p[0] = 0;
+    ck_assert_int_eq(dltcal_opencv_write(path, &c, NAN, 0, &e), DLTCAL_EINVAL);
+    ck_assert_msg(strstr(e.message, "a focal length must be positive"), "%s", e.message);
+    c.lens.p[0] = 500;
+    snprintf(c.name, sizeof c.name, "a\033[2J");
+    ck_assert_int_eq(dltcal_ros_write(path, &c, &e), DLTCAL_EINVAL);
+    ck_assert_msg(strstr(e.message, "a control character in its name"), "%s", e.message);
+    snprintf(c.name, sizeof c.name, "caf\351");
+    ck_assert_int_eq(dltcal_anipose_write(path, 1, &c, &e), DLTCAL_EUNSUPPORTED);
+    ck_assert_msg(strstr(e.message, "UTF-8"), "%s", e.message);
+    snprintf(c.name, sizeof c.name, "say \"hi\" \\ #1");
+    ck_assert_int_eq(dltcal_ros_write(path, &c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_ros_read(path, &n, &back, &e), DLTCAL_OK);
+    ck_assert_str_eq(back->name, c.name);
+    dltcal_free(back);
+    ck_assert_int_eq(dltcal_anipose_write(path, 1, &c, &e), DLTCAL_OK);
+    ck_assert_int_eq(dltcal_anipose_read(path, &n, &back, &e), DLTCAL_OK);
+    ck_assert_str_eq(back->name, c.name);
+    dltcal_free(back);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("formats");
@@ -517,6 +629,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_refused);
     tcase_add_test(tc, test_models);
     tcase_add_test(tc, test_xml_cuts);
+    tcase_add_test(tc, test_colmap_points_lines);
+    tcase_add_test(tc, test_model_kept);
     if (comma_locale())
         tcase_add_test(tc, test_locale);
     else

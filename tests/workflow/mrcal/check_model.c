@@ -264,6 +264,32 @@ START_TEST(test_we_read_mrcals)
 }
 END_TEST
 
+/* Issue 22, item 24: a key given twice was refused only while the first
+ * came among the first 64 keys; now wherever it comes. More than 4096
+ * keys: not a model. */
+START_TEST(test_duplicate_key_anywhere)
+{
+    const size_t cap = 4200 * 24 + 256;
+    char *text = malloc(cap);
+    for (int n = 70; n <= 4100; n += 4030) {
+        size_t len = (size_t)snprintf(text, cap, "{ 'lensmodel': 'LENSMODEL_PINHOLE',\n");
+        for (int i = 0; i < n; i++)
+            len += (size_t)snprintf(text + len, cap - len, "'k%d': %d,\n", i, i);
+        len += (size_t)snprintf(text + len, cap - len,
+                                "'intrinsics': [1, 1, 0, 0], 'extrinsics': [0,0,0,0,0,0],\n"
+                                "'imagersize': [2, 2], 'k%d': 0 }\n", n - 1);
+        dltcal_model m;
+        dltcal_error err = {0};
+        ck_assert_int_eq(dltcal_model_parse(text, len, "dup", &m, &err), DLTCAL_EPARSE);
+        if (n == 70)
+            ck_assert_msg(strstr(err.message, "dup:73: a duplicate key: k69"), "%s", err.message);
+        else
+            ck_assert_msg(strstr(err.message, "more than 4096 keys"), "%s", err.message);
+    }
+    free(text);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("models");
@@ -276,6 +302,7 @@ static Suite *suite(void)
         tcase_add_test(tc, test_we_read_mrcal_pose);
     }
     tcase_add_test(tc, test_we_read_mrcals);
+    tcase_add_test(tc, test_duplicate_key_anywhere);
     suite_add_tcase(s, tc);
     return s;
 }
