@@ -304,6 +304,7 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@tests/lib/run_counted.sh check_calibrate_outputs.sh tests/dltcal/check_calibrate_outputs.sh $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_jobs.sh tests/dltcal/check_jobs.sh $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_triangulate.sh tests/dltcal/check_triangulate.sh $(BUILD); fi
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_outputs.sh tests/dltcal/check_outputs.sh $(BUILD); fi
 	@tests/lib/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
 	@if [ "$(WITH_LAPACK)" = 1 ]; then \
 	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/lib/run_counted.sh check_cmake.sh tests/tree/check_cmake.sh $(BUILD); fi

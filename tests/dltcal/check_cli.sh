@@ -110,7 +110,7 @@ grep -q "'imagersize': \[ 640, 480, \]" model.cameramodel ||
     { echo "FAIL cli: the model lacks its image size"; failed=1; }
 cp model.cameramodel before.cameramodel
 mkdir blocked
-expect "an output that cannot be written" 1 "cannot" -- \
+expect "an output that cannot be written" 2 "no output written" -- \
     "$dltcal" calibrate --points cube.vnl --imagersize 640 480 -o blocked/sub/m.cameramodel
 cmp -s model.cameramodel before.cameramodel || { echo "FAIL cli: a model changed"; failed=1; }
 

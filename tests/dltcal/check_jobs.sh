@@ -192,14 +192,15 @@ fi
 
 # Whole or nothing: an older model of img03 and a model path halfway
 # (img15) that cannot be written: no new model, no temporary, the old
-# model unchanged, every calibrated image 'io', exit 1; the same for
-# every N.
+# model unchanged, every calibrated image 'io', exit 2 (no output at all:
+# issue 22, item 15); the same for every N.
 nothing_new() { # WHAT DIR
-    if [ "$(cat "$2/exit")" = 1 ] && [ "$(ls -A "$2/models" | wc -l)" = 2 ] &&
+    if [ "$(cat "$2/exit")" = 2 ] && [ "$(ls -A "$2/models" | wc -l)" = 2 ] &&
             [ "$(cat "$2/models/img03.cameramodel")" = "an old model" ] &&
-            grep -q '^dltcal calibrate: no model written: the models are written together or not at all (28 images without one)$' "$2/stderr" &&
+            grep -q '^dltcal calibrate: no output written: the models, --dlt, --outliers and --residuals are written together or not at all (28 images without a model)$' "$2/stderr" &&
+            grep -q '^dltcal calibrate: 2 of 30 images failed$' "$2/stderr" &&
             [ "$(grep -c ' dlt io-error$' "$2/stdout")" = 28 ]; then
-        ok "$1: no new model, no temporary left, the old model kept, 28 images io-error, exit 1"
+        ok "$1: no new model, no temporary left, the old model kept, 28 images io-error, exit 2"
     else
         fail "$1: exit $(cat "$2/exit"): $(cat "$2/stderr"; ls -A "$2/models")"
     fi
@@ -233,7 +234,7 @@ for j in 1 2 3 64; do
     [ $j = 1 ] || same_as "a model that is a symlink to /dev/full, --jobs $j," f1 f$j
     # two that cannot be written: the first is named, the second never tried
     run_in d$j $j img11 /nonexistent-dir/x img25 /dev/full
-    if [ "$(cat d$j/exit)" = 1 ] && [ "$(ls -A d$j/models | wc -l)" = 3 ] &&
+    if [ "$(cat d$j/exit)" = 2 ] && [ "$(ls -A d$j/models | wc -l)" = 3 ] &&
             grep -q 'img11.cameramodel: cannot create a file beside it' d$j/stderr &&
             ! grep -q 'img25' d$j/stderr &&
             [ "$(cat d$j/models/img03.cameramodel)" = "an old model" ]; then

@@ -23,8 +23,9 @@ char *calibrate_profile_path(const char *dlt)
     return p;
 }
 
-int calibrate_write_profile(const options *o, size_t n, const dltcal_lens *lenses,
-                            const unsigned *sizes, const char *const *names)
+int calibrate_write_profile(const options *o, dltcal_file_batch *b, size_t n,
+                            const dltcal_lens *lenses, const unsigned *sizes,
+                            const char *const *names)
 {
     dltcal_profile *pr = malloc((n ? n : 1) * sizeof *pr);
     char *path = calibrate_profile_path(o->dlt);
@@ -44,7 +45,7 @@ int calibrate_write_profile(const options *o, size_t n, const dltcal_lens *lense
         worst = move > worst ? move : worst;
     }
     dltcal_error err = {0};
-    if (st == CLI_OK && dltcal_profile_write(path, n, pr, &err) != DLTCAL_OK)
+    if (st == CLI_OK && dltcal_profile_write_batch(b, path, n, pr, &err) != DLTCAL_OK)
         st = cli_fail("calibrate", &err);
     else if (st == CLI_OK)
         cli_error("calibrate", "--dlt %s: the distortion is in the camera profile %s "

@@ -184,6 +184,12 @@ void cli_files_add(cli_files *fs, const char *path, const char *what, int output
 int cli_files_check(const char *sub, cli_files *fs);
 void cli_files_free(cli_files *fs);
 
+/* The one rule of every --outdir DIR: '' is refused (it would make the
+ * files "/NAME"), DIR is made when it is not there (its parent must be),
+ * and anything but a folder is refused. Returns CLI_OK or CLI_USAGE
+ * (printed). */
+int cli_outdir(const char *sub, const char *dir);
+
 /* ---------------------------------------------------------------------------
  * cli_target.c: a target layout and its detections.
  */

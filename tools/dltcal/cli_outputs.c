@@ -4,6 +4,7 @@
  * anything is computed, so that no output destroys an input or another
  * output. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -154,4 +155,22 @@ int cli_files_check(const char *sub, cli_files *fs)
     }
     free(k);
     return st;
+}
+
+int cli_outdir(const char *sub, const char *dir)
+{
+    struct stat sb;
+    if (!dir[0]) {
+        cli_error(sub, "--outdir '': give a folder ('.' for this one)");
+        return CLI_USAGE;
+    }
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        cli_error(sub, "--outdir %s: cannot make the folder: %s", dir, strerror(errno));
+        return CLI_USAGE;
+    }
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error(sub, "--outdir %s: not a folder", dir);
+        return CLI_USAGE;
+    }
+    return CLI_OK;
 }

@@ -49,6 +49,13 @@ int cli_read_target(const char *sub, const char *layout, const char *detections,
     dltcal_error err = {0};
     dltcal_layout l;
     dltcal_detections d;
+    cli_files fs = {0}; /* one standard input */
+    cli_files_add(&fs, layout, "LAYOUT", 0);
+    cli_files_add(&fs, detections, "DETECTIONS", 0);
+    const int apart = cli_files_check(sub, &fs);
+    cli_files_free(&fs);
+    if (apart != CLI_OK)
+        return apart;
     if (dltcal_layout_read(layout, &l, &err) != DLTCAL_OK)
         return cli_fail(sub, &err);
     if (dltcal_detections_read(detections, mrcal_pixels, &d, &err) != DLTCAL_OK) {

@@ -85,18 +85,21 @@ void calibrate_models_make(const options *o, calibration *cal);
 void calibrate_prepare_model(const options *o, const dltcal_views *views, calibration *cal,
                              size_t i);
 
-/* calibrate_output.c: the summary on stdout, the models, the outliers
- * file and the messages. Returns the exit status. */
+/* calibrate_output.c: the models, --dlt (and its profile), the outliers
+ * and residuals files, all or none (one batch), then the summary on
+ * stdout and the messages. Returns the exit status. */
 int calibrate_write(const options *o, const dltcal_views *views, calibration *cal);
 
 /* calibrate_profile.c: the camera profile of --dlt FILE with a distorting
  * lens: FILE without its extension, then "-profile.txt" (malloc'ed, NULL:
- * out of memory); and writing it for the n calibrated images (lenses,
- * sizes[2 n] width height, names). Returns CLI_OK or CLI_USAGE (printed:
- * a lens the profile cannot hold within 0.05 px, an I/O error). */
+ * out of memory); and adding it to the batch b for the n calibrated
+ * images (lenses, sizes[2 n] width height, names). Returns CLI_OK or
+ * CLI_USAGE (printed: a lens the profile cannot hold within 0.05 px, an
+ * I/O error; b given up). */
 char *calibrate_profile_path(const char *dlt);
-int calibrate_write_profile(const options *o, size_t n, const dltcal_lens *lenses,
-                            const unsigned *sizes, const char *const *names);
+int calibrate_write_profile(const options *o, dltcal_file_batch *b, size_t n,
+                            const dltcal_lens *lenses, const unsigned *sizes,
+                            const char *const *names);
 
 /* calibrate_summary.c: the summary's legend and one image's row; the
  * outliers of one image as rows of --outliers FILE. */

@@ -175,6 +175,12 @@ int cmd_detect(int argc, char **argv)
         return CLI_USAGE;
     }
     int status = parse_args(argc, argv, &opt, images, &n);
+    cli_files fs = {0}; /* images are only read: the check is for the rule's sake */
+    for (int i = 0; status == 0 && i < n; i++)
+        cli_files_add(&fs, images[i], "IMAGE", 0);
+    if (status == 0)
+        status = cli_files_check("detect", &fs);
+    cli_files_free(&fs);
     dltcal_error err = {0};
     dltcal_detector *det = NULL;
     if (status == 0 && dltcal_detector_create(&opt, &det, &err) != DLTCAL_OK)

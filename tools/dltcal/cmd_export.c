@@ -180,6 +180,24 @@ int cmd_export(int argc, char **argv)
         free(a.models);
         return CLI_USAGE;
     }
+    /* issue 22, item 7: -o naming a MODEL destroyed it */
+    cli_files fs = {0};
+    char *images = a.format == CLI_FMT_COLMAP && strcmp(a.out, "-") ? images_beside(a.out) : NULL;
+    if (a.format == CLI_FMT_COLMAP && strcmp(a.out, "-") && !images) {
+        free(a.models); /* (said by images_beside) */
+        return CLI_USAGE;
+    }
+    for (int i = 0; i < a.nmodels; i++)
+        cli_files_add(&fs, a.models[i], "MODEL", 0);
+    cli_files_add(&fs, a.out, "-o", 1);
+    cli_files_add(&fs, images, "-o's images.txt", 1);
+    st = cli_files_check("export", &fs);
+    cli_files_free(&fs);
+    free(images);
+    if (st != CLI_OK) {
+        free(a.models);
+        return st;
+    }
     dltcal_xcamera *c = calloc((size_t)a.nmodels, sizeof *c);
     st = c ? CLI_OK : CLI_USAGE;
     for (int i = 0; st == CLI_OK && i < a.nmodels; i++)

@@ -16,9 +16,10 @@ static const char help[] =
     "usage: dltcal import --format FORMAT FILE [--outdir DIR]\n"
     "\n"
     "Read the cameras of another program's FILE ('-': standard input) and write\n"
-    "each as DIR/NAME.cameramodel (DIR '.' by default), NAME the file's name for\n"
-    "the camera (OpenCV's files have none: FILE's name without its extension).\n"
-    "Prints the paths written. FORMAT is one of:\n" CLI_FORMAT_HELP
+    "each as DIR/NAME.cameramodel (DIR '.' by default, made when missing), NAME\n"
+    "the file's name for the camera (OpenCV's files have none: FILE's name up to\n"
+    "its first dot). A model that would be FILE itself is refused. Prints the\n"
+    "paths written. FORMAT is one of:\n" CLI_FORMAT_HELP
     "For colmap, FILE is cameras.txt; images.txt beside it, when there is one,\n"
     "gives one camera per image with its pose. Every camera is read and checked\n"
     "before the first file is written, and the files are written all or none.\n"
@@ -145,38 +146,55 @@ static int to_models(const dltcal_xcamera *c, size_t n, dltcal_model *m)
     return CLI_OK;
 }
 
-/* Every model as DIR/NAME.cameramodel, all or none (one batch); the paths
- * on stdout once they are in place. */
-static int write_models(const char *dir, const dltcal_xcamera *c, const dltcal_model *m,
-                        size_t n, const char *from)
+/* DIR/NAME.cameramodel of each camera into paths[n] (malloc'ed; the
+ * caller frees them). */
+static int plan_paths(const char *dir, const dltcal_xcamera *c, size_t n, char **paths)
+{
+    for (size_t i = 0; i < n; i++) {
+        const size_t len = strlen(dir) + strlen(c[i].name) + sizeof "/.cameramodel";
+        if (!(paths[i] = malloc(len))) {
+            cli_error("import", "out of memory");
+            return CLI_USAGE;
+        }
+        snprintf(paths[i], len, "%s/%s.cameramodel", dir, c[i].name);
+    }
+    return CLI_OK;
+}
+
+/* The models, each with its path, are none of the inputs (FILE, and
+ * COLMAP's images.txt beside it) nor each other: checked before DIR is
+ * made and anything written. */
+static int check_files(const import_args *a, char *const *paths, size_t n)
+{
+    cli_files fs = {0};
+    char *images = a->format == CLI_FMT_COLMAP ? images_beside(a->file) : NULL;
+    cli_files_add(&fs, a->file, "FILE", 0);
+    cli_files_add(&fs, images, "images.txt", 0);
+    for (size_t i = 0; i < n; i++)
+        cli_files_add(&fs, paths[i], "the model", 1);
+    int st = cli_files_check("import", &fs);
+    cli_files_free(&fs);
+    free(images);
+    return st == CLI_OK ? cli_outdir("import", a->outdir) : st;
+}
+
+/* Every model at its path, all or none (one batch); the paths on stdout
+ * once they are in place. */
+static int write_models(char *const *paths, const dltcal_model *m, size_t n,
+                        const char *from)
 {
     dltcal_error err = {0};
     dltcal_file_batch b = {0};
     char comment[600];
-    char **paths = calloc(n ? n : 1, sizeof *paths);
-    int st = paths ? DLTCAL_OK : DLTCAL_ENOMEM;
+    int st = DLTCAL_OK;
     snprintf(comment, sizeof comment, "imported by dltcal import from %s", from);
-    for (size_t i = 0; st == DLTCAL_OK && i < n; i++) {
-        size_t len = strlen(dir) + strlen(c[i].name) + sizeof "/.cameramodel";
-        if (!(paths[i] = malloc(len))) {
-            st = DLTCAL_ENOMEM;
-            break;
-        }
-        snprintf(paths[i], len, "%s/%s.cameramodel", dir, c[i].name);
+    for (size_t i = 0; st == DLTCAL_OK && i < n; i++)
         st = dltcal_model_write_batch(&b, paths[i], &m[i], NULL, comment, &err);
-    }
     if (st == DLTCAL_OK)
         st = dltcal_file_batch_commit(&b, &err);
     dltcal_file_batch_abort(&b);
     for (size_t i = 0; st == DLTCAL_OK && i < n; i++)
         printf("%s\n", paths[i]);
-    for (size_t i = 0; paths && i < n; i++)
-        free(paths[i]);
-    free(paths);
-    if (st == DLTCAL_ENOMEM && !err.message[0]) {
-        cli_error("import", "out of memory");
-        return CLI_USAGE;
-    }
     return st == DLTCAL_OK ? CLI_OK : cli_fail("import", &err);
 }
 
@@ -198,8 +216,20 @@ int cmd_import(int argc, char **argv)
     }
     if (st == CLI_OK)
         st = to_models(c, n, m);
+    char **paths = st == CLI_OK ? calloc(n ? n : 1, sizeof *paths) : NULL;
+    if (st == CLI_OK && !paths) {
+        cli_error("import", "out of memory");
+        st = CLI_USAGE;
+    }
     if (st == CLI_OK)
-        st = write_models(a.outdir, c, m, n, strcmp(a.file, "-") ? a.file : "stdin");
+        st = plan_paths(a.outdir, c, n, paths);
+    if (st == CLI_OK)
+        st = check_files(&a, paths, n);
+    if (st == CLI_OK)
+        st = write_models(paths, m, n, strcmp(a.file, "-") ? a.file : "stdin");
+    for (size_t i = 0; paths && i < n; i++)
+        free(paths[i]);
+    free(paths);
     for (size_t i = 0; m && i < n; i++)
         dltcal_model_free(&m[i]);
     free(m);

@@ -143,6 +143,13 @@ int cmd_plot(int argc, char **argv)
         cli_error("plot", "-o %s: give a .png or .svg file", a.output);
         return CLI_USAGE;
     }
+    cli_files fs = {0}; /* issue 22, item 7: -o naming its input */
+    cli_files_add(&fs, a.input, "RESIDUALS", 0);
+    cli_files_add(&fs, a.output, "-o", 1);
+    st = cli_files_check("plot", &fs);
+    cli_files_free(&fs);
+    if (st != CLI_OK)
+        return st;
     plot_data d;
     if (plot_read(a.input, a.scale, &d) != CLI_OK)
         return CLI_USAGE;

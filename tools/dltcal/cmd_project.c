@@ -133,6 +133,13 @@ int cmd_project(int argc, char **argv)
     int status = parse_args(argc, argv, &model_path, &points);
     if (status)
         return status < 0 ? CLI_OK : status;
+    cli_files fs = {0}; /* one standard input */
+    cli_files_add(&fs, model_path, "MODEL", 0);
+    cli_files_add(&fs, points, "POINTS", 0);
+    status = cli_files_check("project", &fs);
+    cli_files_free(&fs);
+    if (status != CLI_OK)
+        return status;
     dltcal_error err = {0};
     dltcal_model m;
     if (dltcal_model_read(model_path, &m, &err) != DLTCAL_OK)
