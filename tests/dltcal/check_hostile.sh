@@ -200,4 +200,55 @@ for cfg in "order=3_Nx=3_Ny=10_fov_x_deg=100:64:order 2 or 3, Nx and Ny of 4" \
         fail "project with splined $c (exit $st): $(cat "$tmp/err")"
     fi
 done
+# 9. The core refuses: each command that calls it says why, prints no
+#    number it did not compute, and exits as its manual says (issue 22,
+#    rule 2; triangulate's cameras are in check_triangulate.sh).
+#    Mismatched correspondences: the cube's pixels in reverse order.
+awk 'NR == 1 { print; next } { l[NR] = $0 } END { for (i = 2; i <= NR; i++) {
+        split(l[i], a, " "); split(l[NR + 2 - i], b, " ")
+        print a[1], a[2], a[3], a[4], b[5], b[6] } }' "$tmp/pts.vnl" > "$tmp/mismatched.vnl"
+for extra in "" "--no-refine"; do
+    # shellcheck disable=SC2086
+    $dltcal calibrate --points "$tmp/mismatched.vnl" --imagersize 1280 960 $extra \
+        > "$tmp/out" 2> "$tmp/err"
+    st=$?
+    row=$(tail -1 "$tmp/out")
+    if [ $st = 1 ] && ! echo "$row" | grep -q ' ok$' &&
+            [ "$(echo "$row" | awk '{ for (k = 4; k < NF - 1; k++) if ($k != "-") n++; print n + 0 }')" = 0 ] &&
+            ! grep -q 'too few points\| 0 of [0-9]* points behind' "$tmp/err"; then
+        ok "calibrate $extra on mismatched correspondences: exit 1, '$(echo "$row" | awk '{ print $NF }')', no number, a true message"
+    else
+        fail "calibrate $extra on mismatched correspondences (exit $st): $row $(cat "$tmp/err")"
+    fi
+done
+printf '0 0 0 0 0 0 0 0 0 0 0 0\n' > "$tmp/zero.txt"
+$dltcal decompose "$tmp/zero.txt" > "$tmp/out" 2> "$tmp/err"
+st=$?
+if [ $st = 2 ] && [ ! -s "$tmp/out" ] && grep -q 'zero.txt: the left 3x3 block of P is singular' "$tmp/err"; then
+    ok "decompose of a singular P: named, nothing printed, exit 2"
+else
+    fail "decompose of a singular P (exit $st): $(cat "$tmp/out" "$tmp/err")"
+fi
+printf '1,0\n0,0\n0,0\n0,0\n0,0\n1,0\n0,0\n0,0\n0,0\n0,0\n0.1,0\n' > "$tmp/dz.csv"
+$dltcal decompose --dlt "$tmp/dz.csv" --imagersize 1280 960 --outdir "$tmp/dz" > "$tmp/out" 2> "$tmp/err"
+st=$?
+if [ $st = 1 ] && grep -q '^2 - - - - - - - singular$' "$tmp/out" && [ ! -e "$tmp/dz/camera2.cameramodel" ] &&
+        [ -f "$tmp/dz/camera1.cameramodel" ] && grep -q 'camera 2: the left 3x3 block' "$tmp/err"; then
+    ok "decompose --dlt with an all-zero column: camera 2 singular, no model, no number, exit 1"
+else
+    fail "decompose --dlt with a zero column (exit $st): $(cat "$tmp/out" "$tmp/err")"
+fi
+printf '# X Y Z\n0 0 1\n0 0 -6\n' | $dltcal project "$tmp/good.cameramodel" - > "$tmp/out" 2> "$tmp/err"
+if grep -q '^0 0 -6 - -$' "$tmp/out" && grep -q '1 point on or behind the camera' "$tmp/err"; then
+    ok "project: a point behind the camera is '-', said"
+else
+    fail "project behind the camera: $(cat "$tmp/out" "$tmp/err")"
+fi
+# 10. What the command prints of argv reaches the terminal quoted.
+$dltcal "$(printf 'cmd\033[2J')" 2> "$tmp/err"
+if grep -q "unknown command 'cmd\\\\x1b\[2J'" "$tmp/err" && ! grep -q "$(printf '\033')" "$tmp/err"; then
+    ok "an unknown command with an escape sequence is shown as \\x1b"
+else
+    fail "an unknown command's name: $(od -c "$tmp/err" | head -3)"
+fi
 exit $failed

@@ -5,6 +5,7 @@
  * FILE. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -616,8 +617,9 @@ static void image_files(const options *o, const dltcal_view *v, calibration *cal
         double *loo = o->loo ? malloc((v->n ? v->n : 1) * sizeof *loo) : NULL;
         for (size_t k = 0; loo && k < v->n; k++)
             loo[k] = strtod("nan", NULL);
-        if (loo)
-            dltcal_estimate_loo(v->n, v->world, v->image, loo);
+        if (loo && dltcal_estimate_loo(v->n, v->world, v->image, loo) != DLTCAL_OK)
+            for (size_t k = 0; k < v->n; k++)
+                loo[k] = NAN; /* none: '-' */
         print_residuals(resf, v, ri, cal->mask[i], loo);
         free(loo);
     }

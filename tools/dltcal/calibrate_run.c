@@ -77,7 +77,8 @@ static void dlt_only(const dltcal_view *v, const options *o, result *r)
     opt.free_skew = o->skew;
     opt.no_refine = 1;
     r->status = dltcal_calibrate(v->n, v->world, v->image, &opt, &cam, &rep);
-    dltcal_lens_from_camera(&cam, &r->lens, &r->lv.pose);
+    if (r->status == DLTCAL_OK)
+        r->status = dltcal_lens_from_camera(&cam, &r->lens, &r->lv.pose);
     r->lv.n_used = v->n;
     r->lv.rms_px = rep.rms_px;
     r->lv.max_px = rep.max_px;

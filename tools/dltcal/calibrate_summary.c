@@ -110,8 +110,9 @@ void print_outliers(FILE *f, const dltcal_view *v, const result *r,
     for (size_t i = 0; i < v->n; i++) {
         if (!outlier[i])
             continue;
-        dltcal_point2 q;
-        dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q);
+        dltcal_point2 q = {NAN, NAN}; /* the error '-' where it cannot be projected */
+        if (dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q) != DLTCAL_OK)
+            q.u = q.v = NAN;
         fprintf(f, "%s %d %d %ld ", v->name[0] ? v->name : "-", v->origin[i].tag_id,
                 v->origin[i].corner, v->origin[i].line);
         cli_number(f, v->image[i].u);
@@ -127,8 +128,9 @@ void print_residuals(FILE *f, const dltcal_view *v, const result *r,
                      const unsigned char *outlier, const double *loo)
 {
     for (size_t i = 0; i < v->n; i++) {
-        dltcal_point2 q;
-        dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q);
+        dltcal_point2 q = {NAN, NAN};
+        if (dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q) != DLTCAL_OK)
+            q.u = q.v = NAN;
         const double du = q.u - v->image[i].u, dv = q.v - v->image[i].v;
         fprintf(f, "%s ", v->name[0] ? v->name : "-");
         print_origin(f, v, i);

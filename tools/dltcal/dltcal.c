@@ -75,7 +75,8 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(name, commands[i].name))
             return finish(name, commands[i].run(argc - optind, argv + optind));
-    fprintf(stderr, "dltcal: unknown command '%s'\n\n", name);
+    cli_error(NULL, "unknown command '%s'", name); /* quoted: it is argv's */
+    fputc('\n', stderr);
     usage(stderr);
     return CLI_USAGE;
 }

@@ -42,9 +42,9 @@ static double largest_move(const dltcal_lens *lens, const dltcal_lens *prof, uns
         const dltcal_point3 pray = {(u - p[DLTCAL_PARAM_CX]) / f,
                                     (v - p[DLTCAL_PARAM_CY]) / f, 1};
         dltcal_point2 a, b;
-        dltcal_project_world_lens(lens, &id, 1, &ray, &a);
-        dltcal_project_world_lens(prof, &id, 1, &pray, &b);
-        const double d = hypot(a.u - b.u, a.v - b.v);
+        const int ok = dltcal_project_world_lens(lens, &id, 1, &ray, &a) == DLTCAL_OK &&
+                       dltcal_project_world_lens(prof, &id, 1, &pray, &b) == DLTCAL_OK;
+        const double d = ok ? hypot(a.u - b.u, a.v - b.v) : NAN; /* NaN: refused */
         worst = d > worst || d != d ? d : worst;
     }
     return worst;
