@@ -543,8 +543,10 @@ firmware-sizes: $(FW_ELFS)
 # built with coverage and ASan + UBSan.
 
 FUZZ_DIR     = $(BUILD)/fuzz
-FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize
+FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize \
+               tracks deeplabcut dlt points ros kalibr colmap anipose
 FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 2
 FUZZ_CC    = clang
 FUZZ_FLAGS = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
              -DDLTCAL_NO_CLONES -DDLTCAL_WITH_LAPACK=1 -Iinclude -Isrc/workflow
@@ -556,7 +558,7 @@ $(FUZZ_DIR)/obj/%.o: %.c Makefile
 	$(FUZZ_CC) -std=gnu11 $(CPPFLAGS) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -DDLTCAL_BUILD \
 	    $(DEPFLAGS) -c $< -o $@
 
-$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_OBJ)
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h tests/fuzz/fuzz_cameras.h $(FUZZ_OBJ)
 	$(FUZZ_CC) -std=gnu11 $(CPPFLAGS) $(FUZZ_FLAGS) -fsanitize=fuzzer $< $(FUZZ_OBJ) -o $@ \
 	    $(LDFLAGS) $(WF_LIBS) $(LAPACK_LIBS)
 
@@ -568,14 +570,7 @@ fuzz-replay: $(FUZZERS)
 	done
 
 fuzz: $(FUZZERS)
-	@for t in $(FUZZ_TARGETS); do \
-	    rm -rf $(FUZZ_DIR)/work/$$t; mkdir -p $(FUZZ_DIR)/work/$$t; \
-	    cp tests/fuzz/corpus/$$t/* $(FUZZ_DIR)/work/$$t/; \
-	    $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
-	        -artifact_prefix=$(FUZZ_DIR)/$$t- $(FUZZ_DIR)/work/$$t > $(FUZZ_DIR)/$$t.log 2>&1 || \
-	        { tail -40 $(FUZZ_DIR)/$$t.log; echo "FAIL fuzz: $$t"; exit 1; }; \
-	    echo "ok   fuzz: $$t, $(FUZZ_SECONDS) s: $$(grep -o 'DONE.*' $(FUZZ_DIR)/$$t.log)"; \
-	done
+	@tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZ_TARGETS)
 
 # Objects are kept, not removed as intermediates of the pattern rules.
 .SECONDARY:

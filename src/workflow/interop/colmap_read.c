@@ -221,8 +221,10 @@ static int open_lines(lines *t, const char *path, char **text, dltcal_error *err
     size_t len;
     memset(t, 0, sizeof *t);
     int st = dltcal__fmt_slurp(path, text, &len, &t->name, err);
-    t->p = *text;
-    t->end = *text + len;
+    if (st == DLTCAL_OK) {
+        t->p = *text;
+        t->end = *text + len;
+    }
     return st;
 }
 

@@ -388,7 +388,8 @@ static int data_row(dlc_rows *r, const dlc_line *l, const dlc_col *cols, size_t 
 /* This file's frames, each once. */
 static int frames_once(dlc_rows *r, const char *name, dltcal_error *err)
 {
-    qsort(r->frames, r->nframes, sizeof *r->frames, cmp_long);
+    if (r->nframes > 1) /* (none: frames NULL) */
+        qsort(r->frames, r->nframes, sizeof *r->frames, cmp_long);
     for (size_t i = 1; i < r->nframes; i++)
         if (r->frames[i] == r->frames[i - 1])
             return dltcal__fail(err, DLTCAL_EPARSE, name, 0, "frame %ld given twice",
