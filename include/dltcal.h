@@ -821,7 +821,8 @@ typedef struct {
  *
  * Returns DLTCAL_OK, or
  *   DLTCAL_EINVAL       a NULL pointer, ncams 0, a bad option, a lens
- *                       camera with an unknown lens model or fx, fy = 0;
+ *                       camera with an unknown lens model, fx or fy not
+ *                       positive, or R not a rotation (to 1e-9, det +1);
  *   DLTCAL_ENONFINITE   an infinite pixel, a non-finite camera;
  *   DLTCAL_ESINGULAR    a P camera whose left 3x3 block is singular;
  *   DLTCAL_EUNSEEN      fewer than two cameras see the point;

@@ -784,7 +784,8 @@ typedef struct {
  * between the camera's distorted pixel and the profile's for the same
  * undistorted pixel (that of the DLT of lens's fx fy cx cy and skew), over
  * a 9 x 9 grid of the image. Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL
- * pointer, a zero size, an unknown model or convention, fx + fy = 0),
+ * pointer, a zero size, an unknown model or convention, fx or fy not
+ * positive),
  * DLTCAL_ENONFINITE, or DLTCAL_EUNSUPPORTED for a lens model the profile
  * cannot hold (anything but LENSMODEL_PINHOLE, OPENCV4 and OPENCV5). */
 DLTCAL_API int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width,

@@ -61,6 +61,10 @@ void dltcal__mat3_mul(double A[3][3], double B[3][3], double out[3][3]);
 void dltcal__quat_to_rot(double w, double x, double y, double z,
                          double R[3][3]);
 
+/* 1 if R is a rotation to 1e-9 (R R^T = I, det R = +1): what the API
+ * checks of a pose a caller gives (rotation.c). */
+int dltcal__is_rotation(const double (*R)[3]);
+
 /* R <- Rot(d) R, where Rot(d) is the rotation by the small vector d
  * (radians, axis-angle); first order in d it is I + [d]x. Uses no trig:
  * Rot(d) is the unit quaternion (1, d/2) normalized, exact for any d as a

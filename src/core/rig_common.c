@@ -300,18 +300,6 @@ void dltcal__rig_body_move(const dltcal__rig_geom *g, const double *dx,
     }
 }
 
-/* 1 if R is a rotation to 1e-9: R R^T = I, det R = +1. */
-static int is_rotation(const double R[3][3])
-{
-    double e = 0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            const double d = dltcal__dot3(R[i], R[j]) - (i == j);
-            e += d * d;
-        }
-    return e <= 1e-18 && dltcal__det3(R[0], R[1], R[2]) > 0;
-}
-
 /* X' = s R X + t, in place. */
 static void move_point(const double R[3][3], const double t[3], double s,
                        double X[3])
@@ -357,7 +345,7 @@ int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
                          const double t[3], double s)
 {
     if (!rig || !R || !t || !rig->cams || (rig->nbodies && !rig->bodies) ||
-        !(s > 0 && s < dltcal__inf()) || !is_rotation(R) ||
+        !(s > 0 && s < dltcal__inf()) || !dltcal__is_rotation(R) ||
         !dltcal__isfinite(t[0] + t[1] + t[2]))
         return DLTCAL_EINVAL;
     for (size_t b = 0; b < rig->nbodies; b++)

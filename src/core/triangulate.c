@@ -46,7 +46,11 @@ static int camera_ok(const dltcal_rig_camera *c)
     if (!finite_n(c->lens.p, DLTCAL_NPARAMS) || !finite_n(&c->pose.R[0][0], 9) ||
         !finite_n(c->pose.t, 3))
         return DLTCAL_ENONFINITE;
-    return c->lens.p[DLTCAL_PARAM_FX] != 0 && c->lens.p[DLTCAL_PARAM_FY] != 0
+    /* what a camera is (issue 22's rule for what a caller gives): a focal
+     * length below 0 mirrors the image, an R that is not a rotation
+     * shears or reflects the world */
+    return c->lens.p[DLTCAL_PARAM_FX] > 0 && c->lens.p[DLTCAL_PARAM_FY] > 0 &&
+                   dltcal__is_rotation((const double(*)[3])c->pose.R)
                ? DLTCAL_OK
                : DLTCAL_EINVAL;
 }

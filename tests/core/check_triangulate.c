@@ -454,6 +454,22 @@ START_TEST(test_errors)
     ck_assert_int_eq(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_EINVAL);
     c[1].lens.lensmodel = (dltcal_lensmodel)99;
     ck_assert_int_eq(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_EINVAL);
+    /* issue 22's rule: what a caller gives is checked for what a camera
+     * is (a negative fx mirrors, an R that is not a rotation shears) */
+    const dltcal_pose I = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 5}};
+    const double Rbad[3][3][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, -1}},
+                                  {{2, 0, 0}, {0, 2, 0}, {0, 0, 2}},
+                                  {{1, 1e-8, 0}, {0, 1, 0}, {0, 0, 1}}};
+    c[1].lens = (dltcal_lens){DLTCAL_LENS_PINHOLE, {-1000, 1000, 640, 480}};
+    c[1].pose = I;
+    ck_assert_int_eq(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_EINVAL);
+    c[1].lens.p[0] = 1000;
+    for (int k = 0; k < 3; k++) {
+        memcpy(c[1].pose.R, Rbad[k], sizeof Rbad[k]);
+        ck_assert_int_eq(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_EINVAL);
+    }
+    c[1].pose = I;
+    ck_assert_int_ne(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_EINVAL);
     memcpy(c, cams, sizeof c);
     c[3].P.m[1][2] = INFINITY;
     ck_assert_int_eq(dltcal_triangulate(4, c, q, NULL, &got, NULL, NULL), DLTCAL_ENONFINITE);

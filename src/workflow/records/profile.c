@@ -66,7 +66,7 @@ int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width, unsigned h
     for (int k = 0; k < DLTCAL_NPARAMS; k++)
         if (!isfinite(p[k]))
             return DLTCAL_ENONFINITE;
-    if (!(p[DLTCAL_PARAM_FX] + p[DLTCAL_PARAM_FY] != 0))
+    if (!(p[DLTCAL_PARAM_FX] > 0) || !(p[DLTCAL_PARAM_FY] > 0))
         return DLTCAL_EINVAL;
     const double f = 0.5 * (p[DLTCAL_PARAM_FX] + p[DLTCAL_PARAM_FY]);
     const double cx = p[DLTCAL_PARAM_CX], cy = p[DLTCAL_PARAM_CY];
