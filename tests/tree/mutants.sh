@@ -16,7 +16,8 @@
 # mutant was killed, 1 otherwise.
 #
 # Suite names: check_NAME (build/tests/.../check_NAME), cli (check_cli.sh),
-# examples (run_examples.sh), exports (check_exports.sh).
+# examples (run_examples.sh), exports (check_exports.sh), hostile, outputs,
+# triangulate (tests/dltcal/check_NAME.sh), rig (check_rig.py).
 set -u
 fast=0
 if [ "${1:-}" = --fast ]; then
@@ -123,7 +124,7 @@ targets() { # the make targets of a suite list
         case $s in
         check_rules | check_summary) echo "$(suite_binary "$s")" all ;; # they run the command
         check_*) suite_binary "$s" ;;
-        cli | exports | hostile | rig) echo all ;;
+        cli | exports | hostile | rig | outputs | triangulate) echo all ;;
         examples) echo all build/dltcal-demo build/dltcal-render ;;
         esac
     done
@@ -135,6 +136,8 @@ run_suite() { # NAME LOG: 0 if the suite passes
     cli) timeout "$SUITE_TIMEOUT" tests/dltcal/check_cli.sh build ;;
     exports) timeout "$SUITE_TIMEOUT" tests/tree/check_exports.sh build ;;
     hostile) timeout "$SUITE_TIMEOUT" tests/dltcal/check_hostile.sh build ;;
+    outputs) timeout "$SUITE_TIMEOUT" tests/dltcal/check_outputs.sh build ;;
+    triangulate) timeout "$SUITE_TIMEOUT" tests/dltcal/check_triangulate.sh build ;;
     rig) timeout "$SUITE_TIMEOUT" "${PYTHON:-/usr/bin/python3}" tests/dltcal/check_rig.py build ;;
     examples)
         SAN_FLAGS="" LIBS="build/libdltcal_workflow.a build/libdltcal.a -lmrcal \
