@@ -290,6 +290,41 @@ START_TEST(test_duplicate_key_anywhere)
 }
 END_TEST
 
+/* The writer quotes what is not its own: a comment's carriage return
+ * (a line break to Python's reader) or escape sequence cannot end the
+ * comment, and a lens model must be one mrcal knows (it is written inside
+ * the dict as it is: a quote in it would write another key). */
+START_TEST(test_writer_quotes)
+{
+    char path[300];
+    make_dir();
+    snprintf(path, sizeof path, "%s/q.cameramodel", dir);
+    double p[4] = {1000, 1000, 640, 480};
+    dltcal_model m = {"LENSMODEL_PINHOLE", 4, p, {0, 0, 0, 0, 0, 5}, {1280, 960}}, back;
+    dltcal_error err = {0};
+    ck_assert_int_eq(dltcal_model_write(path, &m, "from a\r'imagersize': [1, 1],\033[2J\nline 2",
+                                        &err),
+                     DLTCAL_OK);
+    ck_assert_int_eq(dltcal_model_read(path, &back, &err), DLTCAL_OK);
+    ck_assert(back.imagersize[0] == 1280 && back.intrinsics[0] == 1000);
+    dltcal_model_free(&back);
+    FILE *f = fopen(path, "r");
+    char text[2048] = {0};
+    ck_assert(f && fread(text, 1, sizeof text - 1, f) > 0);
+    fclose(f);
+    ck_assert_msg(strstr(text, "# from a\\x0d'imagersize': [1, 1],\\x1b[2J\n# line 2\n") &&
+                      !strchr(text, '\r') && !strchr(text, '\033'),
+                  "%s", text);
+    snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_PINHOLE', 'x': 1, '");
+    ck_assert_int_eq(dltcal_model_write(path, &m, NULL, &err), DLTCAL_EINVAL);
+    ck_assert_msg(strstr(err.message, "not a lens model of mrcal's"), "%s", err.message);
+    snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_OPENCV4");
+    ck_assert_int_eq(dltcal_model_write(path, &m, NULL, &err), DLTCAL_EINVAL);
+    unlink(path);
+    rmdir(dir);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("models");
@@ -303,6 +338,7 @@ static Suite *suite(void)
     }
     tcase_add_test(tc, test_we_read_mrcals);
     tcase_add_test(tc, test_duplicate_key_anywhere);
+    tcase_add_test(tc, test_writer_quotes);
     suite_add_tcase(s, tc);
     return s;
 }
