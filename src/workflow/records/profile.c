@@ -42,9 +42,9 @@ static double largest_move(const dltcal_lens *lens, const dltcal_lens *prof, uns
         const dltcal_point3 pray = {(u - p[DLTCAL_PARAM_CX]) / f,
                                     (v - p[DLTCAL_PARAM_CY]) / f, 1};
         dltcal_point2 a, b;
-        dltcal_project_world_lens(lens, &id, 1, &ray, &a);
-        dltcal_project_world_lens(prof, &id, 1, &pray, &b);
-        const double d = hypot(a.u - b.u, a.v - b.v);
+        const int ok = dltcal_project_world_lens(lens, &id, 1, &ray, &a) == DLTCAL_OK &&
+                       dltcal_project_world_lens(prof, &id, 1, &pray, &b) == DLTCAL_OK;
+        const double d = ok ? hypot(a.u - b.u, a.v - b.v) : NAN; /* NaN: refused */
         worst = d > worst || d != d ? d : worst;
     }
     return worst;
@@ -66,7 +66,7 @@ int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width, unsigned h
     for (int k = 0; k < DLTCAL_NPARAMS; k++)
         if (!isfinite(p[k]))
             return DLTCAL_ENONFINITE;
-    if (!(p[DLTCAL_PARAM_FX] + p[DLTCAL_PARAM_FY] != 0))
+    if (!(p[DLTCAL_PARAM_FX] > 0) || !(p[DLTCAL_PARAM_FY] > 0))
         return DLTCAL_EINVAL;
     const double f = 0.5 * (p[DLTCAL_PARAM_FX] + p[DLTCAL_PARAM_FY]);
     const double cx = p[DLTCAL_PARAM_CX], cy = p[DLTCAL_PARAM_CY];
@@ -101,8 +101,8 @@ static void row_of(const dltcal_profile *p, double row[11])
         row[k] = r[k];
 }
 
-static int profile_write_c(const char *path, size_t n, const dltcal_profile *p,
-                           dltcal_error *err)
+static int profile_write_c(dltcal_file_batch *b, const char *path, size_t n,
+                           const dltcal_profile *p, dltcal_error *err)
 {
     size_t cap = 64 + n * 12 * 26, len = 0;
     char *buf = malloc(cap);
@@ -116,13 +116,13 @@ static int profile_write_c(const char *path, size_t n, const dltcal_profile *p,
             len += (size_t)snprintf(buf + len, cap - len, " %.17g", row[k]);
         len += (size_t)snprintf(buf + len, cap - len, "\n");
     }
-    const int st = dltcal_file_write(path, buf, len, err);
+    const int st = dltcal__file_put(b, path, buf, len, err);
     free(buf);
     return st;
 }
 
-int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profiles,
-                         dltcal_error *err)
+static int profile_write(dltcal_file_batch *b, const char *path, size_t n,
+                         const dltcal_profile *profiles, dltcal_error *err)
 {
     if (!path || !profiles || n == 0)
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
@@ -136,7 +136,24 @@ int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profi
                                     "camera %zu: a number that is not finite", i + 1);
     }
     void *saved = dltcal__locale_c();
-    const int st = profile_write_c(path, n, profiles, err);
+    const int st = profile_write_c(b, path, n, profiles, err);
     dltcal__locale_restore(saved);
+    return st;
+}
+
+int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profiles,
+                         dltcal_error *err)
+{
+    return profile_write(NULL, path, n, profiles, err);
+}
+
+int dltcal_profile_write_batch(dltcal_file_batch *b, const char *path, size_t n,
+                               const dltcal_profile *profiles, dltcal_error *err)
+{
+    const int st = b ? profile_write(b, path, n, profiles, err)
+                     : dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
+                                    "invalid argument");
+    if (st != DLTCAL_OK && b)
+        dltcal_file_batch_abort(b);
     return st;
 }
