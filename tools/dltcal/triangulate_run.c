@@ -148,6 +148,7 @@ void tri_rig_free(tri_rig *rig)
     free(rig->heights);
     free(rig->path);
     free(rig->list);
+    free(rig->xyzres);
     memset(rig, 0, sizeof *rig);
 }
 
