@@ -322,6 +322,9 @@ check: deps-check
 # The environment of every suite: the data directory and the count file.
 check-run: export DLTCAL_DATA = $(DATA)
 check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
+# Under the sanitizers the Monte Carlo suites run a quarter of their draws,
+# their bands widened to match (tu_draws and tu_band, tests/lib/testutil.h).
+check-run: export DLTCAL_TEST_LIGHT = $(if $(filter 0,$(SANITIZE)),0,1)
 check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \

@@ -211,7 +211,8 @@ END_TEST
  * outside, by 2 % or more. Seeded: the same numbers every run. */
 START_TEST(test_monte_carlo)
 {
-    enum { NV = 3, DRAWS = 10000 };
+    enum { NV = 3 };
+    const int DRAWS = tu_draws(10000);
     static view_data data[NV];
     dltcal_lens_view views[NV];
     tu_rng r;
@@ -248,7 +249,8 @@ START_TEST(test_monte_carlo)
         const double predicted = sqrt(pred[k] / DRAWS);
         printf("  %-3s predicted %.4g, sampled %.4g (ratio %.3f)\n",
                dltcal_param_name(param[k]), predicted, sampled, predicted / sampled);
-        ck_assert_msg(fabs(predicted / sampled - 1) <= 0.03, "%s: predicted %g vs sampled %g",
+        ck_assert_msg(fabs(predicted / sampled - 1) <= tu_band(0.03),
+                      "%s: predicted %g vs sampled %g",
                       dltcal_param_name(param[k]), predicted, sampled);
     }
 }

@@ -231,7 +231,7 @@ static void camera_errors(const tu_rig *t, size_t k, const gauge *g,
 static int draws(int dflt)
 {
     const char *e = getenv("DLTCAL_RIG_DRAWS");
-    return e && atoi(e) > 0 ? atoi(e) : dflt;
+    return e && atoi(e) > 0 ? atoi(e) : tu_draws(dflt);
 }
 
 #define MC_MAXC 16
@@ -388,7 +388,7 @@ static void monte_carlo(uint64_t seed, const tu_rig_spec *spec, int free_intr,
                             ? scale_gauge_of(&t, start) : no_gauge;
         mc_add(&t, &g, &m);
     }
-    mc_judge(&t, &m, what, tol_each, 0.05);
+    mc_judge(&t, &m, what, tol_each, tu_band(0.05));
     free(w);
     tu_rig_free(&t);
 }
@@ -403,14 +403,14 @@ static void monte_carlo(uint64_t seed, const tu_rig_spec *spec, int free_intr,
 START_TEST(test_sigmas_wand)
 {
     const tu_rig_spec spec = {TU_RIG_WAND, 4, 60, 40, DLTCAL_LENS_OPENCV5, 0, 1};
-    monte_carlo(11, &spec, 1, 1, draws(1600), 0.1, "wand + points, 4 OPENCV5 cameras");
+    monte_carlo(11, &spec, 1, 1, draws(1600), tu_band(0.1), "wand + points, 4 OPENCV5 cameras");
 }
 END_TEST
 
 START_TEST(test_sigmas_boards)
 {
     const tu_rig_spec spec = {TU_RIG_BOARDS, 3, 15, 0, DLTCAL_LENS_PINHOLE, 0, 0};
-    monte_carlo(12, &spec, 1, 1, draws(1600), 0.1, "boards, 3 pinhole cameras");
+    monte_carlo(12, &spec, 1, 1, draws(1600), tu_band(0.1), "boards, 3 pinhole cameras");
 }
 END_TEST
 
@@ -420,7 +420,7 @@ END_TEST
 START_TEST(test_sigmas_points_scale)
 {
     const tu_rig_spec spec = {TU_RIG_POINTS, 5, 80, 0, DLTCAL_LENS_PINHOLE, 0, 0};
-    monte_carlo(13, &spec, 0, 1, draws(1600), 0.1, "points, 5 cameras, the scale held");
+    monte_carlo(13, &spec, 0, 1, draws(1600), tu_band(0.1), "points, 5 cameras, the scale held");
 }
 END_TEST
 

@@ -156,11 +156,11 @@ static void monte_carlo(double sigma, int TRIALS, double band)
     }
 }
 
-START_TEST(test_sigma_0_1) { monte_carlo(0.1, DRAWS_SCALE, BAND_SCALE); }
+START_TEST(test_sigma_0_1) { monte_carlo(0.1, tu_draws(DRAWS_SCALE), tu_band(BAND_SCALE)); }
 END_TEST
-START_TEST(test_sigma_1) { monte_carlo(1.0, DRAWS_MAIN, BAND_MAIN); }
+START_TEST(test_sigma_1) { monte_carlo(1.0, tu_draws(DRAWS_MAIN), tu_band(BAND_MAIN)); }
 END_TEST
-START_TEST(test_sigma_5) { monte_carlo(5.0, DRAWS_SCALE, BAND_SCALE); }
+START_TEST(test_sigma_5) { monte_carlo(5.0, tu_draws(DRAWS_SCALE), tu_band(BAND_SCALE)); }
 END_TEST
 
 static Suite *suite(void)

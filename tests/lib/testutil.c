@@ -628,6 +628,16 @@ size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max)
     return rows;
 }
 
+int tu_light(void)
+{
+    const char *e = getenv("DLTCAL_TEST_LIGHT");
+    return e && strcmp(e, "1") == 0;
+}
+
+int tu_draws(int n) { return tu_light() ? (n + 3) / 4 : n; }
+
+double tu_band(double b) { return tu_light() ? 2 * b : b; }
+
 int tu_run(struct Suite *s)
 {
     SRunner *sr = srunner_create(s);

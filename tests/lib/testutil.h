@@ -166,6 +166,18 @@ int tu_need(const char *path, const char *what);
             tcase_add_test(tc, tf);                                          \
     } while (0)
 
+/* The Monte Carlo suites under the sanitizers: DLTCAL_TEST_LIGHT=1 (make
+ * check sets it when SANITIZE is not 0, where every draw costs 3 to 5
+ * times as much) runs a quarter of the draws, and the bands widen by the
+ * factor the standard error grows, 2, so that a light run fails no more
+ * often by chance than a full one. The sanitizers look for memory and
+ * arithmetic faults, which a quarter of the draws reaches as well; the
+ * statistical claims are held by the unsanitized passes, at full
+ * strength. tu_draws(n): the draws to make; tu_band(b): the band. */
+int tu_light(void);
+int tu_draws(int n);
+double tu_band(double b);
+
 /* A test left out for another reason than missing data (why: what is not
  * run and why): prints "SKIP <suite>: <why>" and counts one skipped check,
  * whatever DLTCAL_REQUIRE_DATA says. */
