@@ -301,8 +301,13 @@ $(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o
 # Under the sanitizers the second pass leaves out the scripts about files
 # and the command line (CHECK_IO=0), which do not depend on the solver: the
 # first pass runs them under the sanitizers.
+# Under the sanitizers that pass also runs only the C suites of the core
+# (CHECK_SUITES=core: tests/core/), the built-in solver's callers: the
+# unsanitized make check runs every suite on both solvers.
 CHECK_COUNTS ?=
 CHECK_IO ?= 1
+CHECK_SUITES ?=
+RUN_TESTS = $(if $(CHECK_SUITES),$(filter $(BUILD)/tests/$(CHECK_SUITES)/%,$(TESTS)),$(TESTS))
 check: deps-check
 	@mkdir -p $(BUILD)
 	@rm -f $(abspath $(BUILD))/check-counts.txt
@@ -310,7 +315,8 @@ check: deps-check
 	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
 	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack \
 	    CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt \
-	    CHECK_IO=$(if $(filter 0,$(SANITIZE)),$(CHECK_IO),0)
+	    CHECK_IO=$(if $(filter 0,$(SANITIZE)),$(CHECK_IO),0) \
+	    CHECK_SUITES=$(if $(filter 0,$(SANITIZE)),$(CHECK_SUITES),core)
 	@echo "== the fuzz targets' corpora, once each"
 	@$(MAKE) --no-print-directory fuzz-replay
 	@echo "run $(words $(FUZZ_TARGETS)) skip 0 fuzz-replay" >> $(BUILD)/check-counts.txt
@@ -325,8 +331,9 @@ check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
 # Under the sanitizers the Monte Carlo suites run a quarter of their draws,
 # their bands widened to match (tu_draws and tu_band, tests/lib/testutil.h).
 check-run: export DLTCAL_TEST_LIGHT = $(if $(filter 0,$(SANITIZE)),0,1)
-check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
-	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
+check-run: all $(RUN_TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
+	@set -e; for t in $(RUN_TESTS); do echo "== $$t"; s=$$(date +%s); $$t; \
+	    echo "== $$t: $$(( $$(date +%s) - s )) s"; done
 	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
 	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) \
 	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),$(WITH_LAPACK),0) \

@@ -6,15 +6,17 @@
 # for make check's closing count: N the lines the script printed starting
 # with "ok" or "FAIL" (one per check), M those starting with "SKIP". Exits
 # with the script's status (the output goes through a file, so that no pipe
-# loses it).
+# loses it). Its last line says the seconds it took ("== NAME: N s").
 set -u
 name=$1
 shift
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
+start=$(date +%s)
 "$@" > "$log" 2>&1
 status=$?
 cat "$log"
+echo "== $name: $(( $(date +%s) - start )) s"
 if [ -n "${DLTCAL_CHECK_COUNTS:-}" ]; then
     run=$(grep -c -E '^(ok|FAIL)( |$)' "$log")
     skip=$(grep -c '^SKIP ' "$log")
