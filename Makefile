@@ -410,8 +410,8 @@ $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SO
 
 # BENCH_QUICK=1: the same programs on smaller jobs (CI runs it so that the
 # benchmark keeps working; FIGURES.md's figures come from the full run),
-# except bench_jobs.sh, whose speed-ups mean something only at its full
-# size (below it, starting the process and its threads decides the ratio:
+# bench_jobs.sh at a tenth of its size too, where its speed-ups mean
+# nothing (starting the process and its threads decides the ratio:
 # FIGURES.md has the measurement). make bench writes its figures into
 # FIGURES.md (its own section; tools/bench/figures.py), BENCH_QUICK=1
 # into a copy in $(BUILD).
@@ -440,7 +440,7 @@ bench: deps-bench
 	    DLTCAL_NUMBERS_N=10000000 $(BUILD)/tests/workflow/io/check_numbers'
 	@echo
 	$(BENCH_RUN) 70-write sh -c '$(BUILD)/bench-write $(BUILD)/bench-models 1000 && \
-	    tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs'
+	    tools/bench/bench_jobs.sh $(DLTCAL) $(BUILD)/bench-jobs $(if $(filter 1,$(BENCH_QUICK)),400 2000)'
 	@$(PYTHON) tools/bench/figures.py write $(BENCH_LOG) $(BENCH_FIGURES)
 
 $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
