@@ -15,30 +15,10 @@ dltcal=$(cd "$build" && pwd)/dltcal
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
-ok() { echo "ok   outputs: $1"; }
-fail() { echo "FAIL outputs: $1"; failed=1; }
+suite=outputs
+. "$(dirname "$0")/../lib/expect.sh"
 cd "$tmp" || exit 1
 
-# expect NAME STATUS PATTERN -- COMMAND...: the exit status and stderr
-# (grep -E; EMPTY: nothing), stdout in out.
-expect() {
-    name=$1 want=$2 pattern=$3
-    shift 4
-    "$@" > out 2> err
-    got=$?
-    if [ "$pattern" = EMPTY ]; then
-        [ -s err ] && matched=false || matched=true
-    elif grep -Eq -- "$pattern" err; then
-        matched=true
-    else
-        matched=false
-    fi
-    if [ "$got" -eq "$want" ] && $matched; then
-        ok "$name"
-    else
-        fail "$name: exit $got (wanted $want): $(head -c 600 err)"
-    fi
-}
 # same FILE COPY: FILE unchanged since COPY was made of it.
 same() { cmp -s "$1" "$2" || fail "$1 changed"; }
 

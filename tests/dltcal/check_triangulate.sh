@@ -13,30 +13,9 @@ dltcal=$(cd "$build" && pwd)/dltcal
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
-ok() { echo "ok   triangulate: $1"; }
-fail() { echo "FAIL triangulate: $1"; failed=1; }
+suite=triangulate
+. "$(dirname "$0")/../lib/expect.sh"
 cd "$tmp" || exit 1
-
-# expect NAME STATUS PATTERN -- COMMAND...: the exit status and stderr
-# (grep -E; EMPTY: nothing), stdout in out.
-expect() {
-    name=$1 want=$2 pattern=$3
-    shift 4
-    "$@" > out 2> err
-    got=$?
-    if [ "$pattern" = EMPTY ]; then
-        [ -s err ] && matched=false || matched=true
-    elif grep -Eq -- "$pattern" err; then
-        matched=true
-    else
-        matched=false
-    fi
-    if [ "$got" -eq "$want" ] && $matched; then
-        ok "$name"
-    else
-        fail "$name: exit $got (wanted $want): $(head -c 600 err)"
-    fi
-}
 
 # Two cameras 1 apart, both 5 in front of the points (fx 1000): as DLT
 # coefficients and as mrcal models.
