@@ -101,6 +101,41 @@ START_TEST(test_rendered_apriltag_command)
 }
 END_TEST
 
+/* NV views of the rig by one lens (intrinsics in[nin], lensmodel), the
+ * cameras' poses those of scene_camera(seed + j), rendered with noise 2
+ * and a 2 x 2 supersample (through a lens each sample is an
+ * unprojection; seed 10 seed + j) into tmp/viewJ.pgm; cmd gets
+ * "dltcal detect" and their paths. Returns the length of cmd. */
+static size_t render_views(const dltcal_layout *rig, double *in, int nin, const char *lensmodel,
+                           uint64_t seed, int NV, char *cmd, size_t size)
+{
+    char path[512];
+    dltcal_error err = {0};
+    size_t len = (size_t)snprintf(cmd, size, "%s detect", DLTCAL_BIN);
+    for (int j = 0; j < NV; j++) {
+        dltcal_model m;
+        ck_assert_int_eq(scene_camera(seed + (uint64_t)j, rig, &m), DLTCAL_OK);
+        free(m.intrinsics);
+        m.intrinsics = in;
+        m.nintrinsics = nin;
+        snprintf(m.lensmodel, sizeof m.lensmodel, "%s", lensmodel);
+        render_options opt = {0};
+        opt.noise = 2;
+        opt.seed = 10 * seed + (uint64_t)j;
+        opt.supersample = 2;
+        render_image im;
+        ck_assert_int_eq(render_tags(&m, rig, &opt, &im, &err), DLTCAL_OK);
+        snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
+        ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
+        free(im.pixels);
+        m.intrinsics = NULL;
+        m.nintrinsics = 0;
+        dltcal_model_free(&m);
+        len += (size_t)snprintf(cmd + len, size - len, " %s", path);
+    }
+    return len;
+}
+
 /* One distorting camera (LENSMODEL_OPENCV5) rendered from 5 poses, detected
  * by dltcal detect, calibrated by dltcal calibrate --shared-intrinsics
  * --lensmodel LENSMODEL_OPENCV5 (distortion issue): every view's model has
@@ -122,25 +157,7 @@ START_TEST(test_rendered_shared_opencv5)
     double in[9];
     memcpy(in, truth.intrinsics, 4 * sizeof in[0]);
     memcpy(in + 4, dist, sizeof dist);
-    size_t len = (size_t)snprintf(cmd, sizeof cmd, "%s detect", DLTCAL_BIN);
-    for (int j = 0; j < NV; j++) {
-        dltcal_model m;
-        ck_assert_int_eq(scene_camera(30 + (uint64_t)j, &rig, &m), DLTCAL_OK);
-        free(m.intrinsics);
-        m.intrinsics = in;
-        m.nintrinsics = 9;
-        snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_OPENCV5");
-        render_options opt = {0};
-        opt.noise = 2;
-        opt.seed = 300 + (uint64_t)j;
-        opt.supersample = 2; /* through the lens, each sample is an unprojection */
-        render_image im;
-        ck_assert_int_eq(render_tags(&m, &rig, &opt, &im, &err), DLTCAL_OK);
-        snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
-        ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
-        free(im.pixels);
-        len += (size_t)snprintf(cmd + len, sizeof cmd - len, " %s", path);
-    }
+    size_t len = render_views(&rig, in, 9, "LENSMODEL_OPENCV5", 30, NV, cmd, sizeof cmd);
     snprintf(cmd + len, sizeof cmd - len,
              " > %s/det.vnl && %s calibrate --target %s/rig.vnl %s/det.vnl --shared-intrinsics "
              "--lensmodel LENSMODEL_OPENCV5 --outdir %s/models > %s/summary.vnl",
@@ -219,25 +236,7 @@ START_TEST(test_rendered_flat_board)
     double in[8];
     memcpy(in, truth.intrinsics, 4 * sizeof in[0]);
     memcpy(in + 4, dist, sizeof dist);
-    size_t len = (size_t)snprintf(cmd, sizeof cmd, "%s detect", DLTCAL_BIN);
-    for (int j = 0; j < NV; j++) {
-        dltcal_model m;
-        ck_assert_int_eq(scene_camera(60 + (uint64_t)j, &rig, &m), DLTCAL_OK);
-        free(m.intrinsics);
-        m.intrinsics = in;
-        m.nintrinsics = 8;
-        snprintf(m.lensmodel, sizeof m.lensmodel, "LENSMODEL_OPENCV4");
-        render_options opt = {0};
-        opt.noise = 2;
-        opt.seed = 600 + (uint64_t)j;
-        opt.supersample = 2;
-        render_image im;
-        ck_assert_int_eq(render_tags(&m, &rig, &opt, &im, &err), DLTCAL_OK);
-        snprintf(path, sizeof path, "%s/view%d.pgm", tmp, j);
-        ck_assert_int_eq(render_write_pgm(&im, path, &err), DLTCAL_OK);
-        free(im.pixels);
-        len += (size_t)snprintf(cmd + len, sizeof cmd - len, " %s", path);
-    }
+    size_t len = render_views(&rig, in, 8, "LENSMODEL_OPENCV4", 60, NV, cmd, sizeof cmd);
     snprintf(cmd + len, sizeof cmd - len,
              " > %s/det.vnl && %s calibrate --target %s/floor.vnl %s/det.vnl "
              "--lensmodel LENSMODEL_OPENCV4 > %s/summary.vnl 2> %s/notes.txt",
