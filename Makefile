@@ -298,14 +298,14 @@ $(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o
 # tu_need, the scripts through tests/lib/run_counted.sh), and check ends with
 # their sum. DLTCAL_REQUIRE_DATA=1 in the environment makes a missing data
 # directory (DATA) or tool a failure instead of a SKIP.
-# Under the sanitizers the second pass leaves out the scripts about files
-# and the command line (CHECK_IO=0), which do not depend on the solver: the
-# first pass runs them under the sanitizers.
-# Under the sanitizers that pass also runs only the C suites of the core
-# (CHECK_SUITES=core: tests/core/), the built-in solver's callers: the
-# unsanitized make check runs every suite on both solvers.
+# Under the sanitizers the second pass runs only the C suites of the core
+# (CHECK_SUITES=core: tests/core/), the built-in solver's callers, and no
+# script (CHECK_SCRIPTS=0): the unsanitized make check runs every suite
+# and script on both solvers, and the sanitized first pass every one on
+# LAPACK. The checks of the tree itself (layout, deps.sh, the mutants'
+# patterns, the ABI) run once, in the unsanitized LAPACK pass.
 CHECK_COUNTS ?=
-CHECK_IO ?= 1
+CHECK_SCRIPTS ?= 1
 CHECK_SUITES ?=
 RUN_TESTS = $(if $(CHECK_SUITES),$(filter $(BUILD)/tests/$(CHECK_SUITES)/%,$(TESTS)),$(TESTS))
 check: deps-check
@@ -315,7 +315,7 @@ check: deps-check
 	@echo "== the same suites without LAPACK (the built-in 12x12 solver)"
 	@$(MAKE) --no-print-directory check-run WITH_LAPACK=0 BUILD=$(BUILD)/nolapack \
 	    CHECK_COUNTS=$(abspath $(BUILD))/check-counts.txt \
-	    CHECK_IO=$(if $(filter 0,$(SANITIZE)),$(CHECK_IO),0) \
+	    CHECK_SCRIPTS=$(if $(filter 0,$(SANITIZE)),$(CHECK_SCRIPTS),0) \
 	    CHECK_SUITES=$(if $(filter 0,$(SANITIZE)),$(CHECK_SUITES),core)
 	@echo "== the fuzz targets' corpora, once each"
 	@$(MAKE) --no-print-directory fuzz-replay
@@ -331,37 +331,38 @@ check-run: export DLTCAL_CHECK_COUNTS = $(CHECK_COUNTS)
 # Under the sanitizers the Monte Carlo suites run a quarter of their draws,
 # their bands widened to match (tu_draws and tu_band, tests/lib/testutil.h).
 check-run: export DLTCAL_TEST_LIGHT = $(if $(filter 0,$(SANITIZE)),0,1)
-check-run: all $(RUN_TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
+check-run: $(if $(filter 0,$(CHECK_SCRIPTS)),$(LIB_A),all $(BUILD)/dltcal-demo $(BUILD)/dltcal-render) \
+           $(RUN_TESTS)
 	@set -e; for t in $(RUN_TESTS); do echo "== $$t"; s=$$(date +%s); $$t; \
 	    echo "== $$t: $$(( $$(date +%s) - s )) s"; done
-	@SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
+	@[ "$(CHECK_SCRIPTS)" = 0 ] || SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
 	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) \
 	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),$(WITH_LAPACK),0) \
 	    tests/lib/run_counted.sh run_examples.sh tests/tree/run_examples.sh $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
-	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)$(SANITIZE)" = 110 ]; then \
 	    tests/lib/run_counted.sh check_layout.sh tests/tree/check_layout.sh $(BUILD); fi
-	@if [ "$(WITH_LAPACK)$(SANITIZE)" = 10 ]; then \
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)$(SANITIZE)" = 110 ]; then \
 	    tests/lib/run_counted.sh check_abi.sh tests/tree/check_abi.sh $(BUILD); fi
-	@if [ "$(WITH_LAPACK)" = 1 ]; then PYTHON=$(PYTHON) \
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)$(SANITIZE)" = 110 ]; then PYTHON=$(PYTHON) \
 	    tests/lib/run_counted.sh mutants-apply tests/tree/mutants.sh --check; fi
-	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)$(SANITIZE)" = 110 ]; then \
 	    tests/lib/run_counted.sh check_deps.sh tests/tree/check_deps.sh; fi
-	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)$(SANITIZE)" = 110 ]; then \
 	    tests/lib/run_counted.sh check_manuals.sh tests/tree/check_manuals.sh; fi
-	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
-	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports_formats.py $(PYTHON) tests/dltcal/check_exports_formats.py $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_hostile.sh tests/dltcal/check_hostile.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_plot.sh tests/dltcal/check_plot.sh $(BUILD); fi
-	@tests/lib/run_counted.sh check_calibrate_outputs.sh tests/dltcal/check_calibrate_outputs.sh $(BUILD)
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_jobs.sh tests/dltcal/check_jobs.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_triangulate.sh tests/dltcal/check_triangulate.sh $(BUILD); fi
-	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_outputs.sh tests/dltcal/check_outputs.sh $(BUILD); fi
-	@tests/lib/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
-	@if [ "$(WITH_LAPACK)" = 1 ]; then \
+	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
+	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_exports_formats.py $(PYTHON) tests/dltcal/check_exports_formats.py $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_hostile.sh tests/dltcal/check_hostile.sh $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_plot.sh tests/dltcal/check_plot.sh $(BUILD); fi
+	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh check_calibrate_outputs.sh tests/dltcal/check_calibrate_outputs.sh $(BUILD)
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_jobs.sh tests/dltcal/check_jobs.sh $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_triangulate.sh tests/dltcal/check_triangulate.sh $(BUILD); fi
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_outputs.sh tests/dltcal/check_outputs.sh $(BUILD); fi
+	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh python tests/python/run.sh $(PYTHON) $(BUILD) "$(PY_ALL)" $(SANITIZE)
+	@if [ "$(CHECK_SCRIPTS)$(WITH_LAPACK)" = 11 ]; then \
 	    DLTCAL_SAN_FLAGS="$(SAN_FLAGS)" tests/lib/run_counted.sh check_cmake.sh tests/tree/check_cmake.sh $(BUILD); fi
 	@if [ "$(WITH_LAPACK)" = 0 ] && nm -u $(LIB_A) | grep -q dgesvd_; then \
 	    echo "FAIL $(LIB_A) built without LAPACK calls dgesvd_"; exit 1; fi
@@ -612,7 +613,9 @@ firmware-sizes: $(FW_ELFS)
 # readers (tests/fuzz/README.md says which are not fuzzed yet), the library
 # built with coverage and ASan + UBSan.
 
-FUZZ_DIR     = $(BUILD)/fuzz
+# One fuzz build for every BUILD (its flags are its own): make check and
+# make check SANITIZE=1 replay the corpora on the same programs.
+FUZZ_DIR     = build/fuzz
 FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize \
                tracks deeplabcut dlt points ros kalibr colmap anipose
 FUZZ_SECONDS ?= 60
@@ -657,4 +660,4 @@ mutants-fast: all
 	@PYTHON=$(PYTHON) MAKE="$(MAKE)" tests/tree/mutants.sh --fast
 
 # Header dependencies, as the compilers found them.
--include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD) $(FUZZ_DIR) -name '*.d' 2>/dev/null)
