@@ -70,7 +70,8 @@ typedef struct {
 /* Free an array or a string this library returned bare: the cameras of
  * dltcal_opencv_read() and the other readers of other programs' files,
  * the coefficients of dltcal_dlt_parse() and dltcal_dlt_read(), the
- * cameras of dltcal_dlt_read_cameras(), the notes of
+ * cameras of dltcal_dlt_read_cameras(), the profiles of
+ * dltcal_profile_read(), the notes of
  * dltcal_views_from_detections(), the text of
  * dltcal_optimization_inputs(). NULL is accepted. (What the library
  * allocates inside a struct it fills is freed by the struct's own _free.) */
@@ -309,6 +310,52 @@ DLTCAL_API int dltcal_model_write_board(const char *path, const dltcal_model *m,
                                         const dltcal_board_solve *solve,
                                         const char *comment, dltcal_error *err);
 
+/* A rig of cameras calibrated together from a flat board (dltcal_rig of
+ * dltcal.h, refined). The caller owns everything. */
+typedef struct {
+    const dltcal_rig *rig;        /* its cameras (one lens model for all,
+                                   * no skew), their poses in any world
+                                   * frame, the board bodies taking part
+                                   * (status DLTCAL_OK; no other body may
+                                   * take part), the observations, weights
+                                   * and outlier marks */
+    const unsigned *imagersizes;  /* [2 ncams]: each camera's width, height */
+    int width_n, height_n;        /* the grid's corners along x and y */
+    double spacing;               /* rig->board[m] must be a corner
+                                   * (i spacing, j spacing, 0) */
+    double sigma_px;              /* the noise per coordinate the residuals
+                                   * show (dltcal_rig_report's sigma_px);
+                                   * 0: 1 */
+} dltcal_rig_board_solve;
+
+/* mrcal's optimization_inputs of a board rig, as
+ * dltcal_optimization_inputs() but with the cameras of mrcal-calibrate-
+ * cameras: intrinsics [ncams][nintrinsics], camera 0 the reference
+ * (extrinsics_rt_fromref [ncams - 1][6]: each camera's pose from camera
+ * 0's, whatever world frame the rig is in), a frame per board instant
+ * taking part (frames_rt_toref: the board in camera 0's frame), an
+ * observation per instant and camera that sees it, in that order
+ * (observations_board [nobs][height_n][width_n][3], indices (frame,
+ * camera, camera - 1)), outliers and observations of weight 0 at weight
+ * -1, corners not seen at (-1, -1, -1); do_optimize_intrinsics_core
+ * (distortions) true when some camera frees one of fx fy cx cy (of the
+ * distortion): mrcal frees all cameras' alike, so a rig that holds some
+ * of them has another minimum in mrcal's optimizer; observed_pixel_
+ * uncertainty sigma_px; no regularization. Each camera's model then gets
+ * it with icam_intrinsics its index (dltcal_model_write_rig_batch()).
+ * text (out): malloc'ed, NUL-terminated, the caller's (dltcal_free());
+ * *len (out, may be NULL) its length. Returns DLTCAL_OK, DLTCAL_EINVAL (a
+ * NULL pointer, no camera, a grid size or spacing not positive, a number
+ * that is not finite, no board instant taking part), DLTCAL_EUNSUPPORTED
+ * (cameras of different lens models, a skew, a body that is not a board,
+ * a board point that is not a corner of the grid, a corner seen twice by
+ * one camera at one instant), DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_optimization_inputs_rig(const dltcal_rig_board_solve *solve,
+                                              char **text /* out */,
+                                              size_t *len /* out, may be NULL */,
+                                              dltcal_error *err);
+
+
 /* ---------------------------------------------------------------------------
  * A 3x4 projection matrix as text: 12 numbers, row-major, or the 11 DLT
  * coefficients L1..L11 (then P34 = 1), separated by white space (any line
@@ -380,6 +427,24 @@ DLTCAL_API int dltcal_corners_read(const char *path, double spacing,
  * number: file:line), DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_points_read(const char *path, dltcal_views *out /* out */,
                                   dltcal_error *err);
+
+/* Read caliscope's xy.csv (path, "-": standard input): comma-separated,
+ * a header naming the columns, of which sync_index, cam_id, img_loc_x,
+ * img_loc_y, obj_loc_x, obj_loc_y (and obj_loc_z, 0 when absent) are
+ * read: the board points (obj_loc, the board's frame and unit) each
+ * camera saw at each synchronized instant, at pixels in OpenCV's
+ * convention (dltcal's). One view per camera and instant, named
+ * "syncS-camC" (S the sync_index, C the cam_id; the `dltcal
+ * calibrate-rig` globs 'sync*-cam0' ... name its cameras), in the order
+ * they first appear; origin[i].line is the row's line. The pixels are in
+ * the frames as the camera recorded them, whatever the rotation_count of
+ * caliscope's camera_array.toml (dltcal-rigs(7)). Returns DLTCAL_OK,
+ * DLTCAL_EINVAL (a NULL pointer), DLTCAL_EIO, DLTCAL_ENOMEM or
+ * DLTCAL_EPARSE naming file and line (a missing column, a row of another
+ * width, a field that is not a number, a sync_index or cam_id that is not
+ * a whole number >= 0, a NUL byte, no rows). */
+DLTCAL_API int dltcal_caliscope_read(const char *path, dltcal_views *out /* out */,
+                                     dltcal_error *err);
 
 /* ---------------------------------------------------------------------------
  * Target layouts: where each tag corner is on the target.
@@ -640,6 +705,17 @@ DLTCAL_API int dltcal_model_write_batch(dltcal_file_batch *b, const char *path,
                                         const dltcal_board_solve *solve,
                                         const char *comment, dltcal_error *err);
 
+/* dltcal_model_write_batch() of one camera of a rig: the model m with
+ * 'icam_intrinsics': icam_intrinsics and 'optimization_inputs': inputs
+ * (the text of dltcal_optimization_inputs_rig(); NULL: neither key), into
+ * the batch b (in place only when b is committed). On failure b is given
+ * up. Returns what dltcal_model_write() returns, DLTCAL_EINVAL (a NULL
+ * pointer, icam_intrinsics negative) or DLTCAL_ENOMEM. */
+DLTCAL_API int dltcal_model_write_rig_batch(dltcal_file_batch *b, const char *path,
+                                            const dltcal_model *m, int icam_intrinsics,
+                                            const char *inputs, const char *comment,
+                                            dltcal_error *err);
+
 /* ---------------------------------------------------------------------------
  * Images
  */
@@ -744,6 +820,38 @@ DLTCAL_API int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width,
 DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
                                     const dltcal_profile *profiles,
                                     dltcal_error *err);
+
+/* Read the camera profiles of path ("-": standard input), one row per
+ * camera, numbers separated by blanks or commas, '#' lines skipped: rows
+ * of 12 (easyWand's, DLTdv 8's and what dltcal_profile_write() writes:
+ * cam# f w h cx cy AR k1 k2 t1 t2 k3, cam# counting the rows from 1) or
+ * of 17 (Argus's NAME-sba-profile.txt: f cx cy AR s r2 r4 t1 t2 r6 q0 qi
+ * qj qk tx ty tz; r2 r4 r6 are k1 k2 k3; the skew s must be 0; the pose,
+ * q and t, is left out; width and height are 2 cx and 2 cy, as in the
+ * profiles Argus writes), all rows of one kind. aspect is the column as
+ * read (see dltcal_lens_from_profile()). profiles (out): malloc'ed [*n],
+ * the caller's (dltcal_free()). Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL
+ * pointer), DLTCAL_EIO, DLTCAL_ENOMEM, DLTCAL_EUNSUPPORTED (a skew), or
+ * DLTCAL_EPARSE naming file and line (a field that is not a finite
+ * number, a row of another length, cam# out of order, a focal length or
+ * image size not positive, a NUL byte, no row). */
+DLTCAL_API int dltcal_profile_read(const char *path, size_t *n /* out */,
+                                   dltcal_profile **profiles /* out */,
+                                   dltcal_error *err);
+
+/* The lens of a profile whose cx, cy (and pixels) are in the pixel
+ * convention conv, in dltcal's convention: fx = f; fy = f, or f times
+ * aspect when aspect is neither 0 nor 1 (easyWand's seventh column may be
+ * a flag of the primary camera: 0 or 1 mean no aspect); cx, cy moved from
+ * conv (its image height p->height); k1 k2 p1 p2 k3 = k1 k2 t1 t2 k3,
+ * with t1 negated when conv flips y (dltcal_profile_from_lens() read
+ * back); the smallest lens model that holds them: LENSMODEL_PINHOLE when
+ * all five are 0, OPENCV4 when k3 is, else OPENCV5; no skew. Returns
+ * DLTCAL_OK, DLTCAL_EINVAL (a NULL pointer, an unknown convention, f not
+ * positive, a negative aspect, a height not positive where conv needs it)
+ * or DLTCAL_ENONFINITE. */
+DLTCAL_API int dltcal_lens_from_profile(const dltcal_profile *p, dltcal_pixels conv,
+                                        dltcal_lens *lens /* out */);
 
 /* ---------------------------------------------------------------------------
  * Tracks: points followed over frames by several cameras, for

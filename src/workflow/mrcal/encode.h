@@ -47,4 +47,30 @@ void dltcal__zip_end(dltcal__zip *z); /* frees z->dir */
  * b85encode does without pad=True). Appended to out, no NUL. */
 void dltcal__base85(dltcal__bytes *out, const unsigned char *data, size_t n);
 
+/* optinputs.c: the arguments of mrcal.optimize() as .npy entries of z:
+ * an array name.npy of numpy type descr ('=' first: this machine's byte
+ * order) and shape[ndim] (0: a scalar), data[nbytes] in C order; a bool,
+ * a double, a str ("" is mrcal's None). */
+void dltcal__arg(dltcal__zip *z, const char *name, const char *descr, int ndim,
+                 const size_t *shape, const void *data, size_t nbytes);
+void dltcal__arg_bool(dltcal__zip *z, const char *name, int v);
+void dltcal__arg_double(dltcal__zip *z, const char *name, double v);
+void dltcal__arg_string(dltcal__zip *z, const char *name, const char *s);
+
+/* The arguments every board calibration ends with, in mrcal's order:
+ * frames optimized, no board warp, the spacing, no outlier rejection (the
+ * outliers are marked), observed_pixel_uncertainty sigma_px, no
+ * regularization, not verbose. */
+void dltcal__args_settings(dltcal__zip *z, double spacing, double sigma_px);
+
+/* End z and return its archive as base85 text (*text malloc'ed, NUL-ended,
+ * *len (may be NULL) its length without the NUL). Returns DLTCAL_OK or
+ * DLTCAL_ENOMEM (named). z->out stays the caller's to free. */
+int dltcal__args_text(dltcal__zip *z, char **text, size_t *len, dltcal_error *err);
+
+/* The row-major index of corner (i, j), at (i spacing, j spacing, 0), of a
+ * width_n x height_n grid at X (to 1e-9 of the spacing times the grid's
+ * size), or -1 if X is not one. */
+long dltcal__grid_cell(double spacing, int width_n, int height_n, const dltcal_point3 *X);
+
 #endif

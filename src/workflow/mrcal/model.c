@@ -459,7 +459,7 @@ static void put_list(text *t, const double *x, int n)
 /* The model as text, with inputs (NULL: none) as its optimization_inputs,
  * into the batch b, or alone when b is NULL. */
 static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char *inputs,
-                         const char *path, const char *comment, dltcal_error *err)
+                         int icam, const char *path, const char *comment, dltcal_error *err)
 {
     if (m->nintrinsics < 4 || !m->intrinsics)
         return dltcal__fail(err, DLTCAL_EINVAL, path, 0, "a model needs at least 4 intrinsics");
@@ -487,11 +487,11 @@ static int model_write_c(dltcal_file_batch *b, const dltcal_model *m, const char
     put_list(&t, m->extrinsics, 6);
     put(&t, ",\n\n    'imagersize': [ %u, %u, ],\n", m->imagersize[0], m->imagersize[1]);
     if (inputs)
-        put(&t, "\n    'icam_intrinsics': 0,\n\n"
+        put(&t, "\n    'icam_intrinsics': %d,\n\n"
                 "    # mrcal's optimization_inputs: the observations, poses and settings\n"
                 "    # of the calibration (base85 of a numpy .npz archive of\n"
                 "    # mrcal.optimize()'s arguments), for mrcal's tools\n"
-                "    'optimization_inputs': b'%s',\n", inputs);
+                "    'optimization_inputs': b'%s',\n", icam, inputs);
     put(&t, "}\n");
     if (t.failed) {
         free(t.s);
@@ -508,7 +508,7 @@ int dltcal_model_write(const char *path, const dltcal_model *m,
                        const char *comment, dltcal_error *err)
 {
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(NULL, m, NULL, path, comment, err);
+    const int st = model_write_c(NULL, m, NULL, 0, path, comment, err);
     dltcal__locale_restore(saved);
     return st;
 }
@@ -526,7 +526,7 @@ static int write_board(dltcal_file_batch *b, const dltcal_model *m,
             return st;
     }
     void *saved = dltcal__locale_c();
-    const int st = model_write_c(b, m, inputs, path, comment, err);
+    const int st = model_write_c(b, m, inputs, 0, path, comment, err);
     dltcal__locale_restore(saved);
     free(inputs);
     return st;
@@ -546,6 +546,23 @@ int dltcal_model_write_batch(dltcal_file_batch *b, const char *path,
 {
     const int st = write_board(b, m, solve, path, comment, err);
     if (st != DLTCAL_OK)
+        dltcal_file_batch_abort(b);
+    return st;
+}
+
+int dltcal_model_write_rig_batch(dltcal_file_batch *b, const char *path,
+                                 const dltcal_model *m, int icam_intrinsics,
+                                 const char *inputs, const char *comment, dltcal_error *err)
+{
+    int st;
+    if (!b || !path || !m || icam_intrinsics < 0) {
+        st = dltcal__fail(err, DLTCAL_EINVAL, path ? path : "model", 0, "invalid argument");
+    } else {
+        void *saved = dltcal__locale_c();
+        st = model_write_c(b, m, inputs, icam_intrinsics, path, comment, err);
+        dltcal__locale_restore(saved);
+    }
+    if (st != DLTCAL_OK && b)
         dltcal_file_batch_abort(b);
     return st;
 }

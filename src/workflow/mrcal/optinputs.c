@@ -14,8 +14,8 @@
 
 /* One argument: name.npy, an array of descr (a leading '=': this
  * machine's byte order) and shape. */
-static void add(dltcal__zip *z, const char *name, const char *descr, int ndim,
-                const size_t *shape, const void *data, size_t nbytes)
+void dltcal__arg(dltcal__zip *z, const char *name, const char *descr, int ndim,
+                 const size_t *shape, const void *data, size_t nbytes)
 {
     char entry[80], type[16];
     dltcal__bytes npy = {0};
@@ -29,20 +29,20 @@ static void add(dltcal__zip *z, const char *name, const char *descr, int ndim,
     free(npy.p);
 }
 
-static void add_bool(dltcal__zip *z, const char *name, int v)
+void dltcal__arg_bool(dltcal__zip *z, const char *name, int v)
 {
     const unsigned char b = v != 0;
-    add(z, name, "|b1", 0, NULL, &b, 1);
+    dltcal__arg(z, name, "|b1", 0, NULL, &b, 1);
 }
 
-static void add_double(dltcal__zip *z, const char *name, double v)
+void dltcal__arg_double(dltcal__zip *z, const char *name, double v)
 {
-    add(z, name, "=f8", 0, NULL, &v, sizeof v);
+    dltcal__arg(z, name, "=f8", 0, NULL, &v, sizeof v);
 }
 
 /* A str, as numpy stores one: UTF-32 of at least one character; "" is
  * mrcal's None. */
-static void add_string(dltcal__zip *z, const char *name, const char *s)
+void dltcal__arg_string(dltcal__zip *z, const char *name, const char *s)
 {
     uint32_t u[160] = {0};
     size_t n = strlen(s);
@@ -51,26 +51,27 @@ static void add_string(dltcal__zip *z, const char *name, const char *s)
         u[i] = (unsigned char)s[i];
     char descr[16];
     snprintf(descr, sizeof descr, "=U%zu", n ? n : 1);
-    add(z, name, descr, 0, NULL, u, (n ? n : 1) * sizeof u[0]);
+    dltcal__arg(z, name, descr, 0, NULL, u, (n ? n : 1) * sizeof u[0]);
 }
 
-/* Corner (i, j) of the grid at X, or -1 if X is not one. */
-static long grid_cell(const dltcal_board_solve *s, const dltcal_point3 *X)
+/* Corner (i, j) of a width_n x height_n grid of spacing at X, or -1 if X
+ * is not one. */
+long dltcal__grid_cell(double spacing, int width_n, int height_n, const dltcal_point3 *X)
 {
-    const double i = floor(X->x / s->spacing + 0.5), j = floor(X->y / s->spacing + 0.5);
-    const double tol = 1e-9 * s->spacing * (s->width_n + s->height_n);
-    if (X->z != 0 || !(fabs(X->x - i * s->spacing) <= tol) ||
-        !(fabs(X->y - j * s->spacing) <= tol) || i < 0 || j < 0 || i >= s->width_n ||
-        j >= s->height_n)
+    const double i = floor(X->x / spacing + 0.5), j = floor(X->y / spacing + 0.5);
+    const double tol = 1e-9 * spacing * (width_n + height_n);
+    if (X->z != 0 || !(fabs(X->x - i * spacing) <= tol) ||
+        !(fabs(X->y - j * spacing) <= tol) || i < 0 || j < 0 || i >= width_n ||
+        j >= height_n)
         return -1;
-    return (long)j * s->width_n + (long)i;
+    return (long)j * width_n + (long)i;
 }
 
 /* Point k of view v into obs (see observe()). */
 static int observe_point(const dltcal_board_solve *s, const dltcal_lens_view *v, size_t k,
                          double *obs, size_t iview, dltcal_error *err)
 {
-    const long c = grid_cell(s, &v->world[k]);
+    const long c = dltcal__grid_cell(s->spacing, s->width_n, s->height_n, &v->world[k]);
     const double w = v->weight ? v->weight[k] : 1;
     const int outlier = v->outlier && v->outlier[k];
     if (c < 0)
@@ -191,31 +192,53 @@ static void arguments(dltcal__zip *z, const dltcal_model *m, const dltcal_board_
         idx[3 * f + 1] = 0;  /* the one camera's intrinsics */
         idx[3 * f + 2] = -1; /* the camera is the reference */
     }
-    add(z, "intrinsics", "=f8", 2, sh_intr, m->intrinsics, ni * sizeof(double));
-    add(z, "extrinsics_rt_fromref", "=f8", 2, sh_ext, NULL, 0);
-    add(z, "frames_rt_toref", "=f8", 2, sh_rt, rt, nf * 6 * sizeof *rt);
-    add_string(z, "points", "");
-    add(z, "observations_board", "=f8", 4, sh_obs, obs,
+    dltcal__arg(z, "intrinsics", "=f8", 2, sh_intr, m->intrinsics, ni * sizeof(double));
+    dltcal__arg(z, "extrinsics_rt_fromref", "=f8", 2, sh_ext, NULL, 0);
+    dltcal__arg(z, "frames_rt_toref", "=f8", 2, sh_rt, rt, nf * 6 * sizeof *rt);
+    dltcal__arg_string(z, "points", "");
+    dltcal__arg(z, "observations_board", "=f8", 4, sh_obs, obs,
         nf * (size_t)s->height_n * (size_t)s->width_n * 3 * sizeof *obs);
-    add(z, "indices_frame_camintrinsics_camextrinsics", "=i4", 2, sh_idx, idx,
+    dltcal__arg(z, "indices_frame_camintrinsics_camextrinsics", "=i4", 2, sh_idx, idx,
         nf * 3 * sizeof *idx);
-    add_string(z, "observations_point", "");
-    add_string(z, "indices_point_camintrinsics_camextrinsics", "");
-    add_string(z, "lensmodel", m->lensmodel);
-    add(z, "imagersizes", "=i4", 2, sh_size, size, sizeof size);
-    add_string(z, "calobject_warp", "");
-    add_bool(z, "do_optimize_intrinsics_core", !all_fixed(m, s->fixed, 0, 4));
-    add_bool(z, "do_optimize_intrinsics_distortions",
+    dltcal__arg_string(z, "observations_point", "");
+    dltcal__arg_string(z, "indices_point_camintrinsics_camextrinsics", "");
+    dltcal__arg_string(z, "lensmodel", m->lensmodel);
+    dltcal__arg(z, "imagersizes", "=i4", 2, sh_size, size, sizeof size);
+    dltcal__arg_string(z, "calobject_warp", "");
+    dltcal__arg_bool(z, "do_optimize_intrinsics_core", !all_fixed(m, s->fixed, 0, 4));
+    dltcal__arg_bool(z, "do_optimize_intrinsics_distortions",
              !all_fixed(m, s->fixed, 4, m->nintrinsics));
-    add_bool(z, "do_optimize_extrinsics", 1); /* none: mrcal's uncertainty needs it */
-    add_bool(z, "do_optimize_frames", 1);
-    add_bool(z, "do_optimize_calobject_warp", 0);
-    add_double(z, "calibration_object_spacing", s->spacing);
-    add_bool(z, "do_apply_outlier_rejection", 0);
-    add_double(z, "observed_pixel_uncertainty", pixel_sigma(m, s, nf));
-    add_bool(z, "do_apply_regularization", 0);
-    add_bool(z, "verbose", 0);
+    dltcal__arg_bool(z, "do_optimize_extrinsics", 1); /* none: mrcal's uncertainty needs it */
+    dltcal__args_settings(z, s->spacing, pixel_sigma(m, s, nf));
     free(idx);
+}
+
+void dltcal__args_settings(dltcal__zip *z, double spacing, double sigma_px)
+{
+    dltcal__arg_bool(z, "do_optimize_frames", 1);
+    dltcal__arg_bool(z, "do_optimize_calobject_warp", 0);
+    dltcal__arg_double(z, "calibration_object_spacing", spacing);
+    dltcal__arg_bool(z, "do_apply_outlier_rejection", 0);
+    dltcal__arg_double(z, "observed_pixel_uncertainty", sigma_px);
+    dltcal__arg_bool(z, "do_apply_regularization", 0);
+    dltcal__arg_bool(z, "verbose", 0);
+}
+
+int dltcal__args_text(dltcal__zip *z, char **text, size_t *len, dltcal_error *err)
+{
+    dltcal__bytes b85 = {0};
+    dltcal__zip_end(z);
+    dltcal__base85(&b85, z->out->p, z->out->n);
+    dltcal__put(&b85, "", 1);
+    if (z->out->failed || b85.failed) {
+        free(b85.p);
+        return dltcal__fail(err, DLTCAL_ENOMEM, "optimization_inputs", 0,
+                            "out of memory (or an archive of 4 GiB)");
+    }
+    *text = (char *)b85.p;
+    if (len)
+        *len = b85.n - 1;
+    return DLTCAL_OK;
 }
 
 static int check_inputs(const dltcal_model *m, const dltcal_board_solve *s, char **text,
@@ -243,27 +266,17 @@ int dltcal_optimization_inputs(const dltcal_model *m, const dltcal_board_solve *
     *text = NULL;
     size_t nf = 0;
     double *rt = NULL, *obs = NULL;
-    dltcal__bytes zip = {0}, b85 = {0};
+    dltcal__bytes zip = {0};
     dltcal__zip z = {&zip, {0}, 0};
     st = frames(solve, &nf, &rt, &obs, err);
     if (st == DLTCAL_OK) {
         arguments(&z, m, solve, nf, rt, obs);
+        st = dltcal__args_text(&z, text, len, err);
+    } else {
         dltcal__zip_end(&z);
-        dltcal__base85(&b85, zip.p, zip.n);
-        dltcal__put(&b85, "", 1);
-        if (zip.failed || b85.failed)
-            st = dltcal__fail(err, DLTCAL_ENOMEM, "optimization_inputs", 0,
-                              "out of memory (or an archive of 4 GiB)");
     }
     free(rt);
     free(obs);
     free(zip.p);
-    if (st != DLTCAL_OK) {
-        free(b85.p);
-        return st;
-    }
-    *text = (char *)b85.p;
-    if (len)
-        *len = b85.n - 1;
-    return DLTCAL_OK;
+    return st;
 }

@@ -33,9 +33,8 @@ static const char *skip_blanks(const char *p, const char *eol)
     return p;
 }
 
-/* The numbers of one line into row[] (at most cap); *n how many. */
-static int parse_line(const char *p, const char *eol, double *row, size_t cap,
-                      size_t *n, const char *name, long line, dltcal_error *err)
+int dltcal__parse_numbers(const char *p, const char *eol, double *row, size_t cap,
+                          size_t *n, const char *name, long line, dltcal_error *err)
 {
     *n = 0;
     p = skip_blanks(p, eol);
@@ -71,7 +70,7 @@ static int collect(const char *text, size_t len, const char *name, int rows,
         eol = eol ? eol : end;
         line++;
         size_t n;
-        st = parse_line(p, eol, row, cap, &n, name, line, err);
+        st = dltcal__parse_numbers(p, eol, row, cap, &n, name, line, err);
         p = eol + 1;
         if (st != DLTCAL_OK || n == 0)
             continue;

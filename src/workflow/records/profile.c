@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dltcal_workflow.h"
 #include "records/records.h"
@@ -139,4 +140,148 @@ int dltcal_profile_write(const char *path, size_t n, const dltcal_profile *profi
     const int st = profile_write_c(path, n, profiles, err);
     dltcal__locale_restore(saved);
     return st;
+}
+
+/* ---------------------------------------------------------------------------
+ * Reading: easyWand's and DLTdv 8's rows (12 numbers, cam# first) and
+ * Argus's sba profile (17: f cx cy AR s r2 r4 t1 t2 r6, then the pose's
+ * quaternion and translation, which a profile of intrinsics leaves out).
+ */
+
+#define PROFILE_COLS_MAX 17
+
+/* One row of 12 or 17 numbers into p; row (1-based) the row's place. */
+static int profile_row(const double *x, size_t n, size_t row, dltcal_profile *p,
+                       const char *name, long line, dltcal_error *err)
+{
+    if (n == 12) {
+        if (x[0] != (double)row)
+            return dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                                "cam# %.17g on row %zu: the rows are the cameras in "
+                                "order, from 1", x[0], row);
+        const dltcal_profile r = {x[1], x[2], x[3], x[4], x[5], x[6],
+                                  x[7], x[8], x[9], x[10], x[11]};
+        *p = r;
+    } else if (n == 17) {
+        if (x[4] != 0)
+            return dltcal__fail(err, DLTCAL_EUNSUPPORTED, name, line,
+                                "a skew of %.17g: a profile holds none", x[4]);
+        /* Argus's own profiles have the principal point at the centre:
+         * the image is 2 cx by 2 cy */
+        const dltcal_profile r = {x[0], 2 * x[1], 2 * x[2], x[1], x[2], x[3],
+                                  x[5], x[6], x[7], x[8], x[9]};
+        *p = r;
+    } else {
+        return dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                            "%zu numbers: a camera profile row has 12 (easyWand's, "
+                            "DLTdv 8's: cam# f w h cx cy AR k1 k2 t1 t2 k3) or 17 "
+                            "(Argus's sba profile: f cx cy AR s r2 r4 t1 t2 r6 and the "
+                            "pose)", n);
+    }
+    if (!(p->f > 0) || !(p->width > 0) || !(p->height > 0))
+        return dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                            "the focal length and the image size must be positive");
+    return DLTCAL_OK;
+}
+
+/* Every row of text into *out (malloc'ed), all of one width. */
+static int profile_rows(const char *text, size_t len, const char *name, size_t *n,
+                        dltcal_profile **out, dltcal_error *err)
+{
+    size_t cap = 0, width = 0;
+    long line = 0;
+    int st = DLTCAL_OK;
+    for (const char *p = text, *end = text + len; p < end && st == DLTCAL_OK;) {
+        const char *eol = memchr(p, '\n', (size_t)(end - p));
+        eol = eol ? eol : end;
+        line++;
+        double x[PROFILE_COLS_MAX];
+        size_t k = 0;
+        if (*p != '#') /* a comment line */
+            st = dltcal__parse_numbers(p, eol, x, PROFILE_COLS_MAX, &k, name, line, err);
+        p = eol + 1;
+        if (st != DLTCAL_OK || k == 0)
+            continue;
+        if (width && k != width)
+            st = dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                              "%zu numbers, but the first row has %zu", k, width);
+        else if (dltcal__reserve((void **)out, &cap, *n + 1, sizeof **out) != 0)
+            st = dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
+        else
+            st = profile_row(x, k, *n + 1, &(*out)[*n], name, line, err);
+        width = k;
+        *n += st == DLTCAL_OK;
+    }
+    if (st == DLTCAL_OK && *n == 0)
+        st = dltcal__fail(err, DLTCAL_EPARSE, name, line, "no camera profile row");
+    return st;
+}
+
+/* What dltcal_profile_read() reads into, for dltcal__read_parse(). */
+typedef struct {
+    size_t *n;
+    dltcal_profile **profiles;
+} profile_out;
+
+static int parse_profile(void *out, const char *text, size_t len, const char *name,
+                         dltcal_error *err)
+{
+    profile_out *o = out;
+    if (dltcal__no_nul(text, len, name, err) != DLTCAL_OK)
+        return DLTCAL_EPARSE;
+    const int st = profile_rows(text, len, name, o->n, o->profiles, err);
+    if (st != DLTCAL_OK) {
+        free(*o->profiles);
+        *o->profiles = NULL;
+        *o->n = 0;
+    }
+    return st;
+}
+
+int dltcal_profile_read(const char *path, size_t *n, dltcal_profile **profiles,
+                        dltcal_error *err)
+{
+    if (n)
+        *n = 0;
+    if (profiles)
+        *profiles = NULL;
+    if (!path || !n || !profiles)
+        return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
+                            "invalid argument");
+    profile_out o = {n, profiles};
+    return dltcal__read_parse(path, parse_profile, &o, err);
+}
+
+int dltcal_lens_from_profile(const dltcal_profile *p, dltcal_pixels conv,
+                             dltcal_lens *lens)
+{
+    double T[3][3];
+    if (!p || !lens || dltcal_pixels_transform(conv, p->height, T) != DLTCAL_OK)
+        return DLTCAL_EINVAL;
+    const double v[11] = {p->f,  p->width, p->height, p->cx, p->cy, p->aspect,
+                          p->k1, p->k2,    p->t1,     p->t2, p->k3};
+    for (int k = 0; k < 11; k++)
+        if (!isfinite(v[k]))
+            return DLTCAL_ENONFINITE;
+    if (!(p->f > 0) || !(p->aspect >= 0))
+        return DLTCAL_EINVAL;
+    const dltcal_point2 c = {p->cx, p->cy};
+    dltcal_point2 q;
+    dltcal_point2_from_convention(conv, p->height, 1, &c, &q);
+    const int flips = T[1][1] < 0;
+    memset(lens, 0, sizeof *lens);
+    lens->lensmodel = p->k3 != 0                                       ? DLTCAL_LENS_OPENCV5
+                      : p->k1 != 0 || p->k2 != 0 || p->t1 != 0 || p->t2 != 0 ? DLTCAL_LENS_OPENCV4
+                                                                       : DLTCAL_LENS_PINHOLE;
+    lens->p[DLTCAL_PARAM_FX] = p->f;
+    /* 0 or 1: easyWand's flag of the primary camera, or no aspect */
+    lens->p[DLTCAL_PARAM_FY] = p->aspect == 0 || p->aspect == 1 ? p->f : p->f * p->aspect;
+    lens->p[DLTCAL_PARAM_CX] = q.u;
+    lens->p[DLTCAL_PARAM_CY] = q.v;
+    lens->p[DLTCAL_PARAM_K1] = p->k1;
+    lens->p[DLTCAL_PARAM_K2] = p->k2;
+    lens->p[DLTCAL_PARAM_P1] = flips ? 0 - p->t1 : p->t1;
+    lens->p[DLTCAL_PARAM_P2] = p->t2;
+    lens->p[DLTCAL_PARAM_K3] = p->k3;
+    return DLTCAL_OK;
 }

@@ -32,4 +32,12 @@ int dltcal__views_add(dltcal_views *v, void *capacity, const char *image,
                  const dltcal_origin *o, size_t *last);
 void dltcal__views_end(void *capacity);
 
+/* The numbers of one line, p up to eol, separated by commas or blanks (a
+ * DLT coefficient file's or a camera profile's row), into row[] (at most
+ * cap); *n how many (0: a blank line). Returns DLTCAL_OK, or
+ * DLTCAL_EPARSE "name:line: field K is not a number" (not finite, more
+ * than cap). */
+int dltcal__parse_numbers(const char *p, const char *eol, double *row, size_t cap,
+                          size_t *n, const char *name, long line, dltcal_error *err);
+
 #endif
