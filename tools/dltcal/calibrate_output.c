@@ -384,7 +384,7 @@ static int write_reference(const options *o, dltcal_file_batch *b, const dltcal_
 
 /* --dlt FILE: the coefficients of every image that was calibrated, in
  * the summary's order: of its undistorted pixels, with the distortion in
- * the camera profile beside FILE (calibrate_profile.c) when the lens model
+ * the camera profile beside FILE (cli_profile.c) when the lens model
  * has one. Returns CLI_OK or CLI_USAGE (printed). */
 static int write_dlt(const options *o, const dltcal_views *views, const calibration *cal)
 {
@@ -424,7 +424,7 @@ static int write_dlt(const options *o, const dltcal_views *views, const calibrat
     if (st == CLI_OK && n == 0)
         cli_error("calibrate", "--dlt %s: no image was calibrated: nothing written", o->dlt);
     else if (st == CLI_OK && profile)
-        st = calibrate_write_profile(o, n, lenses, sizes, names);
+        st = cli_write_profile("calibrate", o->dlt, o->pixels, n, lenses, sizes, names);
     if (st == CLI_OK && n > 0 &&
         dltcal_dlt_write_cameras(o->dlt, o->pixels, n, heights, n, P, &err) != DLTCAL_OK)
         st = cli_fail("calibrate", &err);

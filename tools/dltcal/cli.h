@@ -23,6 +23,7 @@ int cmd_detect(int argc, char **argv);     /* cmd_detect.c */
 int cmd_points(int argc, char **argv);     /* cmd_points.c */
 int cmd_corners(int argc, char **argv);    /* cmd_corners.c */
 int cmd_calibrate(int argc, char **argv);  /* cmd_calibrate.c */
+int cmd_calibrate_rig(int argc, char **argv); /* cmd_calibrate_rig.c */
 int cmd_decompose(int argc, char **argv);  /* cmd_decompose.c */
 int cmd_project(int argc, char **argv);    /* cmd_project.c */
 int cmd_triangulate(int argc, char **argv); /* cmd_triangulate.c */
@@ -181,5 +182,22 @@ int cli_target_args(const char *sub, const char *option, const char *help, int a
  * CLI_USAGE (the error printed). */
 int cli_read_target(const char *sub, const char *layout, const char *detections,
                     int mrcal_pixels, dltcal_views *views);
+
+/* ---------------------------------------------------------------------------
+ * cli_profile.c: the camera profile beside --dlt FILE (dltcal
+ * calibrate, dltcal calibrate-rig).
+ */
+
+/* FILE without its extension, then "-profile.txt" (malloc'ed; NULL: out of
+ * memory). */
+char *cli_profile_path(const char *dlt);
+
+/* Write the profile of the n cameras (lenses, sizes[2 n] width height,
+ * names for messages) beside dlt in the pixel convention pixels. Returns
+ * CLI_OK or CLI_USAGE (printed: a lens the profile cannot hold within
+ * 0.05 px, an I/O error). */
+int cli_write_profile(const char *sub, const char *dlt, dltcal_pixels pixels, size_t n,
+                      const dltcal_lens *lenses, const unsigned *sizes,
+                      const char *const *names);
 
 #endif

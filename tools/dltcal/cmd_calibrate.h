@@ -89,15 +89,6 @@ void calibrate_prepare_model(const options *o, const dltcal_views *views, calibr
  * file and the messages. Returns the exit status. */
 int calibrate_write(const options *o, const dltcal_views *views, calibration *cal);
 
-/* calibrate_profile.c: the camera profile of --dlt FILE with a distorting
- * lens: FILE without its extension, then "-profile.txt" (malloc'ed, NULL:
- * out of memory); and writing it for the n calibrated images (lenses,
- * sizes[2 n] width height, names). Returns CLI_OK or CLI_USAGE (printed:
- * a lens the profile cannot hold within 0.05 px, an I/O error). */
-char *calibrate_profile_path(const char *dlt);
-int calibrate_write_profile(const options *o, size_t n, const dltcal_lens *lenses,
-                            const unsigned *sizes, const char *const *names);
-
 /* calibrate_summary.c: the summary's legend and one image's row; the
  * outliers of one image as rows of --outliers FILE. */
 void print_legend(const options *o);

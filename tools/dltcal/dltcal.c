@@ -18,6 +18,7 @@ static const struct {
     {"points", cmd_points, "join detections and a target layout into correspondences"},
     {"corners", cmd_corners, "a flat AprilTag grid's detections as mrcal's corners.vnl"},
     {"calibrate", cmd_calibrate, "calibrate cameras (lens models, shared intrinsics, outliers); write .cameramodel files"},
+    {"calibrate-rig", cmd_calibrate_rig, "calibrate several cameras together from a wand or a board; a model per camera in one frame"},
     {"decompose", cmd_decompose, "split a 3x4 P into K, R, t, the centre, and the twin"},
     {"project", cmd_project, "project world points with a .cameramodel"},
     {"triangulate", cmd_triangulate, "3D points from the pixels of several calibrated cameras"},
@@ -30,7 +31,7 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: dltcal COMMAND [ARGS...]     (dltcal COMMAND --help for more)\n\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(f, "  %-11s %s\n", commands[i].name, commands[i].summary);
+        fprintf(f, "  %-13s %s\n", commands[i].name, commands[i].summary);
     fprintf(f, "\n%s", DLTCAL_SESSION);
     fprintf(f, "\nSee dltcal(1); the library is dltcal(3). Version %s.\n", dltcal_version());
 }

@@ -1,0 +1,358 @@
+/* SPDX-License-Identifier: BSD-2-Clause
+ * Copyright (c) 2026 The dltcal authors */
+/* rig_output.c: what dltcal calibrate-rig writes: a model per camera
+ * (with mrcal's optimization_inputs of a board rig), --dlt with its camera
+ * profile, --export, --residuals; each checked before anything is
+ * computed, none of them an input. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cmd_rig.h"
+
+/* --- the paths ----------------------------------------------------------- */
+
+/* What --export FORMAT writes for camera k (one-camera formats) or the
+ * rig, in DIR. */
+static const char *export_name(cli_format f, size_t k, char *buf, size_t cap)
+{
+    switch (f) {
+    case CLI_FMT_OPENCV: snprintf(buf, cap, "camera-%zu.yaml", k); break;
+    case CLI_FMT_OPENCV_XML: snprintf(buf, cap, "camera-%zu.xml", k); break;
+    case CLI_FMT_ROS: snprintf(buf, cap, "camera-%zu-camera_info.yaml", k); break;
+    case CLI_FMT_COLMAP: snprintf(buf, cap, "%s", k ? "images.txt" : "cameras.txt"); break;
+    case CLI_FMT_KALIBR: snprintf(buf, cap, "camchain.yaml"); break;
+    default: snprintf(buf, cap, "calibration.toml"); break;
+    }
+    return buf;
+}
+
+/* How many files format f writes for a rig of n cameras. */
+static size_t export_files(cli_format f, size_t n)
+{
+    return f == CLI_FMT_OPENCV || f == CLI_FMT_OPENCV_XML || f == CLI_FMT_ROS ? n
+           : f == CLI_FMT_COLMAP                                            ? 2
+                                                                            : 1;
+}
+
+/* DIR/name, malloc'ed (NULL: out of memory). */
+static char *in_dir(const char *dir, const char *name)
+{
+    const size_t n = strlen(dir) + strlen(name) + 2;
+    char *p = malloc(n);
+    if (p)
+        snprintf(p, n, "%s/%s", dir, name);
+    return p;
+}
+
+/* The path of camera k's model. */
+static char *model_path(const rig_options *o, size_t k)
+{
+    char name[64];
+    snprintf(name, sizeof name, "camera-%zu.cameramodel", k);
+    return in_dir(o->outdir, name);
+}
+
+/* Every file the command writes, malloc'ed, NULL-terminated. */
+static char **output_paths(const rig_options *o, const rig_data *d)
+{
+    size_t n = d->ncams + 4;
+    for (int f = 0; f < CLI_NFORMATS; f++)
+        n += o->exports[f] ? export_files((cli_format)f, d->ncams) : 0;
+    char **p = calloc(n, sizeof *p);
+    size_t k = 0;
+    int failed = !p;
+    for (size_t c = 0; !failed && c < d->ncams; c++)
+        failed |= !(p[k++] = model_path(o, c));
+    for (int f = 0; !failed && f < CLI_NFORMATS; f++)
+        for (size_t c = 0; o->exports[f] && c < export_files((cli_format)f, d->ncams); c++) {
+            char name[64];
+            failed |= !(p[k++] = in_dir(o->outdir, export_name((cli_format)f, c, name,
+                                                                sizeof name)));
+        }
+    if (!failed && o->dlt)
+        failed |= !(p[k++] = strdup(o->dlt)) || !(p[k++] = cli_profile_path(o->dlt));
+    if (!failed && o->residuals)
+        failed |= !(p[k++] = strdup(o->residuals));
+    if (failed) {
+        for (size_t i = 0; p && i < k; i++)
+            free(p[i]);
+        free(p);
+        return NULL;
+    }
+    return p;
+}
+
+/* The files the command reads (a glob's images are not among them). */
+static size_t input_paths(const rig_options *o, const char **in, size_t cap, char *models)
+{
+    const char *one[] = {o->profile,  o->corners, o->target,  o->detections, o->points,
+                         o->caliscope, o->wand,   o->background, o->axes,    o->plane,
+                         o->gravity,  o->reference, o->reference_tracks};
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof one / sizeof one[0] && n < cap; i++)
+        if (one[i] && strcmp(one[i], "-") != 0)
+            in[n++] = one[i];
+    for (char *p = models ? strtok(models, ",") : NULL; p && n < cap; p = strtok(NULL, ","))
+        in[n++] = p;
+    return n;
+}
+
+/* The same file (by device and inode) or the same name. */
+static int same(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (strcmp(a, b) == 0)
+        return 1;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+/* An output that is an input, or two outputs that are one file. */
+static int clobbers(char **out, const char **in, size_t nin)
+{
+    for (size_t i = 0; out[i]; i++) {
+        for (size_t j = 0; j < nin; j++)
+            if (same(out[i], in[j])) {
+                cli_error(RIG_SUB, "%s would overwrite the input %s: choose another "
+                          "output", out[i], in[j]);
+                return 1;
+            }
+        for (size_t j = 0; j < i; j++)
+            if (same(out[i], out[j])) {
+                cli_error(RIG_SUB, "%s and %s are one file: two outputs would overwrite "
+                          "each other", out[j], out[i]);
+                return 1;
+            }
+    }
+    return 0;
+}
+
+/* --dlt: the profile holds PINHOLE, OPENCV4, OPENCV5 only; a y flip needs
+ * the heights. */
+static int dlt_ready(const rig_options *o, const rig_data *d)
+{
+    for (size_t k = 0; o->dlt && k < d->ncams; k++) {
+        const dltcal_lensmodel m = d->cams[k].lens.lensmodel;
+        if (m != DLTCAL_LENS_PINHOLE && m != DLTCAL_LENS_OPENCV4 && m != DLTCAL_LENS_OPENCV5) {
+            cli_error(RIG_SUB, "--dlt with %s (%s): the camera profile that holds the "
+                      "distortion beside the DLT has k1 k2 p1 p2 k3 only; calibrate with "
+                      "--lensmodel LENSMODEL_OPENCV5, OPENCV4 or PINHOLE, or keep the "
+                      ".cameramodel files", dltcal_lensmodel_name(m), rig_camera_name(d, k));
+            return CLI_USAGE;
+        }
+    }
+    return CLI_OK;
+}
+
+int rig_outputs_ready(const rig_options *o, const rig_data *d)
+{
+    for (size_t k = 0; k < d->ncams; k++)
+        if (!d->sizes[2 * k] || !d->sizes[2 * k + 1]) {
+            cli_error(RIG_SUB, "%s: no image size for its model: give --imagersize W H",
+                      rig_camera_name(d, k));
+            return CLI_USAGE;
+        }
+    if (dlt_ready(o, d) != CLI_OK)
+        return CLI_USAGE;
+    if (mkdir(o->outdir, 0777) != 0 && errno != EEXIST) {
+        cli_error(RIG_SUB, "%s: cannot make the directory: %s", o->outdir, strerror(errno));
+        return CLI_USAGE;
+    }
+    char **out = output_paths(o, d);
+    char *models = o->models ? strdup(o->models) : NULL;
+    const char *in[DLTCAL_RIG_MAX_CAMERAS + 16];
+    const size_t nin = input_paths(o, in, sizeof in / sizeof in[0], models);
+    const int bad = !out || (o->models && !models) || clobbers(out, in, nin);
+    if (!out || (o->models && !models))
+        cli_error(RIG_SUB, "out of memory");
+    for (size_t i = 0; out && out[i]; i++)
+        free(out[i]);
+    free(out);
+    free(models);
+    return bad ? CLI_USAGE : CLI_OK;
+}
+
+/* --- writing ------------------------------------------------------------- */
+
+/* mrcal's optimization_inputs of a board rig on a grid, or NULL (why said
+ * when it was asked for). */
+static char *optimization_inputs(const rig_options *o, const rig_data *d)
+{
+    if (!d->boards || o->no_inputs)
+        return NULL;
+    if (!d->grid_w) {
+        cli_error(RIG_SUB, "the board is not a flat regular grid: the models hold no "
+                  "optimization_inputs (mrcal 2.2 has none for it)");
+        return NULL;
+    }
+    const dltcal_rig_board_solve s = {&d->rig, d->sizes, d->grid_w, d->grid_h,
+                                      d->grid_spacing, d->report.sigma_px};
+    char *text = NULL;
+    dltcal_error err = {0};
+    if (dltcal_optimization_inputs_rig(&s, &text, NULL, &err) != DLTCAL_OK) {
+        cli_error(RIG_SUB, "the models hold no optimization_inputs: %s", err.message);
+        return NULL;
+    }
+    return text;
+}
+
+/* Every camera's model, written together or not at all. */
+static int write_models(const rig_options *o, const rig_data *d)
+{
+    char *inputs = optimization_inputs(o, d);
+    dltcal_file_batch b = {0};
+    dltcal_error err = {0};
+    int st = DLTCAL_OK;
+    for (size_t k = 0; k < d->ncams && st == DLTCAL_OK; k++) {
+        const dltcal_rig_camera_state *c = &d->cams[k];
+        dltcal_model m;
+        char comment[512], *path = model_path(o, k);
+        snprintf(comment, sizeof comment, "generated by dltcal %s calibrate-rig: %s of a rig "
+                 "of %zu, %zu observations, %zu outliers, RMS %.3f px", dltcal_version(),
+                 d->names[k], d->ncams, c->n_obs, c->n_outliers, c->rms_px);
+        st = !path ? DLTCAL_ENOMEM
+             : dltcal_model_from_lens(&c->lens, &c->pose, d->sizes[2 * k], d->sizes[2 * k + 1],
+                                      &m, NULL);
+        if (st == DLTCAL_OK) {
+            st = dltcal_model_write_rig_batch(&b, path, &m, (int)k, inputs, comment, &err);
+            dltcal_model_free(&m);
+        } else {
+            snprintf(err.message, sizeof err.message, "%s: %s", d->names[k],
+                     dltcal_strerror(st));
+        }
+        free(path);
+    }
+    if (st == DLTCAL_OK)
+        st = dltcal_file_batch_commit(&b, &err);
+    dltcal_file_batch_abort(&b);
+    dltcal_free(inputs);
+    if (st != DLTCAL_OK) {
+        cli_error(RIG_SUB, "%s: no model written (they are written together or not at all)",
+                  err.message);
+        return CLI_USAGE;
+    }
+    return CLI_OK;
+}
+
+/* The cameras as other programs' files hold them. */
+static dltcal_xcamera *xcameras(const rig_data *d)
+{
+    dltcal_xcamera *x = calloc(d->ncams, sizeof *x);
+    for (size_t k = 0; x && k < d->ncams; k++) {
+        snprintf(x[k].name, sizeof x[k].name, "%s", d->names[k]);
+        x[k].lens = d->cams[k].lens;
+        double R[3][3];
+        memcpy(R, d->cams[k].pose.R, sizeof R);
+        dltcal_matrix_to_rodrigues(R, x[k].rt);
+        memcpy(x[k].rt + 3, d->cams[k].pose.t, sizeof d->cams[k].pose.t);
+        x[k].imagersize[0] = d->sizes[2 * k];
+        x[k].imagersize[1] = d->sizes[2 * k + 1];
+    }
+    return x;
+}
+
+/* --export FORMAT, each. */
+static int write_exports(const rig_options *o, const rig_data *d)
+{
+    dltcal_xcamera *x = xcameras(d);
+    int st = x ? DLTCAL_OK : DLTCAL_ENOMEM;
+    dltcal_error err = {0};
+    for (int f = 0; st == DLTCAL_OK && f < CLI_NFORMATS; f++) {
+        for (size_t k = 0; o->exports[f] && k < export_files((cli_format)f, d->ncams) &&
+                           st == DLTCAL_OK; k++) {
+            char name[64], *path = in_dir(o->outdir, export_name((cli_format)f, k, name,
+                                                                  sizeof name));
+            char *images = f == CLI_FMT_COLMAP ? in_dir(o->outdir, "images.txt") : NULL;
+            st = !path || (f == CLI_FMT_COLMAP && !images) ? DLTCAL_ENOMEM
+                 : f == CLI_FMT_OPENCV || f == CLI_FMT_OPENCV_XML
+                     ? dltcal_opencv_write(path, &x[k], d->cams[k].rms_px,
+                                           f == CLI_FMT_OPENCV_XML, &err)
+                 : f == CLI_FMT_ROS    ? dltcal_ros_write(path, &x[k], &err)
+                 : f == CLI_FMT_COLMAP ? dltcal_colmap_write(path, images, d->ncams, x, &err)
+                 : f == CLI_FMT_KALIBR ? dltcal_kalibr_write(path, d->ncams, x, &err)
+                                       : dltcal_anipose_write(path, d->ncams, x, &err);
+            k += f == CLI_FMT_COLMAP; /* both files at once */
+            free(path);
+            free(images);
+        }
+    }
+    free(x);
+    if (st == DLTCAL_ENOMEM && !err.message[0])
+        snprintf(err.message, sizeof err.message, "out of memory");
+    return st == DLTCAL_OK ? CLI_OK : cli_fail(RIG_SUB, &err);
+}
+
+/* --dlt FILE: each camera's P of undistorted pixels (K, R, t exactly), and
+ * the profile beside it when a lens distorts. */
+static int write_dlt(const rig_options *o, const rig_data *d)
+{
+    dltcal_projection *P = calloc(d->ncams, sizeof *P);
+    double *heights = calloc(d->ncams, sizeof *heights);
+    dltcal_lens *lenses = calloc(d->ncams, sizeof *lenses);
+    const char **names = calloc(d->ncams, sizeof *names);
+    int st = P && heights && lenses && names ? CLI_OK : (cli_error(RIG_SUB, "out of memory"),
+                                                       CLI_USAGE);
+    int distorts = 0;
+    for (size_t k = 0; st == CLI_OK && k < d->ncams; k++) {
+        dltcal_lens pin = d->cams[k].lens;
+        dltcal_camera cam;
+        lenses[k] = pin;
+        names[k] = d->names[k];
+        heights[k] = d->sizes[2 * k + 1];
+        distorts |= pin.lensmodel != DLTCAL_LENS_PINHOLE;
+        pin.lensmodel = DLTCAL_LENS_PINHOLE;
+        for (int j = DLTCAL_PARAM_K1; j < DLTCAL_PARAM_SKEW; j++)
+            pin.p[j] = 0;
+        dltcal_camera_from_lens(&pin, &d->cams[k].pose, &cam);
+        dltcal_compose(&cam, &P[k]);
+    }
+    dltcal_error err = {0};
+    if (st == CLI_OK && distorts)
+        st = cli_write_profile(RIG_SUB, o->dlt, o->pixels, d->ncams, lenses, d->sizes, names);
+    if (st == CLI_OK && dltcal_dlt_write_cameras(o->dlt, o->pixels, d->ncams, heights,
+                                                 d->ncams, P, &err) != DLTCAL_OK)
+        st = cli_fail(RIG_SUB, &err);
+    free(P);
+    free(heights);
+    free(lenses);
+    free(names);
+    return st;
+}
+
+/* --residuals FILE, whole or not at all. */
+static int write_residuals(const rig_options *o, const rig_data *d)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) {
+        cli_error(RIG_SUB, "out of memory");
+        return CLI_USAGE;
+    }
+    rig_residuals(f, d);
+    fprintf(f, "## du, dv: the projected pixel minus the observed one; error_px = sqrt(du^2 "
+            "+ dv^2); outlier 1: cut (or not placed)\n");
+    fclose(f);
+    dltcal_error err = {0};
+    const int st = dltcal_file_write(o->residuals, buf, len, &err);
+    free(buf);
+    return st == DLTCAL_OK ? CLI_OK : cli_fail(RIG_SUB, &err);
+}
+
+int rig_write(const rig_options *o, rig_data *d, const rig_frame *f)
+{
+    int st = write_models(o, d);
+    if (st == CLI_OK)
+        st = write_exports(o, d);
+    if (st == CLI_OK && o->dlt)
+        st = write_dlt(o, d);
+    if (st == CLI_OK && o->residuals)
+        st = write_residuals(o, d);
+    if (st == CLI_OK)
+        rig_summary(stdout, o, d, f);
+    return st;
+}
