@@ -16,28 +16,18 @@ static const char *const col_names[NCOLS] = {"sync_index", "cam_id",    "img_loc
 
 #define CSV_FIELDS_MAX 64
 
-/* The fields of one line, p up to eol, split at commas, blanks around
- * each cut off: field i is f[i] .. e[i]. Returns how many (more than
- * CSV_FIELDS_MAX: CSV_FIELDS_MAX + 1). */
+/* The fields of one line, p up to eol (dltcal__csv_field()): field i is
+ * f[i] .. e[i]. Returns how many (more than CSV_FIELDS_MAX:
+ * CSV_FIELDS_MAX + 1). */
 static size_t split(const char *p, const char *eol, const char **f, const char **e)
 {
     size_t n = 0;
-    for (;;) {
-        const char *c = memchr(p, ',', (size_t)(eol - p));
-        const char *end = c ? c : eol;
-        const char *a = p, *b = end;
-        while (a < b && (*a == ' ' || *a == '\t'))
-            a++;
-        while (b > a && (b[-1] == ' ' || b[-1] == '\t' || b[-1] == '\r'))
-            b--;
+    for (const char *s = p; s <= eol; n++) {
         if (n == CSV_FIELDS_MAX)
             return n + 1;
-        f[n] = a;
-        e[n++] = b;
-        if (!c)
-            return n;
-        p = c + 1;
+        s = dltcal__csv_field(s, eol, &f[n], &e[n]);
     }
+    return n;
 }
 
 /* The header: where each column is (col[C_Z] -1 when absent). */
@@ -143,5 +133,5 @@ int dltcal_caliscope_read(const char *path, dltcal_views *out, dltcal_error *err
     if (!path || !out)
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "xy.csv", 0,
                             "invalid argument");
-    return dltcal__read_parse(path, parse_xy, out, err);
+    return dltcal__read_parse(path, DLTCAL__INPUT_RECORDS, parse_xy, out, err);
 }

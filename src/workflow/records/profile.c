@@ -249,7 +249,7 @@ int dltcal_profile_read(const char *path, size_t *n, dltcal_profile **profiles,
         return dltcal__fail(err, DLTCAL_EINVAL, path ? path : "profile", 0,
                             "invalid argument");
     profile_out o = {n, profiles};
-    return dltcal__read_parse(path, parse_profile, &o, err);
+    return dltcal__read_parse(path, DLTCAL__INPUT_CAMERAS, parse_profile, &o, err);
 }
 
 int dltcal_lens_from_profile(const dltcal_profile *p, dltcal_pixels conv,
