@@ -120,3 +120,38 @@ def relative(rt, rt0):
 def models(outdir, n):
     return [mrcal.cameramodel(os.path.join(outdir, "camera-%d.cameramodel" % k))
             for k in range(n)]
+
+
+def wand_frames(rng, n, length, extent=0.6):
+    """n wand instants in the volume: the two ends (n, 2, 3)."""
+    c = rng.uniform(-extent, extent, (n, 3)) * (1, 0.7, 1)
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    return np.stack([c - d * length / 2, c + d * length / 2], axis=1)
+
+
+def tracks_text(cams, points, sigma, rng, pixels=None, first_frame=1):
+    """A vnlog '# frame point camera u v' of the points (frames, points,
+    3) seen by every camera that has them in view; pixels (u, v) -> (u',
+    v') moves them into another convention."""
+    lines = ["# frame point camera u v"]
+    for f, pts in enumerate(points):
+        for p, X in enumerate(pts):
+            for k, cam in enumerate(cams):
+                q, inside = project(cam, X)
+                if not inside:
+                    continue
+                q = q + rng.normal(0, sigma, 2) if sigma else q
+                u, v = pixels(q) if pixels else q
+                lines.append("%d %d %d %.17g %.17g" % (f + first_frame, p + 1, k + 1, u, v))
+    return "\n".join(lines) + "\n"
+
+
+def write_models(cams, paths, sizes=(W, H)):
+    """The cameras as mrcal models, every number at 17 digits (mrcal 2.2's
+    own writer rounds the intrinsics to 6 decimals)."""
+    for (lens, intr, rt), path in zip(cams, paths):
+        with open(path, "w") as f:
+            f.write("{'lensmodel': '%s', 'intrinsics': [%s], 'extrinsics': [%s], "
+                    "'imagersize': [%d, %d]}\n" % (lens, ", ".join("%.17g" % x for x in intr),
+                                                  ", ".join("%.17g" % x for x in rt), *sizes))

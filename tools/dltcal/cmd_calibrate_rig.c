@@ -22,7 +22,7 @@ int cmd_calibrate_rig(int argc, char **argv)
     if (st == CLI_OK)
         st = rig_cameras_free(&o, o.wand_free, &d);
     if (st == CLI_OK)
-        st = rig_align_ready(&o);
+        st = rig_align_ready(&o, &d);
     if (st == CLI_OK)
         st = rig_outputs_ready(&o, &d);
     if (st == CLI_OK)

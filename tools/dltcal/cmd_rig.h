@@ -27,7 +27,8 @@ typedef struct {
     /* the starting intrinsics: one of the three */
     const char *models;      /* --models M,M,... */
     const char *profile;     /* --profile FILE */
-    double focal_px;         /* --focal-px F (0: not given) */
+    double focal_px[DLTCAL_RIG_MAX_CAMERAS]; /* --focal-px F[,F...] */
+    size_t nfocal;           /* how many (0: not given; 1: every camera's) */
     unsigned size[2];        /* --imagersize W H */
     int have_size;
     int have_lensmodel;      /* --lensmodel NAME given */
@@ -102,6 +103,20 @@ typedef struct {
                                      * grid's, from 0) */
     int boards;                     /* board mode */
     double scale;                   /* --wand-free: the factor applied */
+    /* wand mode: the wand's pixels as wand bodies (marks 0 and 1), whatever
+     * the rig's bodies are (--wand-free: points), for its lengths measured
+     * again with the final cameras */
+    dltcal_rig_body *wand_bodies;
+    size_t nwand, cap_wand;
+    dltcal_rig_obs *wand_obs;
+    size_t *wand_of;                /* [nwand_obs]: the rig's observation */
+    unsigned char *wand_out;        /* [nwand_obs]: its outlier mark */
+    size_t nwand_obs, cap_wand_obs;
+    dltcal_tracks frame_tracks;     /* --axes, --plane, --gravity or
+                                     * --reference-tracks */
+    dltcal_point3 *ref;             /* [nref]: --reference's points */
+    long *ref_id;                   /* [nref]: their numbers */
+    size_t nref;
     dltcal_rig_report report;
 } rig_data;
 
@@ -126,6 +141,10 @@ int rig_body_begin(rig_data *d, dltcal_rig_body_kind kind, const char *name);
 int rig_obs_add(rig_data *d, unsigned camera, unsigned mark, dltcal_point2 q, double w,
                 long line, unsigned char src);
 void rig_body_end(rig_data *d);
+/* Observation i of the rig as mark `mark` of the wand's view; then the
+ * frame's wand body, of the view's observations from first. */
+int rig_wand_add(rig_data *d, size_t i, unsigned mark);
+int rig_wand_body(rig_data *d, size_t first);
 int rig_data_finish(rig_data *d); /* d->rig filled in */
 void rig_data_free(rig_data *d);
 /* "camera-2 (--models b.cameramodel)" for messages, into a static buffer
@@ -140,6 +159,11 @@ int rig_board_read(rig_options *o, rig_data *d);
 /* rig_wand.c: wand mode's cameras (one per camera of the tracks) and
  * observations into d. */
 int rig_wand_read(const rig_options *o, rig_data *d);
+/* Tracks of d's cameras read from path (what names it: "--axes"), their
+ * pixels moved from --pixels into dltcal's convention. Returns CLI_OK or
+ * CLI_USAGE (printed). */
+int rig_tracks_read(const rig_options *o, const rig_data *d, const char *path,
+                    const char *what, dltcal_tracks *t);
 
 /* rig_solve.c: start, refine (in stages), the failures said by name.
  * Returns CLI_OK or CLI_PARTIAL (the rig failed: nothing to write). */
@@ -157,8 +181,8 @@ typedef struct {
     int have_wand;
 } rig_frame;
 int rig_align(const rig_options *o, rig_data *d, rig_frame *f /* out */);
-/* Check, before anything is computed, that the alignment's files read. */
-int rig_align_ready(const rig_options *o);
+/* Read, before anything is computed, the alignment's files into d. */
+int rig_align_ready(const rig_options *o, rig_data *d);
 
 /* rig_output.c: check, before anything is computed, that the outputs can
  * be written (no output is an input); then write them all. */

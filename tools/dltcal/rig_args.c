@@ -11,7 +11,7 @@
 
 static const char help[] =
     "usage: dltcal calibrate-rig START (WAND | BOARD) [FRAME] [OUTPUTS]\n"
-    "  START   --models M,M,... | --profile FILE | --focal-px F\n"
+    "  START   --models M,M,... | --profile FILE | --focal-px F[,F...]\n"
     "          [--imagersize W H] [--lensmodel NAME] [--free [I:]LIST]...\n"
     "          [--pixels CONV]\n"
     "  WAND    --wand-length L WANDTRACKS [--background TRACKS] [--wand-free]\n"
@@ -36,8 +36,8 @@ static const char help[] =
     "--models (mrcal .cameramodel files; their poses are not used), --profile\n"
     "(easyWand's, DLTdv 8's or dltcal's 12-column camera profile, or Argus's\n"
     "17-column sba profile; its principal point in the convention --pixels),\n"
-    "or --focal-px F, a guess of every camera's focal length in pixels (the\n"
-    "principal point at the image centre). The image sizes are the models',\n"
+    "or --focal-px F, a guess of every camera's focal length in pixels (or\n"
+    "F,F,... one per camera; the principal point at the image centre). The image sizes are the models',\n"
     "the profile's, or --imagersize W H (else, in board mode, each camera's\n"
     "first image's). --lensmodel NAME calibrates that lens model (one of\n"
     " " CLI_LENSMODELS ";\n"
@@ -226,13 +226,33 @@ static const char **path_slot(int c, rig_options *o, const char **name)
     return NULL;
 }
 
+/* --focal-px F or F,F,... (one per camera). */
+static int focal_list(const char *text, rig_options *o)
+{
+    o->nfocal = 0;
+    for (const char *p = text;;) {
+        char one[64];
+        const size_t n = strcspn(p, ",");
+        snprintf(one, sizeof one, "%.*s", (int)(n < 63 ? n : 63), p);
+        if (o->nfocal == DLTCAL_RIG_MAX_CAMERAS) {
+            cli_error(RIG_SUB, "--focal-px: more than %d focal lengths", DLTCAL_RIG_MAX_CAMERAS);
+            return CLI_USAGE;
+        }
+        if (cli_positive(RIG_SUB, "--focal-px", one, &o->focal_px[o->nfocal++]))
+            return CLI_USAGE;
+        if (!p[n])
+            return CLI_OK;
+        p += n + 1;
+    }
+}
+
 /* An option with a number or a name. */
 static int take_value(int c, rig_options *o)
 {
     long k;
     cli_format f;
     switch (c) {
-    case OPT_FOCAL: return cli_positive(RIG_SUB, "--focal-px", optarg, &o->focal_px);
+    case OPT_FOCAL: return focal_list(optarg, o);
     case OPT_WAND_LENGTH: return cli_positive(RIG_SUB, "--wand-length", optarg, &o->wand_length);
     case OPT_SPACING: return cli_positive(RIG_SUB, "--object-spacing", optarg, &o->spacing);
     case OPT_FPS: return cli_positive(RIG_SUB, "--fps", optarg, &o->fps);
@@ -315,7 +335,7 @@ static int take_option(int c, int argc, char **argv, rig_options *o)
 /* Exactly one of the sources of the starting intrinsics. */
 static int check_start(const rig_options *o)
 {
-    if (!!o->models + !!o->profile + (o->focal_px > 0) != 1) {
+    if (!!o->models + !!o->profile + (o->nfocal > 0) != 1) {
         cli_error(RIG_SUB, "give the starting intrinsics: one of --models M,M,..., "
                   "--profile FILE, --focal-px F");
         return CLI_USAGE;

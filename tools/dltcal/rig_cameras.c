@@ -13,6 +13,8 @@
 
 long rig_cameras_count(const rig_options *o)
 {
+    if (o->nfocal > 1)
+        return (long)o->nfocal;
     if (o->models) {
         long n = 1;
         for (const char *p = o->models; *p; p++)
@@ -119,8 +121,9 @@ int rig_cameras_read(const rig_options *o, size_t n, rig_data *d)
     if (given < 0)
         return CLI_USAGE;
     if (given && (size_t)given != n) {
-        cli_error(RIG_SUB, "%s names %ld cameras, the %s %zu", o->models ? "--models" : o->profile,
-                  given, o->wand ? "tracks" : "globs", n);
+        cli_error(RIG_SUB, "%s names %ld cameras, the %s %zu",
+                  o->models ? "--models" : o->profile ? o->profile : "--focal-px", given,
+                  o->wand ? "tracks" : "globs", n);
         return CLI_USAGE;
     }
     if (alloc_cameras(d, n) != CLI_OK)
@@ -132,7 +135,7 @@ int rig_cameras_read(const rig_options *o, size_t n, rig_data *d)
     for (size_t k = 0; k < n; k++) { /* --focal-px: the centre once the size is known */
         dltcal_lens *l = &d->cams[k].lens;
         l->lensmodel = DLTCAL_LENS_PINHOLE;
-        l->p[DLTCAL_PARAM_FX] = l->p[DLTCAL_PARAM_FY] = o->focal_px;
+        l->p[DLTCAL_PARAM_FX] = l->p[DLTCAL_PARAM_FY] = o->focal_px[o->nfocal > 1 ? k : 0];
         l->p[DLTCAL_PARAM_CX] = l->p[DLTCAL_PARAM_CY] = NAN;
         d->sizes[2 * k] = o->have_size ? o->size[0] : 0;
         d->sizes[2 * k + 1] = o->have_size ? o->size[1] : 0;

@@ -68,6 +68,30 @@ int rig_obs_add(rig_data *d, unsigned camera, unsigned mark, dltcal_point2 q, do
     return CLI_OK;
 }
 
+int rig_wand_add(rig_data *d, size_t i, unsigned mark)
+{
+    size_t cap = d->cap_wand_obs;
+    if (grow((void **)&d->wand_of, &cap, d->nwand_obs + 1, sizeof *d->wand_of) ||
+        grow((void **)&d->wand_obs, &d->cap_wand_obs, d->nwand_obs + 1, sizeof *d->wand_obs))
+        return nomem();
+    d->wand_obs[d->nwand_obs] = d->obs[i];
+    d->wand_obs[d->nwand_obs].mark = mark;
+    d->wand_of[d->nwand_obs++] = i;
+    return CLI_OK;
+}
+
+int rig_wand_body(rig_data *d, size_t first)
+{
+    if (grow((void **)&d->wand_bodies, &d->cap_wand, d->nwand + 1, sizeof *d->wand_bodies))
+        return nomem();
+    dltcal_rig_body *w = &d->wand_bodies[d->nwand++];
+    memset(w, 0, sizeof *w);
+    w->kind = DLTCAL_RIG_WAND;
+    w->first = first;
+    w->n = d->nwand_obs - first;
+    return CLI_OK;
+}
+
 void rig_body_end(rig_data *d)
 {
     dltcal_rig_body *b = &d->bodies[d->nbodies - 1];
@@ -109,6 +133,13 @@ void rig_data_free(rig_data *d)
     free(d->sizes);
     free(d->names);
     free(d->what);
+    free(d->wand_bodies);
+    free(d->wand_obs);
+    free(d->wand_of);
+    free(d->wand_out);
+    dltcal_tracks_free(&d->frame_tracks);
+    free(d->ref);
+    free(d->ref_id);
     memset(d, 0, sizeof *d);
 }
 

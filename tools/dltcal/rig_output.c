@@ -56,7 +56,8 @@ static char *model_path(const rig_options *o, size_t k)
     return in_dir(o->outdir, name);
 }
 
-/* Every file the command writes, malloc'ed, NULL-terminated. */
+/* Every file the command writes, malloc'ed into paths (for cli_files,
+ * which keeps pointers), NULL-terminated; NULL when out of memory. */
 static char **output_paths(const rig_options *o, const rig_data *d)
 {
     size_t n = d->ncams + 4;
@@ -86,49 +87,46 @@ static char **output_paths(const rig_options *o, const rig_data *d)
     return p;
 }
 
-/* The files the command reads (a glob's images are not among them). */
-static size_t input_paths(const rig_options *o, const char **in, size_t cap, char *models)
+/* The files read, by option: models (a copy of --models cut at its
+ * commas) and every other input but the images of a glob. */
+static void add_inputs(const rig_options *o, cli_files *fs, char *models)
 {
-    const char *one[] = {o->profile,  o->corners, o->target,  o->detections, o->points,
-                         o->caliscope, o->wand,   o->background, o->axes,    o->plane,
-                         o->gravity,  o->reference, o->reference_tracks};
-    size_t n = 0;
-    for (size_t i = 0; i < sizeof one / sizeof one[0] && n < cap; i++)
-        if (one[i] && strcmp(one[i], "-") != 0)
-            in[n++] = one[i];
-    for (char *p = models ? strtok(models, ",") : NULL; p && n < cap; p = strtok(NULL, ","))
-        in[n++] = p;
-    return n;
+    const struct {
+        const char *path, *what;
+    } in[] = {{o->profile, "--profile"},     {o->corners, "--corners-cache"},
+              {o->target, "--target"},       {o->detections, "--detections"},
+              {o->points, "--points"},       {o->caliscope, "--caliscope"},
+              {o->wand, "WANDTRACKS"},       {o->background, "--background"},
+              {o->axes, "--axes"},           {o->plane, "--plane"},
+              {o->gravity, "--gravity"},     {o->reference, "--reference"},
+              {o->reference_tracks, "--reference-tracks"}};
+    for (size_t i = 0; i < sizeof in / sizeof in[0]; i++)
+        cli_files_add(fs, in[i].path, in[i].what, 0);
+    for (char *p = models ? strtok(models, ",") : NULL; p; p = strtok(NULL, ","))
+        cli_files_add(fs, p, "--models", 0);
 }
 
-/* The same file (by device and inode) or the same name. */
-static int same(const char *a, const char *b)
+/* No output may be an input or another output (cli_files_check). */
+static int no_clobber(const rig_options *o, const rig_data *d)
 {
-    struct stat sa, sb;
-    if (strcmp(a, b) == 0)
-        return 1;
-    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
-}
-
-/* An output that is an input, or two outputs that are one file. */
-static int clobbers(char **out, const char **in, size_t nin)
-{
-    for (size_t i = 0; out[i]; i++) {
-        for (size_t j = 0; j < nin; j++)
-            if (same(out[i], in[j])) {
-                cli_error(RIG_SUB, "%s would overwrite the input %s: choose another "
-                          "output", out[i], in[j]);
-                return 1;
-            }
-        for (size_t j = 0; j < i; j++)
-            if (same(out[i], out[j])) {
-                cli_error(RIG_SUB, "%s and %s are one file: two outputs would overwrite "
-                          "each other", out[j], out[i]);
-                return 1;
-            }
+    char **out = output_paths(o, d);
+    char *models = o->models ? strdup(o->models) : NULL;
+    cli_files fs = {0};
+    int st = CLI_USAGE;
+    if (!out || (o->models && !models)) {
+        cli_error(RIG_SUB, "out of memory");
+    } else {
+        add_inputs(o, &fs, models);
+        for (size_t i = 0; out[i]; i++)
+            cli_files_add(&fs, out[i], "an output", 1);
+        st = cli_files_check(RIG_SUB, &fs);
     }
-    return 0;
+    cli_files_free(&fs);
+    for (size_t i = 0; out && out[i]; i++)
+        free(out[i]);
+    free(out);
+    free(models);
+    return st;
 }
 
 /* --dlt: the profile holds PINHOLE, OPENCV4, OPENCV5 only; a y flip needs
@@ -162,18 +160,7 @@ int rig_outputs_ready(const rig_options *o, const rig_data *d)
         cli_error(RIG_SUB, "%s: cannot make the directory: %s", o->outdir, strerror(errno));
         return CLI_USAGE;
     }
-    char **out = output_paths(o, d);
-    char *models = o->models ? strdup(o->models) : NULL;
-    const char *in[DLTCAL_RIG_MAX_CAMERAS + 16];
-    const size_t nin = input_paths(o, in, sizeof in / sizeof in[0], models);
-    const int bad = !out || (o->models && !models) || clobbers(out, in, nin);
-    if (!out || (o->models && !models))
-        cli_error(RIG_SUB, "out of memory");
-    for (size_t i = 0; out && out[i]; i++)
-        free(out[i]);
-    free(out);
-    free(models);
-    return bad ? CLI_USAGE : CLI_OK;
+    return no_clobber(o, d);
 }
 
 /* --- writing ------------------------------------------------------------- */
