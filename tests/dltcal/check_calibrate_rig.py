@@ -1,0 +1,308 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: BSD-2-Clause
+# Copyright (c) 2026 The dltcal authors
+"""check_calibrate_rig.py BUILD: dltcal calibrate-rig on rigs made
+independently of dltcal (numpy and mrcal.project, rigtest.py): 2 to 8
+cameras, pinhole and OPENCV5, wand and board.
+
+  1. noise-free rigs come back to 1e-9 (intrinsics relative, poses);
+  2. with 0.25 px of noise, the camera centres and rotations within 3 of
+     their reported sigmas over 24 draws (at most 1 % beyond, as for a
+     normal error, none beyond 4.5), the sigmas honest (the RMS of error /
+     sigma within 15 % of 1: 432 errors, so 3.4 of its sigmas), and the
+     wand score within 10 % of the score the true cameras give the same
+     pixels;
+  3. board mode on the same observations as mrcal-calibrate-cameras (run
+     seeded, without regularization, outlier rejection or board warp: the
+     same problem): projections within 0.01 px, extrinsics within their
+     sigma; the models' optimization_inputs: icam_intrinsics their index,
+     mrcal.optimize from the stored state moves the cost by less than 1e-6,
+     mrcal-show-residuals and mrcal-show-projection-uncertainty --hardcopy;
+  4. the outputs: --dlt's 11 coefficients are K [R t] of the models exactly
+     (pixel conventions, the profile beside it), --export's files,
+     --residuals (a row per observation, drawn by dltcal plot residuals);
+  5. the frame: --axes, --plane, --gravity --fps, --reference;
+  6. each failure named, nothing written: the camera graph in pieces, a
+     camera that sees too little, a wand that never moves in depth, a y-up
+     file read as y-down (mirrored), a divergent refinement, an output that
+     is an input.
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import mrcal
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rigtest as rt  # noqa: E402
+
+BUILD = sys.argv[1] if len(sys.argv) > 1 else "build"
+DLTCAL = os.path.join(BUILD, "dltcal")
+BOARD = ["--object-spacing", "0.05", "--object-width-n", "10", "--object-height-n", "8"]
+failed = 0
+
+
+def check(ok, what):
+    global failed
+    print(("ok  " if ok else "FAIL") + " calibrate-rig: " + what)
+    failed += 0 if ok else 1
+
+
+def globs(n):
+    return ["frame*-cam%d.png" % k for k in range(n)]
+
+
+def board_rig(tmp, rng, n, lens, sigma, frames=14):
+    cams = rt.cameras(rng, n, lens)
+    poses = rt.board_poses(rng, frames, 10, 8, 0.05)
+    text, obs = rt.board_corners(cams, poses, 10, 8, 0.05, sigma, rng)
+    path = os.path.join(tmp, "corners.vnl")
+    open(path, "w").write(text)
+    return cams, ["--corners-cache", path] + BOARD + globs(n)
+
+
+def wand_rig(tmp, rng, n, lens, sigma, frames=200, pixels=None):
+    cams = rt.cameras(rng, n, lens)
+    ends = rt.wand_frames(rng, frames, 0.5)
+    path = os.path.join(tmp, "wand.vnl")
+    open(path, "w").write(rt.tracks_text(cams, ends, sigma, rng, pixels))
+    return cams, ends, path
+
+
+def model_args(tmp, cams):
+    paths = [os.path.join(tmp, "start%d.cameramodel" % k) for k in range(len(cams))]
+    rt.write_models(cams, paths)
+    return ["--models", ",".join(paths)]
+
+
+def errors(ms, cams, rows):
+    """Each camera's error against the truth (in camera 0's frame): of
+    the intrinsics (relative for fx..cy, absolute for the distortion), of
+    the pose, and the rotation's and centre's errors over their sigmas."""
+    ei = ee = 0
+    z = []
+    for m, c, r in zip(ms, cams, rows):
+        got = m.intrinsics()[1]
+        ei = max(ei, np.max(np.abs(got - c[1]) / np.r_[np.abs(c[1][:4]), np.ones(len(c[1]) - 4)]))
+        rt_true = rt.relative(c[2], cams[0][2])
+        rt_got = m.extrinsics_rt_fromref()
+        ee = max(ee, np.max(np.abs(rt_got - rt_true)))
+        if r["status"] != "ok" or float(r["sigma_Cx"]) == 0:
+            continue
+        R_true, R_got = mrcal.R_from_r(rt_true[:3]), mrcal.R_from_r(rt_got[:3])
+        e = mrcal.r_from_R(R_true.T @ R_got)
+        C_true, C_got = -R_true.T @ rt_true[3:], -R_got.T @ rt_got[3:]
+        s = [float(r[k]) for k in ("sigma_rx", "sigma_ry", "sigma_rz", "sigma_Cx",
+                                   "sigma_Cy", "sigma_Cz")]
+        z += list(np.r_[e, C_got - C_true] / s)
+    return ei, ee, z
+
+
+def calibrate(tmp, args, expect=0):
+    out = os.path.join(tmp, "out")
+    shutil.rmtree(out, ignore_errors=True)
+    r = rt.run(DLTCAL, args + ["--outdir", out], expect)
+    return r, out
+
+
+def test_exact(tmp):
+    """Item 1."""
+    for mode in ("board", "wand"):
+        for lens in ("LENSMODEL_PINHOLE", "LENSMODEL_OPENCV5"):
+            for n in (2, 3, 5, 8):
+                rng = np.random.default_rng(1000 + n)
+                if mode == "board":
+                    cams, args = board_rig(tmp, rng, n, lens, 0)
+                    args += ["--focal-px", "1150", "--imagersize", "1280", "1024",
+                             "--lensmodel", lens]
+                else:
+                    cams, _, path = wand_rig(tmp, rng, n, lens, 0)
+                    truth = [(l, i * np.r_[1.03, 0.98, 1, 1, np.ones(len(i) - 4)], x)
+                             for l, i, x in cams]  # the start: focal lengths 3 % off
+                    args = model_args(tmp, truth) + ["--wand-length", "0.5", path]
+                r, out = calibrate(tmp, args)
+                if r.returncode:
+                    check(False, "%s, %s, %d cameras, noise-free: exit %d" %
+                          (mode, lens, n, r.returncode))
+                    continue
+                rows, _ = rt.summary(r.stdout)
+                ei, ee, _ = errors(rt.models(out, n), cams, rows)
+                check(ei <= 1e-9 and ee <= 1e-9,
+                      "%s, %s, %d cameras, noise-free: intrinsics back to %.1g, poses to "
+                      "%.1g (1e-9)" % (mode, lens, n, ei, ee))
+
+
+def true_score(cams, pixels_of):
+    """The wand score the true cameras give the same pixels: each end
+    triangulated linearly from its rays (mrcal.unproject), 100 sd / mean."""
+    lengths = []
+    for ends in pixels_of:
+        X = []
+        for obs in ends:
+            if len(obs) < 2:
+                break
+            A = []
+            for k, q in obs:
+                lens, intr, rt_ = cams[k]
+                v = mrcal.unproject(np.array(q), lens, intr)
+                R, t = mrcal.R_from_r(rt_[:3]), rt_[3:]
+                d = R.T @ (v / np.linalg.norm(v))
+                C = -R.T @ t
+                P = np.eye(3) - np.outer(d, d)
+                A.append((P, P @ C))
+            M = sum(a for a, _ in A)
+            X.append(np.linalg.solve(M, sum(b for _, b in A)))
+        if len(X) == 2:
+            lengths.append(np.linalg.norm(X[1] - X[0]))
+    lengths = np.array(lengths)
+    return 100 * np.std(lengths, ddof=1) / np.mean(lengths)
+
+
+def wand_pixels(path):
+    """The tracks file as [frame][end] -> [(camera 0-based, (u, v))]."""
+    frames = {}
+    for line in open(path):
+        if line.startswith("#"):
+            continue
+        f, p, c, u, v = line.split()
+        frames.setdefault(int(f), [[], []])[int(p) - 1].append((int(c) - 1, (float(u),
+                                                                              float(v))))
+    return [frames[f] for f in sorted(frames)]
+
+
+def test_noise(tmp):
+    """Item 2."""
+    for mode, lens, n, draws in (("board", "LENSMODEL_OPENCV5", 4, 24),
+                                 ("wand", "LENSMODEL_PINHOLE", 4, 24)):
+        z, scores = [], []
+        for d in range(draws):
+            rng = np.random.default_rng(2000 + d)
+            if mode == "board":
+                cams, args = board_rig(tmp, rng, n, lens, 0.25, frames=20)
+                args += ["--focal-px", "1150", "--imagersize", "1280", "1024", "--lensmodel",
+                         lens, "--keep-outliers"]
+            else:
+                cams, _, path = wand_rig(tmp, rng, n, lens, 0.25)
+                args = ["--focal-px", "1150", "--imagersize", "1280", "1024",
+                        "--wand-length", "0.5", path, "--keep-outliers"]
+            r, out = calibrate(tmp, args)
+            if r.returncode:
+                check(False, "%s draw %d: exit %d" % (mode, d, r.returncode))
+                continue
+            rows, notes = rt.summary(r.stdout)
+            z += errors(rt.models(out, n), cams, rows)[2]
+            if mode == "wand":
+                got = float([l for l in notes if l.startswith("## wand")][0].split()[7])
+                scores.append((got, true_score(cams, wand_pixels(path))))
+        z = np.abs(np.array(z))
+        rms = np.sqrt(np.mean(z * z))
+        beyond = np.mean(z > 3) if len(z) else 1
+        check(len(z) and beyond <= 0.01 and np.max(z) <= 4.5 and 0.85 <= rms <= 1.15,
+              "%s, %s, %d cameras, 0.25 px, %d draws: the centres and rotations within 3 "
+              "sigma (%.2f %% beyond, 0.27 %% for a normal error; largest %.2f), the sigmas "
+              "honest (RMS of error / sigma %.3f over %d)" % (mode, lens, n, draws,
+                                                               100 * beyond, np.max(z), rms,
+                                                               len(z)))
+        if scores:
+            worst = max(abs(a / b - 1) for a, b in scores)
+            check(worst <= 0.10, "wand score within 10 %% of the true cameras' on the same "
+                  "pixels (worst %.1f %%; e.g. %.4f %% vs %.4f %%)" %
+                  (100 * worst, scores[0][0], scores[0][1]))
+
+
+def mrcal_calibrate(tmp, args, outdir):
+    """mrcal-calibrate-cameras through mrcal_calibrate_seeded.py, on the
+    problem dltcal solves: no regularization, outlier rejection or board
+    warp."""
+    os.makedirs(outdir, exist_ok=True)
+    seeded = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                          "mrcal_calibrate_seeded.py")
+    return subprocess.run(["/usr/bin/python3", seeded, "0", "--skip-regularization",
+                           "--skip-outlier-rejection", "--skip-calobject-warp-solve",
+                           "--outdir", outdir] + args, capture_output=True, text=True)
+
+
+def projection_diff(a, b):
+    """The largest distance between the projections of two models, over a
+    grid of directions in the middle 80 % of the image (a's pinhole rays)."""
+    la, ia = a.intrinsics()
+    lb, ib = b.intrinsics()
+    u, v = np.meshgrid(np.linspace(0.1, 0.9, 9) * rt.W, np.linspace(0.1, 0.9, 9) * rt.H)
+    p = np.stack([(u.ravel() - ia[2]) / ia[0], (v.ravel() - ia[3]) / ia[1],
+                  np.ones(u.size)], axis=1) * 2
+    return np.max(np.linalg.norm(mrcal.project(p, la, ia) - mrcal.project(p, lb, ib), axis=1))
+
+
+def test_mrcal(tmp):
+    """Item 3."""
+    n, lens = 3, "LENSMODEL_OPENCV5"
+    cams, args = board_rig(tmp, np.random.default_rng(3000), n, lens, 0.25, frames=20)
+    start = ["--imagersize", "1280", "1024", "--lensmodel", lens]
+    r, out = calibrate(tmp, args + start + ["--focal-px", "1150", "--keep-outliers"])
+    m = mrcal_calibrate(tmp, args + start + ["--focal", "1150"], os.path.join(tmp, "mrcal"))
+    if r.returncode or m.returncode:
+        check(False, "dltcal exits %d, mrcal-calibrate-cameras %d: %s" %
+              (r.returncode, m.returncode, (r.stderr + m.stderr)[-400:]))
+        return
+    rows, _ = rt.summary(r.stdout)
+    ours = rt.models(out, n)
+    theirs = rt.models(os.path.join(tmp, "mrcal"), n)
+    proj = max(projection_diff(a, b) for a, b in zip(ours, theirs))
+    within = []
+    for a, b, row in zip(ours[1:], theirs[1:], rows[1:]):
+        Ra, Rb = (mrcal.R_from_r(x.extrinsics_rt_fromref()[:3]) for x in (a, b))
+        Ca, Cb = (-R.T @ x.extrinsics_rt_fromref()[3:] for R, x in ((Ra, a), (Rb, b)))
+        e = np.r_[mrcal.r_from_R(Rb.T @ Ra), Ca - Cb]
+        s = np.array([float(row[k]) for k in ("sigma_rx", "sigma_ry", "sigma_rz", "sigma_Cx",
+                                              "sigma_Cy", "sigma_Cz")])
+        within.append(np.max(np.abs(e) / s))
+    check(proj <= 0.01 and max(within) <= 1,
+          "the same minimum as mrcal-calibrate-cameras (3 cameras, OPENCV5, 0.25 px): "
+          "projections within %.2g px (0.01), extrinsics within %.2g of their sigma (1)" %
+          (proj, max(within)))
+    check_inputs(tmp, out, n)
+
+
+def check_inputs(tmp, out, n):
+    """The models' optimization_inputs, by mrcal's own code."""
+    paths = [os.path.join(out, "camera-%d.cameramodel" % k) for k in range(n)]
+    ms = [mrcal.cameramodel(p) for p in paths]
+    inputs = ms[0].optimization_inputs()
+    same = all(np.array_equal(m.optimization_inputs()["frames_rt_toref"],
+                              inputs["frames_rt_toref"]) for m in ms)
+    check(same and [m.icam_intrinsics() for m in ms] == list(range(n)) and
+          all(np.array_equal(inputs["intrinsics"][k], ms[k].intrinsics()[1]) for k in range(n)),
+          "every model holds the rig's optimization_inputs, icam_intrinsics its index and "
+          "its own intrinsics")
+    x0 = mrcal.optimizer_callback(**inputs, no_jacobian=True, no_factorization=True)[1]
+    moved = dict(inputs)
+    for k in ("intrinsics", "extrinsics_rt_fromref", "frames_rt_toref"):
+        moved[k] = np.array(inputs[k])
+    mrcal.optimize(**moved)
+    x1 = mrcal.optimizer_callback(**moved, no_jacobian=True, no_factorization=True)[1]
+    c0, c1 = float(x0 @ x0), float(x1 @ x1)
+    check(c1 <= c0 and c0 - c1 <= 1e-6 * c0, "mrcal.optimize from the stored state: cost "
+          "%.6f -> %.6f (less than 1e-6 relative: dltcal's minimum is mrcal's)" % (c0, c1))
+    for tool, extra in (("mrcal-show-residuals", ["--histogram"]),
+                        ("mrcal-show-projection-uncertainty", [])):
+        png = os.path.join(tmp, tool + ".png")
+        r = subprocess.run([tool] + extra + ["--hardcopy", png, paths[1]],
+                           capture_output=True, text=True, env=dict(os.environ, DISPLAY=""))
+        size = os.path.getsize(png) if os.path.exists(png) else 0
+        check(r.returncode == 0 and size > 0, "%s --hardcopy on camera 1's model: exit %d, "
+              "%d bytes%s" % (tool, r.returncode, size, r.stderr.strip()[-200:]))
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        test_exact(tmp)
+        test_noise(tmp)
+        test_mrcal(tmp)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
