@@ -296,11 +296,151 @@ def check_inputs(tmp, out, n):
               "%d bytes%s" % (tool, r.returncode, size, r.stderr.strip()[-200:]))
 
 
+def test_outputs(tmp):
+    """Item 4: --dlt, --export, --residuals, dltcal plot residuals."""
+    n = 3
+    cams, args = board_rig(tmp, np.random.default_rng(4000), n, "LENSMODEL_PINHOLE", 0.25)
+    dlt, res = os.path.join(tmp, "rig.csv"), os.path.join(tmp, "residuals.vnl")
+    exports = ["anipose", "kalibr", "colmap", "opencv", "opencv-xml", "ros"]
+    r, out = calibrate(tmp, args + ["--focal-px", "1150", "--imagersize", "1280", "1024",
+                                    "--world", "board", "--dlt", dlt, "--pixels", "matlab",
+                                    "--residuals", res] +
+                       sum((["--export", e] for e in exports), []))
+    check(r.returncode == 0, "board rig with --dlt, --export, --residuals: exit %d" %
+          r.returncode)
+    if r.returncode:
+        return
+    ms = rt.models(out, n)
+    L = np.loadtxt(dlt, delimiter=",")
+    worst = 0
+    for k, m in enumerate(ms):
+        fx, fy, cx, cy = m.intrinsics()[1]
+        K = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]])
+        Rt = mrcal.Rt_from_rt(m.extrinsics_rt_fromref())
+        P = np.array([[1, 0, 1], [0, 1, 1], [0, 0, 1]]) @ K @ np.hstack([Rt[:3], Rt[3:].T])
+        want = (P / P[2, 3]).ravel()[:11]
+        worst = max(worst, np.max(np.abs(L[:, k] - want) / np.max(np.abs(want))))
+    check(worst <= 1e-12, "--dlt --pixels matlab: each column is K [R t] of its model, "
+          "1-based, over P34 (worst %.1g relative)" % worst)
+    names = ["calibration.toml", "camchain.yaml", "cameras.txt", "images.txt",
+             "camera-0.yaml", "camera-2.xml", "camera-1-camera_info.yaml"]
+    check(all(os.path.getsize(os.path.join(out, f)) > 0 for f in names),
+          "--export: " + ", ".join(names))
+    imported = os.path.join(tmp, "imported")
+    os.makedirs(imported, exist_ok=True)
+    i = subprocess.run([DLTCAL, "import", "--format", "anipose",
+                        os.path.join(out, "calibration.toml"), "--outdir", imported],
+                       capture_output=True, text=True)
+    back = [mrcal.cameramodel(os.path.join(imported, f)) for f in sorted(os.listdir(imported))]
+    check(i.returncode == 0 and len(back) == n and
+          all(np.allclose(b.intrinsics()[1], m.intrinsics()[1], rtol=1e-15) and
+              np.allclose(b.extrinsics_rt_fromref(), m.extrinsics_rt_fromref(), atol=1e-15)
+              for b, m in zip(back, ms)),
+          "--export anipose read back by dltcal import: the models' numbers exactly")
+    rows, _ = rt.summary(r.stdout)
+    lines = [l.split() for l in open(res) if not l.startswith("#")]
+    rms = []
+    for k in range(n):
+        mine = np.array([[float(x[4]), float(x[5])] for x in lines
+                         if x[0] == "camera-%d" % k and x[8] == "0"])
+        rms.append(abs(np.sqrt(np.mean(np.sum(mine * mine, axis=1))) /
+                       float(rows[k]["rms_px"]) - 1))
+    nobs = sum(int(x["n"]) + int(x["outliers"]) for x in rows)
+    check(len(lines) == nobs and max(rms) <= 1e-6,
+          "--residuals: a row per observation (%d), each camera's rows give its rms_px "
+          "(to %.1g)" % (len(lines), max(rms)))
+    png = os.path.join(tmp, "residuals.png")
+    p = subprocess.run([DLTCAL, "plot", "residuals", res, "-o", png], capture_output=True,
+                       text=True)
+    check(p.returncode == 0 and os.path.getsize(png) > 0,
+          "dltcal plot residuals draws them (a panel per camera): exit %d" % p.returncode)
+
+
+def frame_rig(tmp, rng, n=4):
+    """A noise-free wand rig of known intrinsics (fx = fy), and its start."""
+    cams = rt.cameras(rng, n, "LENSMODEL_OPENCV5")
+    cams = [(l, np.r_[i[0], i[0], i[2:]], x) for l, i, x in cams]
+    _, _, path = None, None, os.path.join(tmp, "wand.vnl")
+    ends = rt.wand_frames(rng, 150, 0.5)
+    open(path, "w").write(rt.tracks_text(cams, ends, 0, rng))
+    return cams, model_args(tmp, cams) + ["--free", "none", "--wand-length", "0.5", path]
+
+
+def tracks_file(tmp, name, cams, points, rng, pixels=None):
+    path = os.path.join(tmp, name)
+    open(path, "w").write(rt.tracks_text(cams, points, 0, rng, pixels))
+    return path
+
+
+def test_frame(tmp):
+    """Item 5: each frame from its points, triangulated with the rig."""
+    rng = np.random.default_rng(5000)
+    cams, args = frame_rig(tmp, rng)
+    n = len(cams)
+    axes = tracks_file(tmp, "axes.vnl", cams, [[(0, 0, 0), (0.4, 0, 0), (0.1, 0.3, 0),
+                                                (0.05, 0, 0.3)]], rng)
+    dlt = os.path.join(tmp, "axes-dlt.csv")
+    r, out = calibrate(tmp, args + ["--axes", axes, "--dlt", dlt])
+    ee = max(np.max(np.abs(m.extrinsics_rt_fromref() - c[2]))
+             for m, c in zip(rt.models(out, n), cams)) if r.returncode == 0 else -1
+    check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (4 axis points): the rig in the "
+          "points' frame, the truth's, to %.1g (1e-9)" % ee)
+    prof = np.loadtxt(os.path.join(tmp, "axes-dlt-profile.txt")) if r.returncode == 0 else []
+    check(len(prof) == n and all(abs(p[1] - c[1][0]) <= 1e-9 * c[1][0] and
+                                 abs(p[4] - c[1][2]) <= 1e-9 and abs(p[7] - c[1][4]) <= 1e-12
+                                 for p, c in zip(prof, cams)),
+          "--dlt with OPENCV5: the camera profile beside it (f, cx, k1 of each camera)")
+    floor = [[(x, 0.45, z) for x in (-0.5, 0, 0.5) for z in (-0.4, 0, 0.4)]]
+    plane = tracks_file(tmp, "floor.vnl", cams, floor, rng)
+    r, out = calibrate(tmp, args + ["--plane", plane])
+    rows, notes = rt.summary(r.stdout) if r.returncode == 0 else ([], [])
+    Cz = [float(x["Cz"]) for x in rows]
+    line = [l for l in notes if l.startswith("## alignment plane")]
+    check(r.returncode == 0 and len(Cz) == n and len(line) == 1 and
+          float(line[0].split()[6]) <= 1e-9 and
+          all(abs(z - (0.45 - rt_centre_y(c))) <= 1e-9 for z, c in zip(Cz, cams)),
+          "--plane: z up from the floor towards the cameras, each camera's height above it "
+          "(the floor's residual %s)" % (line[0].split()[6] if line else "-"))
+    t = np.arange(0, 0.4, 0.01)
+    fall = [[np.array([0.1, -0.3, 0.2]) + np.array([0.5, -1.0, 0.2]) * s +
+             np.array([0, 9.81, 0]) * s * s / 2] for s in t]
+    grav = tracks_file(tmp, "fall.vnl", cams, fall, rng)
+    r, out = calibrate(tmp, args + ["--gravity", grav, "--fps", "100"])
+    line = [l for l in r.stdout.splitlines() if l.startswith("## alignment gravity")]
+    g = float(line[0].split()[14]) if line else -1
+    rows, _ = rt.summary(r.stdout) if r.returncode == 0 else ([], [])
+    up = all(abs(float(x["Cz"]) + rt_centre_y(c) - rt_centre_y(cams[0])) <= 1e-9
+             for x, c in zip(rows, cams))
+    check(r.returncode == 0 and abs(g - 9.81) <= 1e-6 and up and len(rows) == n,
+          "--gravity --fps 100: z up against the fall, |g| %.6f m/s^2 (9.81)" % g)
+    survey = [(0.3, 0.2, 0.1), (-0.3, 0.1, 0.2), (0.1, -0.3, -0.2), (-0.2, -0.2, 0.3),
+              (0.25, 0.3, -0.3)]
+    xyz = os.path.join(tmp, "survey.vnl")
+    open(xyz, "w").write("# point X Y Z\n" + "".join("%d %.17g %.17g %.17g\n" % (i + 1, *p)
+                                                    for i, p in enumerate(survey)))
+    ref = tracks_file(tmp, "ref.vnl", cams, [survey], rng)
+    r, out = calibrate(tmp, args + ["--reference", xyz, "--reference-tracks", ref])
+    ee = max(np.max(np.abs(m.extrinsics_rt_fromref() - c[2]))
+             for m, c in zip(rt.models(out, n), cams)) if r.returncode == 0 else -1
+    line = [l for l in r.stdout.splitlines() if l.startswith("## alignment reference")]
+    check(r.returncode == 0 and 0 <= ee <= 1e-9 and line and float(line[0].split()[6]) <= 1e-9,
+          "--reference: the rig in the survey's frame to %.1g, the similarity's residual %s"
+          % (ee, line[0].split()[6] if line else "-"))
+
+
+def rt_centre_y(cam):
+    """The y of a true camera's centre (the truth's y points down)."""
+    R, t = mrcal.R_from_r(cam[2][:3]), cam[2][3:]
+    return (-R.T @ t)[1]
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         test_exact(tmp)
         test_noise(tmp)
         test_mrcal(tmp)
+        test_outputs(tmp)
+        test_frame(tmp)
     return 1 if failed else 0
 
 

@@ -137,6 +137,7 @@ def tracks_text(cams, points, sigma, rng, pixels=None, first_frame=1):
     lines = ["# frame point camera u v"]
     for f, pts in enumerate(points):
         for p, X in enumerate(pts):
+            X = np.asarray(X, float)
             for k, cam in enumerate(cams):
                 q, inside = project(cam, X)
                 if not inside:

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cmd_rig.h"
 
@@ -133,6 +134,13 @@ static int no_clobber(const rig_options *o, const rig_data *d)
  * the heights. */
 static int dlt_ready(const rig_options *o, const rig_data *d)
 {
+    if (o->dlt && ((d->boards && o->world == RIG_WORLD_CAMERA0) ||
+                   (!d->boards && !o->axes && !o->plane && !o->reference))) {
+        cli_error(RIG_SUB, "--dlt %s: the world's origin would be camera 0's centre, on its "
+                  "principal plane, where the 11 coefficients cannot hold it (P34 = 0): give "
+                  "%s", o->dlt, d->boards ? "--world board" : "--axes, --plane or --reference");
+        return CLI_USAGE;
+    }
     for (size_t k = 0; o->dlt && k < d->ncams; k++) {
         const dltcal_lensmodel m = d->cams[k].lens.lensmodel;
         if (m != DLTCAL_LENS_PINHOLE && m != DLTCAL_LENS_OPENCV4 && m != DLTCAL_LENS_OPENCV5) {
@@ -146,6 +154,45 @@ static int dlt_ready(const rig_options *o, const rig_data *d)
     return CLI_OK;
 }
 
+static int write_exports(const rig_options *o, const rig_data *d, const char *dir);
+
+/* --export: a rehearsal with the starting cameras (their lens models and
+ * image sizes are the result's) in a scratch folder, so that a format
+ * that cannot hold them is refused before anything is computed. */
+static int exports_ready(const rig_options *o, const rig_data *d)
+{
+    int any = 0;
+    for (int f = 0; f < CLI_NFORMATS; f++)
+        any |= o->exports[f];
+    if (!any)
+        return CLI_OK;
+    const char *tmpdir = getenv("TMPDIR");
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/dltcal-rig-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+    if (!mkdtemp(dir)) {
+        cli_error(RIG_SUB, "%s: cannot make a scratch folder: %s", dir, strerror(errno));
+        return CLI_USAGE;
+    }
+    rig_data start = *d;
+    dltcal_rig_camera_state cams[DLTCAL_RIG_MAX_CAMERAS];
+    static const dltcal_pose identity = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 0}};
+    for (size_t k = 0; k < d->ncams; k++) {
+        cams[k] = d->cams[k];
+        cams[k].pose = identity;
+    }
+    start.cams = cams;
+    const int st = write_exports(o, &start, dir);
+    for (int f = 0; f < CLI_NFORMATS; f++)
+        for (size_t k = 0; o->exports[f] && k < export_files((cli_format)f, d->ncams); k++) {
+            char name[64], *path = in_dir(dir, export_name((cli_format)f, k, name, sizeof name));
+            if (path)
+                remove(path);
+            free(path);
+        }
+    rmdir(dir);
+    return st;
+}
+
 int rig_outputs_ready(const rig_options *o, const rig_data *d)
 {
     for (size_t k = 0; k < d->ncams; k++)
@@ -154,7 +201,7 @@ int rig_outputs_ready(const rig_options *o, const rig_data *d)
                       rig_camera_name(d, k));
             return CLI_USAGE;
         }
-    if (dlt_ready(o, d) != CLI_OK)
+    if (dlt_ready(o, d) != CLI_OK || exports_ready(o, d) != CLI_OK)
         return CLI_USAGE;
     if (mkdir(o->outdir, 0777) != 0 && errno != EEXIST) {
         cli_error(RIG_SUB, "%s: cannot make the directory: %s", o->outdir, strerror(errno));
@@ -242,8 +289,8 @@ static dltcal_xcamera *xcameras(const rig_data *d)
     return x;
 }
 
-/* --export FORMAT, each. */
-static int write_exports(const rig_options *o, const rig_data *d)
+/* --export FORMAT, each, into dir. */
+static int write_exports(const rig_options *o, const rig_data *d, const char *dir)
 {
     dltcal_xcamera *x = xcameras(d);
     int st = x ? DLTCAL_OK : DLTCAL_ENOMEM;
@@ -251,9 +298,9 @@ static int write_exports(const rig_options *o, const rig_data *d)
     for (int f = 0; st == DLTCAL_OK && f < CLI_NFORMATS; f++) {
         for (size_t k = 0; o->exports[f] && k < export_files((cli_format)f, d->ncams) &&
                            st == DLTCAL_OK; k++) {
-            char name[64], *path = in_dir(o->outdir, export_name((cli_format)f, k, name,
-                                                                  sizeof name));
-            char *images = f == CLI_FMT_COLMAP ? in_dir(o->outdir, "images.txt") : NULL;
+            char name[64], *path = in_dir(dir, export_name((cli_format)f, k, name,
+                                                           sizeof name));
+            char *images = f == CLI_FMT_COLMAP ? in_dir(dir, "images.txt") : NULL;
             st = !path || (f == CLI_FMT_COLMAP && !images) ? DLTCAL_ENOMEM
                  : f == CLI_FMT_OPENCV || f == CLI_FMT_OPENCV_XML
                      ? dltcal_opencv_write(path, &x[k], d->cams[k].rms_px,
@@ -273,6 +320,18 @@ static int write_exports(const rig_options *o, const rig_data *d)
     return st == DLTCAL_OK ? CLI_OK : cli_fail(RIG_SUB, &err);
 }
 
+/* Camera k's P of undistorted pixels (K, R, t exactly). */
+static void undistorted_P(const rig_data *d, size_t k, dltcal_projection *P)
+{
+    dltcal_lens pin = d->cams[k].lens;
+    dltcal_camera cam;
+    pin.lensmodel = DLTCAL_LENS_PINHOLE;
+    for (int j = DLTCAL_PARAM_K1; j < DLTCAL_PARAM_SKEW; j++)
+        pin.p[j] = 0;
+    dltcal_camera_from_lens(&pin, &d->cams[k].pose, &cam);
+    dltcal_compose(&cam, P);
+}
+
 /* --dlt FILE: each camera's P of undistorted pixels (K, R, t exactly), and
  * the profile beside it when a lens distorts. */
 static int write_dlt(const rig_options *o, const rig_data *d)
@@ -285,17 +344,11 @@ static int write_dlt(const rig_options *o, const rig_data *d)
                                                        CLI_USAGE);
     int distorts = 0;
     for (size_t k = 0; st == CLI_OK && k < d->ncams; k++) {
-        dltcal_lens pin = d->cams[k].lens;
-        dltcal_camera cam;
-        lenses[k] = pin;
+        lenses[k] = d->cams[k].lens;
         names[k] = d->names[k];
         heights[k] = d->sizes[2 * k + 1];
-        distorts |= pin.lensmodel != DLTCAL_LENS_PINHOLE;
-        pin.lensmodel = DLTCAL_LENS_PINHOLE;
-        for (int j = DLTCAL_PARAM_K1; j < DLTCAL_PARAM_SKEW; j++)
-            pin.p[j] = 0;
-        dltcal_camera_from_lens(&pin, &d->cams[k].pose, &cam);
-        dltcal_compose(&cam, &P[k]);
+        distorts |= lenses[k].lensmodel != DLTCAL_LENS_PINHOLE;
+        undistorted_P(d, k, &P[k]);
     }
     dltcal_error err = {0};
     if (st == CLI_OK && distorts)
@@ -330,11 +383,46 @@ static int write_residuals(const rig_options *o, const rig_data *d)
     return st == DLTCAL_OK ? CLI_OK : cli_fail(RIG_SUB, &err);
 }
 
+/* --dlt: every camera's coefficients exist (P34 not 0) and, with a
+ * distorting lens, the profile holds it (its one focal length within 0.05
+ * px), checked before anything is written. */
+static int dlt_holds(const rig_options *o, const rig_data *d)
+{
+    for (size_t k = 0; o->dlt && k < d->ncams; k++) {
+        const dltcal_lens *l = &d->cams[k].lens;
+        dltcal_profile p;
+        dltcal_projection P;
+        double L[11], move = 0;
+        undistorted_P(d, k, &P);
+        if (dltcal_dlt11_from_projection(&P, L) != DLTCAL_OK) {
+            cli_error(RIG_SUB, "--dlt %s: %s has the world origin on its principal plane "
+                      "(P34 = 0): the 11 coefficients cannot hold it; nothing written; put "
+                      "the origin elsewhere (--axes, --plane, --reference; --world board)",
+                      o->dlt, rig_camera_name(d, k));
+            return CLI_PARTIAL;
+        }
+        if (l->lensmodel == DLTCAL_LENS_PINHOLE)
+            continue;
+        if (dltcal_profile_from_lens(l, d->sizes[2 * k], d->sizes[2 * k + 1], o->pixels, &p,
+                                     &move) != DLTCAL_OK || !(move <= 0.05)) {
+            cli_error(RIG_SUB, "--dlt %s: %s: the camera profile beside it has one focal "
+                      "length, which moves a pixel by %.3g px (fx %.6g, fy %.6g; more than "
+                      "0.05 px): nothing written; drop --dlt, or calibrate LENSMODEL_PINHOLE",
+                      o->dlt, rig_camera_name(d, k), move, l->p[DLTCAL_PARAM_FX],
+                      l->p[DLTCAL_PARAM_FY]);
+            return CLI_PARTIAL;
+        }
+    }
+    return CLI_OK;
+}
+
 int rig_write(const rig_options *o, rig_data *d, const rig_frame *f)
 {
-    int st = write_models(o, d);
+    int st = dlt_holds(o, d);
     if (st == CLI_OK)
-        st = write_exports(o, d);
+        st = write_models(o, d);
+    if (st == CLI_OK)
+        st = write_exports(o, d, o->outdir);
     if (st == CLI_OK && o->dlt)
         st = write_dlt(o, d);
     if (st == CLI_OK && o->residuals)
