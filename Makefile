@@ -298,6 +298,7 @@ check-run: all $(TESTS) $(BUILD)/dltcal-demo $(BUILD)/dltcal-render
 	@tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
+	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_calibrate_rig.py $(PYTHON) tests/dltcal/check_calibrate_rig.py $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_exports_formats.py $(PYTHON) tests/dltcal/check_exports_formats.py $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_hostile.sh tests/dltcal/check_hostile.sh $(BUILD); fi
 	@if [ "$(CHECK_IO)" = 1 ]; then tests/lib/run_counted.sh check_plot.sh tests/dltcal/check_plot.sh $(BUILD); fi

@@ -434,6 +434,114 @@ def rt_centre_y(cam):
     return (-R.T @ t)[1]
 
 
+def expect_failure(tmp, what, args, status, says):
+    """A run that must fail with status, say each of says on stderr, and
+    write no model."""
+    r, out = calibrate(tmp, args, status)
+    written = os.path.isdir(out) and any(f.endswith(".cameramodel") for f in os.listdir(out))
+    missing = [x for x in says if x not in r.stderr]
+    check(r.returncode == status and not missing and not written,
+          "%s: exit %d, no model written, says: %s" %
+          (what, r.returncode, r.stderr.strip().replace("\n", " / ")
+           if not missing else "MISSING %s in %r" % (missing, r.stderr)))
+
+
+def rows_where(text, keep):
+    lines = text.splitlines()
+    return "\n".join([lines[0]] + [l for l in lines[1:] if keep(l.split())]) + "\n"
+
+
+def test_failures(tmp):
+    """Item 6: each failure named; nothing written."""
+    rng = np.random.default_rng(6000)
+    n = 4
+    cams = rt.cameras(rng, n, "LENSMODEL_PINHOLE")
+    start = ["--focal-px", "1150", "--imagersize", "1280", "1024"]
+    text, _ = rt.board_corners(cams, rt.board_poses(rng, 16, 10, 8, 0.05), 10, 8, 0.05, 0, rng)
+    apart = os.path.join(tmp, "apart.vnl")
+    open(apart, "w").write(rows_where(text, lambda f: (int(f[0][5:8]) < 8) ==
+                                      (int(f[0].split("cam")[1][0]) < 2)))
+    expect_failure(tmp, "boards: two groups of cameras", start + ["--corners-cache", apart] +
+                   BOARD + globs(n), 1,
+                   ["the cameras form 2 groups", "group 0: camera-0 camera-1; group 1: "
+                    "camera-2 camera-3", "see 0 board instants together (1 with 4 corners "
+                    "each joins them)"])
+    ends = rt.wand_frames(rng, 200, 0.5)
+    wand = rt.tracks_text(cams, ends, 0, rng)
+
+    def tracks(name, keep):
+        path = os.path.join(tmp, name)
+        open(path, "w").write(rows_where(wand, keep))
+        return path
+    split = tracks("apart-wand.vnl", lambda f: (int(f[0]) <= 100) == (int(f[2]) <= 2))
+    expect_failure(tmp, "wand: two groups of cameras", start + ["--wand-length", "0.5", split],
+                   1, ["the cameras form 2 groups", "share 0 wand ends and points (a pair "
+                       "needs 8"])
+    few = tracks("few.vnl", lambda f: int(f[2]) != 3 or int(f[0]) <= 2)
+    expect_failure(tmp, "a camera that sees the wand twice", start +
+                   ["--wand-length", "0.5", few], 1,
+                   ["camera-2 sees too few wand ends and points to be placed: at most 4 shared"])
+    c = rng.uniform(-0.5, 0.5, (200, 3)) * (1, 1, 0)
+    d = rng.normal(size=(200, 3)) * (1, 1, 0)
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    flat = os.path.join(tmp, "flat.vnl")
+    open(flat, "w").write(rt.tracks_text(cams, np.stack([c - d / 4, c + d / 4], axis=1), 0,
+                                         rng))
+    expect_failure(tmp, "a wand that never moves in depth", start +
+                   ["--wand-length", "0.5", flat], 1,
+                   ["camera-0 and camera-1: the 400 wand ends they share never move in depth"])
+    expect_failure(tmp, "--wand-free: points all in one plane", start +
+                   ["--wand-length", "0.5", flat, "--wand-free"], 1,
+                   ["are all in a plane or on a line, and no other pair nor a resection "
+                    "places them"])
+    y_up = lambda q: (q[0] + 1, rt.H - q[1])  # noqa: E731  bottom-left, 1-based
+    mirrored = tracks_file(tmp, "y-up.vnl", cams, ends, rng, y_up)
+    axes = tracks_file(tmp, "y-up-axes.vnl", cams, [[(0, 0, 0), (0.4, 0, 0), (0.1, 0.3, 0),
+                                                     (0.05, 0, 0.3)]], rng, y_up)
+    expect_failure(tmp, "a y-up file read as y-down", start +
+                   ["--wand-length", "0.5", mirrored, "--axes", axes], 1,
+                   ["the +z point (4) is on the -z side", "the rig is mirrored, as a y-up "
+                    "pixel file read as y-down makes it (--pixels bottom-left"])
+    r, _ = calibrate(tmp, start + ["--wand-length", "0.5", mirrored, "--axes", axes,
+                                   "--pixels", "bottom-left"])
+    check(r.returncode == 0, "the same files with --pixels bottom-left: exit %d" % r.returncode)
+    one = tracks("one-flipped.vnl", lambda f: True)
+    lines = open(one).read().splitlines()
+    open(one, "w").write("\n".join([lines[0]] + [
+        " ".join(f[:4] + ["%.17g" % (rt.H - 1 - float(f[4]))]) if f[2] == "3" else l
+        for l, f in ((l, l.split()) for l in lines[1:])]) + "\n")
+    expect_failure(tmp, "one camera's pixels flipped", start + ["--wand-length", "0.5", one],
+                   1, ["camera-2 stands out", "mirrored against the others'"])
+    noisy = tracks_file(tmp, "noisy.vnl", cams, ends, np.random.default_rng(1))
+    open(noisy, "w").write(rt.tracks_text(cams, ends, 0.3, rng))
+    expect_failure(tmp, "a refinement cut short (--max-iterations 2)", start +
+                   ["--wand-length", "0.5", noisy, "--max-iterations", "2"], 1,
+                   ["the bundle adjustment did not converge (2 steps", "no model written"])
+    cli_failures(tmp, start, noisy, apart)
+
+
+def cli_failures(tmp, start, tracks, corners):
+    """Arguments and files refused before anything is computed (exit 2)."""
+    board = ["--corners-cache", corners] + BOARD
+    expect_failure(tmp, "an output that is an input", start +
+                   ["--wand-length", "0.5", tracks, "--residuals", tracks], 2,
+                   [tracks, "WANDTRACKS"])
+    expect_failure(tmp, "two globs that match one image", start + board +
+                   ["frame*-cam0.png", "frame*.png"], 2,
+                   ["matches the globs of camera 0 ('frame*-cam0.png') and camera 1"])
+    expect_failure(tmp, "--models naming fewer cameras than the globs",
+                   ["--models", os.path.join(tmp, "start0.cameramodel")] + board + globs(4), 2,
+                   ["--models names 1 cameras, the globs 4"])
+    expect_failure(tmp, "no starting intrinsics", board + globs(4), 2,
+                   ["give the starting intrinsics"])
+    expect_failure(tmp, "--kalibr of a lens it lacks", start + board + globs(4) +
+                   ["--lensmodel", "LENSMODEL_OPENCV5", "--export", "kalibr"], 2,
+                   ["kalibr", "LENSMODEL_OPENCV5"])
+    expect_failure(tmp, "--dlt in camera 0's frame", start + board + globs(4) +
+                   ["--dlt", os.path.join(tmp, "x.csv")], 2,
+                   ["the world's origin would be camera 0's centre", "give --world board"])
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         test_exact(tmp)
@@ -441,6 +549,7 @@ def main():
         test_mrcal(tmp)
         test_outputs(tmp)
         test_frame(tmp)
+        test_failures(tmp)
     return 1 if failed else 0
 
 

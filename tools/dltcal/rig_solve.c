@@ -173,12 +173,49 @@ static void explain_start(const rig_data *d, const dltcal_rig_report *r, int st)
     }
 }
 
+/* After a failed refinement: a camera whose residuals stand above the
+ * others' (an RMS above 3 px and twice the next camera's) is named, as
+ * what the rig cannot fit. Returns 1 if one was said. */
+static int odd_camera(const rig_data *d)
+{
+    double rms[DLTCAL_RIG_MAX_CAMERAS];
+    rig_camera_rms(d, rms);
+    size_t worst = 0;
+    for (size_t k = 1; k < d->ncams; k++)
+        worst = !(rms[k] <= rms[worst]) ? k : worst;
+    double next = 0;
+    for (size_t k = 0; k < d->ncams; k++)
+        next = k != worst && rms[k] > next ? rms[k] : next;
+    if (!(rms[worst] > 3 && rms[worst] > 2 * next))
+        return 0;
+    cli_error(RIG_SUB, "the bundle adjustment did not converge, and %s stands out: RMS %.3g "
+              "px where it stopped, the other cameras' at most %.3g px: its pixels mirrored "
+              "against the others' (a y-up or x-flipped convention in its tracks alone), its "
+              "camera number wrong in the tracks, or its intrinsics far off; no model "
+              "written", rig_camera_name(d, worst), rms[worst], next);
+    return 1;
+}
+
 /* The refinement's failure, by name. */
 static void explain_refine(const rig_data *d, const dltcal_rig_report *r, int st)
 {
     char where[512];
     switch (st) {
     case DLTCAL_EDIVERGED:
+        for (size_t k = 0; k < d->ncams; k++) {
+            const double fx = d->cams[k].lens.p[DLTCAL_PARAM_FX];
+            const double fy = d->cams[k].lens.p[DLTCAL_PARAM_FY];
+            if (!(fx > 0 && fy > 0 && fx / fy < 10 && fy / fx < 10)) {
+                cli_error(RIG_SUB, "%s: its focal lengths ran to fx %.4g, fy %.4g (through "
+                          "0: its pixels are mirrored against the other cameras', as a y-up "
+                          "or x-flipped convention in one camera's tracks makes them): the "
+                          "bundle adjustment did not converge; no model written",
+                          rig_camera_name(d, k), fx, fy);
+                return;
+            }
+        }
+        if (odd_camera(d))
+            return;
         cli_error(RIG_SUB, "the bundle adjustment did not converge (%d steps in %d "
                   "refinements, RMS %.4g px from %.4g px at the start): no model written; "
                   "hold intrinsics that the observations do not determine (--free core, "

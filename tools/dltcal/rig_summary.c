@@ -142,6 +142,27 @@ static dltcal_point3 mark_point(const rig_data *d, const dltcal_rig_body *b, uns
     return X;
 }
 
+void rig_camera_rms(const rig_data *d, double *rms)
+{
+    double sum[DLTCAL_RIG_MAX_CAMERAS] = {0};
+    size_t n[DLTCAL_RIG_MAX_CAMERAS] = {0};
+    for (size_t b = 0; b < d->nbodies; b++) {
+        const dltcal_rig_body *body = &d->bodies[b];
+        for (size_t i = body->first; body->status == DLTCAL_OK && i < body->first + body->n;
+             i++) {
+            const unsigned k = d->obs[i].camera;
+            const dltcal_point3 X = mark_point(d, body, d->obs[i].mark);
+            dltcal_point2 q;
+            dltcal_project_world_lens(&d->cams[k].lens, &d->cams[k].pose, 1, &X, &q);
+            const double du = q.u - d->obs[i].q.u, dv = q.v - d->obs[i].q.v;
+            if (!d->outlier[i] && isfinite(du + dv))
+                sum[k] += du * du + dv * dv, n[k]++;
+        }
+    }
+    for (size_t k = 0; k < d->ncams; k++)
+        rms[k] = n[k] ? sqrt(sum[k] / (double)n[k]) : NAN;
+}
+
 /* A name as one vnlog field: blanks as '_', "-" for none. */
 static void put_field(FILE *f, const char *s)
 {
