@@ -542,6 +542,103 @@ def cli_failures(tmp, start, tracks, corners):
                    ["the world's origin would be camera 0's centre", "give --world board"])
 
 
+DATA = os.environ.get("DLTCAL_DATA", "../shared/data")
+
+
+def have(rel, what):
+    """Whether the data set is there; else a SKIP line (a FAIL with
+    DLTCAL_REQUIRE_DATA=1)."""
+    if os.path.exists(os.path.join(DATA, rel)):
+        return True
+    if os.environ.get("DLTCAL_REQUIRE_DATA") == "1":
+        check(False, "%s: %s not found" % (what, os.path.join(DATA, rel)))
+    else:
+        print("SKIP calibrate-rig: %s not found (%s)" % (os.path.join(DATA, rel), what))
+    return False
+
+
+def per_camera_rms(inputs, n):
+    """Each camera's RMS, sqrt(sum(x^2) / used), from mrcal's residuals."""
+    x = mrcal.optimizer_callback(**inputs, no_jacobian=True, no_factorization=True)[1]
+    nobs, h, w = inputs["observations_board"].shape[:3]
+    xb = x[:nobs * h * w * 2].reshape(nobs, h * w * 2)
+    used = inputs["observations_board"][..., 2].reshape(nobs, h * w) > 0
+    cam = inputs["indices_frame_camintrinsics_camextrinsics"][:, 1]
+    return np.array([np.sqrt(np.sum(xb[cam == k] ** 2) / np.sum(used[cam == k]))
+                     for k in range(n)])
+
+
+def reference_rms(inputs, refs):
+    """The reference cameras' residuals on the same observations: their
+    intrinsics and poses (from camera 0's) held, the boards refitted by
+    mrcal.optimize."""
+    ref = dict(inputs)
+    r0 = refs[0].extrinsics_rt_fromref()
+    ref["extrinsics_rt_fromref"] = np.array([mrcal.compose_rt(r.extrinsics_rt_fromref(),
+                                                              mrcal.invert_rt(r0))
+                                             for r in refs[1:]])
+    ref["intrinsics"] = np.array([r.intrinsics()[1] for r in refs])
+    ref["frames_rt_toref"] = np.array(inputs["frames_rt_toref"])
+    for k in ("do_optimize_intrinsics_core", "do_optimize_intrinsics_distortions",
+              "do_optimize_extrinsics"):
+        ref[k] = False
+    mrcal.optimize(**ref)
+    return per_camera_rms(ref, len(refs)), ref["extrinsics_rt_fromref"]
+
+
+def pose_diff(a, b):
+    """Degrees and distance between two poses rt_cam_cam0."""
+    Ra, Rb = mrcal.R_from_r(a[:3]), mrcal.R_from_r(b[:3])
+    return (np.degrees(np.linalg.norm(mrcal.r_from_R(Ra @ Rb.T))),
+            np.linalg.norm(Ra.T @ a[3:] - Rb.T @ b[3:]))
+
+
+def compare_real(tmp, name, args, refs):
+    n = len(refs)
+    r, out = calibrate(tmp, args + ["--keep-outliers"])
+    if r.returncode:
+        check(False, "%s: exit %d: %s" % (name, r.returncode, r.stderr[-300:]))
+        return
+    ms = rt.models(out, n)
+    ours = per_camera_rms(ms[0].optimization_inputs(), n)
+    theirs, ext = reference_rms(ms[0].optimization_inputs(), refs)
+    diffs = [pose_diff(m.extrinsics_rt_fromref(), e) for m, e in zip(ms[1:], ext)]
+    check(np.all(ours <= theirs * (1 + 1e-9)),
+          "%s: each camera's RMS no worse than the reference's on the same observations "
+          "(%s px against %s px); poses %s from the reference's" %
+          (name, " ".join("%.4f" % x for x in ours), " ".join("%.4f" % x for x in theirs),
+           ", ".join("%.3f deg %.4f" % d for d in diffs)))
+
+
+def test_real(tmp):
+    """Real data: mrcal's 2-camera board set, caliscope's 4-camera session."""
+    if have("mrcal-2cam-board", "mrcal's 2-camera test set"):
+        d = os.path.join(DATA, "mrcal-2cam-board")
+        models = [os.path.join(d, "cam%d.opencv8.cameramodel" % k) for k in range(2)]
+        compare_real(tmp, "mrcal-2cam-board (OPENCV8, 3 frames)",
+                     ["--models", ",".join(models), "--corners-cache",
+                      os.path.join(d, "synthetic-board-observations.vnl"), "--object-spacing",
+                      "0.1", "--object-width-n", "10", "frame*-cam0.xxx", "frame*-cam1.xxx"],
+                     [mrcal.cameramodel(m) for m in models])
+    if have("caliscope-4cam", "caliscope's 4-camera session"):
+        import tomllib
+        d = os.path.join(DATA, "caliscope-4cam")
+        cams = tomllib.load(open(os.path.join(d, "camera_array.toml"), "rb"))["cameras"]
+        refs, paths = [], []
+        for k in range(4):
+            c = cams[str(k)]
+            K = np.array(c["matrix"])
+            refs.append(("LENSMODEL_OPENCV5", np.r_[K[0, 0], K[1, 1], K[0, 2], K[1, 2],
+                                                   c["distortions"]],
+                         np.r_[mrcal.r_from_R(np.array(c["rotation"])), c["translation"]]))
+            paths.append(os.path.join(tmp, "caliscope%d.cameramodel" % k))
+        rt.write_models(refs, paths, sizes=cams["0"]["size"])
+        compare_real(tmp, "caliscope-4cam (its intrinsics held: --free none)",
+                     ["--models", ",".join(paths), "--free", "none", "--caliscope",
+                      os.path.join(d, "calibration/extrinsic/xy.csv")],
+                     [mrcal.cameramodel(p) for p in paths])
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         test_exact(tmp)
@@ -550,6 +647,7 @@ def main():
         test_outputs(tmp)
         test_frame(tmp)
         test_failures(tmp)
+        test_real(tmp)
     return 1 if failed else 0
 
 
