@@ -348,7 +348,7 @@ coverage: deps
 # Benchmark
 
 BENCH_OBJ = $(BUILD)/obj/tools/bench/bench.o $(BUILD)/obj/tools/bench/bench_lens.o \
-            $(BUILD)/obj/tools/bench/bench_triangulate.o \
+            $(BUILD)/obj/tools/bench/bench_triangulate.o $(BUILD)/obj/tools/bench/bench_rig.o \
             $(BUILD)/obj/tools/bench/bench_parse.o $(BUILD)/obj/tools/bench/bench_write.o
 $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
@@ -372,6 +372,9 @@ bench:
 	@$(MAKE) --no-print-directory $(BUILD)/bench-triangulate
 	$(PYTHON) tools/bench/bench_triangulate.py $(BUILD)
 	@echo
+	@$(MAKE) --no-print-directory $(BUILD)/bench-rig $(DLTCAL)
+	$(PYTHON) tools/bench/bench_rig.py $(BUILD) $(if $(filter 1,$(BENCH_QUICK)),$(BUILD)/FIGURES-rig.md,FIGURES.md)
+	@echo
 	@$(MAKE) --no-print-directory firmware-sizes
 	@tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)
 	@echo
@@ -388,6 +391,9 @@ $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
 
 $(BUILD)/bench-parse: $(BUILD)/obj/tools/bench/bench_parse.o
 	$(LINK) $< -o $@
+
+$(BUILD)/bench-rig: $(BUILD)/obj/tools/bench/bench_rig.o $(WF_A) $(LIB_A)
+	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread
 
 $(BUILD)/bench-triangulate: $(BUILD)/obj/tools/bench/bench_triangulate.o $(LIB_A)
 	$(LINK) $< -o $@ $(LIB_A) $(LAPACK_LIBS) -lm
