@@ -542,6 +542,100 @@ def cli_failures(tmp, start, tracks, corners):
                    ["the world's origin would be camera 0's centre", "give --world board"])
 
 
+def board_observations(rng, cams):
+    """A noise-free board rig: the true cameras, the corners' text and the
+    observations (frame, camera, corner, u, v)."""
+    poses = rt.board_poses(rng, 12, 10, 8, 0.05)
+    text, obs = rt.board_corners(cams, poses, 10, 8, 0.05, 0, rng)
+    return text, obs
+
+
+def exact(tmp, what, args, cams):
+    """The run gives the true rig back (1e-9)."""
+    r, out = calibrate(tmp, args)
+    if r.returncode:
+        check(False, "%s: exit %d: %s" % (what, r.returncode, r.stderr[-300:]))
+        return
+    rows, _ = rt.summary(r.stdout)
+    ei, ee, _ = errors(rt.models(out, len(cams)), cams, rows)
+    check(ei <= 1e-9 and ee <= 1e-9, "%s: the rig back to %.1g (intrinsics), %.1g (poses)" %
+          (what, ei, ee))
+
+
+def test_inputs(tmp):
+    """Each input kind, noise-free: the profile, globs with ? and [ ], a
+    points file, AprilTag detections of a tag grid, an xypts.csv in a y-up
+    convention, background points."""
+    rng = np.random.default_rng(7000)
+    n = 3
+    cams = rt.cameras(rng, n, "LENSMODEL_OPENCV5")
+    text, obs = board_observations(rng, cams)
+    corners = os.path.join(tmp, "corners.vnl")
+    open(corners, "w").write(text)
+    prof = os.path.join(tmp, "profile.txt")
+    with open(prof, "w") as f:  # cam# f w h cx cy AR k1 k2 t1 t2 k3, matlab's pixels
+        for k, (_, i, _) in enumerate(cams):
+            f.write("%d %.17g %d %d %.17g %.17g %.17g %s\n" % (
+                k + 1, i[0], rt.W, rt.H, i[2] + 1, i[3] + 1, i[1] / i[0],
+                " ".join("%.17g" % x for x in i[4:])))
+    board = ["--corners-cache", corners] + BOARD
+    exact(tmp, "--profile (easyWand's rows, --pixels matlab), globs with ? and [ ]",
+          ["--profile", prof, "--pixels", "matlab"] + board +
+          ["frame???-cam[0].png", "frame*-cam1.png", "frame*-cam[2-2].png"], cams)
+    points = os.path.join(tmp, "points.vnl")
+    with open(points, "w") as f:
+        f.write("# image X Y Z u v\n")
+        for fr, k, c, u, v in obs:
+            f.write("frame%03d-cam%d.png %.17g %.17g 0 %.17g %.17g\n" %
+                    (fr, k, 0.05 * (c % 10) + 1, 0.05 * (c // 10) - 2, u, v))
+    start = ["--focal-px", "1150", "--imagersize", "1280", "1024", "--lensmodel",
+             "LENSMODEL_OPENCV5"]
+    exact(tmp, "--points (a board's points, off the origin)", start + ["--points", points] +
+          globs(n), cams)
+    layout, dets = os.path.join(tmp, "layout.vnl"), os.path.join(tmp, "detections.vnl")
+    with open(layout, "w") as f:
+        f.write("# tag_id corner X Y Z\n")
+        for c in range(80):
+            x, y = 0.05 * (c % 10), 0.05 * (c // 10)
+            for j, (dx, dy) in enumerate(((0, 0), (0.02, 0), (0.02, 0.02), (0, 0.02))):
+                f.write("%d %d %.17g %.17g 0\n" % (c, j, x + dx, y + dy))
+    by_image = {}
+    for fr, k, c, u, v in obs:
+        by_image.setdefault("frame%03d-cam%d.png" % (fr, k), []).append((c, u, v))
+    with open(dets, "w") as f:
+        f.write("# path Ndetections hamming margin id xc yc xlb ylb xrb yrb xrt yrt xlt ylt\n")
+        for name, tags in sorted(by_image.items()):
+            f.write("%s %d" % (name, len(tags)) + " -" * 13 + "\n")
+            for c, u, v in tags:  # corner 0 where the board's corner is; the others near
+                f.write("%s - 0 100 %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
+                        "%.17g\n" % (name, c, u + 5, v + 5, u, v, u + 10, v, u + 10, v + 10,
+                                     u, v + 10))
+    exact(tmp, "--target with --detections (a tag grid's corners 0, --mrcal-pixels)",
+          start + ["--target", layout, "--detections", dets, "--mrcal-pixels"] + globs(n), cams)
+    wcams = rt.cameras(rng, 4, "LENSMODEL_PINHOLE")
+    ends = rt.wand_frames(rng, 150, 0.5)
+    xypts = os.path.join(tmp, "wand_xypts.csv")
+    with open(xypts, "w") as f:  # DLTdv 5-7: 1-based, origin bottom-left
+        f.write(",".join("pt%d_cam%d_%s" % (p + 1, k + 1, a) for p in range(2)
+                         for k in range(4) for a in "XY") + "\n")
+        for pair in ends:
+            row = []
+            for p in range(2):
+                for cam in wcams:
+                    q, inside = rt.project(cam, pair[p])
+                    row += ["%.17g" % (q[0] + 1), "%.17g" % (rt.H - q[1])] if inside \
+                        else ["NaN", "NaN"]
+            f.write(",".join(row) + "\n")
+    background = tracks_file(tmp, "background.vnl", wcams,
+                             [rng.uniform(-0.5, 0.5, (5, 3)) for _ in range(3)], rng,
+                             lambda q: (q[0] + 1, rt.H - q[1]))
+    exact(tmp, "wand in an xypts.csv (--pixels bottom-left, DLTdv 5-7), --background points, "
+          "one --focal-px per camera", ["--focal-px", "1100,1150,1200,1250", "--imagersize",
+                                        "1280", "1024", "--pixels", "bottom-left",
+                                        "--wand-length", "0.5", xypts, "--background",
+                                        background], wcams)
+
+
 DATA = os.environ.get("DLTCAL_DATA", "../shared/data")
 
 
@@ -647,6 +741,7 @@ def main():
         test_outputs(tmp)
         test_frame(tmp)
         test_failures(tmp)
+        test_inputs(tmp)
         test_real(tmp)
     return 1 if failed else 0
 

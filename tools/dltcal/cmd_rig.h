@@ -67,7 +67,6 @@ typedef struct {
     const char *residuals;   /* --residuals FILE */
     int exports[CLI_NFORMATS]; /* --export FORMAT */
     int no_inputs;           /* --no-optimization-inputs */
-    int jobs;
 } rig_options;
 
 /* Where an observation came from, for messages. */

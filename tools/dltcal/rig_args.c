@@ -24,7 +24,7 @@ static const char help[] =
     "          --reference XYZ --reference-tracks TRACKS\n"
     "  OUTPUTS [--outdir DIR] [--dlt FILE] [--residuals FILE]\n"
     "          [--export FORMAT]... [--no-optimization-inputs]\n"
-    "  [--keep-outliers] [--k-sigma K] [--max-iterations N] [--jobs N]\n"
+    "  [--keep-outliers] [--k-sigma K] [--max-iterations N]\n"
     "\n"
     "Calibrate several cameras together: every camera's pose in one world\n"
     "frame and, as --free says, its intrinsics, by one bundle adjustment,\n"
@@ -37,9 +37,9 @@ static const char help[] =
     "(easyWand's, DLTdv 8's or dltcal's 12-column camera profile, or Argus's\n"
     "17-column sba profile; its principal point in the convention --pixels),\n"
     "or --focal-px F, a guess of every camera's focal length in pixels (or\n"
-    "F,F,... one per camera; the principal point at the image centre). The image sizes are the models',\n"
-    "the profile's, or --imagersize W H (else, in board mode, each camera's\n"
-    "first image's). --lensmodel NAME calibrates that lens model (one of\n"
+    "F,F,... one per camera; the principal point at the image centre). The\n"
+    "image sizes are the models', the profile's, or --imagersize W H (else,\n"
+    "in board mode, each camera's first image's). --lensmodel NAME calibrates that lens model (one of\n"
     " " CLI_LENSMODELS ";\n"
     "default: the start's own, extended with zeros). --free LIST names the\n"
     "intrinsics estimated for every camera, --free I:LIST for camera I (from\n"
@@ -60,8 +60,9 @@ static const char help[] =
     "its pixels. --background TRACKS adds points any cameras see.\n"
     "\n"
     "BOARD: one glob per camera, as mrcal-calibrate-cameras takes them\n"
-    "('frame*-cam0.png' 'frame*-cam1.png'): what the wildcards match names the\n"
-    "instant, and images of one instant share one board pose. The corners are\n"
+    "('frame*-cam0.png' 'frame*-cam1.png'): what its * and ? match names the\n"
+    "instant ([...] may tell the cameras apart), and images of one instant\n"
+    "share one board pose. The corners are\n"
     "mrcal's corners.vnl (--corners-cache, a W x H grid of spacing S),\n"
     "AprilTag detections of a flat tag board on a grid (--target LAYOUT: its\n"
     "tags' corners 0, as 'dltcal corners' makes them; --detections FILE, or\n"
@@ -168,8 +169,7 @@ static void print_help(void)
     X(OPT_DLT, "dlt", required_argument)                  \
     X(OPT_RESIDUALS, "residuals", required_argument)      \
     X(OPT_EXPORT, "export", required_argument)            \
-    X(OPT_NO_INPUTS, "no-optimization-inputs", no_argument) \
-    X(OPT_JOBS, "jobs", required_argument)
+    X(OPT_NO_INPUTS, "no-optimization-inputs", no_argument)
 
 #define OPT_ENUM_(value, name, has_arg) value,
 #define OPT_ENTRY_(value, name, has_arg) {name, has_arg, NULL, value},
@@ -275,7 +275,6 @@ static int take_value(int c, rig_options *o)
             return CLI_USAGE;
         *(c == OPT_WIDTH ? &o->width_n : &o->height_n) = (int)k;
         return CLI_OK;
-    case OPT_JOBS: return cli_jobs_option(RIG_SUB, optarg, &o->jobs);
     case OPT_EXPORT:
         if (cli_format_parse(RIG_SUB, optarg, &f) != CLI_OK)
             return CLI_USAGE;
@@ -431,7 +430,6 @@ int rig_parse_args(int argc, char **argv, rig_options *o)
     memset(o, 0, sizeof *o);
     o->k_sigma = 5;
     o->max_iterations = RIG_MAX_ITERATIONS;
-    o->jobs = cli_jobs_default();
     o->globs = calloc((size_t)argc, sizeof *o->globs);
     if (!o->globs) {
         cli_error(RIG_SUB, "out of memory");

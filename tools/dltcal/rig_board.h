@@ -21,7 +21,8 @@ typedef struct {
 long rig_board_mark(const rig_board *b, const dltcal_point3 *X);
 
 /* Match name against the glob pattern (*, ?, [...], \ escapes): 1 on a
- * match, with what the wildcards matched in key[cap] ('/' between). */
+ * match, with what each run of * and ? matched in key[cap] ('/' between
+ * runs; [...] names no instant: it may tell the cameras apart). */
 int rig_glob_key(const char *pattern, const char *name, char *key, size_t cap);
 
 /* A board body per instant of the views v (their cameras by o's globs)

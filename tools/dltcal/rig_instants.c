@@ -42,18 +42,21 @@ static int in_bracket(const char *p, const char *end, char c)
     return in != negate;
 }
 
-/* Match name against the glob pattern; the text each wildcard matched is
- * appended to key (with '/' between), shortest first for '*'. Returns 1 on
- * a match. */
-static int match(const char *pat, const char *name, char *key, size_t cap, size_t len)
+/* Match name against the glob pattern; the text each run of * and ?
+ * matched is appended to key (runs separated by '/', shortest first for
+ * '*'); [...] matches without naming the instant. join: the previous
+ * element of the pattern was * or ?, whose run this one continues.
+ * Returns 1 on a match. */
+static int match(const char *pat, const char *name, char *key, size_t cap, size_t len,
+                 int join)
 {
     for (;; pat++, name++) {
+        const char *sep = len && !join ? "/" : "";
         if (*pat == '*') {
             for (size_t n = 0;; n++) {
-                const int k = snprintf(key + len, cap - len, "%s%.*s", len ? "/" : "",
-                                       (int)n, name);
+                const int k = snprintf(key + len, cap - len, "%s%.*s", sep, (int)n, name);
                 if (k >= 0 && (size_t)k < cap - len &&
-                    match(pat + 1, name + n, key, cap, len + (size_t)k))
+                    match(pat + 1, name + n, key, cap, len + (size_t)k, 1))
                     return 1;
                 if (!name[n])
                     break;
@@ -64,12 +67,17 @@ static int match(const char *pat, const char *name, char *key, size_t cap, size_
         if (!*name)
             return !*pat;
         const char *end = *pat == '[' ? bracket_end(pat) : NULL;
-        if (*pat == '?' || (end && in_bracket(pat, end, *name))) {
-            const int k = snprintf(key + len, cap - len, "%s%c", len ? "/" : "", *name);
+        if (*pat == '?') {
+            const int k = snprintf(key + len, cap - len, "%s%c", sep, *name);
             if (k < 0 || (size_t)k >= cap - len)
                 return 0;
             len += (size_t)k;
-            pat = end ? end : pat;
+            join = 1;
+            continue;
+        }
+        join = 0;
+        if (end && in_bracket(pat, end, *name)) {
+            pat = end;
             continue;
         }
         if (*pat == '\\' && pat[1])
@@ -82,7 +90,7 @@ static int match(const char *pat, const char *name, char *key, size_t cap, size_
 int rig_glob_key(const char *pattern, const char *name, char *key, size_t cap)
 {
     key[0] = 0;
-    return match(pattern, name, key, cap, 0);
+    return match(pattern, name, key, cap, 0, 0);
 }
 
 /* The camera whose glob image matches (its instant in key), -1 for none,
