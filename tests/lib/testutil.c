@@ -787,3 +787,45 @@ double tu_reduction_worst(size_t *compared)
     *compared = reduction_compared;
     return reduction_worst;
 }
+
+/* --- mrcal's optimization_inputs, read back -------------------------------- */
+
+static uint32_t le32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+/* The inverse of the encoder's definition. */
+size_t tu_b85decode(const char *s, unsigned char *out)
+{
+    static const char a[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                            "abcdefghijklmnopqrstuvwxyz!#$%&()*+-;<=>?@^_`{|}~";
+    const size_t n = strlen(s);
+    size_t o = 0;
+    for (size_t i = 0; i < n; i += 5) {
+        const size_t k = n - i < 5 ? n - i : 5;
+        uint64_t v = 0;
+        for (size_t j = 0; j < 5; j++)
+            v = v * 85 + (uint64_t)(j < k ? strchr(a, s[i + j]) - a : 84);
+        for (size_t j = 0; j + 1 < k; j++)
+            out[o++] = (unsigned char)(v >> (24 - 8 * j));
+    }
+    return o;
+}
+
+const unsigned char *tu_zip_entry(const unsigned char *zip, size_t n, const char *name,
+                                  size_t *len)
+{
+    const size_t end = n - 22, dir = le32(zip + end + 16), count = zip[end + 10];
+    size_t at = dir;
+    for (size_t e = 0; e < count; e++) {
+        const size_t name_len = zip[at + 28] | (size_t)zip[at + 29] << 8;
+        const size_t local = le32(zip + at + 42);
+        if (name_len == strlen(name) && memcmp(zip + at + 46, name, name_len) == 0) {
+            *len = le32(zip + at + 24);
+            return zip + local + 30 + name_len;
+        }
+        at += 46 + name_len;
+    }
+    return NULL;
+}

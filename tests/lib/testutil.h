@@ -175,6 +175,17 @@ void tu_skip(const char *why);
  * lines that start with '#'. Returns the number of rows (at most max). */
 size_t tu_read_table(const char *path, size_t ncol, double *out, size_t max);
 
+/* --- mrcal's optimization_inputs, read back -------------------------------- */
+
+/* Decode base85 text s (Python's b85encode alphabet, the last group cut)
+ * into out (at least strlen(s) bytes); returns the bytes written. */
+size_t tu_b85decode(const char *s, unsigned char *out);
+
+/* The data of the entry called name of a stored zip[n] (*len its size),
+ * or NULL. */
+const unsigned char *tu_zip_entry(const unsigned char *zip, size_t n, const char *name,
+                                  size_t *len);
+
 /* Run a suite (check's fork mode) and return the exit status for main.
  * With DLTCAL_CHECK_COUNTS naming a file, appends "run N skip 0 <suite>"
  * to it (N: Check's count of tests run); tu_need and tu_skip append

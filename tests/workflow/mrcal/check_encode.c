@@ -163,42 +163,6 @@ START_TEST(test_zip_records)
 }
 END_TEST
 
-/* The test's own base85 decoder (the inverse of the encoder's definition). */
-static size_t b85decode(const char *s, unsigned char *out)
-{
-    static const char a[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                            "abcdefghijklmnopqrstuvwxyz!#$%&()*+-;<=>?@^_`{|}~";
-    const size_t n = strlen(s);
-    size_t o = 0;
-    for (size_t i = 0; i < n; i += 5) {
-        const size_t k = n - i < 5 ? n - i : 5;
-        uint64_t v = 0;
-        for (size_t j = 0; j < 5; j++)
-            v = v * 85 + (uint64_t)(j < k ? strchr(a, s[i + j]) - a : 84);
-        for (size_t j = 0; j + 1 < k; j++)
-            out[o++] = (unsigned char)(v >> (24 - 8 * j));
-    }
-    return o;
-}
-
-/* The data of entry name of a stored zip, or NULL. */
-static const unsigned char *entry(const unsigned char *zip, size_t n, const char *name,
-                                  size_t *len)
-{
-    const size_t end = n - 22, dir = le32(zip + end + 16), count = zip[end + 10];
-    size_t at = dir;
-    for (size_t e = 0; e < count; e++) {
-        const size_t name_len = zip[at + 28] | (size_t)zip[at + 29] << 8;
-        const size_t local = le32(zip + at + 42);
-        if (name_len == strlen(name) && memcmp(zip + at + 46, name, name_len) == 0) {
-            *len = le32(zip + at + 24);
-            return zip + local + 30 + name_len;
-        }
-        at += 46 + name_len;
-    }
-    return NULL;
-}
-
 /* A 3 x 2 grid seen twice: view 0 lacks corner 5 and has an outlier at 1;
  * view 1 failed (left out). */
 START_TEST(test_inputs_observations)
@@ -227,9 +191,9 @@ START_TEST(test_inputs_observations)
     ck_assert_int_eq(dltcal_optimization_inputs(&m, &s, &text, &len, &err), DLTCAL_OK);
     ck_assert_uint_eq(len, strlen(text));
     unsigned char *zip = malloc(len);
-    const size_t n = b85decode(text, zip);
+    const size_t n = tu_b85decode(text, zip);
     size_t dlen = 0;
-    const unsigned char *d = entry(zip, n, "observations_board.npy", &dlen);
+    const unsigned char *d = tu_zip_entry(zip, n, "observations_board.npy", &dlen);
     ck_assert(d != NULL);
     ck_assert_uint_eq(dlen, 128 + 6 * 3 * sizeof(double)); /* one frame of 2 x 3 */
     char header[80];
@@ -242,7 +206,7 @@ START_TEST(test_inputs_observations)
                              13, 23, 1, 14, 24, 2,  -1, -1, -1};
     for (int k = 0; k < 18; k++)
         ck_assert(obs[k] == want[k]);
-    ck_assert(entry(zip, n, "frames_rt_toref.npy", &dlen) != NULL);
+    ck_assert(tu_zip_entry(zip, n, "frames_rt_toref.npy", &dlen) != NULL);
     ck_assert_uint_eq(dlen, 128 + 6 * sizeof(double));
     free(zip);
     dltcal_free(text);
