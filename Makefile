@@ -549,7 +549,8 @@ firmware-sizes: $(FW_ELFS)
 # built with coverage and ASan + UBSan.
 
 FUZZ_DIR     = $(BUILD)/fuzz
-FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize
+FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize \
+               profile caliscope
 FUZZ_SECONDS ?= 60
 FUZZ_CC    = clang
 FUZZ_FLAGS = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
