@@ -543,11 +543,11 @@ def cli_failures(tmp, start, tracks, corners):
 
 
 def board_observations(rng, cams):
-    """A noise-free board rig: the true cameras, the corners' text and the
-    observations (frame, camera, corner, u, v)."""
+    """A noise-free board rig: the corners' text, the observations (frame,
+    camera, corner, u, v) and the board's poses rt_ref_board."""
     poses = rt.board_poses(rng, 12, 10, 8, 0.05)
     text, obs = rt.board_corners(cams, poses, 10, 8, 0.05, 0, rng)
-    return text, obs
+    return text, obs, poses
 
 
 def exact(tmp, what, args, cams):
@@ -569,7 +569,7 @@ def test_inputs(tmp):
     rng = np.random.default_rng(7000)
     n = 3
     cams = rt.cameras(rng, n, "LENSMODEL_OPENCV5")
-    text, obs = board_observations(rng, cams)
+    text, obs, poses = board_observations(rng, cams)
     corners = os.path.join(tmp, "corners.vnl")
     open(corners, "w").write(text)
     prof = os.path.join(tmp, "profile.txt")
@@ -592,6 +592,17 @@ def test_inputs(tmp):
              "LENSMODEL_OPENCV5"]
     exact(tmp, "--points (a board's points, off the origin)", start + ["--points", points] +
           globs(n), cams)
+    first = min(f for f, _, _, _, _ in obs)
+    Rb, tb = mrcal.R_from_r(poses[first][:3]), poses[first][3:]
+    o = np.array([1.0, -2.0, 0])
+    in_board = [(l, i, np.r_[mrcal.r_from_R(mrcal.R_from_r(x[:3]) @ Rb),
+                             mrcal.R_from_r(x[:3]) @ (tb - Rb @ o) + x[3:]])
+                for l, i, x in cams]
+    r, out = calibrate(tmp, start + ["--points", points, "--world", "board"] + globs(n))
+    ee = max(np.max(np.abs(m.extrinsics_rt_fromref() - c[2]))
+             for m, c in zip(rt.models(out, n), in_board)) if r.returncode == 0 else -1
+    check(r.returncode == 0 and 0 <= ee <= 1e-9, "--world board: the rig in the points "
+          "file's own board frame at the first instant, to %.1g" % ee)
     layout, dets = os.path.join(tmp, "layout.vnl"), os.path.join(tmp, "detections.vnl")
     with open(layout, "w") as f:
         f.write("# tag_id corner X Y Z\n")
@@ -629,6 +640,15 @@ def test_inputs(tmp):
     background = tracks_file(tmp, "background.vnl", wcams,
                              [rng.uniform(-0.5, 0.5, (5, 3)) for _ in range(3)], rng,
                              lambda q: (q[0] + 1, rt.H - q[1]))
+    wfree = tracks_file(tmp, "wand-free.vnl", wcams, ends, rng)
+    r, out = calibrate(tmp, model_args(tmp, wcams) + ["--free", "none", "--wand-free",
+                                                      "--wand-length", "0.5", wfree])
+    ee = max(np.max(np.abs(m.extrinsics_rt_fromref() - rt.relative(c[2], wcams[0][2])))
+             for m, c in zip(rt.models(out, 4), wcams)) if r.returncode == 0 else -1
+    scale = [l for l in r.stdout.splitlines() if l.startswith("## scale")]
+    check(r.returncode == 0 and 0 <= ee <= 1e-9 and len(scale) == 1,
+          "--wand-free: the ends as points, the rig scaled by the median wand length "
+          "afterwards (%s), back to %.1g" % (scale[0].split()[2].rstrip(":") if scale else "-", ee))
     exact(tmp, "wand in an xypts.csv (--pixels bottom-left, DLTdv 5-7), --background points, "
           "one --focal-px per camera", ["--focal-px", "1100,1150,1200,1250", "--imagersize",
                                         "1280", "1024", "--pixels", "bottom-left",
