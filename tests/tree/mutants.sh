@@ -16,7 +16,8 @@
 # mutant was killed, 1 otherwise.
 #
 # Suite names: check_NAME (build/tests/.../check_NAME), cli (check_cli.sh),
-# examples (run_examples.sh), exports (check_exports.sh).
+# examples (run_examples.sh), exports (check_exports.sh), calibrate-rig
+# (tests/dltcal/check_calibrate_rig.py).
 set -u
 fast=0
 if [ "${1:-}" = --fast ]; then
@@ -123,7 +124,7 @@ targets() { # the make targets of a suite list
         case $s in
         check_rules | check_summary) echo "$(suite_binary "$s")" all ;; # they run the command
         check_*) suite_binary "$s" ;;
-        cli | exports | hostile | rig) echo all ;;
+        cli | exports | hostile | rig | calibrate-rig) echo all ;;
         examples) echo all build/dltcal-demo build/dltcal-render ;;
         esac
     done
@@ -136,6 +137,8 @@ run_suite() { # NAME LOG: 0 if the suite passes
     exports) timeout "$SUITE_TIMEOUT" tests/tree/check_exports.sh build ;;
     hostile) timeout "$SUITE_TIMEOUT" tests/dltcal/check_hostile.sh build ;;
     rig) timeout "$SUITE_TIMEOUT" "${PYTHON:-/usr/bin/python3}" tests/dltcal/check_rig.py build ;;
+    calibrate-rig) timeout "$SUITE_TIMEOUT" "${PYTHON:-/usr/bin/python3}" \
+        tests/dltcal/check_calibrate_rig.py build ;;
     examples)
         SAN_FLAGS="" LIBS="build/libdltcal_workflow.a build/libdltcal.a -lmrcal \
             -lapriltag -lapriltag-utils -lm -llapack" \

@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <check.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,17 +29,23 @@ static void make(tu_rig *t)
     tu_rig_make(&r, &spec, t);
 }
 
-/* Entry name of the archive of text as doubles into x[n] (n checked). */
-static void doubles(const char *text, const char *name, double *x, size_t n)
+/* Entry name of the archive of text, n elements of size bytes, into x
+ * (the size checked). */
+static void array(const char *text, const char *name, void *x, size_t n, size_t size)
 {
     unsigned char *zip = malloc(strlen(text));
     const size_t len = tu_b85decode(text, zip);
     size_t dlen = 0;
     const unsigned char *d = tu_zip_entry(zip, len, name, &dlen);
     ck_assert_ptr_nonnull(d);
-    ck_assert_uint_eq(dlen, 128 + n * sizeof(double));
-    memcpy(x, d + 128, n * sizeof(double));
+    ck_assert_uint_eq(dlen, 128 + n * size);
+    memcpy(x, d + 128, n * size);
     free(zip);
+}
+
+static void doubles(const char *text, const char *name, double *x, size_t n)
+{
+    array(text, name, x, n, sizeof *x);
 }
 
 /* x_c = R x + t of pose p, for world point X. */
@@ -89,6 +96,13 @@ START_TEST(test_layout)
     apply(&t.rig.cams[1].pose, Xw, want);
     for (int i = 0; i < 3; i++)
         ck_assert(fabs(got[i] - want[i]) <= 1e-12);
+    int32_t *idx = malloc(nobs * 3 * sizeof *idx);
+    array(text, "indices_frame_camintrinsics_camextrinsics.npy", idx, nobs * 3, sizeof *idx);
+    for (size_t k = 0; k < nobs; k++) /* by frame, then camera: mrcal's order */
+        ck_assert(idx[3 * k + 2] == idx[3 * k + 1] - 1 &&
+                  (k == 0 || idx[3 * k] > idx[3 * k - 3] ||
+                   (idx[3 * k] == idx[3 * k - 3] && idx[3 * k + 1] > idx[3 * k - 2])));
+    free(idx);
     double *obs = malloc(nobs * 80 * 3 * sizeof *obs);
     doubles(text, "observations_board.npy", obs, nobs * 80 * 3);
     const dltcal_rig_obs *o = &t.rig.obs[0]; /* body 0's first: an outlier */
