@@ -124,67 +124,81 @@ static int cmp_instant(const void *a, const void *b)
     return strcmp(((const instant *)a)->key, ((const instant *)b)->key);
 }
 
-/* The instants of the views, sorted by name (the globs' order, as the
- * images' names sort). Returns CLI_OK or CLI_USAGE (printed). */
-static int instants(const rig_options *o, const dltcal_views *v, instant **out, size_t *n)
+/* Each view whose image matches a camera's glob, as an instant of its
+ * own, into in[*m]. Returns CLI_OK or CLI_USAGE (printed). */
+static int view_instants(const rig_options *o, const dltcal_views *v, instant *in, size_t *m)
 {
-    instant *in = calloc(v->nviews ? v->nviews : 1, sizeof *in);
-    size_t m = 0, unmatched = 0;
-    if (!in)
-        return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
+    size_t unmatched = 0;
+    *m = 0;
     for (size_t i = 0; i < v->nviews; i++) {
         char key[512];
         const long c = camera_of(o, v->views[i].name, key, sizeof key);
-        if (c == -2) {
-            m = (size_t)-1;
-            break;
-        }
+        if (c == -2)
+            return CLI_USAGE;
         if (c < 0) {
             unmatched++;
             continue;
         }
-        if (!(in[m].key = strdup(key))) {
-            cli_error(RIG_SUB, "out of memory");
-            m = (size_t)-1;
-            break;
-        }
+        if (!(in[*m].key = strdup(key)))
+            return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
         for (size_t k = 0; k < DLTCAL_RIG_MAX_CAMERAS; k++)
-            in[m].view[k] = -1;
-        in[m++].view[c] = (long)i;
+            in[*m].view[k] = -1;
+        in[(*m)++].view[c] = (long)i;
     }
-    if (unmatched && m != (size_t)-1)
+    if (unmatched)
         cli_error(RIG_SUB, "%zu of %zu images match no camera's glob: left out", unmatched,
                   v->nviews);
-    if (m == (size_t)-1) {
-        for (size_t i = 0; i < v->nviews; i++)
+    return CLI_OK;
+}
+
+/* The sorted in[m] with the views of one instant joined into one; *n
+ * left. Returns CLI_OK or CLI_USAGE (one camera twice at one instant). */
+static int join_instants(const rig_options *o, const dltcal_views *v, instant *in, size_t m,
+                         size_t *n)
+{
+    size_t k = 0;
+    int st = CLI_OK;
+    for (size_t i = 0; i < m; i++) {
+        if (!k || strcmp(in[k - 1].key, in[i].key) != 0) {
+            in[k++] = in[i];
+            continue;
+        }
+        for (size_t c = 0; c < o->nglobs && st == CLI_OK; c++) {
+            if (in[i].view[c] < 0)
+                continue;
+            if (in[k - 1].view[c] >= 0) {
+                cli_error(RIG_SUB, "%s and %s are both camera %zu at instant '%s'",
+                          v->views[in[k - 1].view[c]].name, v->views[in[i].view[c]].name, c,
+                          in[i].key);
+                st = CLI_USAGE;
+            }
+            in[k - 1].view[c] = in[i].view[c];
+        }
+        free(in[i].key);
+    }
+    *n = k;
+    return st;
+}
+
+/* The instants of the views, sorted by name (the globs' order, as the
+ * images' names sort): *out malloc'ed [*n], each key malloc'ed. Returns
+ * CLI_OK or CLI_USAGE (printed). */
+static int instants(const rig_options *o, const dltcal_views *v, instant **out, size_t *n)
+{
+    instant *in = calloc(v->nviews ? v->nviews : 1, sizeof *in);
+    size_t m = 0;
+    *n = 0;
+    if (!in)
+        return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
+    if (view_instants(o, v, in, &m) != CLI_OK) {
+        for (size_t i = 0; i < m; i++)
             free(in[i].key);
         free(in);
         return CLI_USAGE;
     }
     qsort(in, m, sizeof *in, cmp_instant);
-    size_t k = 0; /* the views of one instant into one */
-    int st = CLI_OK;
-    for (size_t i = 0; i < m; i++) {
-        if (k && strcmp(in[k - 1].key, in[i].key) == 0) {
-            for (size_t c = 0; c < o->nglobs && st == CLI_OK; c++) {
-                if (in[i].view[c] < 0)
-                    continue;
-                if (in[k - 1].view[c] >= 0) {
-                    cli_error(RIG_SUB, "%s and %s are both camera %zu at instant '%s'",
-                              v->views[in[k - 1].view[c]].name, v->views[in[i].view[c]].name,
-                              c, in[i].key);
-                    st = CLI_USAGE;
-                }
-                in[k - 1].view[c] = in[i].view[c];
-            }
-            free(in[i].key);
-        } else {
-            in[k++] = in[i];
-        }
-    }
     *out = in;
-    *n = k;
-    return st;
+    return join_instants(o, v, in, m, n);
 }
 
 /* View v's points as camera c's observations of the current body. */
