@@ -656,13 +656,64 @@ def test_inputs(tmp):
                                         background], wcams)
 
 
+def test_rendered(tmp):
+    """--target without --detections: the tags detected in images that
+    dltcal-render draws of a tag board at 5 instants, seen by 2 cameras
+    (the image sizes from the images): within 3 sigma of the truth."""
+    rng = np.random.default_rng(8)
+    cams = rt.cameras(rng, 2, "LENSMODEL_PINHOLE", spread_deg=20)
+    layout = os.path.join(tmp, "tags.vnl")
+    with open(layout, "w") as f:  # as printed: x right, y up; corner 0 bottom-left
+        f.write("# tag_id corner X Y Z\n")
+        for c in range(30):
+            x, y = 0.06 * (c % 6), 0.06 * (c // 6)
+            for j, (dx, dy) in enumerate(((0, 0), (1, 0), (1, 1), (0, 1))):
+                f.write("%d %d %.17g %.17g 0\n" % (c, j, x + 0.045 * dx, y + 0.045 * dy))
+    face = mrcal.R_from_r(np.array([np.pi, 0, 0]))  # the printed face towards the cameras
+    centre = np.array([0.1725, 0.1425, 0])
+    model = os.path.join(tmp, "render.cameramodel")
+    for fr in range(5):
+        R = mrcal.R_from_r(np.radians(rng.uniform(-25, 25, 3)) * (1, 1, 0.3)) @ face
+        t = rng.uniform([-0.2, -0.15, -0.2], [0.2, 0.15, 0.2]) - R @ centre
+        for k, (lens, intr, x) in enumerate(cams):
+            rt.write_models([(lens, intr, mrcal.compose_rt(x, np.r_[mrcal.r_from_R(R), t]))],
+                            [model])
+            subprocess.run([os.path.join(BUILD, "dltcal-render"), "--layout", layout,
+                            "--model", model, "-o",
+                            os.path.join(tmp, "frame%03d-cam%d.pgm" % (fr, k))], check=True)
+    r, out = calibrate(tmp, ["--focal-px", "1150", "--target", layout] +
+                       [os.path.join(tmp, "frame*-cam%d.pgm" % k) for k in range(2)])
+    if r.returncode:
+        check(False, "rendered tag board, --target: exit %d: %s" % (r.returncode, r.stderr))
+        return
+    rows, _ = rt.summary(r.stdout)
+    ms = rt.models(out, 2)
+    z = []
+    for m, c, row in zip(ms, cams, rows):
+        z += [abs(m.intrinsics()[1][j] - c[1][j]) / float(row[k])
+              for j, k in enumerate(("sigma_fx", "sigma_fy", "sigma_cx", "sigma_cy"))]
+    _, _, zp = errors(ms, cams, rows)
+    z += [abs(x) for x in zp]
+    check(max(z) <= 3 and all(list(m.imagersize()) == [rt.W, rt.H] for m in ms),
+          "rendered tag board, --target detecting the images: intrinsics and pose within "
+          "%.2f sigma of the truth (3), the image sizes the images' (RMS %s px)" %
+          (max(z), rows[0]["rms_px"]))
+
+
 DATA = os.environ.get("DLTCAL_DATA", "../shared/data")
+
+
+def data(rel):
+    """A data set's folder: its copy in tests/data when the tree has one
+    (licensed sets are copied there), else in the data directory."""
+    here = os.path.join("tests", "data", rel)
+    return here if os.path.exists(here) else os.path.join(DATA, rel)
 
 
 def have(rel, what):
     """Whether the data set is there; else a SKIP line (a FAIL with
     DLTCAL_REQUIRE_DATA=1)."""
-    if os.path.exists(os.path.join(DATA, rel)):
+    if os.path.exists(data(rel)):
         return True
     if os.environ.get("DLTCAL_REQUIRE_DATA") == "1":
         check(False, "%s: %s not found" % (what, os.path.join(DATA, rel)))
@@ -727,7 +778,7 @@ def compare_real(tmp, name, args, refs):
 def test_real(tmp):
     """Real data: mrcal's 2-camera board set, caliscope's 4-camera session."""
     if have("mrcal-2cam-board", "mrcal's 2-camera test set"):
-        d = os.path.join(DATA, "mrcal-2cam-board")
+        d = data("mrcal-2cam-board")
         models = [os.path.join(d, "cam%d.opencv8.cameramodel" % k) for k in range(2)]
         compare_real(tmp, "mrcal-2cam-board (OPENCV8, 3 frames)",
                      ["--models", ",".join(models), "--corners-cache",
@@ -736,7 +787,7 @@ def test_real(tmp):
                      [mrcal.cameramodel(m) for m in models])
     if have("caliscope-4cam", "caliscope's 4-camera session"):
         import tomllib
-        d = os.path.join(DATA, "caliscope-4cam")
+        d = data("caliscope-4cam")
         cams = tomllib.load(open(os.path.join(d, "camera_array.toml"), "rb"))["cameras"]
         refs, paths = [], []
         for k in range(4):
@@ -762,6 +813,7 @@ def main():
         test_frame(tmp)
         test_failures(tmp)
         test_inputs(tmp)
+        test_rendered(tmp)
         test_real(tmp)
     return 1 if failed else 0
 
