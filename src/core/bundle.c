@@ -782,6 +782,77 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
     }
 }
 
+/* The lens refinement's damping: damping.h's, but for the rational model
+ * (valley set), which goes down tenfold only until its first refused step
+ * and from there by Nielsen's rule (a factor max(1/3, 1 - (2 rho - 1)^3)
+ * after a step accepted with gain ratio rho, nu times after one refused,
+ * nu doubling while they are, 2 again after one accepted), down to
+ * MU_VALLEY: its valley's floor direction has an eigenvalue of J^T J below
+ * 1e-12 of the diagonal, so DLTCAL__MU_SMALL held the steps along it to a
+ * damped gradient's (a crawl at a gain ratio of 1, to the cap on some
+ * scenes), and tenfold steps alternated a refused step with an accepted
+ * one where the valley curves. Measured on make bench's OPENCV8 scenes
+ * (tools/bench/bench_lens.py, its 16 scenes of seeds 1-4): fewer
+ * iterations on every scene but one. The other models keep damping.h's
+ * rule (their answers to the bit). */
+typedef struct {
+    dltcal__damping d;
+    double nu;
+    int valley, refused;
+} damping;
+
+#define MU_VALLEY 1e-16
+/* The firmware programs (-Os off x86-64) keep damping.h's rule for every
+ * model: the pinhole program has no room for the valley's, and none of
+ * them refines the rational model. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+#define VALLEY 0
+#else
+#define VALLEY 1
+#endif
+
+static damping damping_for(const pmap *L)
+{
+    const damping d = {{0, 0}, 2, VALLEY && L->model == DLTCAL_LENS_OPENCV8, 0};
+    return d;
+}
+
+/* After a step accepted with gain ratio rho. */
+static void damp_accepted(damping *v, double rho)
+{
+    dltcal__damping *d = &v->d;
+    if (!VALLEY || !v->valley) {
+        dltcal__damp_accepted(d, rho);
+    } else if (v->refused) {
+        const double t = 2 * rho - 1;
+        double f = 1 - t * t * t;
+        f = f < 1.0 / 3 ? 1.0 / 3 : f;
+        d->mu = d->mu * f < MU_VALLEY ? d->floor : d->mu * f;
+        v->nu = 2;
+    } else if (rho > 0.75) {
+        d->mu = d->mu * 0.1 < MU_VALLEY ? d->floor : d->mu * 0.1;
+    } else if (rho < 0.25) {
+        d->mu = d->mu > 0 ? d->mu * 10 : MU_VALLEY;
+    }
+}
+
+/* After a step refused. Returns 0 when the damping is beyond use. */
+static int damp_refused(damping *v)
+{
+    dltcal__damping *d = &v->d;
+    if (!VALLEY || !v->valley)
+        return dltcal__damp_refused(d);
+    if (d->mu > 0) {
+        v->refused = 1;
+        d->mu *= v->nu;
+        v->nu *= 2;
+    } else {
+        d->floor = MU_VALLEY;
+        d->mu = 1e-3;
+    }
+    return d->mu < 1e16;
+}
+
 /* A step from (p, the views' poses) that lowers the cost without pushing
  * a point behind its camera, at the least damping from d up (in/out):
  * trial intrinsics pt, the views' trial poses, *trial and *trial_behind
@@ -791,23 +862,23 @@ static void accept_poses(size_t nviews, dltcal_lens_view *views)
  * anyway (without this, at the minimum the damping climbed from 1e-3 to
  * 1e16, 19 more passes over the points for nothing). */
 static int find_step(const pmap *L, size_t nviews, dltcal_lens_view *views,
-                     const normal *ne, size_t behind, dltcal__damping *d,
+                     const normal *ne, size_t behind, damping *d,
                      const double *p, double *pt, double *trial,
                      size_t *trial_behind, int *evals)
 {
     do {
         double pred;
-        if (lm_step(L, nviews, views, ne, d->mu, p, pt, &pred) == 0) {
+        if (lm_step(L, nviews, views, ne, d->d.mu, p, pt, &pred) == 0) {
             *trial = total_cost(L, nviews, views, pt, 1, trial_behind);
             ++*evals;
             if (*trial < ne->cost && *trial_behind <= behind) {
-                dltcal__damp_accepted(d, (ne->cost - *trial) / pred);
+                damp_accepted(d, (ne->cost - *trial) / pred);
                 return 1;
             }
             if (pred <= 1e-12 * ne->cost)
                 return 0;
         }
-    } while (dltcal__damp_refused(d));
+    } while (damp_refused(d));
     return 0;
 }
 
@@ -841,7 +912,7 @@ int dltcal__bundle(size_t nviews, dltcal_lens_view *views,
     make_pmap(setup, &L);
     normal ne;
     double pt[NA];
-    dltcal__damping d = {0, 0};
+    damping d = damping_for(&L);
     size_t behind = 0, trial_behind;
     count_problem(&L, nviews, views, info);
     const size_t n = info->n;

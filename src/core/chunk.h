@@ -21,10 +21,10 @@
 
 /* The lanes of the moment sums (dltcal__lanes). On x86-64 as many as an
  * AVX-512 register holds: with 4, GCC's AVX-512 clone summed in 256-bit
- * vectors, and the 39 additions a point, on two adders, took 1.5 ns of
- * the pass's 2.5 a point (in the cache); with 8, 0.85 of 1.8. The AVX2
- * clone cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps
- * them in memory: 1.6 times slower), so where it runs the moments pass
+ * vectors, and the 39 additions a point, on two adders, were most of the
+ * pass's time (in the cache; make bench's huge-n table). The AVX2 clone
+ * cannot hold 8 lanes of 10 sums in its 16 registers (GCC keeps them in
+ * memory, slower), so where it runs the moments pass
  * takes them 4 at a time (dltcal__chunk_moments_by4; the weighted residual
  * pass, residuals.c, does not). The sums are the same either way.
  * Firmware keeps DLTCAL_LANES (stack). */
@@ -36,6 +36,27 @@
 #if DLTCAL__CHUNK % DLTCAL__MLANES != 0 || DLTCAL__CHUNK % DLTCAL__LANES != 0
 #error "DLTCAL_CHUNK must be a multiple of the lanes (DLTCAL_LANES, and 8 on x86-64)"
 #endif
+
+/* Ask for the cache lines of points [i, i + DLTCAL__CHUNK) of world and
+ * image, when they exist (a hint: no value changes; non-temporal, as the
+ * points are read once). On x86-64 only: the firmware programs keep their
+ * bytes. */
+DLTCAL__INLINE void dltcal__prefetch_points(size_t i, size_t n,
+                                           const dltcal_point3 *world,
+                                           const dltcal_point2 *image)
+{
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    if (i + DLTCAL__CHUNK > n)
+        return;
+    const char *w = (const char *)&world[i], *q = (const char *)&image[i];
+    for (size_t b = 0; b < DLTCAL__CHUNK * sizeof *world; b += 64)
+        __builtin_prefetch(w + b, 0, 0);
+    for (size_t b = 0; b < DLTCAL__CHUNK * sizeof *image; b += 64)
+        __builtin_prefetch(q + b, 0, 0);
+#else
+    (void)i, (void)n, (void)world, (void)image;
+#endif
+}
 
 typedef struct {
     double x[DLTCAL__CHUNK], y[DLTCAL__CHUNK], z[DLTCAL__CHUNK];

@@ -63,6 +63,13 @@ void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
                          const dltcal_point2 *image, const dltcal__norm *nm,
                          dltcal__moments *m);
 
+/* dltcal__moments_sum, and box (lo x y z, hi x y z: out) a box in nm's
+ * frame holding every point (x86-64 builds only: the depth pass's proof,
+ * dltcal__box_in_front). */
+void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
+                             const dltcal_point2 *image, const dltcal__norm *nm,
+                             dltcal__moments *m, double box[6]);
+
 /* How many clones of dltcal__moments_sum (the baseline, AVX2, AVX-512:
  * those the CPU runs; on x86-64 with the pass taken 4 lanes at a time, as
  * on AVX2, too) give the baseline's bytes on these points; -1 if one
@@ -112,6 +119,13 @@ int dltcal__null_polish(const dltcal__moments *m, double pn[12]);
  * close to S's spectrum, or rounding in the way). */
 int dltcal__reduced_one_below(const dltcal__moments *m, double t,
                               const double pn[12]);
+
+/* 1 when N has at most three eigenvalues below t (so that its fourth
+ * smallest singular value is at least sqrt(t): the verdict's test of s9
+ * on thin scatters), proved by the reduction's congruence: S - t positive
+ * definite with the reduction's margin, and G(t) - t with a diagonal entry
+ * clear of rounding; 0 when it cannot be proved. For planarity >= 1e-4. */
+int dltcal__reduced_three_below(const dltcal__moments *m, double t);
 
 /* The reduction's test that S - 2 lambda is positive definite (S the
  * moments of weight 1), given S - lambda is (else 0): as the reduction

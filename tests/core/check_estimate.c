@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_estimate.c: the normalized DLT against mrcal's projection. */
+/* check_estimate.c: dltcal_estimate (src/core/estimate.c and the passes it
+ * calls) recovers the P of cameras projected by mrcal, with and without
+ * skew, far from the origin as near it, whatever the order of the points;
+ * its fast paths (the 4x4 reduction, the SIMD clones, the planarity
+ * verdict) give what the full 12x12 path and plain loops give. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -178,9 +182,9 @@ END_TEST
 
 /* The reduction's verdicts (no report) against the 12x12 path's on
  * scenes that reach each of them: 6 to 12 noisy points (some degenerate
- * within the noise), slabs from 0.1 % to 10 % thick (the thin ones left
- * to the 12x12 path), and a twisted cubic; tu_estimate compares statuses
- * and P. */
+ * within the noise), slabs from 0.1 % to 10 % thick (planarity 1e-6 to
+ * 1e-2: the reduction judges s9 from 1e-4, the 12x12 path below), and a
+ * twisted cubic; tu_estimate compares statuses and P. */
 START_TEST(test_reduction_verdicts)
 {
     tu_rng r;
@@ -286,7 +290,8 @@ END_TEST
 
 /* The planarity the verdict takes without a report (on x86-64 from the
  * roots of the scatter's characteristic polynomial) is on the same side of
- * both thresholds (0.1: the reduced path; 0.01: thin) as the report's
+ * the three thresholds (0.1: the reduction unpolished; 0.01: thin; 1e-4:
+ * the 12x12 path) as the report's
  * (the Jacobi SVD), and within 1e-4 of it (a triple root, the isotropic
  * scatter, is resolved to about eps^(1/3); simple roots far better):
  * scatters of every shape and
@@ -294,7 +299,7 @@ END_TEST
  * 1e-3 margin), with double and triple eigenvalues, and a plane. */
 START_TEST(test_planarity_verdict)
 {
-    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1};
+    static const double at[] = {0.1, 0.01, 0.3, 1e-3, 1, 1e-4};
     static const double off[] = {0, 1e-7, -1e-7, 5e-4, -5e-4, 2e-3, -2e-3, 0.2, -0.2};
     tu_rng r;
     tu_seed(&r, 33);
@@ -323,7 +328,7 @@ START_TEST(test_planarity_verdict)
                     }
                 const double exact = dltcal__planarity(&m, 1), q = dltcal__planarity(&m, 0);
                 ck_assert_msg((q >= 0.1) == (exact >= 0.1) && (q >= 0.01) == (exact >= 0.01) &&
-                                  (q < 0.01) == (exact < 0.01),
+                                  (q < 0.01) == (exact < 0.01) && (q >= 1e-4) == (exact >= 1e-4),
                               "ev %g %g %g: planarity %.17g, the verdict's %.17g", ev[0], ev[1],
                               ev[2], exact, q);
                 ck_assert_msg(fabs(q - exact) <= 1e-4, "%.17g vs %.17g", q,
@@ -331,11 +336,59 @@ START_TEST(test_planarity_verdict)
                 quick += q != exact;
                 cases++;
             }
-    printf("  planarity: %d scatters, the verdict's on the same side of both thresholds; "
+    printf("  planarity: %d scatters, the verdict's on the same side of the thresholds; "
            "%d from the roots\n", cases, quick);
 #if defined(__x86_64__)
     ck_assert_int_gt(quick, cases / 3);
 #endif
+}
+END_TEST
+
+/* Without a report the cheirality of most views is proved from a box of
+ * the points (on x86-64), not by the depth pass: a box with a point behind
+ * the camera, or just in front of its centre, never passes for one in
+ * front. Noise-free views with 1 to 3 points moved along their rays to
+ * behind the centre (the same pixels) are mirrored; moved to 1e-9 to 1e-3
+ * of their depth in front of it, ok; both as the 12x12 path says
+ * (tu_estimate). */
+START_TEST(test_cheirality_box)
+{
+    tu_rng r;
+    tu_seed(&r, 34);
+    int mirrored = 0, ok = 0;
+    for (int trial = 0; trial < 600; trial++) {
+        dltcal_camera cam;
+        double w, h;
+        tu_random_camera(&r, trial & 1, &cam, &w, &h);
+        const size_t n = 7 + tu_index(&r, NMAX - 7);
+        tu_points_in_view(&r, &cam, w, h, n, world);
+        tu_project_mrcal(&cam, n, world, image);
+        double C[3];
+        for (int k = 0; k < 3; k++)
+            C[k] = -(cam.R[0][k] * cam.t[0] + cam.R[1][k] * cam.t[1] + cam.R[2][k] * cam.t[2]);
+        const int behind = trial % 2 == 0;
+        const size_t moved = 1 + tu_index(&r, 3), first = tu_index(&r, n - 3);
+        for (size_t j = 0; j < moved; j++) { /* distinct points */
+            dltcal_point3 *X = &world[first + j];
+            const double t = behind ? -tu_uniform(&r, 0.1, 1) : pow(10, tu_uniform(&r, -9, -3));
+            X->x = C[0] + t * (X->x - C[0]);
+            X->y = C[1] + t * (X->y - C[1]);
+            X->z = C[2] + t * (X->z - C[2]);
+        }
+        dltcal_projection P;
+        const int st = tu_estimate(n, world, image, &P, NULL);
+        if (behind)
+            ck_assert_msg(st == DLTCAL_EMIRRORED || st == DLTCAL_EDEGENERATE ||
+                              st == DLTCAL_ECOPLANAR,
+                          "trial %d (n %zu): %zu points behind the camera, status %d", trial,
+                          n, moved, st);
+        mirrored += st == DLTCAL_EMIRRORED;
+        ok += st == DLTCAL_OK;
+    }
+    printf("  points moved behind the camera or next to its centre: %d mirrored, %d ok\n",
+           mirrored, ok);
+    ck_assert_int_gt(mirrored, 250);
+    ck_assert_int_gt(ok, 250);
 }
 END_TEST
 
@@ -389,6 +442,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_passes_clones_agree);
     tcase_add_test(tc, test_planarity_verdict);
     tcase_add_test(tc, test_depth_pass_sizes);
+    tcase_add_test(tc, test_cheirality_box);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* check_nullspace.c: the built-in 12x12 solver against LAPACK's dgesvd
- * (firmware issue, test 2): random systems and the normalized DLT systems
- * of the core tests' scenes; the null vectors agree to 1e-12 up to sign.
- * Then the 4x4 reduction (reduced.c) against the 12x12 spectrum. */
+/* check_nullspace.c: the built-in 12x12 solver (nullspace.c), which the
+ * firmware uses instead of LAPACK, finds the null vector dgesvd finds, to
+ * 1e-12 up to sign, on random systems and on the normalized DLT systems of
+ * the core tests' scenes; and the 4x4 reduction (reduced.c) agrees with the
+ * 12x12 spectrum. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -248,6 +249,110 @@ START_TEST(test_polish_thin)
 }
 END_TEST
 
+/* A thin scene of n points (a slab thick times as thick as it is wide)
+ * with sigma px of noise, its moments as dltcal_estimate sums them. */
+static void slab_moments(tu_rng *r, int trial, size_t n, double thick, double sigma,
+                         dltcal__moments *m)
+{
+    static dltcal_point3 world[200];
+    static dltcal_point2 image[200];
+    dltcal_camera cam;
+    double w, h;
+    tu_random_camera(r, trial & 1, &cam, &w, &h);
+    tu_points_in_view(r, &cam, w, h, n, world);
+    double z = 0;
+    for (size_t i = 0; i < n; i++)
+        z += world[i].z / (double)n;
+    for (size_t i = 0; i < n; i++)
+        world[i].z = z + thick * (world[i].z - z);
+    tu_project_mrcal(&cam, n, world, image);
+    tu_add_noise(r, sigma, n, image);
+    dltcal__norm prov, nm;
+    size_t bad;
+    ck_assert_int_eq(dltcal__prepare(n, world, image, &prov, &bad), DLTCAL_OK);
+    dltcal__moments_sum(n, world, image, &prov, m);
+    if (!dltcal__normalize_from_moments(&prov, m, &nm, m)) {
+        ck_assert_int_eq(dltcal__normalize_exact(n, world, image, &nm), DLTCAL_OK);
+        dltcal__moments_sum(n, world, image, &nm, m);
+    }
+}
+
+/* Without noise N is singular to rounding and its Cholesky root's last
+ * pivot often zero (6 points: 7 of 16 scenes), which made the polish give
+ * up and sent those scenes to the 12x12 path: it polishes them too, to
+ * the 12x12 path's vector. */
+START_TEST(test_polish_noise_free)
+{
+    tu_rng r;
+    tu_seed(&r, 74);
+    int zero_pivot = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 400; trial++) {
+        dltcal__moments m;
+        slab_moments(&r, trial, 6 + tu_index(&r, 15), tu_uniform(&r, 0.03, 0.5), 0, &m);
+        double root[144], sv[12], v[144], pn[12], lambda;
+        dltcal__dlt_root(&m, root);
+        zero_pivot += !(root[143] > 0);
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        if (!dltcal__reduced_null(&m, pn, &lambda) || !(sv[10] > 1e-6 * sv[0]))
+            continue;
+        ck_assert_msg(dltcal__null_polish(&m, pn), "scene %d: no polish (last pivot %g)",
+                      trial, root[143]);
+        const double e = unit_diff(pn, v + 11, 12);
+        ck_assert_msg(e <= 1e-13, "scene %d: polished null vector %g off", trial, e);
+        worst = fmax(worst, e);
+    }
+    ck_assert_int_gt(zero_pivot, 40);
+    printf("  noise-free thin scatters: %d of 400 with a zero last pivot, polished within "
+           "%.2e of the 12x12 path's\n", zero_pivot, worst);
+}
+END_TEST
+
+/* The reduction's proof of "at most three eigenvalues below t" (the
+ * verdict's s9 on thin scatters) against the 12x12 spectrum: never wrong,
+ * around the fourth smallest eigenvalue and at the verdict's threshold
+ * (30 s12)^2, on slabs with planarity about 1e-4 to 0.05, with and
+ * without noise; and it proves the verdict's threshold where it holds
+ * with room. */
+START_TEST(test_three_below)
+{
+    tu_rng r;
+    tu_seed(&r, 75);
+    int proved = 0, refused = 0, open_n = 0, at_verdict = 0;
+    for (int trial = 0; trial < 600; trial++) {
+        static const double sigma[3] = {0, 0.5, 5};
+        dltcal__moments m;
+        slab_moments(&r, trial, 6 + tu_index(&r, 100), pow(10, tu_uniform(&r, -2, -0.5)),
+                     sigma[trial % 3], &m);
+        double sv[12], v[144];
+        ck_assert_int_eq(dltcal__dlt_spectrum(&m, sv, v), DLTCAL_OK);
+        const double at[5] = {0.5 * sv[8] * sv[8], 0.99 * sv[8] * sv[8],
+                              1.01 * sv[8] * sv[8], 2 * sv[8] * sv[8],
+                              900 * sv[11] * sv[11]};
+        for (int j = 0; j < 5; j++) {
+            int below = 0;
+            for (int k = 0; k < 12; k++)
+                below += sv[k] * sv[k] < at[j];
+            const int p = dltcal__reduced_three_below(&m, at[j]);
+            ck_assert_msg(!(p && below > 3), "scene %d: %d eigenvalues below %g", trial,
+                          below, at[j]);
+            ck_assert_msg(p || !(j == 4 && sv[8] > 100 * sv[11]),
+                          "scene %d: s9/s12 %g, three below (30 s12)^2 not proved", trial,
+                          sv[8] / sv[11]);
+            proved += p;
+            at_verdict += p && j == 4;
+            refused += !p && below > 3;
+            open_n += !p && below <= 3;
+        }
+    }
+    ck_assert_int_gt(refused, 0);
+    ck_assert_int_gt(at_verdict, 250); /* the rest coplanar within the noise, or nearly */
+    printf("  at most three eigenvalues below t: proved %d times (%d of 600 at the verdict's "
+           "threshold), left open %d, refused rightly %d\n", proved, at_verdict, open_n,
+           refused);
+}
+END_TEST
+
 /* An exact plane makes S singular (to rounding: whether the Cholesky of
  * S fails depends on the last bits of the sums, so the reduction may
  * still find a candidate): the reduction never proves one, and the
@@ -339,6 +444,8 @@ static Suite *suite(void)
     tcase_add_test(tc, test_reduction);
     tcase_add_test(tc, test_reduction_declines);
     tcase_add_test(tc, test_polish_thin);
+    tcase_add_test(tc, test_polish_noise_free);
+    tcase_add_test(tc, test_three_below);
     tcase_add_test(tc, test_reduction_margin);
     suite_add_tcase(s, tc);
     return s;

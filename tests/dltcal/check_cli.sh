@@ -419,7 +419,9 @@ awk 'BEGIN {
         printf "syn %.17g %.17g %.17g %.17g %.17g\n", X, Y, Z, u, v
     } }' > honest-syn.vnl
 awk 'NR > 1 { $6 = 479 - $6 } 1' honest-syn.vnl > honest-synm.vnl
-data=$src/../shared/data
+# The real rigs (Heikkila's, the Georgia Tech photographs) are optional
+# (../shared/data: no licence lets us store them); without them the rig
+# with a bad field below is the synthetic one.
 if [ -f "$data/heikkila-oulu/data3d.txt" ] && [ -f "$data/gatech-ps3-dlt/pts3d.txt" ]; then
     g=$data/gatech-ps3-dlt
     { echo "# image X Y Z u v"
@@ -433,7 +435,9 @@ if [ -f "$data/heikkila-oulu/data3d.txt" ] && [ -f "$data/gatech-ps3-dlt/pts3d.t
          BEGIN { print "# image X Y Z u v" }' "$data/heikkila-oulu/data3d.txt" > honest-rig.vnl
     mirrored="honest-mirror.vnl honest-synm.vnl"
 else
-    echo "ok   cli: (the real mirrored rigs skipped: no ../shared/data)"
+    missing=$data/heikkila-oulu/data3d.txt
+    [ -f "$missing" ] && missing=$data/gatech-ps3-dlt/pts3d.txt
+    skip "the real mirrored rigs" "$missing"
     awk 'NR != 6' honest-syn.vnl | sed 's/^syn/heikkila/' > honest-rig.vnl
     mirrored=honest-synm.vnl
 fi
@@ -548,4 +552,16 @@ awk 'NR > 1 { $2 *= 1e-145; $3 *= 1e-145; $4 *= 1e-145 } 1' honest-syn.vnl > hon
 expect "a world of spread 1e-145 is refused, not solved wrongly" 1 "out of range" -- \
     "$dltcal" calibrate --points honest-tiny.vnl
 check "a world of spread 1e-145: status invalid" all_status out invalid
+# export into a folder that is not there names it and how to make it
+# (COLMAP's sparse/cameras.txt); import makes its --outdir.
+"$dltcal" calibrate --points honest-syn.vnl --imagersize 640 480 -o honest-x.cameramodel \
+    > /dev/null 2>&1
+expect "export -o into a missing folder names it" 2 \
+    "there is no folder nosuch/sparse \(make it first: mkdir -p nosuch/sparse\)" -- \
+    "$dltcal" export --format colmap honest-x.cameramodel -o nosuch/sparse/cameras.txt
+check "export into a missing folder makes nothing" sh -c '! [ -e nosuch ]'
+"$dltcal" export --format opencv honest-x.cameramodel -o honest-x.yml 2> /dev/null
+expect "import makes its --outdir" 0 EMPTY -- \
+    "$dltcal" import --format opencv honest-x.yml --outdir new-dir
+check "import wrote into the folder it made" test -s new-dir/honest-x.cameramodel
 exit $failed

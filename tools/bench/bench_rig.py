@@ -28,7 +28,9 @@ the CPU time per observation of start and refinement.
 Prints each figure, the targets (10x mrcal, 30x scipy, time per
 observation within 2x from 10^4 up) as met or NOT met, and "the same
 answer" (projections, poses, costs); writes them into FIGURES.md between
-<!-- rig begin --> and <!-- rig end --> (appended when absent).
+<!-- rig begin --> and <!-- rig end --> (after make bench's own section
+when absent), and prints a "target" line for each, which make bench's
+tools/bench/figures.py gathers into its table.
 """
 import datetime
 import os
@@ -57,9 +59,18 @@ MODELS = {"LENSMODEL_PINHOLE": 0, "LENSMODEL_OPENCV4": 1, "LENSMODEL_OPENCV5": 2
 lines = []
 
 
+targets = []
+
+
 def say(text):
     print(text)
     lines.append(text)
+
+
+def target(what, value, goal):
+    """A target line as tools/bench/figures.py gathers them."""
+    targets.append("target: %s >= %gx, measured %.1fx: %s" %
+                   (what, goal, value, "met" if value >= goal else "NOT met"))
 
 
 def children_cpu(cmd):
@@ -132,11 +143,14 @@ def board(tmp):
     theirs = rt.models(os.path.join(tmp, "mrcal"), n)
     proj = max(projection_diff(a, b) for a, b in zip(ours, theirs))
     nobs = len(obs)
+    target("board rig, dltcal calibrate-rig against mrcal-calibrate-cameras, whole process",
+           t_mrcal / t_ours, 10)
     say("| board, whole process | %d cameras, %d instants, %d corners | dltcal calibrate-rig "
         "%.3f s | mrcal-calibrate-cameras %.3f s | %.0fx (10x %s) | projections within %.2g px |"
         % (n, frames, nobs, t_ours, t_mrcal, t_mrcal / t_ours,
            "met" if t_mrcal >= 10 * t_ours else "NOT met", proj))
     t_cmd = t_ours - startup_cpu()
+    target("board rig, the same after each process's start", t_tool / t_cmd, 10)
     say("| board, in process | the same | the command's work %.3f s (its process less an "
         "empty one's) | mrcal-calibrate-cameras's after its imports %.3f s | %.0fx (10x %s) | |"
         % (t_cmd, t_tool, t_tool / t_cmd, "met" if t_tool >= 10 * t_cmd else "NOT met"))
@@ -157,6 +171,8 @@ def board(tmp):
     t_opt = time.process_time() - t0
     x = mrcal.optimizer_callback(**inputs, no_jacobian=True, no_factorization=True)[1]
     rms_mrcal = np.sqrt(np.sum(x * x) / nobs)
+    target("board rig, dltcal_rig_refine against mrcal.optimize from the same start",
+           t_opt / res["refine"], 10)
     say("| board, the optimizers | the same, from dltcal's start | dltcal_rig_refine %.4f s "
         "(%d steps; the start %.4f s) | mrcal.optimize %.3f s | %.1fx (10x %s) | RMS %.6f px "
         "against mrcal's %.6f px |" %
@@ -279,6 +295,8 @@ def wand(tmp):
     t_dlt = res["start"] + res["refine"]
     moved = max(np.linalg.norm(c[0][3:] - r[3:]) for c, r in zip(res["cams"], rts))
     nobs = sum(len(b) for _, b in bodies)
+    target("wand rig, dltcal_rig_refine against scipy least_squares (aniposelib's method)",
+           t_sp / res["refine"], 30)
     say("| wand, in process | %d cameras, %d instants, %d observations | dltcal %.4f s "
         "(refinement %.4f) | scipy least_squares %.3f s | %.0fx (30x %s) | poses within %.1g "
         "m, RMS %.6f px against %.6f px |" %
@@ -307,6 +325,9 @@ def linear(tmp):
         per.append((nobs, total, res["start"], res["refine"], res["iterations"]))
     base = [(s + r) / t for asked, t, s, r, _ in per if asked >= 10 ** 4]
     ok = max(base) <= 2 * min(base)
+    targets.append("target: wand rig, time per observation from 10^4 to %d observations "
+                   "within 2x, measured %.2fx: %s" % (per[-1][1], max(base) / min(base),
+                                                     "met" if ok else "NOT met"))
     say("| wand, linear time | %s | %s | | time per observation within 2x from 10^4 up: "
         "%s | |" % (", ".join("%d" % t for _, t, _, _, _ in per),
                     ", ".join("%.2f us (%d steps)" % (1e6 * (s + r) / t, it)
@@ -329,6 +350,9 @@ def write_figures():
         head = text[:text.index("<!-- rig begin")]
         tail = text[text.index("<!-- rig end -->") + len("<!-- rig end -->"):]
         text = head + "\n".join(section) + tail
+    elif "<!-- bench end -->" in text:  # after make bench's own section
+        at = text.index("<!-- bench end -->") + len("<!-- bench end -->")
+        text = text[:at] + "\n\n" + "\n".join(section) + text[at:]
     else:
         text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
     open(FIGURES, "w").write(text)
@@ -341,6 +365,8 @@ def main():
         wand(tmp)
         linear(tmp)
     write_figures()
+    for t in targets:
+        print(t)
     print("(written into %s)" % FIGURES)
 
 

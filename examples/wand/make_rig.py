@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
-"""make_rig.py: the small rig of dltcal-calibrate-rig(1)'s and
-dltcal-rigs(7)'s examples, made with numpy and mrcal.project
-(tests/dltcal/rigtest.py), seeded; run by hand, once, from the top of the
-tree (Debian's /usr/bin/python3, which has mrcal):
+"""make_rig.py: the wand rig of dltcal-calibrate-rig(1)'s, dltcal-rigs(7)'s
+and the README's examples, made with numpy and mrcal.project
+(tests/dltcal/rigtest.py), seeded; run by hand, once (Debian's
+/usr/bin/python3, which has mrcal): ./make_rig.py
 
   cam0.cameramodel ... cam2.cameramodel   the cameras' intrinsics as a
                                           lab has them (their poses are
@@ -23,7 +23,7 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "dltcal"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "dltcal"))
 import rigtest as rt  # noqa: E402
 
 rng = np.random.default_rng(2026)
