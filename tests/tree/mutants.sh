@@ -111,7 +111,7 @@ EOF
             case $s in
             check_*) [ -n "$(ls "$src"/tests/*/"$s".c "$src"/tests/*/*/"$s".c 2>/dev/null)" ] ||
                      { echo "FAIL mutants: $name: no suite $s (tests/*/$s.c)"; bad=1; } ;;
-            cli | exports | hostile | rig | examples) ;;
+            cli | exports | hostile | rig | calibrate-rig | examples) ;;
             *) echo "FAIL mutants: $name: unknown suite $s"; bad=1 ;;
             esac
         done
