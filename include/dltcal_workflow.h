@@ -253,9 +253,11 @@ DLTCAL_API void dltcal_model_free(dltcal_model *m);
 /* Write m to path, every number with 17 significant digits, so that mrcal's
  * readers get back exactly these doubles. The file is written whole or not
  * at all: to a temporary name in the same directory, then renamed. comment
- * (may be NULL) is written as '#' lines at the top. path "-" writes to
- * standard output. Returns DLTCAL_OK, DLTCAL_EIO, DLTCAL_EINVAL (a
- * non-finite number, or nintrinsics < 4). */
+ * (may be NULL) is written as '#' lines at the top, one per line of it,
+ * each quoted for a terminal (DLTCAL_QUOTE_TERMINAL: a control cannot end
+ * the comment). path "-" writes to standard output. Returns DLTCAL_OK,
+ * DLTCAL_EIO, DLTCAL_EINVAL (a non-finite number, nintrinsics < 4, or a
+ * lens model mrcal does not know with nintrinsics). */
 DLTCAL_API int dltcal_model_write(const char *path, const dltcal_model *m,
                                   const char *comment, dltcal_error *err);
 
@@ -277,15 +279,17 @@ DLTCAL_API int dltcal_model_to_camera(const dltcal_model *m,
  * pose as rt_cam_ref. The skew has no place in mrcal's models and is
  * dropped; *skew_lost (may be NULL) receives it. m->intrinsics is
  * allocated (dltcal_model_free). Returns DLTCAL_OK, DLTCAL_EINVAL (an
- * unknown lens model) or DLTCAL_ENOMEM. */
+ * unknown lens model, a number not finite, fx or fy not positive, R not a
+ * rotation to 1e-9) or DLTCAL_ENOMEM. */
 DLTCAL_API int dltcal_model_from_lens(const dltcal_lens *lens,
                                       const dltcal_pose *pose, unsigned width,
                                       unsigned height, dltcal_model *m /* out */,
                                       double *skew_lost /* out, may be NULL */);
 
-/* The lens (skew 0) and pose of m. Returns DLTCAL_OK, or
+/* The lens (skew 0) and pose of m. Returns DLTCAL_OK,
  * DLTCAL_EUNSUPPORTED for a lens model the core lacks (the splined and
- * CAHVOR families, ...). */
+ * CAHVOR families, ...), or DLTCAL_EINVAL for what is not a camera (a
+ * number not finite, fx or fy not positive). */
 DLTCAL_API int dltcal_model_to_lens(const dltcal_model *m,
                                     dltcal_lens *lens /* out */,
                                     dltcal_pose *pose /* out */);
@@ -825,6 +829,15 @@ DLTCAL_API int dltcal_dlt_write_cameras(const char *path, dltcal_pixels conv,
                                         size_t ncams, const dltcal_projection *P,
                                         dltcal_error *err);
 
+/* The same into the batch b (dltcal_file_batch_add()): in place only when
+ * b is committed, with a command's other outputs. On failure b is given
+ * up. Returns what dltcal_dlt_write_cameras() returns. */
+DLTCAL_API int dltcal_dlt_write_cameras_batch(dltcal_file_batch *b, const char *path,
+                                              dltcal_pixels conv, size_t nheights,
+                                              const double *heights, size_t ncams,
+                                              const dltcal_projection *P,
+                                              dltcal_error *err);
+
 /* One camera's profile, the row Argus, easyWand and DLTdv 8 read with the
  * DLT coefficients of undistorted pixels: cam# f w h cx cy AR k1 k2 t1 t2
  * k3 (dltcal-dlt(5) says what each tool makes of each field). The
@@ -847,7 +860,8 @@ typedef struct {
  * between the camera's distorted pixel and the profile's for the same
  * undistorted pixel (that of the DLT of lens's fx fy cx cy and skew), over
  * a 9 x 9 grid of the image. Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL
- * pointer, a zero size, an unknown model or convention, fx + fy = 0),
+ * pointer, a zero size, an unknown model or convention, fx or fy not
+ * positive),
  * DLTCAL_ENONFINITE, or DLTCAL_EUNSUPPORTED for a lens model the profile
  * cannot hold (anything but LENSMODEL_PINHOLE, OPENCV4 and OPENCV5). */
 DLTCAL_API int dltcal_profile_from_lens(const dltcal_lens *lens, unsigned width,
@@ -863,6 +877,10 @@ DLTCAL_API int dltcal_profile_write(const char *path, size_t n,
                                     const dltcal_profile *profiles,
                                     dltcal_error *err);
 
+/* The same into the batch b, as dltcal_dlt_write_cameras_batch(). */
+DLTCAL_API int dltcal_profile_write_batch(dltcal_file_batch *b, const char *path,
+                                          size_t n, const dltcal_profile *profiles,
+                                          dltcal_error *err);
 /* Read the camera profiles of path ("-": standard input), one row per
  * camera, numbers separated by blanks or commas, '#' lines skipped: rows
  * of 12 (easyWand's, DLTdv 8's and what dltcal_profile_write() writes:
@@ -902,8 +920,8 @@ DLTCAL_API int dltcal_lens_from_profile(const dltcal_profile *p, dltcal_pixels c
  * numbers, '-' in u or v for unseen) and DLTdv's and Argus's xypts.csv (a
  * header `pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,...` or Argus's
  * `Track 1_cam_1_x,...`, one row per frame numbered from 1, NaN or empty
- * for unseen), told apart by their content. dltcal-dlt(5) has the
- * details.
+ * for unseen), told apart by their content; and DeepLabCut's CSV, one file
+ * per camera (dltcal_deeplabcut_read()). dltcal-dlt(5) has the details.
  *
  * They are kept sparse, as a list of observations: memory grows with what
  * the cameras saw, never with frames x points. The observations of one
@@ -971,6 +989,32 @@ DLTCAL_API int dltcal_tracks_parse(const char *text, size_t len,
                                    const char *name, size_t ncams,
                                    dltcal_tracks *t /* out */,
                                    dltcal_error *err);
+
+/* Read DeepLabCut's CSV of each of ncams cameras, paths[ncams] (one file
+ * per camera, "-" for standard input at most once), or texts[ncams] of
+ * lens[ncams] bytes named names[ncams]: the header rows scorer, (in
+ * multi-animal projects) individuals, bodyparts and coords, then a row per
+ * frame: its number, then x, y and likelihood of each point. A point is a
+ * body part, or an individual's body part ("individual/bodypart"),
+ * matched across the files by its name; it is unseen in a frame where x
+ * or y is empty or NaN, or its likelihood is NaN or below min_likelihood
+ * (0: keep every point DeepLabCut wrote). t (out) as dltcal_tracks_read().
+ * Returns the statuses of dltcal_tracks_read(); DLTCAL_EPARSE also for a
+ * header that is not DeepLabCut's (the message says which row), a column
+ * given twice, a point without its x, y or likelihood, a frame number that
+ * is not a whole number (DeepLabCut's labelled-data files, indexed by
+ * image, are not tracks), a frame given twice; DLTCAL_EINVAL also for
+ * min_likelihood negative or not finite. */
+DLTCAL_API int dltcal_deeplabcut_read(size_t ncams, const char *const *paths,
+                                      double min_likelihood,
+                                      dltcal_tracks *t /* out */,
+                                      dltcal_error *err);
+DLTCAL_API int dltcal_deeplabcut_parse(size_t ncams, const char *const *texts,
+                                       const size_t *lens,
+                                       const char *const *names,
+                                       double min_likelihood,
+                                       dltcal_tracks *t /* out */,
+                                       dltcal_error *err);
 
 /* Free what t holds and zero it (NULL is accepted). */
 DLTCAL_API void dltcal_tracks_free(dltcal_tracks *t);

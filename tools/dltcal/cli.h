@@ -185,6 +185,12 @@ void cli_files_add(cli_files *fs, const char *path, const char *what, int output
 int cli_files_check(const char *sub, cli_files *fs);
 void cli_files_free(cli_files *fs);
 
+/* The one rule of every --outdir DIR: '' is refused (it would make the
+ * files "/NAME"), DIR is made when it is not there (its parent must be),
+ * and anything but a folder is refused. Returns CLI_OK or CLI_USAGE
+ * (printed). */
+int cli_outdir(const char *sub, const char *dir);
+
 /* ---------------------------------------------------------------------------
  * cli_target.c: a target layout and its detections.
  */
@@ -220,11 +226,11 @@ int cli_read_target(const char *sub, const char *layout, const char *detections,
 char *cli_profile_path(const char *dlt);
 
 /* Write the profile of the n cameras (lenses, sizes[2 n] width height,
- * names for messages) beside dlt in the pixel convention pixels. Returns
- * CLI_OK or CLI_USAGE (printed: a lens the profile cannot hold within
- * 0.05 px, an I/O error). */
-int cli_write_profile(const char *sub, const char *dlt, dltcal_pixels pixels, size_t n,
-                      const dltcal_lens *lenses, const unsigned *sizes,
-                      const char *const *names);
+ * names for messages) beside dlt in the pixel convention pixels, into the
+ * batch b (NULL: alone). Returns CLI_OK or CLI_USAGE (printed: a lens the
+ * profile cannot hold within 0.05 px, an I/O error; b given up). */
+int cli_write_profile(const char *sub, dltcal_file_batch *b, const char *dlt,
+                      dltcal_pixels pixels, size_t n, const dltcal_lens *lenses,
+                      const unsigned *sizes, const char *const *names);
 
 #endif

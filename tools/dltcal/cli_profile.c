@@ -23,8 +23,8 @@ char *cli_profile_path(const char *dlt)
     return p;
 }
 
-int cli_write_profile(const char *sub, const char *dlt, dltcal_pixels pixels, size_t n,
-                      const dltcal_lens *lenses, const unsigned *sizes,
+int cli_write_profile(const char *sub, dltcal_file_batch *b, const char *dlt,
+                      dltcal_pixels pixels, size_t n, const dltcal_lens *lenses, const unsigned *sizes,
                       const char *const *names)
 {
     dltcal_profile *pr = malloc((n ? n : 1) * sizeof *pr);
@@ -45,7 +45,8 @@ int cli_write_profile(const char *sub, const char *dlt, dltcal_pixels pixels, si
         worst = move > worst ? move : worst;
     }
     dltcal_error err = {0};
-    if (st == CLI_OK && dltcal_profile_write(path, n, pr, &err) != DLTCAL_OK)
+    if (st == CLI_OK && (b ? dltcal_profile_write_batch(b, path, n, pr, &err)
+                           : dltcal_profile_write(path, n, pr, &err)) != DLTCAL_OK)
         st = cli_fail(sub, &err);
     else if (st == CLI_OK)
         cli_error(sub, "--dlt %s: the distortion is in the camera profile %s "

@@ -85,8 +85,9 @@ void calibrate_models_make(const options *o, calibration *cal);
 void calibrate_prepare_model(const options *o, const dltcal_views *views, calibration *cal,
                              size_t i);
 
-/* calibrate_output.c: the summary on stdout, the models, the outliers
- * file and the messages. Returns the exit status. */
+/* calibrate_output.c: the models, --dlt (and its profile), the outliers
+ * and residuals files, all or none (one batch), then the summary on
+ * stdout and the messages. Returns the exit status. */
 int calibrate_write(const options *o, const dltcal_views *views, calibration *cal);
 
 /* calibrate_summary.c: the summary's legend and one image's row; the

@@ -352,7 +352,7 @@ static int write_dlt(const rig_options *o, const rig_data *d)
     }
     dltcal_error err = {0};
     if (st == CLI_OK && distorts)
-        st = cli_write_profile(RIG_SUB, o->dlt, o->pixels, d->ncams, lenses, d->sizes, names);
+        st = cli_write_profile(RIG_SUB, NULL, o->dlt, o->pixels, d->ncams, lenses, d->sizes, names);
     if (st == CLI_OK && dltcal_dlt_write_cameras(o->dlt, o->pixels, d->ncams, heights,
                                                  d->ncams, P, &err) != DLTCAL_OK)
         st = cli_fail(RIG_SUB, &err);
