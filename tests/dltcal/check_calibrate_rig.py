@@ -511,13 +511,36 @@ def test_failures(tmp):
         " ".join(f[:4] + ["%.17g" % (rt.H - 1 - float(f[4]))]) if f[2] == "3" else l
         for l, f in ((l, l.split()) for l in lines[1:])]) + "\n")
     expect_failure(tmp, "one camera's pixels flipped", start + ["--wand-length", "0.5", one],
-                   1, ["camera-2 stands out", "mirrored against the others'"])
+                   1, ["camera-2: its pixels are mirrored top to bottom against the "
+                       "others': read as v' = H - 1 - v the rig fits", "no model written"])
+    mirrored_boards(tmp, cams, text)
     noisy = tracks_file(tmp, "noisy.vnl", cams, ends, np.random.default_rng(1))
     open(noisy, "w").write(rt.tracks_text(cams, ends, 0.3, rng))
     expect_failure(tmp, "a refinement cut short (--max-iterations 2)", start +
                    ["--wand-length", "0.5", noisy, "--max-iterations", "2"], 1,
                    ["the bundle adjustment did not converge (2 steps", "no model written"])
     cli_failures(tmp, start, noisy, apart)
+
+
+def mirrored_boards(tmp, cams, text):
+    """Known intrinsics (--free none) and one camera's corners mirrored
+    top to bottom: the rig converges, far from the pixels (5 to 15 px),
+    and the camera is named; of two, either."""
+    lines = text.splitlines()
+    for n, flip in ((4, 3), (2, 1)):
+        path = os.path.join(tmp, "mirrored-%d.vnl" % n)
+        rows = [l.split() for l in lines[1:]]
+        open(path, "w").write("\n".join([lines[0]] + [
+            " ".join([f[0], f[1], "%.17g" % (rt.H - 1 - float(f[2])), f[3]])
+            if f[0].endswith("cam%d.png" % flip) else " ".join(f)
+            for f in rows if int(f[0].split("cam")[1][0]) < n]) + "\n")
+        who = ("camera-3 (%s): its" % os.path.join(tmp, "start3.cameramodel")
+               if n == 4 else "camera-0 (")
+        expect_failure(tmp, "%d cameras, known intrinsics, camera %d's corners mirrored" %
+                       (n, flip), model_args(tmp, cams[:n]) +
+                       ["--free", "none", "--corners-cache", path] + BOARD + globs(n), 1,
+                       [who, "pixels are mirrored top to bottom against the others'"] +
+                       (["or camera-1 (", "one's pixels"] if n == 2 else []))
 
 
 def cli_failures(tmp, start, tracks, corners):

@@ -192,8 +192,8 @@ int rig_write(const rig_options *o, rig_data *d, const rig_frame *f);
 void rig_summary(FILE *f, const rig_options *o, const rig_data *d, const rig_frame *fr);
 void rig_residuals(FILE *f, const rig_data *d);
 /* Each camera's RMS reprojection error (px) in the rig's present state,
- * over its observations of the bodies taking part (NaN: none) into
- * rms[ncams]. */
-void rig_camera_rms(const rig_data *d, double *rms);
+ * over its observations of the bodies taking part (NaN: none), outliers
+ * left out unless outliers, into rms[ncams]. */
+void rig_camera_rms(const rig_data *d, int outliers, double *rms);
 
 #endif

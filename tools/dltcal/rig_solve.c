@@ -11,6 +11,15 @@
 
 #include "cmd_rig.h"
 
+/* A rig in which a camera's RMS is above RIG_MIRROR_RMS_PX, or a third of
+ * its observations are cut, is tried with each camera's pixels mirrored;
+ * one whose worst camera then fits RIG_MIRROR_GAIN times closer (outliers
+ * counted) is named, and no rig written (webcams fit to 1.2 px,
+ * caliscope-4cam; a camera mirrored: 4 to 50 px, or half its corners
+ * cut). */
+#define RIG_MIRROR_RMS_PX 2.0
+#define RIG_MIRROR_GAIN 4.0
+
 /* --- what the observations share ----------------------------------------- */
 
 /* How many marks cameras a and b both see (wand ends, points, board
@@ -151,7 +160,8 @@ static void explain_start(const rig_data *d, const dltcal_rig_report *r, int st)
         return;
     case DLTCAL_ETOOFEW:
         cli_error(RIG_SUB, "%s sees too few %s to be placed: at most %zu shared with another "
-                  "camera (6 are needed, 8 for a pair)%s: no rig",
+                  "camera (6 are needed: the start resects a camera by the DLT; 8 for a pair's "
+                  "essential matrix)%s: no rig",
                   rig_camera_name(d, r->bad_camera), marks_word(d),
                   most_shared(d, r->bad_camera, &views),
                   d->boards ? ", or a view of the board with 4 corners" : "");
@@ -179,7 +189,7 @@ static void explain_start(const rig_data *d, const dltcal_rig_report *r, int st)
 static int odd_camera(const rig_data *d)
 {
     double rms[DLTCAL_RIG_MAX_CAMERAS];
-    rig_camera_rms(d, rms);
+    rig_camera_rms(d, 0, rms);
     size_t worst = 0;
     for (size_t k = 1; k < d->ncams; k++)
         worst = !(rms[k] <= rms[worst]) ? k : worst;
@@ -287,25 +297,18 @@ static size_t work_size(const rig_data *d)
     return dltcal_rig_work_size(d->ncams, nfree, d->nobs);
 }
 
-int rig_solve(const rig_options *o, rig_data *d)
+/* The start, then the core intrinsics, then all those free (and the
+ * outliers cut). *in_start: 1 when the start failed. */
+static int calibrate(const rig_options *o, rig_data *d, void *work, size_t size,
+                     int *in_start)
 {
-    if (rig_data_finish(d) != CLI_OK)
-        return CLI_USAGE;
-    const size_t size = work_size(d);
-    void *work = size ? malloc(size) : NULL;
-    if (!work) {
-        cli_error(RIG_SUB, "out of memory (a workspace of %zu bytes)", size);
-        return CLI_USAGE;
-    }
     cli_progress_text(RIG_SUB, "the start: %zu cameras, %zu bodies, %zu observations",
                       d->ncams, d->nbodies, d->nobs);
     int st = dltcal_rig_start(&d->rig, work, size, &d->report);
     cli_progress_end();
-    if (st != DLTCAL_OK) {
-        explain_start(d, &d->report, st);
-        free(work);
-        return CLI_PARTIAL;
-    }
+    *in_start = st != DLTCAL_OK;
+    if (st != DLTCAL_OK)
+        return st;
     /* the core intrinsics first: a distortion started at 0 with the poses
      * still rough can run off to another minimum */
     const unsigned core = 1u << DLTCAL_PARAM_FX | 1u << DLTCAL_PARAM_FY |
@@ -317,6 +320,122 @@ int rig_solve(const rig_options *o, rig_data *d)
         st = refine(o, d, core, 0, "core intrinsics", work, size);
     if (st == DLTCAL_OK)
         st = refine(o, d, ~0u, !o->keep_outliers, "all", work, size);
+    return st;
+}
+
+/* Camera k's pixels mirrored top to bottom, v to H - 1 - v, as a y-up
+ * file read as y-down has them (twice: as they were). */
+static void mirror(rig_data *d, size_t k)
+{
+    const double h = d->sizes[2 * k + 1];
+    for (size_t i = 0; i < d->nobs; i++)
+        if (d->obs[i].camera == k)
+            d->obs[i].q.v = h - 1 - d->obs[i].q.v;
+}
+
+/* The worst camera's RMS, its outliers counted (+inf: a camera that
+ * sees nothing taking part). */
+static double worst_rms(const rig_data *d)
+{
+    double rms[DLTCAL_RIG_MAX_CAMERAS], worst = 0;
+    rig_camera_rms(d, 1, rms);
+    for (size_t k = 0; k < d->ncams; k++)
+        worst = rms[k] <= worst ? worst : isnan(rms[k]) ? INFINITY : rms[k];
+    return worst;
+}
+
+/* Whether the rig as it stands fits badly enough to try mirrors. */
+static int fits_badly(const rig_data *d)
+{
+    for (size_t k = 0; k < d->ncams; k++) {
+        const dltcal_rig_camera_state *c = &d->cams[k];
+        if (!(c->rms_px <= RIG_MIRROR_RMS_PX) || 3 * c->n_outliers > c->n_obs + c->n_outliers)
+            return 1;
+    }
+    return 0;
+}
+
+/* After a rig that fits badly: the cameras whose pixels, mirrored, let
+ * the rig converge with its worst camera RIG_MIRROR_GAIN times closer
+ * (fits[k] 1, the best worst RMS into *fit); returns how many. Two cameras mirrored either
+ * way fit alike. Leaves d's cameras as start (the caller solves again). */
+static size_t mirrored_cameras(const rig_options *o, rig_data *d,
+                               const dltcal_rig_camera_state *start, void *work, size_t size,
+                               unsigned char *fits, double *fit)
+{
+    const double bad = worst_rms(d);
+    size_t n = 0;
+    for (size_t k = 0; k < d->ncams; k++) {
+        int in_start;
+        memcpy(d->cams, start, d->ncams * sizeof *start);
+        mirror(d, k);
+        const int st = calibrate(o, d, work, size, &in_start);
+        const double w = st == DLTCAL_OK ? worst_rms(d) : INFINITY;
+        mirror(d, k);
+        fits[k] = w * RIG_MIRROR_GAIN < bad;
+        if (fits[k] && (n++ == 0 || w < *fit))
+            *fit = w;
+    }
+    memcpy(d->cams, start, d->ncams * sizeof *start);
+    return n;
+}
+
+/* A rig that fits badly (fits_badly()), converged or not:
+ * each camera tried mirrored, and the one that fits said. Returns 1 if
+ * one was (no rig), else 0 with the rig solved again as given (*st)
+ * from the cameras start. */
+static int said_mirrored(const rig_options *o, rig_data *d,
+                         const dltcal_rig_camera_state *start, void *work, size_t size,
+                         int *st)
+{
+    int in_start;
+    if (!fits_badly(d))
+        return 0;
+    const double bad = worst_rms(d);
+    unsigned char fits[DLTCAL_RIG_MAX_CAMERAS];
+    double fit = 0;
+    const size_t n = mirrored_cameras(o, d, start, work, size, fits, &fit);
+    char names[1024];
+    size_t len = 0;
+    for (size_t k = 0; k < d->ncams && len < sizeof names; k++)
+        if (fits[k])
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s",
+                                    len ? " or " : "", rig_camera_name(d, k));
+    if (n > 0) {
+        cli_error(RIG_SUB, "%s: %s pixels are mirrored top to bottom against the "
+                  "others': read as v' = H - 1 - v the rig fits, its worst camera at an RMS of "
+                  "%.3g px against %.3g px as given, outliers counted (a y-up file read as y-down: %s tracks in "
+                  "another pixel convention, --pixels); no model written", names,
+                  n == 1 ? "its" : "one's", fit, bad, n == 1 ? "its" : "one's");
+        return 1;
+    }
+    *st = calibrate(o, d, work, size, &in_start);
+    return 0;
+}
+
+int rig_solve(const rig_options *o, rig_data *d)
+{
+    if (rig_data_finish(d) != CLI_OK)
+        return CLI_USAGE;
+    const size_t size = work_size(d);
+    void *work = size ? malloc(size) : NULL;
+    if (!work) {
+        cli_error(RIG_SUB, "out of memory (a workspace of %zu bytes)", size);
+        return CLI_USAGE;
+    }
+    dltcal_rig_camera_state start[DLTCAL_RIG_MAX_CAMERAS];
+    memcpy(start, d->cams, d->ncams * sizeof *start);
+    int in_start;
+    int st = calibrate(o, d, work, size, &in_start);
+    if (in_start) {
+        explain_start(d, &d->report, st);
+        free(work);
+        return CLI_PARTIAL;
+    }
+    if ((st == DLTCAL_OK || st == DLTCAL_EDIVERGED) && said_mirrored(o, d, start, work, size, &st)) {
+        free(work);
+        return CLI_PARTIAL;
+    }
     free(work);
     if (st != DLTCAL_OK) {
         explain_refine(d, &d->report, st);

@@ -142,7 +142,7 @@ static dltcal_point3 mark_point(const rig_data *d, const dltcal_rig_body *b, uns
     return X;
 }
 
-void rig_camera_rms(const rig_data *d, double *rms)
+void rig_camera_rms(const rig_data *d, int outliers, double *rms)
 {
     double sum[DLTCAL_RIG_MAX_CAMERAS] = {0};
     size_t n[DLTCAL_RIG_MAX_CAMERAS] = {0};
@@ -155,7 +155,7 @@ void rig_camera_rms(const rig_data *d, double *rms)
             dltcal_point2 q;
             dltcal_project_world_lens(&d->cams[k].lens, &d->cams[k].pose, 1, &X, &q);
             const double du = q.u - d->obs[i].q.u, dv = q.v - d->obs[i].q.v;
-            if (!d->outlier[i] && isfinite(du + dv))
+            if ((outliers || !d->outlier[i]) && isfinite(du + dv))
                 sum[k] += du * du + dv * dv, n[k]++;
         }
     }
