@@ -234,11 +234,10 @@ static char *optimization_inputs(const rig_options *o, const rig_data *d)
     return text;
 }
 
-/* Every camera's model, written together or not at all. */
-static int write_models(const rig_options *o, const rig_data *d)
+/* Every camera's model, into the batch b. */
+static int write_models(const rig_options *o, const rig_data *d, dltcal_file_batch *b)
 {
     char *inputs = optimization_inputs(o, d);
-    dltcal_file_batch b = {0};
     dltcal_error err = {0};
     int st = DLTCAL_OK;
     for (size_t k = 0; k < d->ncams && st == DLTCAL_OK; k++) {
@@ -252,7 +251,7 @@ static int write_models(const rig_options *o, const rig_data *d)
              : dltcal_model_from_lens(&c->lens, &c->pose, d->sizes[2 * k], d->sizes[2 * k + 1],
                                       &m, NULL);
         if (st == DLTCAL_OK) {
-            st = dltcal_model_write_rig_batch(&b, path, &m, (int)k, inputs, comment, &err);
+            st = dltcal_model_write_rig_batch(b, path, &m, (int)k, inputs, comment, &err);
             dltcal_model_free(&m);
         } else {
             snprintf(err.message, sizeof err.message, "%s: %s", d->names[k],
@@ -260,13 +259,10 @@ static int write_models(const rig_options *o, const rig_data *d)
         }
         free(path);
     }
-    if (st == DLTCAL_OK)
-        st = dltcal_file_batch_commit(&b, &err);
-    dltcal_file_batch_abort(&b);
     dltcal_free(inputs);
     if (st != DLTCAL_OK) {
-        cli_error(RIG_SUB, "%s: no model written (they are written together or not at all)",
-                  err.message);
+        cli_error(RIG_SUB, "%s: no model written (the outputs are written together or not "
+                  "at all)", err.message);
         return CLI_USAGE;
     }
     return CLI_OK;
@@ -333,8 +329,8 @@ static void undistorted_P(const rig_data *d, size_t k, dltcal_projection *P)
 }
 
 /* --dlt FILE: each camera's P of undistorted pixels (K, R, t exactly), and
- * the profile beside it when a lens distorts. */
-static int write_dlt(const rig_options *o, const rig_data *d)
+ * the profile beside it when a lens distorts, into the batch b. */
+static int write_dlt(const rig_options *o, const rig_data *d, dltcal_file_batch *b)
 {
     dltcal_projection *P = calloc(d->ncams, sizeof *P);
     double *heights = calloc(d->ncams, sizeof *heights);
@@ -352,9 +348,11 @@ static int write_dlt(const rig_options *o, const rig_data *d)
     }
     dltcal_error err = {0};
     if (st == CLI_OK && distorts)
-        st = cli_write_profile(RIG_SUB, NULL, o->dlt, o->pixels, d->ncams, lenses, d->sizes, names);
-    if (st == CLI_OK && dltcal_dlt_write_cameras(o->dlt, o->pixels, d->ncams, heights,
-                                                 d->ncams, P, &err) != DLTCAL_OK)
+        st = cli_write_profile(RIG_SUB, b, o->dlt, o->pixels, d->ncams, lenses, d->sizes,
+                               names);
+    if (st == CLI_OK && dltcal_dlt_write_cameras_batch(b, o->dlt, o->pixels, d->ncams,
+                                                       heights, d->ncams, P,
+                                                       &err) != DLTCAL_OK)
         st = cli_fail(RIG_SUB, &err);
     free(P);
     free(heights);
@@ -363,8 +361,8 @@ static int write_dlt(const rig_options *o, const rig_data *d)
     return st;
 }
 
-/* --residuals FILE, whole or not at all. */
-static int write_residuals(const rig_options *o, const rig_data *d)
+/* --residuals FILE, into the batch b. */
+static int write_residuals(const rig_options *o, const rig_data *d, dltcal_file_batch *b)
 {
     char *buf = NULL;
     size_t len = 0;
@@ -378,7 +376,7 @@ static int write_residuals(const rig_options *o, const rig_data *d)
             "+ dv^2); outlier 1: cut (or not placed)\n");
     fclose(f);
     dltcal_error err = {0};
-    const int st = dltcal_file_write(o->residuals, buf, len, &err);
+    const int st = dltcal_file_batch_add(b, o->residuals, buf, len, &err);
     free(buf);
     return st == DLTCAL_OK ? CLI_OK : cli_fail(RIG_SUB, &err);
 }
@@ -418,15 +416,21 @@ static int dlt_holds(const rig_options *o, const rig_data *d)
 
 int rig_write(const rig_options *o, rig_data *d, const rig_frame *f)
 {
+    dltcal_file_batch b = {0};
+    dltcal_error err = {0};
     int st = dlt_holds(o, d);
     if (st == CLI_OK)
-        st = write_models(o, d);
+        st = write_models(o, d, &b);
+    if (st == CLI_OK && o->dlt)
+        st = write_dlt(o, d, &b);
+    if (st == CLI_OK && o->residuals)
+        st = write_residuals(o, d, &b);
+    if (st == CLI_OK && dltcal_file_batch_commit(&b, &err) != DLTCAL_OK)
+        st = cli_fail(RIG_SUB, &err);
+    dltcal_file_batch_abort(&b);
+    /* the other programs' files have no batch writer: after the rest */
     if (st == CLI_OK)
         st = write_exports(o, d, o->outdir);
-    if (st == CLI_OK && o->dlt)
-        st = write_dlt(o, d);
-    if (st == CLI_OK && o->residuals)
-        st = write_residuals(o, d);
     if (st == CLI_OK)
         rig_summary(stdout, o, d, f);
     return st;
