@@ -677,6 +677,36 @@ def test_inputs(tmp):
                                         "1280", "1024", "--pixels", "bottom-left",
                                         "--wand-length", "0.5", xypts, "--background",
                                         background], wcams)
+    dlc = deeplabcut_files(tmp, wcams, ends, rng)
+    exact(tmp, "wand in DeepLabCut's CSV (a file per camera, frames from 0), "
+          "--min-likelihood 0.5 leaving out the wrong points of likelihood 0.1",
+          model_args(tmp, wcams) + ["--free", "none", "--wand-length", "0.5", ",".join(dlc),
+                                    "--min-likelihood", "0.5"], wcams)
+    expect_failure(tmp, "DeepLabCut's CSV of 3 cameras for 4", model_args(tmp, wcams) +
+                   ["--wand-length", "0.5", ",".join(dlc[:3])], 2,
+                   ["3 files for 4 cameras: DeepLabCut's CSV is a file per camera"])
+
+
+def deeplabcut_files(tmp, cams, ends, rng):
+    """The wand's ends as DeepLabCut's CSV of each camera (frames from 0,
+    body parts end1 and end2); every 7th frame's end1 a wrong point of
+    likelihood 0.1."""
+    paths = []
+    for k, cam in enumerate(cams):
+        rows = ["scorer" + ",dlc" * 6, "bodyparts,end1,end1,end1,end2,end2,end2",
+                "coords" + ",x,y,likelihood" * 2]
+        for f, pair in enumerate(ends):
+            row = [str(f)]
+            for p in range(2):
+                q, inside = rt.project(cam, pair[p])
+                if f % 7 == 3 and p == 0:
+                    row += ["%.17g" % x for x in rng.uniform(0, 1000, 2)] + ["0.1"]
+                else:
+                    row += ["%.17g" % q[0], "%.17g" % q[1], "0.95"] if inside else ["", "", ""]
+            rows.append(",".join(row))
+        paths.append(os.path.join(tmp, "cam%d-DLC.csv" % k))
+        open(paths[-1], "w").write("\n".join(rows) + "\n")
+    return paths
 
 
 def test_rendered(tmp):

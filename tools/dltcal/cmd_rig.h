@@ -42,6 +42,8 @@ typedef struct {
     double wand_length;
     const char *background;  /* --background TRACKS */
     int wand_free;           /* --wand-free: the ends as points, scaled after */
+    double min_likelihood;   /* --min-likelihood P (DeepLabCut's tracks) */
+    int have_min;
     /* board mode: one glob per camera, and where the corners are */
     const char **globs;
     size_t nglobs;
@@ -159,10 +161,13 @@ int rig_board_read(rig_options *o, rig_data *d);
  * observations into d. */
 int rig_wand_read(const rig_options *o, rig_data *d);
 /* Tracks of d's cameras read from path (what names it: "--axes"), their
- * pixels moved from --pixels into dltcal's convention. Returns CLI_OK or
- * CLI_USAGE (printed). */
+ * pixels moved from --pixels into dltcal's convention; a path with commas
+ * is DeepLabCut's CSV, a file per camera in the cameras' order
+ * (--min-likelihood). Returns CLI_OK or CLI_USAGE (printed). */
 int rig_tracks_read(const rig_options *o, const rig_data *d, const char *path,
                     const char *what, dltcal_tracks *t);
+/* How many files path names (its commas plus 1). */
+size_t rig_tracks_files(const char *path);
 
 /* rig_solve.c: start, refine (in stages), the failures said by name.
  * Returns CLI_OK or CLI_PARTIAL (the rig failed: nothing to write). */

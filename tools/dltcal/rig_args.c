@@ -15,6 +15,7 @@ static const char help[] =
     "          [--imagersize W H] [--lensmodel NAME] [--free [I:]LIST]...\n"
     "          [--pixels CONV]\n"
     "  WAND    --wand-length L WANDTRACKS [--background TRACKS] [--wand-free]\n"
+    "          [--min-likelihood P]\n"
     "  BOARD   GLOB... (one per camera) and one of\n"
     "          --corners-cache FILE --object-spacing S --object-width-n W\n"
     "          [--object-height-n H] | --target LAYOUT [--detections FILE]\n"
@@ -52,7 +53,9 @@ static const char help[] =
     "\n"
     "WAND: WANDTRACKS holds the two ends of the wand, frame by frame, in a\n"
     "format 'dltcal triangulate' reads (vnlog '# frame point camera u v',\n"
-    "camera from 1; DLTdv's or Argus's xypts.csv), exactly two points, in the\n"
+    "camera from 1; DLTdv's or Argus's xypts.csv; DeepLabCut's CSV, a file\n"
+    "per camera, as A.csv,B.csv,... in the cameras' order, --min-likelihood\n"
+    "P leaving out a point below P), exactly two points, in the\n"
     "pixel convention --pixels CONV (opencv, the default, matlab, bottom-left,\n"
     "bottom-left-0). The wand is a rigid body of length L in the bundle\n"
     "adjustment (the unit of L is the rig's); with --wand-free its ends are\n"
@@ -147,6 +150,7 @@ static void print_help(void)
     X(OPT_WAND_LENGTH, "wand-length", required_argument)  \
     X(OPT_BACKGROUND, "background", required_argument)    \
     X(OPT_WAND_FREE, "wand-free", no_argument)            \
+    X(OPT_MIN_LIKELIHOOD, "min-likelihood", required_argument) \
     X(OPT_CORNERS, "corners-cache", required_argument)    \
     X(OPT_SPACING, "object-spacing", required_argument)   \
     X(OPT_WIDTH, "object-width-n", required_argument)     \
@@ -257,6 +261,14 @@ static int take_value(int c, rig_options *o)
     case OPT_WAND_LENGTH: return cli_positive(RIG_SUB, "--wand-length", optarg, &o->wand_length);
     case OPT_SPACING: return cli_positive(RIG_SUB, "--object-spacing", optarg, &o->spacing);
     case OPT_FPS: return cli_positive(RIG_SUB, "--fps", optarg, &o->fps);
+    case OPT_MIN_LIKELIHOOD:
+        o->have_min = 1;
+        if (cli_at_least(RIG_SUB, "--min-likelihood", optarg, 0, &o->min_likelihood))
+            return CLI_USAGE;
+        if (o->min_likelihood <= 1)
+            return CLI_OK;
+        cli_error(RIG_SUB, "--min-likelihood %s: a likelihood is 0 to 1", optarg);
+        return CLI_USAGE;
     case OPT_K_SIGMA:
         if (cli_positive(RIG_SUB, "--k-sigma", optarg, &o->k_sigma))
             return CLI_USAGE;
@@ -386,6 +398,16 @@ static int check_mode(rig_options *o)
         o->height_n = o->width_n;
     if ((o->detections || o->mrcal_pixels) && !o->target) {
         cli_error(RIG_SUB, "--detections and --mrcal-pixels go with --target LAYOUT");
+        return CLI_USAGE;
+    }
+    const char *tracks[] = {o->wand,    o->background, o->axes,
+                            o->plane,   o->gravity,    o->reference_tracks};
+    int dlc = 0;
+    for (size_t i = 0; i < sizeof tracks / sizeof tracks[0]; i++)
+        dlc |= tracks[i] && strchr(tracks[i], ',') != NULL;
+    if (o->have_min && !dlc) {
+        cli_error(RIG_SUB, "--min-likelihood is for DeepLabCut's CSV, a file per camera "
+                  "(TRACKS as A.csv,B.csv,...)");
         return CLI_USAGE;
     }
     if (!wand && (o->background || o->wand_free)) {

@@ -88,36 +88,47 @@ static char **output_paths(const rig_options *o, const rig_data *d)
     return p;
 }
 
-/* The files read, by option: models (a copy of --models cut at its
- * commas) and every other input but the images of a glob. */
-static void add_inputs(const rig_options *o, cli_files *fs, char *models)
+#define RIG_LISTS 7 /* --models and the tracks: comma lists */
+
+/* The files read, by option: the comma lists (--models, the tracks: a
+ * copy of each cut at its commas, into lists[RIG_LISTS], the caller's to
+ * free) and every other input but the images of a glob. Returns CLI_OK
+ * or CLI_USAGE (out of memory). */
+static int add_inputs(const rig_options *o, cli_files *fs, char **lists)
 {
     const struct {
         const char *path, *what;
-    } in[] = {{o->profile, "--profile"},     {o->corners, "--corners-cache"},
+    } in[] = {{o->models, "--models"},       {o->wand, "WANDTRACKS"},
+              {o->background, "--background"}, {o->axes, "--axes"},
+              {o->plane, "--plane"},         {o->gravity, "--gravity"},
+              {o->reference_tracks, "--reference-tracks"},
+              {o->profile, "--profile"},     {o->corners, "--corners-cache"},
               {o->target, "--target"},       {o->detections, "--detections"},
               {o->points, "--points"},       {o->caliscope, "--caliscope"},
-              {o->wand, "WANDTRACKS"},       {o->background, "--background"},
-              {o->axes, "--axes"},           {o->plane, "--plane"},
-              {o->gravity, "--gravity"},     {o->reference, "--reference"},
-              {o->reference_tracks, "--reference-tracks"}};
-    for (size_t i = 0; i < sizeof in / sizeof in[0]; i++)
-        cli_files_add(fs, in[i].path, in[i].what, 0);
-    for (char *p = models ? strtok(models, ",") : NULL; p; p = strtok(NULL, ","))
-        cli_files_add(fs, p, "--models", 0);
+              {o->reference, "--reference"}};
+    for (size_t i = 0; i < sizeof in / sizeof in[0]; i++) {
+        if (i >= RIG_LISTS || !in[i].path) {
+            cli_files_add(fs, in[i].path, in[i].what, 0);
+            continue;
+        }
+        if (!(lists[i] = strdup(in[i].path)))
+            return CLI_USAGE;
+        for (char *p = strtok(lists[i], ","); p; p = strtok(NULL, ","))
+            cli_files_add(fs, p, in[i].what, 0);
+    }
+    return CLI_OK;
 }
 
 /* No output may be an input or another output (cli_files_check). */
 static int no_clobber(const rig_options *o, const rig_data *d)
 {
     char **out = output_paths(o, d);
-    char *models = o->models ? strdup(o->models) : NULL;
+    char *lists[RIG_LISTS] = {NULL};
     cli_files fs = {0};
     int st = CLI_USAGE;
-    if (!out || (o->models && !models)) {
+    if (!out || add_inputs(o, &fs, lists) != CLI_OK) {
         cli_error(RIG_SUB, "out of memory");
     } else {
-        add_inputs(o, &fs, models);
         for (size_t i = 0; out[i]; i++)
             cli_files_add(&fs, out[i], "an output", 1);
         st = cli_files_check(RIG_SUB, &fs);
@@ -126,7 +137,8 @@ static int no_clobber(const rig_options *o, const rig_data *d)
     for (size_t i = 0; out && out[i]; i++)
         free(out[i]);
     free(out);
-    free(models);
+    for (size_t i = 0; i < RIG_LISTS; i++)
+        free(lists[i]);
     return st;
 }
 

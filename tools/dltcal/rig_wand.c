@@ -5,18 +5,68 @@
  * reads), their pixels moved from --pixels into dltcal's convention, a
  * body per frame: the wand (or its ends as two points, --wand-free), a
  * point per background sighting. */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd_rig.h"
 
+/* The files of a comma list cut in place, into paths[*n] (the caller
+ * counted them: at most DLTCAL_RIG_MAX_CAMERAS). */
+static void cut_list(char *list, const char **paths, size_t *n)
+{
+    *n = 0;
+    for (char *p = list; p && *n < DLTCAL_RIG_MAX_CAMERAS; *n += 1) {
+        paths[*n] = p;
+        p = strchr(p, ',');
+        if (p)
+            *p++ = '\0';
+    }
+}
+
+/* DeepLabCut's CSV of each camera, path "A.csv,B.csv,...". */
+static int deeplabcut(const rig_options *o, size_t ncams, const char *path, const char *what,
+                      dltcal_tracks *t)
+{
+    char *list = strdup(path);
+    const char *paths[DLTCAL_RIG_MAX_CAMERAS];
+    size_t n = 0;
+    dltcal_error err = {0};
+    int st = list ? CLI_OK : (cli_error(RIG_SUB, "out of memory"), CLI_USAGE);
+    if (st == CLI_OK && rig_tracks_files(path) != ncams) {
+        cli_error(RIG_SUB, "%s %s: %zu files for %zu cameras: DeepLabCut's CSV is a file "
+                  "per camera, in the cameras' order", what, path, rig_tracks_files(path),
+                  ncams);
+        st = CLI_USAGE;
+    }
+    if (st == CLI_OK)
+        cut_list(list, paths, &n);
+    if (st == CLI_OK &&
+        dltcal_deeplabcut_read(n, paths, o->min_likelihood, t, &err) != DLTCAL_OK)
+        st = cli_fail(RIG_SUB, &err);
+    free(list);
+    return st;
+}
+
+size_t rig_tracks_files(const char *path)
+{
+    size_t n = 1;
+    for (const char *p = path; (p = strchr(p, ',')) != NULL; p++)
+        n++;
+    return n;
+}
+
 int rig_tracks_read(const rig_options *o, const rig_data *d, const char *path,
                     const char *what, dltcal_tracks *t)
 {
     dltcal_error err = {0};
-    if (dltcal_tracks_read(path, d->ncams, t, &err) != DLTCAL_OK)
+    if (strchr(path, ',')) {
+        if (deeplabcut(o, d->ncams, path, what, t) != CLI_OK)
+            return CLI_USAGE;
+    } else if (dltcal_tracks_read(path, d->ncams, t, &err) != DLTCAL_OK) {
         return cli_fail(RIG_SUB, &err);
+    }
     for (size_t i = 0; i < t->nobs; i++) {
         dltcal_track_obs *ob = &t->obs[i];
         const double h = d->sizes[2 * ob->camera + 1];
@@ -38,6 +88,8 @@ static int cameras(const rig_options *o, rig_data *d, dltcal_tracks *t)
     if (n < 0)
         return CLI_USAGE;
     dltcal_error err = {0};
+    if (n == 0 && strchr(o->wand, ','))
+        n = (long)rig_tracks_files(o->wand); /* DeepLabCut's: a file per camera */
     if (n == 0) { /* one --focal-px for all: the tracks say how many */
         if (dltcal_tracks_read(o->wand, DLTCAL_RIG_MAX_CAMERAS, t, &err) != DLTCAL_OK) {
             cli_fail(RIG_SUB, &err);
