@@ -354,6 +354,12 @@ def test_outputs(tmp):
                        text=True)
     check(p.returncode == 0 and os.path.getsize(png) > 0,
           "dltcal plot residuals draws them (a panel per camera): exit %d" % p.returncode)
+    full = os.path.join(tmp, "full.vnl")
+    os.symlink("/dev/full", full)
+    expect_failure(tmp, "--residuals that cannot be written (a link to /dev/full), found "
+                   "after the rig", args + ["--focal-px", "1150", "--imagersize", "1280",
+                                            "1024", "--residuals", full], 2,
+                   ["full.vnl: a character device"])
 
 
 def frame_rig(tmp, rng, n=4):
