@@ -396,6 +396,7 @@ def test_frame(tmp):
                                  abs(p[4] - c[1][2]) <= 1e-9 and abs(p[7] - c[1][4]) <= 1e-12
                                  for p, c in zip(prof, cams)),
           "--dlt with OPENCV5: the camera profile beside it (f, cx, k1 of each camera)")
+    fewer_axes(tmp, rng, cams, args)
     floor = [[(x, 0.45, z) for x in (-0.5, 0, 0.5) for z in (-0.4, 0, 0.4)]]
     plane = tracks_file(tmp, "floor.vnl", cams, floor, rng)
     r, out = calibrate(tmp, args + ["--plane", plane])
@@ -432,6 +433,34 @@ def test_frame(tmp):
     check(r.returncode == 0 and 0 <= ee <= 1e-9 and line and float(line[0].split()[6]) <= 1e-9,
           "--reference: the rig in the survey's frame to %.1g, the similarity's residual %s"
           % (ee, line[0].split()[6] if line else "-"))
+
+
+def fewer_axes(tmp, rng, cams, args):
+    """--axes with 3 points (z = x cross y: the truth's frame) and with 1
+    (the origin moved, camera 0's axes kept)."""
+    n = len(cams)
+    three = tracks_file(tmp, "axes3.vnl", cams, [[(0, 0, 0), (0.4, 0, 0), (0.1, 0.3, 0)]], rng)
+    r, out = calibrate(tmp, args + ["--axes", three])
+    ee = max(np.max(np.abs(m.extrinsics_rt_fromref() - c[2]))
+             for m, c in zip(rt.models(out, n), cams)) if r.returncode == 0 else -1
+    check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (3 axis points: origin, +x, +y "
+          "side): the truth's frame, right-handed, to %.1g (1e-9)" % ee)
+    origin = np.array([0.1, -0.2, 0.3])
+    one = tracks_file(tmp, "axes1.vnl", cams, [[origin]], rng)
+    r, out = calibrate(tmp, args + ["--axes", one])
+    R0 = mrcal.R_from_r(cams[0][2][:3])
+    C0 = -R0.T @ cams[0][2][3:]
+    ee = -1
+    if r.returncode == 0:  # world = camera 0's axes, from the origin point
+        ms = rt.models(out, n)
+        ee = max(np.max(np.abs(mrcal.R_from_r(m.extrinsics_rt_fromref()[:3]) -
+                               mrcal.R_from_r(c[2][:3]) @ R0.T)) +
+                 np.max(np.abs(-mrcal.R_from_r(m.extrinsics_rt_fromref()[:3]).T @
+                               m.extrinsics_rt_fromref()[3:] - R0 @ (-mrcal.R_from_r(
+                                   c[2][:3]).T @ c[2][3:] - origin)))
+                 for m, c in zip(ms, cams))
+    check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (1 point, the origin): camera 0's "
+          "axes kept, the origin moved, to %.1g (1e-9)" % ee)
 
 
 def rt_centre_y(cam):
