@@ -360,8 +360,9 @@ static int fits_badly(const rig_data *d)
 
 /* After a rig that fits badly: the cameras whose pixels, mirrored, let
  * the rig converge with its worst camera RIG_MIRROR_GAIN times closer
- * (fits[k] 1, the best worst RMS into *fit); returns how many. Two cameras mirrored either
- * way fit alike. Leaves d's cameras as start (the caller solves again). */
+ * (fits[k] 1, the best worst RMS into *fit); returns how many (two
+ * cameras, mirrored either way, fit alike). Leaves d's cameras as start
+ * (the caller solves again). */
 static size_t mirrored_cameras(const rig_options *o, rig_data *d,
                                const dltcal_rig_camera_state *start, void *work, size_t size,
                                unsigned char *fits, double *fit)
@@ -383,10 +384,10 @@ static size_t mirrored_cameras(const rig_options *o, rig_data *d,
     return n;
 }
 
-/* A rig that fits badly (fits_badly()), converged or not:
- * each camera tried mirrored, and the one that fits said. Returns 1 if
- * one was (no rig), else 0 with the rig solved again as given (*st)
- * from the cameras start. */
+/* A rig that fits badly (fits_badly()), converged or not: each camera
+ * tried mirrored, and the one that fits said. Returns 1 if one was (no
+ * rig), else 0 with the rig solved again as given (*st) from the
+ * cameras start. */
 static int said_mirrored(const rig_options *o, rig_data *d,
                          const dltcal_rig_camera_state *start, void *work, size_t size,
                          int *st)
@@ -405,11 +406,12 @@ static int said_mirrored(const rig_options *o, rig_data *d,
             len += (size_t)snprintf(names + len, sizeof names - len, "%s%s",
                                     len ? " or " : "", rig_camera_name(d, k));
     if (n > 0) {
-        cli_error(RIG_SUB, "%s: %s pixels are mirrored top to bottom against the "
-                  "others': read as v' = H - 1 - v the rig fits, its worst camera at an RMS of "
-                  "%.3g px against %.3g px as given, outliers counted (a y-up file read as y-down: %s tracks in "
-                  "another pixel convention, --pixels); no model written", names,
-                  n == 1 ? "its" : "one's", fit, bad, n == 1 ? "its" : "one's");
+        const char *whose = n == 1 ? "its" : "one's";
+        cli_error(RIG_SUB, "%s: %s pixels are mirrored top to bottom against the others': "
+                  "read as v' = H - 1 - v the rig fits, its worst camera at an RMS of %.3g "
+                  "px against %.3g px as given, outliers counted (a y-up file read as "
+                  "y-down: %s tracks in another pixel convention, --pixels); no model "
+                  "written", names, whose, fit, bad, whose);
         return 1;
     }
     *st = calibrate(o, d, work, size, &in_start);
@@ -435,7 +437,8 @@ int rig_solve(const rig_options *o, rig_data *d)
         free(work);
         return CLI_PARTIAL;
     }
-    if ((st == DLTCAL_OK || st == DLTCAL_EDIVERGED) && said_mirrored(o, d, start, work, size, &st)) {
+    if ((st == DLTCAL_OK || st == DLTCAL_EDIVERGED) &&
+        said_mirrored(o, d, start, work, size, &st)) {
         free(work);
         return CLI_PARTIAL;
     }
