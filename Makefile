@@ -16,7 +16,7 @@
 #   make bench      the benchmark (and the firmware sizes)
 #   make coverage   line and branch coverage of src/ by the suites (gcovr)
 #   make firmware   the core for cortex-m7, cortex-m4, riscv64; budgets checked
-#   make demo       the rendered-rig demo; make fuzz: 8 of the 15 readers fuzzed
+#   make demo       the rendered-rig demo; make fuzz: every reader fuzzed
 #   make install    PREFIX (default /usr/local), LIBDIR and DESTDIR honoured;
 #                   also the CMake package files in $(LIBDIR)/cmake/dltcal
 #                   and the Python module under PYTHONDIR
@@ -354,6 +354,7 @@ check-run: $(if $(filter 0,$(CHECK_SCRIPTS)),$(LIB_A),all $(BUILD)/dltcal-demo $
 	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh check_mrcal_seed.py $(PYTHON) tests/dltcal/check_mrcal_seed.py $(BUILD)
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_mrcal_inputs.py $(PYTHON) tests/dltcal/check_mrcal_inputs.py $(BUILD); fi
 	@[ "$(CHECK_SCRIPTS)" = 0 ] || tests/lib/run_counted.sh check_rig.py $(PYTHON) tests/dltcal/check_rig.py $(BUILD)
+	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_calibrate_rig.py $(PYTHON) tests/dltcal/check_calibrate_rig.py $(BUILD); fi
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_exports_formats.py $(PYTHON) tests/dltcal/check_exports_formats.py $(BUILD); fi
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_hostile.sh tests/dltcal/check_hostile.sh $(BUILD); fi
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_plot.sh tests/dltcal/check_plot.sh $(BUILD); fi
@@ -404,7 +405,7 @@ coverage: deps-coverage
 # Benchmark
 
 BENCH_OBJ = $(BUILD)/obj/tools/bench/bench.o $(BUILD)/obj/tools/bench/bench_lens.o \
-            $(BUILD)/obj/tools/bench/bench_triangulate.o \
+            $(BUILD)/obj/tools/bench/bench_triangulate.o $(BUILD)/obj/tools/bench/bench_rig.o \
             $(BUILD)/obj/tools/bench/bench_parse.o $(BUILD)/obj/tools/bench/bench_write.o
 $(BENCH_OBJ): OBJ_CFLAGS = $(TOOL_CFLAGS) -Isrc/core
 $(BUILD)/obj/tools/bench/bench_lens.o: OBJ_CFLAGS = $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L
@@ -423,7 +424,8 @@ BENCH_RUN = tools/bench/run.sh $(BENCH_LOG)
 bench: export DLTCAL_BENCH_QUICK = $(BENCH_QUICK)
 bench: deps-bench
 	@$(MAKE) --no-print-directory $(BUILD)/bench $(BUILD)/bench-lens $(BUILD)/bench-triangulate \
-	    $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers $(BUILD)/bench-write
+	    $(BUILD)/bench-parse $(DLTCAL) $(BUILD)/tests/workflow/io/check_numbers $(BUILD)/bench-write \
+	    $(BUILD)/bench-rig
 	@$(PYTHON) tools/bench/figures.py start $(BENCH_LOG)
 	@if [ "$(BENCH_FIGURES)" != FIGURES.md ] && [ -f FIGURES.md ]; then cp FIGURES.md $(BENCH_FIGURES); fi
 	$(BENCH_RUN) 10-dlt $(BUILD)/bench
@@ -433,6 +435,8 @@ bench: deps-bench
 	@if [ -n "$(PY_ALL)" ]; then LD_LIBRARY_PATH=$(BUILD) $(BENCH_RUN) 30-python $(PYTHON) tools/bench/bench_python.py $(BUILD); fi
 	@echo
 	$(BENCH_RUN) 40-triangulate $(PYTHON) tools/bench/bench_triangulate.py $(BUILD)
+	@echo
+	$(BENCH_RUN) 45-rig $(PYTHON) tools/bench/bench_rig.py $(BUILD) $(BENCH_FIGURES)
 	@echo
 	$(BENCH_RUN) 50-firmware sh -c '$(MAKE) --no-print-directory firmware-sizes && \
 	    tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)'
@@ -449,6 +453,9 @@ $(BUILD)/bench-write: $(BUILD)/obj/tools/bench/bench_write.o $(WF_A) $(LIB_A)
 
 $(BUILD)/bench-parse: $(BUILD)/obj/tools/bench/bench_parse.o
 	$(LINK) $< -o $@
+
+$(BUILD)/bench-rig: $(BUILD)/obj/tools/bench/bench_rig.o $(WF_A) $(LIB_A)
+	$(LINK) $< -o $@ $(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS) -lm -lpthread
 
 $(BUILD)/bench-triangulate: $(BUILD)/obj/tools/bench/bench_triangulate.o $(LIB_A)
 	$(LINK) $< -o $@ $(LIB_A) $(LAPACK_LIBS) -lm
@@ -609,15 +616,15 @@ firmware-sizes: $(FW_ELFS)
 	@$(PYTHON) tools/firmware/budget.py $(FW_DIR) $(FW_TARGETS)
 
 # ---------------------------------------------------------------------------
-# Fuzzing (libFuzzer, Debian's clang): a target for each of 8 of the 15
-# readers (tests/fuzz/README.md says which are not fuzzed yet), the library
-# built with coverage and ASan + UBSan.
+# Fuzzing (libFuzzer, Debian's clang): a target for every reader of the
+# workflow library (tests/fuzz/README.md lists them), the library built
+# with coverage and ASan + UBSan.
 
 # One fuzz build for every BUILD (its flags are its own): make check and
 # make check SANITIZE=1 replay the corpora on the same programs.
 FUZZ_DIR     = build/fuzz
 FUZZ_TARGETS = vnlog layout detections cameramodel projection corners opencv imagesize \
-               tracks deeplabcut dlt points ros kalibr colmap anipose
+               profile caliscope tracks deeplabcut dlt points ros kalibr colmap anipose
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 2
 FUZZ_CC    = clang

@@ -21,7 +21,8 @@
 #
 # Suite names: check_NAME (build/tests/.../check_NAME), cli (check_cli.sh),
 # examples (run_examples.sh), exports (check_exports.sh), hostile, outputs,
-# triangulate (tests/dltcal/check_NAME.sh), rig (check_rig.py).
+# triangulate (tests/dltcal/check_NAME.sh), rig (check_rig.py),
+# calibrate-rig (tests/dltcal/check_calibrate_rig.py).
 set -u
 fast=0 check=0
 case ${1:-} in
@@ -111,7 +112,7 @@ EOF
             case $s in
             check_*) [ -n "$(ls "$src"/tests/*/"$s".c "$src"/tests/*/*/"$s".c 2>/dev/null)" ] ||
                      { echo "FAIL mutants: $name: no suite $s (tests/*/$s.c)"; bad=1; } ;;
-            cli | exports | hostile | rig | outputs | triangulate | examples) ;;
+            cli | exports | hostile | rig | calibrate-rig | outputs | triangulate | examples) ;;
             *) echo "FAIL mutants: $name: unknown suite $s"; bad=1 ;;
             esac
         done
@@ -158,7 +159,7 @@ targets() { # the make targets of a suite list
         case $s in
         check_rules | check_summary) echo "$(suite_binary "$s")" all ;; # they run the command
         check_*) suite_binary "$s" ;;
-        cli | exports | hostile | rig | outputs | triangulate) echo all ;;
+        cli | exports | hostile | rig | calibrate-rig | outputs | triangulate) echo all ;;
         examples) echo all build/dltcal-demo build/dltcal-render ;;
         esac
     done
@@ -173,6 +174,8 @@ run_suite() { # NAME LOG: 0 if the suite passes
     outputs) timeout "$SUITE_TIMEOUT" tests/dltcal/check_outputs.sh build ;;
     triangulate) timeout "$SUITE_TIMEOUT" tests/dltcal/check_triangulate.sh build ;;
     rig) timeout "$SUITE_TIMEOUT" "${PYTHON:-/usr/bin/python3}" tests/dltcal/check_rig.py build ;;
+    calibrate-rig) timeout "$SUITE_TIMEOUT" "${PYTHON:-/usr/bin/python3}" \
+        tests/dltcal/check_calibrate_rig.py build ;;
     examples)
         SAN_FLAGS="" LIBS="build/libdltcal_workflow.a build/libdltcal.a -lmrcal \
             -lapriltag -lapriltag-utils -lm -llapack" \

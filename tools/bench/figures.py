@@ -41,6 +41,8 @@ TITLES = {
             "mrcal-calibrate-cameras, cv2.calibrateCamera",
     "python": "The Python module on several threads (tools/bench/bench_python.py)",
     "triangulate": "Triangulation (tools/bench/bench_triangulate.py): cv2, numpy, scipy",
+    "rig": "The rig calibration (tools/bench/bench_rig.py): mrcal-calibrate-cameras, "
+           "mrcal.optimize, scipy's least_squares",
     "firmware": "Firmware: sizes and instructions (make firmware, tools/firmware/run.sh)",
     "parse": "Reading files (build/bench-parse, check_numbers)",
     "write": "Writing models (build/bench-write) and --jobs (tools/bench/bench_jobs.sh)",

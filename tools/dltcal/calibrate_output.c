@@ -339,7 +339,7 @@ static int files_apart(const options *o, const dltcal_views *views)
     const size_t n = o->outdir ? views->nviews + 1 : 0;
     char **models = calloc(n + 1, sizeof *models);
     char *profile = o->dlt && o->lensmodel != DLTCAL_LENS_PINHOLE
-                        ? calibrate_profile_path(o->dlt) : NULL;
+                        ? cli_profile_path(o->dlt) : NULL;
     cli_files_add(&fs, o->points, "--points", 0);
     cli_files_add(&fs, o->corners, "--corners-cache", 0);
     cli_files_add(&fs, o->target, "--target", 0);
@@ -431,7 +431,7 @@ static int write_reference(const options *o, dltcal_file_batch *b, const dltcal_
 
 /* --dlt FILE: the coefficients of every image that was calibrated, in
  * the summary's order: of its undistorted pixels, with the distortion in
- * the camera profile beside FILE (calibrate_profile.c) when the lens model
+ * the camera profile beside FILE (cli_profile.c) when the lens model
  * has one. Returns CLI_OK or CLI_USAGE (printed). */
 static int write_dlt(const options *o, const dltcal_views *views, const calibration *cal,
                      dltcal_file_batch *b)
@@ -472,7 +472,7 @@ static int write_dlt(const options *o, const dltcal_views *views, const calibrat
     if (st == CLI_OK && n == 0)
         cli_error("calibrate", "--dlt %s: no image was calibrated: nothing written", o->dlt);
     else if (st == CLI_OK && profile)
-        st = calibrate_write_profile(o, b, n, lenses, sizes, names);
+        st = cli_write_profile("calibrate", b, o->dlt, o->pixels, n, lenses, sizes, names);
     if (st == CLI_OK && n > 0 &&
         dltcal_dlt_write_cameras_batch(b, o->dlt, o->pixels, n, heights, n, P, &err) !=
             DLTCAL_OK)
