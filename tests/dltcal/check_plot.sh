@@ -179,4 +179,74 @@ exit 0
 chmod +x "$tmp/bin/gnuplot"
 check_refused "gnuplot that draws nothing" 2 "gnuplot drew nothing" -- \
     env PATH="$tmp/bin:$PATH" "$dltcal" plot residuals "$tmp/res.vnl" -o "$tmp/x.png"
+# plot rig: two cameras whose poses are known: camera a at the origin
+# looking along +z, camera b rotated a quarter turn about x (r = (pi/2,
+# 0, 0): its optical axis is the world's +y) with t = (0, 0, 2), its
+# centre -R^T t = (0, -2, 0).
+model() { # FILE R... T...: a pinhole model of 1000 px, 640 x 480
+    f=$1; shift
+    printf "{ 'lensmodel': 'LENSMODEL_PINHOLE', 'intrinsics': [1000, 1000, 319.5, 239.5],\n" > "$f"
+    printf "  'extrinsics': [%s, %s, %s, %s, %s, %s], 'imagersize': [640, 480] }\n" "$@" >> "$f"
+}
+mkdir "$tmp/rig"
+model "$tmp/rig/a.cameramodel" 0 0 0 0 0 0
+model "$tmp/rig/b.cameramodel" 1.5707963267948966 0 0 0 0 2
+printf '# frame point X Y Z status\n1 1 0 0 1 ok\n1 2 - - - failed\n2 1 0.5 0.5 1 ok\n' > "$tmp/rig/xyz.vnl"
+if env PATH=/nonexistent "$dltcal" plot rig "$tmp/rig/a.cameramodel" "$tmp/rig/b.cameramodel" \
+        --points "$tmp/rig/xyz.vnl" > "$tmp/rig.txt" 2> "$tmp/err" &&
+        awk '$1 == "a" { a = ($2 == 0 && $3 == 0 && $4 == 0 && $5 == 0 && $8 == 1 && $9 == 0) }
+             $1 == "b" { d = $3 + 2; b = ($2 == 0 && d * d < 1e-20 && $4 * $4 < 1e-20 &&
+                         $5 == 2 && $7 == 1 && $9 == 90) }
+             END { exit !(a && b) }' "$tmp/rig.txt" && grep -q '^## 2 cameras, 2 points' "$tmp/rig.txt"; then
+    ok "plot rig as text: each centre -R^T t, the optical axis, 90 degrees between them, the '-' row left out"
+else
+    fail "plot rig text: $(cat "$tmp/rig.txt" "$tmp/err")"
+fi
+if "$dltcal" plot rig "$tmp/rig/a.cameramodel" "$tmp/rig/b.cameramodel" --points "$tmp/rig/xyz.vnl" \
+        --depth 0.5 --script > "$tmp/rig.gp" 2> "$tmp/err" &&
+        grep -q "frustum 0.5 deep" "$tmp/rig.gp" &&
+        grep -q -x '0 0 0 0.5 0 0' "$tmp/rig.gp" && grep -q -x '0.5 0.5 1' "$tmp/rig.gp" &&
+        grep -q "^set label 2 'b' at 0, -2, " "$tmp/rig.gp" &&
+        grep -q -x -- '-0.16 -0.12 0.5' "$tmp/rig.gp"; then
+    ok "plot rig's script: frustum corners through fx fy cx cy at --depth, the world's axes, points, names"
+else
+    fail "plot rig script: $(head -c 2000 "$tmp/rig.gp") $(cat "$tmp/err")"
+fi
+if "$dltcal" plot rig "$tmp/rig/a.cameramodel" "$tmp/rig/b.cameramodel" -o "$tmp/rig.svg" 2> "$tmp/err" &&
+        grep -q '<svg' "$tmp/rig.svg" && grep -q '>b<' "$tmp/rig.svg"; then
+    ok "plot rig -o: an SVG with the cameras' names"
+else
+    fail "plot rig SVG: $(cat "$tmp/err")"
+fi
+# Camera names come from file names, and reach the script: quoted.
+cp "$tmp/rig/b.cameramodel" "$tmp/rig/x\";system(\"touch\${IFS}pw-rig\");\".cameramodel"
+cp "$tmp/rig/b.cameramodel" "$tmp/rig/\`touch\${IFS}pw-rbq\`.cameramodel"
+if (cd "$tmp/rig" && "$dltcal_abs" plot rig a.cameramodel x*.cameramodel \`*.cameramodel \
+        -o hostile.svg) 2> "$tmp/err" && ! ls "$tmp/rig"/pw-* > /dev/null 2>&1 &&
+        grep -q 'system(&quot;touch\|system("touch' "$tmp/rig/hostile.svg"; then
+    ok "plot rig: camera names with quotes, backquotes and system(): drawn as text, nothing run"
+else
+    fail "plot rig hostile names: $(ls "$tmp/rig") $(cat "$tmp/err")"
+fi
+cp "$tmp/rig/a.cameramodel" "$tmp/rig/a.keep"
+ln -s a.cameramodel "$tmp/rig/a.svg"
+check_refused "plot rig -o naming a model through a symlink" 2 "a.svg" -- \
+    "$dltcal" plot rig "$tmp/rig/a.cameramodel" -o "$tmp/rig/a.svg"
+if cmp -s "$tmp/rig/a.cameramodel" "$tmp/rig/a.keep"; then
+    ok "plot rig: the model named by -o is left as it was"
+else
+    fail "plot rig: -o replaced its input"
+fi
+printf '# frame point x y\n1 1 0 0\n' > "$tmp/rig/noz.vnl"
+check_refused "plot rig --points without X Y Z" 2 "noz.vnl: --points needs the columns X Y Z" -- \
+    "$dltcal" plot rig "$tmp/rig/a.cameramodel" --points "$tmp/rig/noz.vnl"
+printf "{ 'lensmodel': 'LENSMODEL_PINHOLE', 'intrinsics': [1000, 1000, 1, 1] }\n" > "$tmp/rig/bad.cameramodel"
+check_refused "plot rig, a model without extrinsics" 2 "bad.cameramodel" -- \
+    "$dltcal" plot rig "$tmp/rig/bad.cameramodel"
+check_refused "plot rig without models" 2 "give the cameras' .cameramodel files" -- \
+    "$dltcal" plot rig
+check_refused "plot rig --depth 0" 2 "depth" -- \
+    "$dltcal" plot rig "$tmp/rig/a.cameramodel" --depth 0
+check_refused "--points is plot rig's" 2 "--points is an option of plot rig" -- \
+    "$dltcal" plot residuals "$tmp/res.vnl" --points "$tmp/rig/xyz.vnl"
 exit $failed

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* cmd_plot.c: dltcal plot residuals: the residuals drawn by gnuplot. */
+/* cmd_plot.c: dltcal plot residuals and dltcal plot rig: the residuals
+ * and the rig drawn by gnuplot, or summed up as text. */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
 #include <stdio.h>
@@ -9,10 +10,13 @@
 #include <unistd.h>
 
 #include "plot_residuals.h"
+#include "plot_rig.h"
 
 static const char help[] =
     "usage: dltcal plot residuals RESIDUALS [-o FILE.png|FILE.svg] [--scale S]\n"
     "                             [--imagersize W H] [--script]\n"
+    "       dltcal plot rig MODEL... [-o FILE.png|FILE.svg] [--points XYZ]\n"
+    "                       [--depth L] [--script]\n"
     "\n"
     "Draw the residuals that 'dltcal calibrate --residuals FILE' writes (a vnlog\n"
     "'# image point u v du dv error_px weight outlier'). With -o, gnuplot\n"
@@ -32,7 +36,16 @@ static const char help[] =
     "to change and run: dltcal plot residuals R --script | gnuplot > r.svg.\n"
     "\n"
     "Without -o it prints the same as text for a terminal: a line per image\n"
-    "(points, outliers, RMS, largest inlier) and the histogram.\n";
+    "(points, outliers, RMS, largest inlier) and the histogram.\n"
+    "\n"
+    "plot rig draws the cameras of .cameramodel files (what calibrate-rig\n"
+    "writes) in their reference frame: each a frustum through its pinhole part\n"
+    "(fx fy cx cy and the imager) L deep (--depth; by default a fifth of the\n"
+    "largest distance between two centres) with its axes (x red, y green, z\n"
+    "blue) and its name, the world's axes at the origin, and with --points a\n"
+    "vnlog's X Y Z (what triangulate writes) in grey. Without -o: a vnlog, a\n"
+    "row per camera: its centre, its distance from the first camera, its\n"
+    "optical axis and the angle between that and the first camera's.\n";
 
 static const struct option longopts[] = {
     {"help", no_argument, NULL, 'h'},
@@ -40,20 +53,46 @@ static const struct option longopts[] = {
     {"scale", required_argument, NULL, 's'},
     {"imagersize", required_argument, NULL, 'I'},
     {"script", no_argument, NULL, 'S'},
+    {"points", required_argument, NULL, 'P'},
+    {"depth", required_argument, NULL, 'D'},
     {NULL, 0, NULL, 0},
 };
 
 typedef struct {
-    const char *what, *input, *output;
-    double scale;
+    const char *what, *input, *output, *points;
+    char **models; /* plot rig's operands, [nmodels] */
+    size_t nmodels;
+    double scale, depth;
     int have_size, script;
     unsigned size[2];
 } plot_args;
+
+/* What the two kinds share: a script writer for gnuplot. */
+typedef void plot_script_fn(FILE *f, const void *d, const char *terminal, const char *output);
+
+static void residuals_script(FILE *f, const void *d, const char *terminal, const char *output)
+{
+    plot_script(f, d, terminal, output);
+}
+
+/* An option that only one kind takes, given to the other. */
+static int only_for(const plot_args *a, const char *kind, const char *option)
+{
+    if (a->what && strcmp(a->what, kind) == 0)
+        return CLI_OK;
+    cli_error("plot", "%s is an option of plot %s", option, kind);
+    return CLI_USAGE;
+}
 
 /* Returns CLI_OK, CLI_USAGE (printed) or -1 (the help printed). */
 static int parse_args(int argc, char **argv, plot_args *a)
 {
     memset(a, 0, sizeof *a);
+    a->models = calloc((size_t)argc, sizeof *a->models);
+    if (!a->models) {
+        cli_error("plot", "out of memory");
+        return CLI_USAGE;
+    }
     optind = 0;
     int c, st = CLI_OK;
     while (st == CLI_OK && (c = cli_getopt("plot", argc, argv, "-:ho:", longopts)) != -1) {
@@ -67,15 +106,26 @@ static int parse_args(int argc, char **argv, plot_args *a)
             a->have_size = 1, st = cli_imagersize("plot", argc, argv, a->size);
         else if (c == 'S')
             a->script = 1;
+        else if (c == 'P' && (st = only_for(a, "rig", "--points")) == CLI_OK)
+            a->points = optarg;
+        else if (c == 'D' && (st = only_for(a, "rig", "--depth")) == CLI_OK)
+            st = cli_positive("plot", "--depth", optarg, &a->depth);
         else if (c == 1 && !a->what)
             a->what = optarg;
+        else if (c == 1 && strcmp(a->what, "rig") == 0)
+            a->models[a->nmodels++] = optarg;
         else if (c == 1)
             st = cli_operand("plot", "RESIDUALS file", &a->input, optarg);
-        else
+        else if (st == CLI_OK)
             st = CLI_USAGE;
     }
-    if (st == CLI_OK && (!a->what || strcmp(a->what, "residuals") != 0 || !a->input)) {
-        cli_error("plot", "give what to plot and its file: dltcal plot residuals FILE");
+    const int rig = st == CLI_OK && a->what && strcmp(a->what, "rig") == 0;
+    if (st == CLI_OK && !rig && (!a->what || strcmp(a->what, "residuals") != 0 || !a->input)) {
+        cli_error("plot", "give what to plot and its files: dltcal plot residuals FILE, "
+                  "or dltcal plot rig MODEL...");
+        st = CLI_USAGE;
+    } else if (rig && a->nmodels == 0) {
+        cli_error("plot", "plot rig: give the cameras' .cameramodel files");
         st = CLI_USAGE;
     }
     return st;
@@ -94,7 +144,8 @@ static const char *terminal(const char *output)
 
 /* Run gnuplot on d, drawing into tmp. Returns CLI_OK or CLI_USAGE
  * (printed). */
-static int run_gnuplot(const plot_data *d, const char *term, const char *tmp)
+static int run_gnuplot(plot_script_fn *script, const void *d, const char *term,
+                       const char *tmp)
 {
     if (system("command -v gnuplot > /dev/null 2>&1") != 0) {
         cli_error("plot", "gnuplot is not installed (Debian: apt-get install gnuplot-nox)");
@@ -106,7 +157,7 @@ static int run_gnuplot(const plot_data *d, const char *term, const char *tmp)
         cli_error("plot", "cannot run gnuplot");
         return CLI_USAGE;
     }
-    plot_script(g, d, term, tmp);
+    script(g, d, term, tmp);
     if (pclose(g) != 0) {
         cli_error("plot", "gnuplot failed (its messages are above)");
         return CLI_USAGE;
@@ -116,7 +167,8 @@ static int run_gnuplot(const plot_data *d, const char *term, const char *tmp)
 
 /* The drawing into output, whole or not at all: gnuplot draws into a
  * temporary file, which dltcal_file_write then puts in place. */
-static int draw_to_file(const plot_data *d, const char *term, const char *output)
+static int draw_to_file(plot_script_fn *script, const void *d, const char *term,
+                        const char *output)
 {
     char tmp[] = "/tmp/dltcal-plot-XXXXXX";
     int fd = mkstemp(tmp), st = fd >= 0 ? CLI_OK : CLI_USAGE;
@@ -125,7 +177,7 @@ static int draw_to_file(const plot_data *d, const char *term, const char *output
     else
         cli_error("plot", "cannot make a temporary file");
     if (st == CLI_OK)
-        st = run_gnuplot(d, term, tmp);
+        st = run_gnuplot(script, d, term, tmp);
     char *text = NULL;
     size_t len = 0;
     FILE *f = st == CLI_OK ? fopen(tmp, "rb") : NULL;
@@ -150,33 +202,72 @@ static int draw_to_file(const plot_data *d, const char *term, const char *output
     return st;
 }
 
+/* The picture, the script or the text of d. */
+static int draw(const plot_args *a, plot_script_fn *script, const void *d, const char *term)
+{
+    if (a->script)
+        script(stdout, d, term ? term : "svg", a->output);
+    else if (a->output)
+        return draw_to_file(script, d, term, a->output);
+    return CLI_OK;
+}
+
+/* plot residuals, its inputs read and its outputs checked. */
+static int plot_residuals(const plot_args *a, const char *term)
+{
+    plot_data d;
+    if (plot_read(a->input, a->scale, a->have_size ? a->size : NULL, &d) != CLI_OK)
+        return CLI_USAGE;
+    int st = CLI_OK;
+    if (a->script || a->output)
+        st = draw(a, residuals_script, &d, term);
+    else
+        plot_text(stdout, &d, a->input);
+    plot_free(&d);
+    return st;
+}
+
+static int plot_rig(const plot_args *a, const char *term)
+{
+    plot_rig_data d;
+    if (plot_rig_read(a->models, a->nmodels, a->points, a->depth, &d) != CLI_OK)
+        return CLI_USAGE;
+    int st = CLI_OK;
+    if (a->script || a->output)
+        st = draw(a, plot_rig_script, &d, term);
+    else
+        plot_rig_text(stdout, &d);
+    plot_rig_free(&d);
+    return st;
+}
+
+/* -o against every input (issue 22, item 7: -o naming its input). */
+static int check_files(const plot_args *a)
+{
+    cli_files fs = {0};
+    cli_files_add(&fs, a->input, "RESIDUALS", 0);
+    for (size_t k = 0; k < a->nmodels; k++)
+        cli_files_add(&fs, a->models[k], "MODEL", 0);
+    cli_files_add(&fs, a->points, "--points", 0);
+    cli_files_add(&fs, a->output, "-o", 1);
+    const int st = cli_files_check("plot", &fs);
+    cli_files_free(&fs);
+    return st;
+}
+
 int cmd_plot(int argc, char **argv)
 {
     plot_args a;
     int st = parse_args(argc, argv, &a);
-    if (st)
-        return st < 0 ? CLI_OK : st;
-    const char *term = a.output ? terminal(a.output) : NULL;
-    if (a.output && !term) {
+    const char *term = st == CLI_OK && a.output ? terminal(a.output) : NULL;
+    if (st == CLI_OK && a.output && !term) {
         cli_error("plot", "-o %s: give a .png or .svg file", a.output);
-        return CLI_USAGE;
+        st = CLI_USAGE;
     }
-    cli_files fs = {0}; /* issue 22, item 7: -o naming its input */
-    cli_files_add(&fs, a.input, "RESIDUALS", 0);
-    cli_files_add(&fs, a.output, "-o", 1);
-    st = cli_files_check("plot", &fs);
-    cli_files_free(&fs);
-    if (st != CLI_OK)
-        return st;
-    plot_data d;
-    if (plot_read(a.input, a.scale, a.have_size ? a.size : NULL, &d) != CLI_OK)
-        return CLI_USAGE;
-    if (a.script)
-        plot_script(stdout, &d, term ? term : "svg", a.output);
-    else if (a.output)
-        st = draw_to_file(&d, term, a.output);
-    else
-        plot_text(stdout, &d, a.input);
-    plot_free(&d);
-    return st;
+    if (st == CLI_OK)
+        st = check_files(&a);
+    if (st == CLI_OK)
+        st = strcmp(a.what, "rig") == 0 ? plot_rig(&a, term) : plot_residuals(&a, term);
+    free(a.models);
+    return st < 0 ? CLI_OK : st;
 }
