@@ -41,11 +41,12 @@ static const char help[] =
     "plot rig draws the cameras of .cameramodel files (what calibrate-rig\n"
     "writes) in their reference frame: each a frustum through its pinhole part\n"
     "(fx fy cx cy and the imager) L deep (--depth; by default a fifth of the\n"
-    "largest distance between two centres) with its axes (x red, y green, z\n"
-    "blue) and its name, the world's axes at the origin, and with --points a\n"
-    "vnlog's X Y Z (what triangulate writes) in grey. Without -o: a vnlog, a\n"
-    "row per camera: its centre, its distance from the first camera, its\n"
-    "optical axis and the angle between that and the first camera's.\n";
+    "largest distance between two of the centres and the origin) with its axes\n"
+    "(x red, y green, z blue) and its name, the world's axes at the origin, and\n"
+    "with --points a vnlog's X Y Z (what triangulate writes) in grey. Without\n"
+    "-o: a vnlog, a row per camera: its centre, its distance from the first\n"
+    "camera, its optical axis and the angle between that and the first\n"
+    "camera's.\n";
 
 static const struct option longopts[] = {
     {"help", no_argument, NULL, 'h'},

@@ -64,14 +64,17 @@ static double distance(const double a[3], const double b[3])
                 (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-/* A fifth of the largest distance between two centres (1: one camera,
- * or all at one place). */
+/* A fifth of the largest distance between two of the centres and the
+ * origin (1: all at one place). */
 static double default_depth(const plot_rig_data *d)
 {
+    static const double origin[3] = {0, 0, 0};
     double far = 0;
-    for (size_t a = 0; a < d->ncams; a++)
+    for (size_t a = 0; a < d->ncams; a++) {
+        far = fmax(far, distance(d->cams[a].C, origin));
         for (size_t b = a + 1; b < d->ncams; b++)
             far = fmax(far, distance(d->cams[a].C, d->cams[b].C));
+    }
     return far > 0 ? far / 5 : 1;
 }
 

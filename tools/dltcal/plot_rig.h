@@ -27,8 +27,8 @@ typedef struct {
 /* Read the n models (each a camera) and, when points is not NULL, the
  * points: a vnlog with columns X Y Z (what dltcal triangulate writes;
  * rows with '-' in them are left out). depth <= 0 picks the frustums'
- * depth: a fifth of the largest distance between two centres (1 with one
- * camera). Returns CLI_OK or CLI_USAGE (printed, naming file and line). */
+ * depth: a fifth of the largest distance between two of the centres and
+ * the origin (1 when they are all at one place). Returns CLI_OK or CLI_USAGE (printed, naming file and line). */
 int plot_rig_read(char *const *models, size_t n, const char *points, double depth,
                   plot_rig_data *d /* out */);
 void plot_rig_free(plot_rig_data *d);

@@ -97,6 +97,10 @@ int main(int argc, char **argv)
              dltcal, dir, dir);
     if (run(cmd))
         return 1;
+    snprintf(cmd, sizeof cmd, "%s plot rig %s/models/cam*.cameramodel -o %s/rig.png", dltcal,
+             dir, dir);
+    if (run(cmd))
+        return 1;
 
     printf("\n%-5s %-3s %11s %11s %9s\n", "", "", "truth", "estimate", "error");
     int bad = 0;
@@ -131,6 +135,7 @@ int main(int argc, char **argv)
         dltcal_model_free(&truth[k]);
     }
     printf("\nthe images, detections, summary, models and residuals are in %s;\n"
-           "the residuals are drawn in %s/residuals.png\n", dir, dir);
+           "the residuals are drawn in %s/residuals.png, the cameras in %s/rig.png\n", dir,
+           dir, dir);
     return bad;
 }
