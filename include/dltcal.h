@@ -971,9 +971,11 @@ DLTCAL_API int dltcal_homography_from_dlt8(const double L[8],
  * one at a time, so that an iteration costs time linear in the
  * observations and no memory per body beyond the caller's arrays. The
  * reduced camera system lives in a caller-owned workspace of
- * dltcal_rig_work_size() bytes. dltcal_rig_transform() moves a rig into
- * another frame (scale, origin, axes), such as one an alignment to axis
- * points, a plane, gravity or reference points has found.
+ * dltcal_rig_work_size() bytes. dltcal_rig_calibrate() is the two in one
+ * call, the refinement in stages as `dltcal calibrate-rig` runs it.
+ * dltcal_rig_transform() moves a rig into another frame (scale, origin,
+ * axes), such as one an alignment to axis points, a plane, gravity or
+ * reference points has found.
  *
  * The world frame: the cameras whose pose is held (fix_pose) fix it, and
  * dltcal_rig_refine() needs one. dltcal_rig_start() builds the rig in the
@@ -1100,8 +1102,8 @@ typedef struct {
                                       * z = 0 for every point) */
 } dltcal_rig;
 
-/* Options of dltcal_rig_refine(). A zeroed struct (or NULL): no outlier
- * rejection, DLTCAL_MAX_ITER iterations. */
+/* Options of dltcal_rig_refine() and dltcal_rig_calibrate(). A zeroed
+ * struct (or NULL): no outlier rejection, DLTCAL_MAX_ITER iterations. */
 typedef struct {
     int max_iterations;     /* per round; 0: DLTCAL_MAX_ITER */
     int reject_outliers;    /* nonzero: refine, cut every observation beyond
@@ -1115,8 +1117,8 @@ typedef struct {
     void *progress_ctx;
 } dltcal_rig_options;
 
-/* What dltcal_rig_start() and dltcal_rig_refine() measured. Zeroed, then
- * filled as far as the call got, on failure too. */
+/* What dltcal_rig_start(), dltcal_rig_refine() and dltcal_rig_calibrate()
+ * measured. Zeroed, then filled as far as the call got, on failure too. */
 typedef struct {
     size_t n_obs;           /* observations used */
     size_t n_outliers;
@@ -1127,7 +1129,9 @@ typedef struct {
     double sigma_px;        /* the noise per coordinate the residuals show:
                              * sqrt(cost / (2 n_obs - n_params)) */
     int iterations, rounds; /* Levenberg-Marquardt steps, all rounds; the
-                             * refinements run (1 without the cut) */
+                             * refinements run (1 without the cut; for
+                             * dltcal_rig_calibrate over its stages, 0
+                             * when it failed before one: the start) */
     int ncomponents;        /* groups of cameras (1: connected) */
     size_t bad_camera;      /* on a camera's failure: which */
     size_t bad_pair[2];     /* on a pair's failure (DLTCAL_ECOPLANAR,
@@ -1276,6 +1280,48 @@ DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
 DLTCAL_API int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
                                  void *work, size_t work_size,
                                  dltcal_rig_report *report /* out, may be NULL */);
+
+/* Calibrate rig in one call: dltcal_rig_start(), then dltcal_rig_refine()
+ * in stages, as `dltcal calibrate-rig` and Python's dltcal.calibrate_rig
+ * run it.
+ *
+ * The stages: when some camera has an intrinsic free beyond fx, fy, cx,
+ * cy (one its lens model has; the skew counts), a first refinement frees
+ * only those four of each camera's free ones and cuts no outlier (a
+ * distortion started at 0 while the poses are still rough can run off to
+ * another minimum); then the refinement with every free intrinsic and the
+ * cut of opt->reject_outliers. Each is dltcal_rig_refine() with opt's
+ * max_iterations and k_sigma, so that the result is, bit for bit, those
+ * calls made by hand; free is changed for the first stage and put back.
+ * opt->progress sees round 0 during the first stage, then the rounds of
+ * the last (1, then one per change of the outlier marks).
+ *
+ * work[work_size]: at least dltcal_rig_work_size(ncams, nfree, nobs)
+ *   bytes, nfree the larger of 6 ncams (the start) and what
+ *   dltcal_rig_refine() asks for the cameras as given (6 per camera not
+ *   held plus each camera's free intrinsics that its lens model has, the
+ *   skew counting); the caller owns it; its contents are scratch.
+ * opt (may be NULL: the defaults, no cut), report (out, may be NULL): the
+ *   last call's report, with rounds and iterations summed over the
+ *   refinements (a refinement that failed counts as one round) and
+ *   rms_start_px the start's RMS. report->rounds says where a failure
+ *   was: 0 in the arguments or the start (its report, bad_camera,
+ *   bad_pair, ncomponents as dltcal_rig_start says them), 1 or more in
+ *   the refinement (bad_camera, bad_body as dltcal_rig_refine says them).
+ *
+ * Returns DLTCAL_OK, or
+ *   DLTCAL_EINVAL      what either call refuses (dltcal_rig_start's
+ *                      arguments, opt as dltcal_rig_refine checks it, no
+ *                      camera held, the workspace above too small), found
+ *                      before the start: rig is not changed;
+ *   DLTCAL_ENONFINITE  a non-finite pixel or intrinsic (before the start:
+ *                      rig is not changed), or the refinement's;
+ *   any other status of dltcal_rig_start() (the cameras' poses and the
+ *   bodies are then unspecified) or of dltcal_rig_refine() (rig holds the
+ *   state it reached: an answer only on DLTCAL_OK). */
+DLTCAL_API int dltcal_rig_calibrate(dltcal_rig *rig, const dltcal_rig_options *opt,
+                                    void *work, size_t work_size,
+                                    dltcal_rig_report *report /* out, may be NULL */);
 
 /* Move rig into another frame: X' = s R X + t for every body and camera
  * (poses: R' = R_cam R^T, t' = s t_cam - R' t; centres C' = s R C + t;
