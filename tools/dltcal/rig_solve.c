@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
-/* rig_solve.c: dltcal calibrate-rig's calibration: the start without a
- * guess, the refinement (core intrinsics first, then all those free, then
- * the outliers cut), and every failure said by name: cameras, the groups
- * of the camera graph and what would join them, pairs, files and lines. */
+/* rig_solve.c: dltcal calibrate-rig's calibration: dltcal_rig_calibrate
+ * (the start without a guess, the refinement: core intrinsics first, then
+ * all those free, then the outliers cut), the trial of mirrored cameras,
+ * and every failure said by name: cameras, the groups of the camera graph
+ * and what would join them, pairs, files and lines. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -260,34 +261,13 @@ static void explain_refine(const rig_data *d, const dltcal_rig_report *r, int st
 
 /* --- the calibration ----------------------------------------------------- */
 
+/* The refinement's progress: round 0 is dltcal_rig_calibrate's first
+ * stage (the core intrinsics), then the rounds of all those free. */
 static void progress(void *ctx, int round, int iteration, double rms)
 {
-    const char *stage = ctx;
-    cli_progress_text(RIG_SUB, "%s: refinement %d, step %d, RMS %.4f px", stage, round,
-                      iteration, rms);
-}
-
-/* The refinement with the intrinsics of mask free (of those free), and
- * the outlier cut when cut. */
-static int refine(const rig_options *o, rig_data *d, unsigned mask, int cut, const char *stage,
-                  void *work, size_t size)
-{
-    unsigned keep[DLTCAL_RIG_MAX_CAMERAS];
-    for (size_t k = 0; k < d->ncams; k++) {
-        keep[k] = d->cams[k].free;
-        d->cams[k].free &= mask;
-    }
-    dltcal_rig_options opt = {0};
-    opt.max_iterations = o->max_iterations;
-    opt.reject_outliers = cut;
-    opt.k_sigma = o->k_sigma;
-    opt.progress = progress;
-    opt.progress_ctx = (void *)stage;
-    const int st = dltcal_rig_refine(&d->rig, &opt, work, size, &d->report);
-    cli_progress_end();
-    for (size_t k = 0; k < d->ncams; k++)
-        d->cams[k].free = keep[k];
-    return st;
+    (void)ctx;
+    cli_progress_text(RIG_SUB, "%s: refinement %d, step %d, RMS %.4f px",
+                      round ? "all" : "core intrinsics", round ? round : 1, iteration, rms);
 }
 
 /* The workspace of the largest system: every camera's pose and all its
@@ -301,28 +281,21 @@ static size_t work_size(const rig_data *d)
 }
 
 /* The start, then the core intrinsics, then all those free (and the
- * outliers cut). *in_start: 1 when the start failed. */
+ * outliers cut): dltcal_rig_calibrate. *in_start: 1 when the start
+ * failed. */
 static int calibrate(const rig_options *o, rig_data *d, void *work, size_t size,
                      int *in_start)
 {
     cli_progress_text(RIG_SUB, "the start: %zu cameras, %zu bodies, %zu observations",
                       d->ncams, d->nbodies, d->nobs);
-    int st = dltcal_rig_start(&d->rig, work, size, &d->report);
+    dltcal_rig_options opt = {0};
+    opt.max_iterations = o->max_iterations;
+    opt.reject_outliers = !o->keep_outliers;
+    opt.k_sigma = o->k_sigma;
+    opt.progress = progress;
+    const int st = dltcal_rig_calibrate(&d->rig, &opt, work, size, &d->report);
     cli_progress_end();
-    *in_start = st != DLTCAL_OK;
-    if (st != DLTCAL_OK)
-        return st;
-    /* the core intrinsics first: a distortion started at 0 with the poses
-     * still rough can run off to another minimum */
-    const unsigned core = 1u << DLTCAL_PARAM_FX | 1u << DLTCAL_PARAM_FY |
-                          1u << DLTCAL_PARAM_CX | 1u << DLTCAL_PARAM_CY;
-    int staged = 0;
-    for (size_t k = 0; k < d->ncams; k++)
-        staged |= (d->cams[k].free & ~core) != 0;
-    if (staged)
-        st = refine(o, d, core, 0, "core intrinsics", work, size);
-    if (st == DLTCAL_OK)
-        st = refine(o, d, ~0u, !o->keep_outliers, "all", work, size);
+    *in_start = st != DLTCAL_OK && d->report.rounds == 0;
     return st;
 }
 
