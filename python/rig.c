@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
 /*
- * rig.c: dltcal._dltcal's rig calibration (dltcal_rig_start,
+ * rig.c: dltcal._dltcal's rig calibration (dltcal_rig_calibrate,
  * dltcal_rig_refine, dltcal_rig_transform, dltcal_rig_wand_lengths) and
  * the alignments (dltcal_align_*). The rig's cameras, bodies and
  * observations are numpy arrays of records.h's records, made and checked
@@ -96,9 +96,10 @@ static size_t free_rows(const dltcal_rig *rig)
 }
 
 /* rig_run(cams, bodies, obs, weight, outlier, wand_length, board, start,
- * options (a rig_options record)) -> (stage, status, start report, refine
- * report): stage "start" or "refine", the call that returned status (the
- * refinement runs only when the start, if asked for, succeeded). */
+ * options (a rig_options record)) -> (stage, status, report): with start,
+ * dltcal_rig_calibrate (the start, then the refinement in stages), else
+ * dltcal_rig_refine from the state given; stage "start" or "refine", where
+ * status came from (the report's rounds: 0 when the start failed). */
 static PyObject *py_rig_run(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -116,33 +117,28 @@ static PyObject *py_rig_run(PyObject *self, PyObject *args)
     rig_ r;
     if (rig_from(o, wand, &r) < 0)
         return NULL;
-    PyObject *rep[2] = { dltcal__py_new(NULL, 0, NULL, DLTCAL_PY_REC_RIG_REPORT),
-                         dltcal__py_new(NULL, 0, NULL, DLTCAL_PY_REC_RIG_REPORT) };
+    PyObject *rep = dltcal__py_new(NULL, 0, NULL, DLTCAL_PY_REC_RIG_REPORT);
     const size_t nc = r.rig.ncams, nobs = r.rig.nobs;
     size_t size = dltcal_rig_work_size(nc, 6 * nc, nobs);
     const size_t refine = dltcal_rig_work_size(nc, free_rows(&r.rig), nobs);
     size = refine > size ? refine : size;
     void *work = size ? malloc(size) : NULL;
-    if (!rep[0] || !rep[1] || !work) {
-        Py_XDECREF(rep[0]); Py_XDECREF(rep[1]);
+    if (!rep || !work) {
+        Py_XDECREF(rep);
         free(work);
         rig_free(&r);
-        return rep[0] && rep[1] ? PyErr_NoMemory() : NULL;
+        return rep ? PyErr_NoMemory() : NULL;
     }
-    int st = DLTCAL_OK;
-    const char *stage = "start";
+    dltcal_rig_report *report = DATA(rep);
+    int st;
     Py_BEGIN_ALLOW_THREADS
-    if (start)
-        st = dltcal_rig_start(&r.rig, work, size, DATA(rep[0]));
-    if (st == DLTCAL_OK) {
-        stage = "refine";
-        st = dltcal_rig_refine(&r.rig, &opt, work, size, DATA(rep[1]));
-    }
+    st = start ? dltcal_rig_calibrate(&r.rig, &opt, work, size, report)
+               : dltcal_rig_refine(&r.rig, &opt, work, size, report);
     Py_END_ALLOW_THREADS
     free(work);
     rig_free(&r);
-    return Py_BuildValue("(siNN)", stage, st, dltcal__py_frozen(rep[0]),
-                         dltcal__py_frozen(rep[1]));
+    const char *stage = start && report->rounds == 0 ? "start" : "refine";
+    return Py_BuildValue("(siN)", stage, st, dltcal__py_frozen(rep));
 }
 
 /* rig_wand_lengths(cams, bodies, obs, outlier, wand_length, options (a

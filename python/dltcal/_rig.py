@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Copyright (c) 2026 The dltcal authors
 """dltcal.calibrate_rig, its result dltcal.Rig, and the alignments that put
-a rig in the lab's frame (dltcal_rig_start(3), dltcal_rig_refine(3),
+a rig in the lab's frame (dltcal_rig_calibrate(3), dltcal_rig_refine(3),
 dltcal_rig_transform(3), dltcal_align_similarity(3) and the others,
 dltcal_rig_wand_lengths(3))."""
 import numbers
@@ -167,10 +167,12 @@ def _behind(cams, bodies, obs, wand_length, board):
     return int(counts.argmax()) if counts.any() else None
 
 
-def _failed(stage, status, report, cams, behind):
+def _failed(stage, status, report, cams, behind, start):
     """Raise the status of calibrate_rig's call with its detail."""
-    what = "calibrate_rig (%s)" % ("dltcal_rig_start" if stage == "start" else
-                                   "dltcal_rig_refine")
+    what = "calibrate_rig (%s)" % (
+        "dltcal_rig_refine" if not start else
+        "dltcal_rig_calibrate: the start" if stage == "start" else
+        "dltcal_rig_calibrate: the refinement")
     r = report[()]
     detail = dict(report=Report(report))
     if status == DisconnectedError.status:
@@ -191,8 +193,10 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
                   free=(), fix_pose=(0,), weights=None, reject_outliers=True, k_sigma=0.0,
                   max_iterations=0, body_start=None):
     """Calibrate several cameras together from what they all see: 3D points,
-    a wand of known length, or a board of known points (dltcal_rig_start
-    then dltcal_rig_refine: no guess of the poses is needed).
+    a wand of known length, or a board of known points
+    (dltcal_rig_calibrate: dltcal_rig_start, then dltcal_rig_refine in
+    stages, the focal lengths and principal points first when more is
+    free, as dltcal calibrate-rig; no guess of the poses is needed).
 
     cameras: a sequence of 1 to 32 starting cameras: dltcal.Camera,
       mrcal.cameramodel, Calibration, or (lensmodel, intrinsics) pairs:
@@ -220,21 +224,22 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
       the world frame; with points alone, hold two to fix the scale too.
     weights: (N,) each observation's weight (>= 0, relative 1/sigma), or
       None.
-    reject_outliers: the k_sigma cut of dltcal_rig_refine (default True);
+    reject_outliers: the k_sigma cut of the last refinement (default True);
       k_sigma (0: 5), max_iterations (0: the library's) per round.
     body_start: None (default): dltcal_rig_start finds every pose and body
       from the intrinsics alone; or (nbodies, 6) each body's starting state
       (dltcal_rig_body.x: a point's X Y Z, a wand's centre and unit
       direction, a board's rotation vector and translation, board to
-      world), and the cameras' own poses start the refinement.
+      world), and the cameras' own poses start the refinement (one
+      dltcal_rig_refine, no stages).
 
     Returns a dltcal.Rig: .cameras (dltcal.Camera per camera, posed in the
     rig's world frame: x_cam = R X + t; .report a dltcal.Report of its
     dltcal_rig_camera_state: status, n_obs, n_outliers, rms_px, sigma,
     sigma_rot, sigma_centre, component; .sigmas by parameter name),
     .report (dltcal_rig_report: n_obs, n_outliers, n_params, rms_px,
-    rms_start_px, sigma_px, iterations, rounds, ncomponents; 'start', the
-    start's report), .bodies (kind, status, x per body), .outliers (N,)
+    rms_start_px (the start's), sigma_px, iterations and rounds (over the
+    stages), ncomponents), .bodies (kind, status, x per body), .outliers (N,)
     bool in the order of observations, .to_mrcal() (an mrcal.cameramodel
     per camera), .wand_lengths(), .transform(), .triangulate().
 
@@ -280,14 +285,15 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
         w = floats(weights, "weights", (len(order),))[order]
     state = _state(cams, free, fix_pose)
     outlier = _np.zeros(len(order), _np.uint8)
-    stage, status, rep0, rep1 = _dltcal.rig_run(
+    stage, status, rep = _dltcal.rig_run(
         state, rec_b, obs, w, outlier, float(wand_length or 0.0), board, body_start is None,
         _options(reject_outliers, k_sigma, max_iterations))
     if status:
-        _failed(stage, status, rep0 if stage == "start" else rep1, state,
-                lambda: _behind(state, rec_b, obs, float(wand_length or 0.0), board))
+        _failed(stage, status, rep, state,
+                lambda: _behind(state, rec_b, obs, float(wand_length or 0.0), board),
+                body_start is None)
     return Rig(state, rec_b, obs, outlier, order, float(wand_length or 0.0), board,
-               Report(rep1, extra={"start": Report(rep0)}), [c.imagersize for c in cams])
+               Report(rep), [c.imagersize for c in cams])
 
 
 class Rig:
@@ -300,9 +306,10 @@ class Rig:
       (13,), sigma_rot (3,) rad about the world's axes, sigma_centre (3,)
       in the world unit, component) and .sigmas ({parameter name: 1-sigma}
       of its intrinsics, 0 for those held).
-    report: the dltcal_rig_report of the refinement (n_obs, n_outliers,
-      n_params, rms_px, rms_start_px, sigma_px, iterations, rounds,
-      ncomponents), and 'start', dltcal_rig_start's.
+    report: the dltcal_rig_report of dltcal_rig_calibrate (n_obs,
+      n_outliers, n_params, rms_px, rms_start_px: the start's, sigma_px,
+      iterations and rounds: over the refinements, ncomponents), or of
+      dltcal_rig_refine from body_start.
     bodies: a dltcal.Report of the bodies (kind, first, n, x (6,), status:
       UnseenError's code for a body its observations do not determine).
     outliers: (N,) bool, the observations the refinement cut, in the order

@@ -160,10 +160,10 @@ def triangulate_c(ref, cams, q):
 
 def rig_c(ref, state, bodies, obs, wand_length=0.0, board=None, weight=None,
           reject_outliers=True, start=True):
-    """dltcal_rig_start (if start), then dltcal_rig_refine, through ctypes on
-    the caller's record arrays (changed in place, as the library changes
-    them). Returns (status of the last call, its report record, the
-    outlier marks)."""
+    """dltcal_rig_calibrate (if start: the start, then the refinement in
+    stages), else dltcal_rig_refine, through ctypes on the caller's record
+    arrays (changed in place, as the library changes them). Returns
+    (status, the report record, the outlier marks)."""
     lib = ref.lib
     lib.dltcal_rig_work_size.restype = ctypes.c_size_t
     outlier = np.zeros(len(obs), np.uint8)
@@ -191,11 +191,6 @@ def rig_c(ref, state, bodies, obs, wand_length=0.0, board=None, weight=None,
     rep = np.zeros((), DT["rig_report"])
     opt = np.zeros((), DT["rig_options"])
     opt["reject_outliers"] = reject_outliers
-    st = 0
-    if start:
-        st = lib.dltcal_rig_start(_ptr(rig), _ptr(work), ctypes.c_size_t(size), _ptr(rep))
-    if st == 0:
-        rep = np.zeros((), DT["rig_report"])
-        st = lib.dltcal_rig_refine(_ptr(rig), _ptr(opt), _ptr(work), ctypes.c_size_t(size),
-                                   _ptr(rep))
+    call = lib.dltcal_rig_calibrate if start else lib.dltcal_rig_refine
+    st = call(_ptr(rig), _ptr(opt), _ptr(work), ctypes.c_size_t(size), _ptr(rep))
     return st, rep, outlier

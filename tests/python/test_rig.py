@@ -3,18 +3,21 @@
 """calibrate_rig on rigs made without dltcal (tests/python/rigsynth.py:
 numpy and mrcal.project): 2 to 8 cameras, pinhole and OPENCV5, wand and
 board; noise-free back to the truth to 1e-9 and bit for bit what
-dltcal_rig_start and dltcal_rig_refine give through ctypes on the same
-input; every status the rig can meet raised as its class with its detail
-(the groups of a disconnected graph, the camera, the pair); the results
-as mrcal models; the alignments (bit for bit the C's), the wand's lengths,
-a change of frame."""
+dltcal_rig_calibrate gives through ctypes on the same input; the cameras
+`dltcal calibrate-rig` gives on the same data; every status the rig can
+meet raised as its class with its detail (the groups of a disconnected
+graph, the camera, the pair); the results as mrcal models; the
+alignments (bit for bit the C's), the wand's lengths, a change of
+frame."""
 import ctypes
+import os
+import subprocess
 
 import numpy as np
 import pytest
 
 import dltcal
-from conftest import DT, rig_c
+from conftest import BUILD, DT, rig_c
 from rigsynth import WAND, Rig, rotvec_matrix
 
 mrcal = pytest.importorskip("mrcal")
@@ -100,6 +103,49 @@ def test_noise_free_rig_back_to_the_truth_and_equal_to_c(ref, nc, model, kind):
     assert np.array_equal(rig.outliers[order], outl.astype(bool))
 
 
+def write_inputs(tmp, t, cams, obs):
+    """The starting models (every number at 17 digits) and the wand's
+    tracks ('# frame point camera u v', 1-based) for dltcal calibrate-rig;
+    the starting cameras as those files hold them."""
+    paths = [str(tmp / ("start%d.cameramodel" % k)) for k in range(len(cams))]
+    for (m, p), path in zip(cams, paths):
+        with open(path, "w") as f:
+            f.write("{'lensmodel': '%s', 'intrinsics': [%s], 'extrinsics': [0, 0, 0, 0, 0, 0], "
+                    "'imagersize': [1280, 960]}\n" % (m, ", ".join("%.17g" % x for x in p)))
+    rows = ["# frame point camera u v"] + ["%d %d %d %.17g %.17g" % (
+        int(b) + 1, int(i) + 1, int(k) + 1, u, v) for k, b, i, u, v in obs]
+    (tmp / "wand.vnl").write_text("\n".join(rows) + "\n")
+    return paths, [(m, mrcal.cameramodel(path).intrinsics()[1]) for (m, _), path in
+                   zip(cams, paths)]
+
+
+def test_the_command_gives_the_same_cameras(tmp_path):
+    """dltcal calibrate-rig and calibrate_rig on one OPENCV5 wand rig (0.3 px
+    of noise, the start's focal lengths 2 % off and no distortion, every
+    intrinsic free, the outliers cut): the same cameras to 1e-12, both being
+    dltcal_rig_calibrate (the module refined once, the command in stages)."""
+    t, rng = make(4, "LENSMODEL_OPENCV5", "wand", seed=11)
+    obs = t.obs[np.lexsort((t.obs[:, 0], t.obs[:, 2], t.obs[:, 1]))]  # the command's order
+    obs[:, 3:] = np.round(obs[:, 3:] + rng.normal(0, 0.3, (len(obs), 2)), 6)
+    cams = [(m, np.r_[p[:2] * (1.02, 0.98), p[2:4], np.zeros(len(p) - 4)])
+            for m, p, _R, _t in t.cams]
+    paths, cams = write_inputs(tmp_path, t, cams, obs)
+    out = tmp_path / "out"
+    r = subprocess.run([os.path.join(BUILD, "dltcal"), "calibrate-rig", "--models",
+                        ",".join(paths), "--wand-length", str(WAND), str(tmp_path / "wand.vnl"),
+                        "--outdir", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rig = dltcal.calibrate_rig(cams, obs, bodies="wand", wand_length=WAND, free="all")
+    assert rig.report["rounds"] >= 2 and rig.report["n_outliers"] == 0
+    for k, c in enumerate(rig.cameras):
+        m = mrcal.cameramodel(str(out / ("camera-%d.cameramodel" % k)))
+        rt = m.extrinsics_rt_fromref()
+        e = max(np.max(np.abs(m.intrinsics()[1] - c.intrinsics)) / c.intrinsics[0],
+                np.max(np.abs(mrcal.R_from_r(rt[:3]) - c.R)), np.max(np.abs(rt[3:] - c.t)))
+        print("camera %d: the command's and the module's %.3g apart" % (k, e))
+        assert e <= 1e-12
+
+
 def test_results_are_mrcal_models_in_the_world_frame():
     t, rng = make(4, "LENSMODEL_OPENCV5", "wand")
     rig = dltcal.calibrate_rig(starting(t, rng), t.obs, bodies="wand", wand_length=WAND,
@@ -154,7 +200,7 @@ def test_known_start_refines_to_the_same():
         x[b, :3] = X.mean(axis=0)
         x[b, 3:] = (X[1] - X[0]) / np.linalg.norm(X[1] - X[0])
     rig = dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND, body_start=x)
-    assert error(rig, t) <= 1e-12 and rig.report["start"]["n_obs"] == 0
+    assert error(rig, t) <= 1e-12 and rig.report["rms_start_px"] <= 1e-9
 
 
 def test_free_per_camera():
