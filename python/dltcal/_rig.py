@@ -171,8 +171,9 @@ def _failed(stage, status, report, cams, behind, start):
     """Raise the status of calibrate_rig's call with its detail."""
     what = "calibrate_rig (%s)" % (
         "dltcal_rig_refine" if not start else
-        "dltcal_rig_calibrate: the start" if stage == "start" else
-        "dltcal_rig_calibrate: the refinement")
+        "dltcal_rig_calibrate: the refinement" if stage == "refine" else
+        "dltcal_rig_calibrate: its arguments" if status == InvalidError.status else
+        "dltcal_rig_calibrate: the start")
     r = report[()]
     detail = dict(report=Report(report))
     if status == DisconnectedError.status:

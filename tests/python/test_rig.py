@@ -343,6 +343,8 @@ def test_bad_arguments():
         dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND, free=("k1",))
     with pytest.raises(ValueError, match="fix_pose"):
         dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND, fix_pose=(5,))
+    with pytest.raises(dltcal.InvalidError, match="dltcal_rig_calibrate: its arguments"):
+        dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND, fix_pose=())
     with pytest.raises(ValueError, match="bodies"):
         dltcal.calibrate_rig(cams, t.obs, bodies="stick", wand_length=WAND)
     with pytest.raises(TypeError, match="masked"):
