@@ -1303,7 +1303,7 @@ DLTCAL_API int dltcal_rig_refine(dltcal_rig *rig, const dltcal_rig_options *opt,
  *   skew counting); the caller owns it; its contents are scratch.
  * opt (may be NULL: the defaults, no cut), report (out, may be NULL): the
  *   last call's report, with rounds and iterations summed over the
- *   refinements (a refinement that failed counts as one round) and
+ *   refinements (a refinement that failed counts at least one) and
  *   rms_start_px the start's RMS. report->rounds says where a failure
  *   was: 0 in the arguments or the start (its report, bad_camera,
  *   bad_pair, ncomponents as dltcal_rig_start says them), 1 or more in
