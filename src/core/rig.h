@@ -92,6 +92,15 @@ int dltcal__rig_layout(void *work, size_t work_size, size_t ncams,
  * the culprit. Returns DLTCAL_OK, DLTCAL_EINVAL or DLTCAL_ENONFINITE. */
 int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *report);
 
+/* The options with their defaults into o (opt NULL: all defaults).
+ * Returns 0, or -1 when they are invalid. */
+int dltcal__rig_options(const dltcal_rig_options *opt, const dltcal_rig *rig,
+                        dltcal_rig_options *o /* out */);
+
+/* The rows of the reduced camera system at most: 6 per free pose and each
+ * camera's free intrinsics (those its lens model has, and the skew). */
+size_t dltcal__rig_nfree(const dltcal_rig *rig);
+
 /* 1 if observation i takes part: not an outlier, weight above 0. */
 int dltcal__rig_obs_used(const dltcal_rig *rig, size_t i);
 

@@ -22,30 +22,19 @@ static unsigned own_free(const dltcal_rig_camera_state *s)
     return s->free & (((1u << np) - 1) | 1u << DLTCAL_PARAM_SKEW);
 }
 
-static int popcount(unsigned m)
-{
-    int n = 0;
-    for (; m; m &= m - 1)
-        n++;
-    return n;
-}
-
 /* The options valid (NULL: the defaults), a camera held, the workspace
  * large enough for the start and the widest refinement. Called after
  * dltcal__rig_check. */
 static int check_more(const dltcal_rig *rig, const dltcal_rig_options *opt,
                       const void *work, size_t work_size)
 {
-    if (opt && (opt->max_iterations < 0 || !(opt->k_sigma >= 0) ||
-                !(opt->k_sigma < dltcal__inf()) ||
-                (opt->reject_outliers && !rig->outlier)))
+    dltcal_rig_options o;
+    if (dltcal__rig_options(opt, rig, &o) != 0)
         return DLTCAL_EINVAL;
-    size_t nfree = 0;
     int held = 0;
-    for (size_t k = 0; k < rig->ncams; k++) {
+    for (size_t k = 0; k < rig->ncams; k++)
         held |= rig->cams[k].fix_pose != 0;
-        nfree += (rig->cams[k].fix_pose ? 0 : 6) + (size_t)popcount(own_free(&rig->cams[k]));
-    }
+    size_t nfree = dltcal__rig_nfree(rig);
     if (nfree < 6 * rig->ncams)
         nfree = 6 * rig->ncams; /* the start's */
     const size_t need = dltcal_rig_work_size(rig->ncams, nfree, rig->nobs);

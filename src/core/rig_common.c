@@ -358,3 +358,34 @@ int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
     rig->wand_length *= s;
     return DLTCAL_OK;
 }
+
+/* The options with their defaults. Returns 0 or -1 (invalid). */
+int dltcal__rig_options(const dltcal_rig_options *opt, const dltcal_rig *rig,
+                        dltcal_rig_options *o)
+{
+    const dltcal_rig_options zero = {0};
+    *o = opt ? *opt : zero;
+    if (o->max_iterations < 0 || !(o->k_sigma >= 0) ||
+        !(o->k_sigma < dltcal__inf()) || (o->reject_outliers && !rig->outlier))
+        return -1;
+    if (!o->max_iterations)
+        o->max_iterations = DLTCAL_MAX_ITER;
+    if (o->k_sigma == 0)
+        o->k_sigma = 5;
+    return 0;
+}
+
+/* The rows of the reduced system at most: 6 per free pose and each
+ * camera's free intrinsics. */
+size_t dltcal__rig_nfree(const dltcal_rig *rig)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < rig->ncams; k++) {
+        const dltcal_rig_camera_state *s = &rig->cams[k];
+        const int np = dltcal_lensmodel_nparams(s->lens.lensmodel);
+        n += s->fix_pose ? 0 : 6;
+        for (int a = 0; a < DLTCAL_NPARAMS; a++)
+            n += (s->free >> a & 1u) && (a < np || a == DLTCAL_PARAM_SKEW);
+    }
+    return n;
+}

@@ -38,22 +38,6 @@ static int popcount(dltcal__rig_mask m)
     return n;
 }
 
-/* The options with their defaults. Returns 0 or -1 (invalid). */
-static int resolve(const dltcal_rig_options *opt, const dltcal_rig *rig,
-                   dltcal_rig_options *o)
-{
-    const dltcal_rig_options zero = {0};
-    *o = opt ? *opt : zero;
-    if (o->max_iterations < 0 || !(o->k_sigma >= 0) ||
-        !(o->k_sigma < dltcal__inf()) || (o->reject_outliers && !rig->outlier))
-        return -1;
-    if (!o->max_iterations)
-        o->max_iterations = DLTCAL_MAX_ITER;
-    if (o->k_sigma == 0)
-        o->k_sigma = 5;
-    return 0;
-}
-
 /* Camera k's state from the rig: R, C = -R' t, its intrinsics and which
  * of them are free. */
 static void load_camera(const dltcal_rig_camera_state *s, dltcal__rig_cam *c)
@@ -468,21 +452,6 @@ static int setup(dltcal__rig_ws *ws, round_info *info, dltcal_rig_report *rep)
     return take_part(ws, info, rep);
 }
 
-/* The rows of the reduced system at most: 6 per free pose and each
- * camera's free intrinsics. */
-static size_t nfree_bound(const dltcal_rig *rig)
-{
-    size_t n = 0;
-    for (size_t k = 0; k < rig->ncams; k++) {
-        const dltcal_rig_camera_state *s = &rig->cams[k];
-        const int np = dltcal_lensmodel_nparams(s->lens.lensmodel);
-        n += s->fix_pose ? 0 : 6;
-        for (int a = 0; a < DLTCAL_NPARAMS; a++)
-            n += (s->free >> a & 1u) && (a < np || a == DLTCAL_PARAM_SKEW);
-    }
-    return n;
-}
-
 static int refine(dltcal_rig *rig, const dltcal_rig_options *opt, void *work,
                   size_t work_size, dltcal_rig_report *rep)
 {
@@ -494,8 +463,8 @@ static int refine(dltcal_rig *rig, const dltcal_rig_options *opt, void *work,
         st = precheck(rig, rep);
     if (st != DLTCAL_OK)
         return st;
-    if (resolve(opt, rig, &o) != 0 ||
-        dltcal__rig_layout(work, work_size, rig->ncams, nfree_bound(rig),
+    if (dltcal__rig_options(opt, rig, &o) != 0 ||
+        dltcal__rig_layout(work, work_size, rig->ncams, dltcal__rig_nfree(rig),
                            rig->nobs, &ws) != DLTCAL_OK)
         return DLTCAL_EINVAL;
     ws.rig = rig;
