@@ -67,6 +67,36 @@ static int ray(const camera *c, double u, double v, double d[3])
     return 0;
 }
 
+/* The rays of pixel (u, v)'s ss x ss samples (row by row) into d, ok[i]
+ * 0 where a sample has none. Through a lens, one mrcal_unproject call for
+ * the pixel's samples (each allocates: one call a sample made the
+ * renderer's time mostly malloc's); sample by sample if it fails, or
+ * when there are more than RAYS_MAX. Each ray is the one ray() gives. */
+enum { RAYS_MAX = 64 };
+static void rays(const camera *c, double u, double v, int ss, double (*d)[3],
+                 unsigned char *ok)
+{
+    const int n = ss * ss;
+    mrcal_point2_t q[RAYS_MAX];
+    mrcal_point3_t r[RAYS_MAX];
+    for (int i = 0; i < n && n <= RAYS_MAX; i++) {
+        q[i].x = u - 0.5 + (i % ss + 0.5) / ss;
+        q[i].y = v - 0.5 + (i / ss + 0.5) / ss;
+    }
+    if (c->pinhole || n > RAYS_MAX || !mrcal_unproject(r, q, n, &c->lens, c->m->intrinsics)) {
+        for (int i = 0; i < n; i++)
+            ok[i] = ray(c, u - 0.5 + (i % ss + 0.5) / ss, v - 0.5 + (i / ss + 0.5) / ss,
+                        d[i]) == 0;
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        const double p[3] = {r[i].x, r[i].y, r[i].z};
+        for (int j = 0; j < 3; j++) /* R^T p */
+            d[i][j] = c->R[0][j] * p[0] + c->R[1][j] * p[1] + c->R[2][j] * p[2];
+        ok[i] = 1;
+    }
+}
+
 int render_tags(const dltcal_model *model, const dltcal_layout *layout,
                 const render_options *opt, render_image *out, dltcal_error *err)
 {
@@ -153,11 +183,17 @@ int render_tags(const dltcal_model *model, const dltcal_layout *layout,
         int v1 = front ? (int)ceil(fmin(vmax + 2, H - 1)) : -1;
         for (int v = v0; v <= v1; v++)
             for (int u = u0; u <= u1; u++) {
-                double delta = 0;
+                double delta = 0, dd[RAYS_MAX][3];
+                unsigned char ok[RAYS_MAX];
+                const int batch = ss * ss <= RAYS_MAX;
+                if (batch)
+                    rays(&cam, u, v, ss, dd, ok);
                 for (int sy = 0; sy < ss; sy++)
                     for (int sx = 0; sx < ss; sx++) {
-                        double d[3];
-                        if (ray(&cam, u - 0.5 + (sx + 0.5) / ss, v - 0.5 + (sy + 0.5) / ss, d))
+                        double one[3], *d = batch ? dd[sy * ss + sx] : one;
+                        if (batch ? !ok[sy * ss + sx]
+                                  : ray(&cam, u - 0.5 + (sx + 0.5) / ss,
+                                        v - 0.5 + (sy + 0.5) / ss, one) != 0)
                             continue;
                         double den = nrm[0] * d[0] + nrm[1] * d[1] + nrm[2] * d[2];
                         if (den == 0)
