@@ -303,7 +303,9 @@ $(BUILD)/tests/dltcal/check_endtoend: $(BUILD)/obj/tests/dltcal/check_endtoend.o
 # script (CHECK_SCRIPTS=0): the unsanitized make check runs every suite
 # and script on both solvers, and the sanitized first pass every one on
 # LAPACK. The checks of the tree itself (layout, deps.sh, the mutants'
-# patterns, the ABI) run once, in the unsanitized LAPACK pass.
+# patterns, the ABI) run once, in the unsanitized LAPACK pass; the
+# documentation's examples in the LAPACK passes (their printed answers are
+# LAPACK's, to the digit).
 CHECK_COUNTS ?=
 CHECK_SCRIPTS ?= 1
 CHECK_SUITES ?=
@@ -335,9 +337,9 @@ check-run: $(if $(filter 0,$(CHECK_SCRIPTS)),$(LIB_A),all $(BUILD)/dltcal-demo $
            $(RUN_TESTS)
 	@set -e; for t in $(RUN_TESTS); do echo "== $$t"; s=$$(date +%s); $$t; \
 	    echo "== $$t: $$(( $$(date +%s) - s )) s"; done
-	@[ "$(CHECK_SCRIPTS)" = 0 ] || SAN_FLAGS="$(SAN_FLAGS)" LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" \
-	    SANITIZE=$(SANITIZE) WITH_LAPACK=$(WITH_LAPACK) \
-	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),$(WITH_LAPACK),0) \
+	@[ "$(CHECK_SCRIPTS)$(WITH_LAPACK)" != 11 ] || SAN_FLAGS="$(SAN_FLAGS)" \
+	    LIBS="$(WF_A) $(LIB_A) $(WF_LIBS) $(LAPACK_LIBS)" SANITIZE=$(SANITIZE) WITH_LAPACK=1 \
+	    EXAMPLES_EXACT=$(if $(filter 0,$(SANITIZE)),1,0) \
 	    tests/lib/run_counted.sh run_examples.sh tests/tree/run_examples.sh $(BUILD)
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_exports.sh tests/tree/check_exports.sh $(BUILD); fi
 	@if [ "$(CHECK_SCRIPTS)" = 1 ]; then tests/lib/run_counted.sh check_cli.sh tests/dltcal/check_cli.sh $(BUILD); fi
