@@ -354,6 +354,20 @@ def test_outputs(tmp):
                        text=True)
     check(p.returncode == 0 and os.path.getsize(png) > 0,
           "dltcal plot residuals draws them (a panel per camera): exit %d" % p.returncode)
+    # An --export file that cannot be put in place (a folder stands where
+    # camchain.yaml goes): nothing of the rig is written, the models and
+    # --residuals included (one batch).
+    out = os.path.join(tmp, "out-blocked")
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(os.path.join(out, "camchain.yaml"))
+    p = rt.run(DLTCAL, args + ["--focal-px", "1150", "--imagersize", "1280", "1024",
+                               "--residuals", os.path.join(tmp, "blocked.vnl"),
+                               "--export", "kalibr", "--outdir", out], 2)
+    left = sorted(set(os.listdir(out)) - {"camchain.yaml"})
+    check(p.returncode == 2 and not left and "camchain.yaml" in p.stderr and
+          not os.path.exists(os.path.join(tmp, "blocked.vnl")),
+          "an --export file that cannot be written: exit %d, nothing else written (%s), "
+          "says: %s" % (p.returncode, left or "nothing", p.stderr.strip()))
     full = os.path.join(tmp, "full.vnl")
     os.symlink("/dev/full", full)
     expect_failure(tmp, "--residuals that cannot be written (a link to /dev/full), found "

@@ -3,7 +3,7 @@
 /* rig_output.c: what dltcal calibrate-rig writes: a model per camera
  * (with mrcal's optimization_inputs of a board rig), --dlt with its camera
  * profile, --export, --residuals; each checked before anything is
- * computed, none of them an input. */
+ * computed, none of them an input; all put in place by one batch. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
@@ -426,6 +426,75 @@ static int dlt_holds(const rig_options *o, const rig_data *d)
     return CLI_OK;
 }
 
+/* The bytes of a file written moments ago into *buf, *len (malloc'ed).
+ * Returns 0, or -1 (errno). */
+static int slurp(const char *path, char **buf, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    *buf = NULL;
+    *len = 0;
+    if (!f)
+        return -1;
+    size_t cap = 0;
+    for (;;) {
+        if (*len == cap) {
+            char *p = realloc(*buf, cap = cap ? 2 * cap : 4096);
+            if (!p)
+                break;
+            *buf = p;
+        }
+        const size_t got = fread(*buf + *len, 1, cap - *len, f);
+        *len += got;
+        if (got == 0)
+            break;
+    }
+    const int bad = ferror(f) || *len == cap;
+    fclose(f);
+    return bad ? -1 : 0;
+}
+
+/* --export: each file written into a scratch folder inside the outdir
+ * (the formats' writers write files, not bytes), then read back into the
+ * batch b under its own name, so that it is put in place with the rest,
+ * or not at all; the scratch folder is removed. */
+static int batch_exports(const rig_options *o, const rig_data *d, dltcal_file_batch *b)
+{
+    int any = 0;
+    for (int f = 0; f < CLI_NFORMATS; f++)
+        any |= o->exports[f];
+    if (!any)
+        return CLI_OK;
+    char *dir = in_dir(o->outdir, ".dltcal-export-XXXXXX");
+    if (!dir || !mkdtemp(dir)) {
+        cli_error(RIG_SUB, "%s: cannot make a scratch folder: %s", o->outdir,
+                  dir ? strerror(errno) : "out of memory");
+        free(dir);
+        return CLI_USAGE;
+    }
+    int st = write_exports(o, d, dir);
+    dltcal_error err = {0};
+    for (int f = 0; f < CLI_NFORMATS; f++)
+        for (size_t k = 0; o->exports[f] && k < export_files((cli_format)f, d->ncams); k++) {
+            char name[64], *buf = NULL;
+            size_t len = 0;
+            export_name((cli_format)f, k, name, sizeof name);
+            char *tmp = in_dir(dir, name), *path = in_dir(o->outdir, name);
+            if (st == CLI_OK && (!tmp || !path || slurp(tmp, &buf, &len) != 0))
+                cli_error(RIG_SUB, "%s: cannot read it back: %s", tmp ? tmp : name,
+                          strerror(errno)), st = CLI_USAGE;
+            else if (st == CLI_OK && dltcal_file_batch_add(b, path, buf, len, &err) != DLTCAL_OK)
+                st = cli_fail(RIG_SUB, &err);
+            if (tmp)
+                remove(tmp);
+            free(buf);
+            free(tmp);
+            free(path);
+        }
+    rmdir(dir);
+    free(dir);
+    return st;
+}
+
 int rig_write(const rig_options *o, rig_data *d, const rig_frame *f)
 {
     dltcal_file_batch b = {0};
@@ -437,12 +506,11 @@ int rig_write(const rig_options *o, rig_data *d, const rig_frame *f)
         st = write_dlt(o, d, &b);
     if (st == CLI_OK && o->residuals)
         st = write_residuals(o, d, &b);
+    if (st == CLI_OK)
+        st = batch_exports(o, d, &b);
     if (st == CLI_OK && dltcal_file_batch_commit(&b, &err) != DLTCAL_OK)
         st = cli_fail(RIG_SUB, &err);
     dltcal_file_batch_abort(&b);
-    /* the other programs' files have no batch writer: after the rest */
-    if (st == CLI_OK)
-        st = write_exports(o, d, o->outdir);
     if (st == CLI_OK)
         rig_summary(stdout, o, d, f);
     return st;
