@@ -475,6 +475,22 @@ def fewer_axes(tmp, rng, cams, args):
                  for m, c in zip(ms, cams))
     check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (1 point, the origin): camera 0's "
           "axes kept, the origin moved, to %.1g (1e-9)" % ee)
+    # 2 points, the origin and +x: the truth's origin and x axis, turned
+    # about x by some Q (the old y kept as near as it can be): each camera's
+    # R is the truth's R Q and its t the truth's t.
+    two = tracks_file(tmp, "axes2.vnl", cams, [[(0, 0, 0), (0.4, 0, 0)]], rng)
+    r, out = calibrate(tmp, args + ["--axes", two])
+    ee = -1
+    if r.returncode == 0:
+        ms = rt.models(out, n)
+        Q = mrcal.R_from_r(cams[0][2][:3]).T @ mrcal.R_from_r(ms[0].extrinsics_rt_fromref()[:3])
+        ee = np.max(np.abs(Q[:, 0] - [1, 0, 0])) + np.max(np.abs(Q[0, :] - [1, 0, 0]))
+        for m, c in zip(ms, cams):
+            rtm = m.extrinsics_rt_fromref()
+            ee = max(ee, np.max(np.abs(mrcal.R_from_r(rtm[:3]) - mrcal.R_from_r(c[2][:3]) @ Q)),
+                     np.max(np.abs(rtm[3:] - c[2][3:])))
+    check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (2 points, origin and +x): the "
+          "truth's origin and x axis, one turn about x for every camera, to %.1g (1e-9)" % ee)
 
 
 def rt_centre_y(cam):
