@@ -249,4 +249,28 @@ check_refused "plot rig --depth 0" 2 "depth" -- \
     "$dltcal" plot rig "$tmp/rig/a.cameramodel" --depth 0
 check_refused "--points is plot rig's" 2 "--points is an option of plot rig" -- \
     "$dltcal" plot residuals "$tmp/res.vnl" --points "$tmp/rig/xyz.vnl"
+check_refused "--scale is plot residuals'" 2 "--scale is an option of plot residuals" -- \
+    "$dltcal" plot rig "$tmp/rig/a.cameramodel" --scale 2
+if "$dltcal" plot --depth 2 rig "$tmp/rig/a.cameramodel" --script > "$tmp/d.gp" 2> "$tmp/err" &&
+        grep -q "frustum 2 deep" "$tmp/d.gp"; then
+    ok "plot rig: an option before the kind is taken (--depth 2 rig ...)"
+else
+    fail "option before the kind: $(cat "$tmp/err")"
+fi
+# Names that a vnlog would read as a comment or as its empty field.
+cp "$tmp/rig/a.cameramodel" "$tmp/rig/#c.cameramodel"
+cp "$tmp/rig/a.cameramodel" "$tmp/rig/-.cameramodel"
+if "$dltcal" plot rig "$tmp/rig/#c.cameramodel" "$tmp/rig/-.cameramodel" > "$tmp/n.txt" 2> "$tmp/err" &&
+        [ "$(grep -v '^#' "$tmp/n.txt" | awk '{print $1}' | tr '\n' ' ')" = "?c ? " ]; then
+    ok "plot rig: a name starting with '#' or a lone '-' printed with '?' (still a row)"
+else
+    fail "vnlog names: $(cat "$tmp/n.txt" "$tmp/err")"
+fi
+# A gnuplot that stops reading at an error early in a long script: exit
+# 2 and said, not dltcal killed by SIGPIPE (141).
+printf '#!/bin/sh\nread line\necho "gnuplot: an error" >&2\nexit 1\n' > "$tmp/bin/gnuplot"
+{ echo '# X Y Z'; awk 'BEGIN { for (i = 0; i < 20000; i++) print i, 2 * i, 3 * i }'; } > "$tmp/rig/big.vnl"
+check_refused "a gnuplot that stops reading a long script" 2 "gnuplot failed" -- \
+    env PATH="$tmp/bin:$PATH" "$dltcal" plot rig "$tmp/rig/a.cameramodel" \
+    --points "$tmp/rig/big.vnl" -o "$tmp/x.png"
 exit $failed

@@ -4,6 +4,7 @@
  * and the rig drawn by gnuplot, or summed up as text. */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,12 +77,18 @@ static void residuals_script(FILE *f, const void *d, const char *terminal, const
     plot_script(f, d, terminal, output);
 }
 
-/* An option that only one kind takes, given to the other. */
-static int only_for(const plot_args *a, const char *kind, const char *option)
+/* The options that only one kind takes, given to the other (checked
+ * after the parse: the options may come before the kind). */
+static int kind_options(const plot_args *a, int rig)
 {
-    if (a->what && strcmp(a->what, kind) == 0)
+    const char *wrong = rig && a->scale > 0 ? "--scale"
+                        : rig && a->have_size ? "--imagersize"
+                        : !rig && a->points   ? "--points"
+                        : !rig && a->depth > 0 ? "--depth"
+                                               : NULL;
+    if (!wrong)
         return CLI_OK;
-    cli_error("plot", "%s is an option of plot %s", option, kind);
+    cli_error("plot", "%s is an option of plot %s", wrong, rig ? "residuals" : "rig");
     return CLI_USAGE;
 }
 
@@ -107,9 +114,9 @@ static int parse_args(int argc, char **argv, plot_args *a)
             a->have_size = 1, st = cli_imagersize("plot", argc, argv, a->size);
         else if (c == 'S')
             a->script = 1;
-        else if (c == 'P' && (st = only_for(a, "rig", "--points")) == CLI_OK)
+        else if (c == 'P')
             a->points = optarg;
-        else if (c == 'D' && (st = only_for(a, "rig", "--depth")) == CLI_OK)
+        else if (c == 'D')
             st = cli_positive("plot", "--depth", optarg, &a->depth);
         else if (c == 1 && !a->what)
             a->what = optarg;
@@ -128,6 +135,8 @@ static int parse_args(int argc, char **argv, plot_args *a)
     } else if (rig && a->nmodels == 0) {
         cli_error("plot", "plot rig: give the cameras' .cameramodel files");
         st = CLI_USAGE;
+    } else if (st == CLI_OK) {
+        st = kind_options(a, rig);
     }
     return st;
 }
@@ -158,9 +167,20 @@ static int run_gnuplot(plot_script_fn *script, const void *d, const char *term,
         cli_error("plot", "cannot run gnuplot");
         return CLI_USAGE;
     }
+    /* A gnuplot that stops reading (at an error in the script) must not
+     * kill dltcal with SIGPIPE: the write fails instead, and is said. */
+    struct sigaction ignore, old;
+    memset(&ignore, 0, sizeof ignore);
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &old);
     script(g, d, term, tmp);
-    if (pclose(g) != 0) {
-        cli_error("plot", "gnuplot failed (its messages are above)");
+    const int wrote = fflush(g) == 0 && !ferror(g);
+    const int status = pclose(g);
+    sigaction(SIGPIPE, &old, NULL);
+    if (status != 0 || !wrote) {
+        cli_error("plot", "gnuplot failed%s (its messages are above)",
+                  wrote ? "" : ", it stopped reading the script");
         return CLI_USAGE;
     }
     return CLI_OK;

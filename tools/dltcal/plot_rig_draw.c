@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "plot_rig.h"
 
@@ -92,9 +93,12 @@ void plot_rig_script(FILE *f, const void *data, const char *terminal, const char
     fputc('\n', f);
 }
 
-/* A name as one vnlog field: blanks and control bytes as '?'. */
+/* A name as one vnlog field: blanks and control bytes as '?', and a
+ * leading '#' (a comment) and a lone '-' (vnlog's empty field) too. */
 static void put_field(FILE *f, const char *s)
 {
+    if (strcmp(s, "-") == 0 || *s == '#' || !*s)
+        fputc('?', f), s += *s != 0;
     for (; *s; s++)
         fputc((unsigned char)*s <= ' ' || *s == 0x7f ? '?' : *s, f);
 }
