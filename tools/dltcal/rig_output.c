@@ -479,9 +479,11 @@ static int batch_exports(const rig_options *o, const rig_data *d, dltcal_file_ba
             size_t len = 0;
             export_name((cli_format)f, k, name, sizeof name);
             char *tmp = in_dir(dir, name), *path = in_dir(o->outdir, name);
-            if (st == CLI_OK && (!tmp || !path || slurp(tmp, &buf, &len) != 0))
-                cli_error(RIG_SUB, "%s: cannot read it back: %s", tmp ? tmp : name,
-                          strerror(errno)), st = CLI_USAGE;
+            if (st == CLI_OK && (!tmp || !path))
+                cli_error(RIG_SUB, "out of memory"), st = CLI_USAGE;
+            else if (st == CLI_OK && slurp(tmp, &buf, &len) != 0)
+                cli_error(RIG_SUB, "%s: cannot read it back: %s", tmp, strerror(errno)),
+                    st = CLI_USAGE;
             else if (st == CLI_OK && dltcal_file_batch_add(b, path, buf, len, &err) != DLTCAL_OK)
                 st = cli_fail(RIG_SUB, &err);
             if (tmp)
