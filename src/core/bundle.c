@@ -312,52 +312,69 @@ static int column_rows(int k)
     }
 }
 
-/* The dot product of columns x and y over the rows of rows (ROWS_*), in
- * BLANES partial sums. */
-DLTCAL__INLINE double dot_rows(const double *restrict x,
-                               const double *restrict y, int rows)
+/* Where a view's dot products are summed (accumulate): BLANES partial
+ * sums for each entry of U, ga, W, V and g, kept over the whole view and
+ * added up once at its end (lanes_fold). Folding them into the entries
+ * after every chunk, 8 dependent additions for each of the 200 or so
+ * entries, took as many operations as the products themselves. With one
+ * lane (firmware) the sums are the entries themselves: no copy, and no
+ * 1.7 KiB of lanes in a frame the budget holds to 2 KiB. */
+#define NSUMS (NPACK(NA) + NA + NA * 6 + 21 + 6)
+typedef struct {
+    double *U, *ga, *W, *V, *g; /* BLANES doubles per entry */
+} sums;
+
+/* x . y over the rows of rows (ROWS_*) added to the BLANES partial sums
+ * at s: row r to lane r % BLANES. */
+DLTCAL__INLINE void dot_add(const double *restrict x, const double *restrict y,
+                            int rows, double *restrict s)
 {
-    double s[BLANES];
-    for (int l = 0; l < BLANES; l++)
-        s[l] = 0;
     const int lo = rows & ROWS_U ? 0 : BCHUNK;
     const int hi = rows & ROWS_V ? BROWS : BCHUNK;
     for (int r = lo; r < hi; r += BLANES)
         for (int l = 0; l < BLANES; l++)
             s[l] += x[r + l] * y[r + l];
-    double t = 0;
-    for (int l = 0; l < BLANES; l++)
-        t += s[l];
-    return t;
 }
 
-/* Add a chunk to U, ga (the nf free intrinsics fi, their rows fr) and,
- * with posed, to the view's W, V and g. Entries whose columns share no
- * rows are exactly zero and left as they are. */
+/* Add a chunk to the sums of U, ga (the nf free intrinsics fi, their rows
+ * fr) and, with posed, of the view's W, V and g. Entries whose columns
+ * share no rows are exactly zero and left as they are. */
 DLTCAL__INLINE void accumulate(const jchunk *restrict c, int nf,
                                const int *fi, const int *fr, int posed,
-                               double *restrict U, double *restrict ga,
-                               dltcal_lens_work_ *restrict w)
+                               const sums *restrict s)
 {
     int k = 0;
     for (int a = 0; a < nf; a++) {
         for (int b = a; b < nf; b++, k++)
             if (fr[a] & fr[b])
-                U[k] += dot_rows(c->j[fi[a]], c->j[fi[b]], fr[a] & fr[b]);
-        ga[a] += dot_rows(c->j[fi[a]], c->r, fr[a]);
+                dot_add(c->j[fi[a]], c->j[fi[b]], fr[a] & fr[b], s->U + k * BLANES);
+        dot_add(c->j[fi[a]], c->r, fr[a], s->ga + a * BLANES);
     }
     if (!posed)
         return;
     for (int a = 0; a < nf; a++)
         for (int b = 0; b < 6; b++)
-            w->W[a * 6 + b] += dot_rows(c->j[fi[a]], c->j[NA + b], fr[a]);
+            dot_add(c->j[fi[a]], c->j[NA + b], fr[a], s->W + (a * 6 + b) * BLANES);
     k = 0;
     for (int a = 0; a < 6; a++) {
-        for (int b = a; b < 6; b++)
-            w->V[k++] += dot_rows(c->j[NA + a], c->j[NA + b], ROWS_ALL);
-        w->g[a] += dot_rows(c->j[NA + a], c->r, ROWS_ALL);
+        for (int b = a; b < 6; b++, k++)
+            dot_add(c->j[NA + a], c->j[NA + b], ROWS_ALL, s->V + k * BLANES);
+        dot_add(c->j[NA + a], c->r, ROWS_ALL, s->g + a * BLANES);
     }
 }
+
+#if BLANES > 1
+/* The lanes of m entries at s, added up in lane order, added to out. */
+static void lanes_fold(const double *s, int m, double *out)
+{
+    for (int k = 0; k < m; k++) {
+        double t = 0;
+        for (int l = 0; l < BLANES; l++)
+            t += s[k * BLANES + l];
+        out[k] += t;
+    }
+}
+#endif
 
 /* The chunk's Jacobian rows and residuals (zero for the points not used
  * and those behind the camera). */
@@ -402,13 +419,34 @@ DLTCAL__INLINE void linearize_np(const pmap *L, int np, dltcal_lens_view *v,
     int fr[NA];
     for (int a = 0; a < L->nf; a++)
         fr[a] = column_rows(L->fi[a]);
+    const int nf = L->nf;
+#if BLANES > 1
+    double lanes[NSUMS * BLANES], *at = lanes;
+    sums s;
+    s.U = at, at += NPACK(nf) * BLANES;
+    s.ga = at, at += nf * BLANES;
+    s.W = at, at += nf * 6 * BLANES;
+    s.V = at, at += 21 * BLANES;
+    s.g = at, at += 6 * BLANES;
+    for (double *z = lanes; z < at; z++) /* the entries of nf intrinsics */
+        *z = 0;
+#else
+    const sums s = {U, ga, w->W, w->V, w->g};
+#endif
     pchunk pc;
     jchunk c;
     for (size_t start = 0; start < v->n; start += BCHUNK) {
         load_points(v, start, &pc);
         stage_chunk(np, w, p, &pc, &c);
-        accumulate(&c, L->nf, L->fi, fr, !v->fix_pose, U, ga, w);
+        accumulate(&c, nf, L->fi, fr, !v->fix_pose, &s);
     }
+#if BLANES > 1
+    lanes_fold(s.U, NPACK(nf), U);
+    lanes_fold(s.ga, nf, ga);
+    lanes_fold(s.W, nf * 6, w->W);
+    lanes_fold(s.V, 21, w->V);
+    lanes_fold(s.g, 6, w->g);
+#endif
 }
 
 /* Accumulate view v's part of the normal equations at the current state:

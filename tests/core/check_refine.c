@@ -296,13 +296,17 @@ END_TEST
 /* Started at its own minimum the refinement stops after one refused step
  * whose predicted gain is rounding, instead of raising the damping through
  * 19 more passes over the points (found by make bench: a scene where
- * dltcal_calibrate took 14 ms at n = 10^5 instead of 5). */
+ * dltcal_calibrate took 14 ms at n = 10^5 instead of 5). The scene is one
+ * whose start (dltcal_calibrate's answer) is a minimum to the last bit of
+ * the cost: from others, a first step gains 1e-14 of it by rounding and
+ * the run ends on that gain, not on a refused step (seed 64 did, until the
+ * linearization summed its lanes over the whole view). */
 START_TEST(test_stops_at_minimum)
 {
     static dltcal_point3 world[300];
     static dltcal_point2 image[300];
     tu_rng r;
-    tu_seed(&r, 64);
+    tu_seed(&r, 60);
     dltcal_camera truth, cam;
     double w, h;
     tu_random_camera(&r, 1, &truth, &w, &h);
@@ -321,7 +325,7 @@ START_TEST(test_stops_at_minimum)
     dltcal__bundle_info info;
     ck_assert_int_eq(dltcal__bundle_load(&v), DLTCAL_OK);
     ck_assert_int_eq(dltcal__bundle(1, &v, &setup, lens.p, &info), DLTCAL_OK);
-    ck_assert_msg(info.evaluations <= info.iterations + 1,
+    ck_assert_msg(info.evaluations == info.iterations + 1,
                   "%d trial costs for %d iterations", info.evaluations, info.iterations);
     ck_assert(info.cost <= info.cost_start && info.cost >= 0);
     ck_assert(fabs(lens.p[DLTCAL_PARAM_FX] - cam.fx) <= 1e-9 * cam.fx);
