@@ -1181,10 +1181,11 @@ typedef struct {
  *                        not positive, a bit of free beyond the
  *                        parameters, wands without a positive length,
  *                        boards without board points, a weight negative
- *                        or not finite, the workspace too small
+ *                        or not finite, the workspace too small, a held
+ *                        pose whose R is not a rotation (to 1e-9, det +1)
  *                        (report->bad_body, bad_camera say where);
- *   DLTCAL_ENONFINITE    a non-finite pixel (report->bad_body) or
- *                        intrinsic (report->bad_camera);
+ *   DLTCAL_ENONFINITE    a non-finite pixel (report->bad_body),
+ *                        intrinsic or held pose (report->bad_camera);
  *   DLTCAL_EDISCONNECTED the cameras form groups that cannot be related
  *                        (points, wands: pairs sharing 8 marks, or a
  *                        camera that sees 6 marks two cameras of a group
@@ -1259,7 +1260,8 @@ DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
  *   DLTCAL_EINVAL      as dltcal_rig_start, or a bad option (negative
  *                      max_iterations, k_sigma negative or not finite), an
  *                      outlier array missing with opt->reject_outliers, no
- *                      camera held;
+ *                      camera held, a pose (held, or the start of one not
+ *                      held) whose R is not a rotation (report->bad_camera);
  *   DLTCAL_ENONFINITE  a non-finite pixel, intrinsic, pose
  *                      (report->bad_camera) or body state of a body taking
  *                      part (report->bad_body; a wand's direction 0 too),
@@ -1268,7 +1270,10 @@ DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
  *                      than unknowns (report->bad_camera, its status), or
  *                      no more residuals than unknowns in all;
  *   DLTCAL_EMIRRORED   the result puts marks behind a camera that sees
- *                      them (a pose held wrongly, a mirrored convention);
+ *                      them (a pose held wrongly, a mirrored convention),
+ *                      or, with opt->reject_outliers, more than half of a
+ *                      camera's observations were behind it when the cut
+ *                      judged them (report->bad_camera): not outliers;
  *   DLTCAL_EDIVERGED   the refinement did not converge: the iteration cap
  *                      reached while a step still gained more than 1e-6
  *                      of the cost, no step found although the linear

@@ -42,6 +42,8 @@ typedef struct {
                           * then L^-1 W' */
     double cost;         /* statistics of the last residual pass: weighted */
     size_t n_used, n_behind;
+    size_t n_judged, n_cut_behind; /* the last cut's: observations judged,
+                          * and those cut for being behind the camera */
     size_t off;          /* its first row in the reduced system */
     size_t stamp;        /* 1 + the body whose block W holds */
     int np;              /* its lens model's intrinsics */
@@ -91,6 +93,11 @@ int dltcal__rig_layout(void *work, size_t work_size, size_t ncams,
  * and every camera's intrinsics finite. report->bad_camera / bad_body name
  * the culprit. Returns DLTCAL_OK, DLTCAL_EINVAL or DLTCAL_ENONFINITE. */
 int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *report);
+
+/* A camera's pose as the rig functions take it: DLTCAL_ENONFINITE (a
+ * coordinate not finite), DLTCAL_EINVAL (R not a rotation: to 1e-9,
+ * det +1, as dltcal_rig_transform asks), or DLTCAL_OK. */
+int dltcal__rig_pose_check(const dltcal_pose *p);
 
 /* The options with their defaults into o (opt NULL: all defaults).
  * Returns 0, or -1 when they are invalid. */

@@ -328,6 +328,22 @@ static double sigma_px(const round_info *info)
 
 /* The cut: mark what is beyond k sigma, refine again while the marks
  * change. */
+/* After a cut: a camera that has more than half of the observations it
+ * was judged on behind it is mirrored, not one with outliers (a pose held
+ * facing away, a mirrored convention): DLTCAL_EMIRRORED, with
+ * rep->bad_camera. */
+static int behind_cut(const dltcal__rig_ws *ws, dltcal_rig_report *rep)
+{
+    for (size_t k = 0; k < ws->rig->ncams; k++) {
+        const dltcal__rig_cam *c = &ws->cam[k];
+        if (2 * c->n_cut_behind > c->n_judged) {
+            rep->bad_camera = k;
+            return DLTCAL_EMIRRORED;
+        }
+    }
+    return DLTCAL_OK;
+}
+
 static int cut(dltcal__rig_ws *ws, const dltcal_rig_options *o,
                round_info *info, dltcal_rig_report *rep)
 {
@@ -335,13 +351,15 @@ static int cut(dltcal__rig_ws *ws, const dltcal_rig_options *o,
         double limit = o->k_sigma * sigma_px(info);
         if (!(limit > CUT_FLOOR_PX))
             limit = CUT_FLOOR_PX;
-        if (dltcal__rig_classify(ws, limit) == 0)
-            break;
-        int st = take_part(ws, info, rep);
-        if (st == DLTCAL_OK)
-            st = lm_round(ws, o, rep->rounds + 1, info);
-        if (st != DLTCAL_OK)
+        const size_t changed = dltcal__rig_classify(ws, limit);
+        const int st = behind_cut(ws, rep);
+        if (st != DLTCAL_OK || changed == 0)
             return st;
+        int sr = take_part(ws, info, rep);
+        if (sr == DLTCAL_OK)
+            sr = lm_round(ws, o, rep->rounds + 1, info);
+        if (sr != DLTCAL_OK)
+            return sr;
         rep->rounds++;
         rep->iterations += info->iterations;
         if (info->diverged)
@@ -402,23 +420,18 @@ static int finish(dltcal__rig_ws *ws, round_info *info,
     return verdict(ws, info);
 }
 
-/* What the refinement needs of the input beyond dltcal__rig_check: finite
- * poses, a camera held, finite states of the bodies taking part. Nothing
- * is written but the report. */
+/* What the refinement needs of the input beyond dltcal__rig_check: poses
+ * finite and rotations (the start of those not held too), a camera held,
+ * finite states of the bodies taking part. Nothing is written but the
+ * report. */
 static int precheck(const dltcal_rig *rig, dltcal_rig_report *rep)
 {
     int held = 0;
     for (size_t k = 0; k < rig->ncams; k++) {
-        const dltcal_pose *p = &rig->cams[k].pose;
-        double f = 0;
-        for (int i = 0; i < 3; i++) {
-            f += p->t[i] * 0;
-            for (int j = 0; j < 3; j++)
-                f += p->R[i][j] * 0;
-        }
-        if (f != 0) {
+        const int st = dltcal__rig_pose_check(&rig->cams[k].pose);
+        if (st != DLTCAL_OK) {
             rep->bad_camera = k;
-            return DLTCAL_ENONFINITE;
+            return st;
         }
         held |= rig->cams[k].fix_pose != 0;
     }

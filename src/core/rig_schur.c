@@ -423,6 +423,8 @@ size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit)
     const dltcal_rig *rig = ws->rig;
     const double lim2 = limit * limit;
     size_t changed = 0;
+    for (size_t k = 0; k < rig->ncams; k++)
+        ws->cam[k].n_judged = ws->cam[k].n_cut_behind = 0;
     for (size_t bi = 0; bi < rig->nbodies; bi++) {
         const dltcal_rig_body *B = &rig->bodies[bi];
         dltcal__rig_geom g;
@@ -433,10 +435,12 @@ size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit)
             obs_lin e;
             if (!(dltcal__rig_weight(rig, i) > 0))
                 continue;
-            const int front =
-                eval_obs(rig, &ws->cam[rig->obs[i].camera], 0, &g, i, 0, &e);
+            dltcal__rig_cam *c = &ws->cam[rig->obs[i].camera];
+            const int front = eval_obs(rig, c, 0, &g, i, 0, &e);
             const unsigned char out =
                 !(front && e.r[0] * e.r[0] + e.r[1] * e.r[1] <= lim2);
+            c->n_judged++;
+            c->n_cut_behind += !front;
             changed += rig->outlier[i] != out;
             rig->outlier[i] = out;
         }

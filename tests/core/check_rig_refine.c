@@ -749,6 +749,18 @@ START_TEST(test_status_einval)
     g->cams[0].fix_pose = 0;
     EXPECT(DLTCAL_EINVAL, "no camera held");
     g->cams[0].fix_pose = 1;
+    /* A pose that is not a rotation: held (the gauge sheared), or the start
+     * of a camera not held (its steps keep the shear). */
+    for (size_t k = 0; k < 2; k++) {
+        tu_rig_reset(&t);
+        for (int j = 0; j < 3; j++)
+            g->cams[k].pose.R[0][j] *= 1.001;
+        ck_assert_int_eq(dltcal_rig_refine(g, NULL, w, size, &rep), DLTCAL_EINVAL);
+        ck_assert_uint_eq(rep.bad_camera, k);
+        printf("  a pose not a rotation (camera %zu, %s): DLTCAL_EINVAL\n", k,
+               g->cams[k].fix_pose ? "held" : "not held");
+    }
+    ck_assert(g->cams[0].fix_pose && !g->cams[1].fix_pose);
     double *wt = calloc(g->nobs, sizeof *wt);
     for (size_t i = 0; i < g->nobs; i++)
         wt[i] = 1;
@@ -861,6 +873,17 @@ START_TEST(test_status_toofew)
 }
 END_TEST
 
+/* A pose turned half a turn about its camera's y axis. */
+static void turn_about_y(dltcal_pose *p)
+{
+    for (int j = 0; j < 3; j++) {
+        p->R[0][j] = -p->R[0][j];
+        p->R[2][j] = -p->R[2][j];
+    }
+    p->t[0] = -p->t[0];
+    p->t[2] = -p->t[2];
+}
+
 /* Mirrored: a held camera turned about its y axis has the marks behind
  * it, and no step can bring them back. */
 START_TEST(test_status_mirrored)
@@ -872,16 +895,22 @@ START_TEST(test_status_mirrored)
     size_t size;
     void *w = workspace(&t, &size);
     dltcal_rig_report rep;
-    for (int j = 0; j < 3; j++) {
-        t.rig.cams[1].pose.R[0][j] = -t.rig.cams[1].pose.R[0][j];
-        t.rig.cams[1].pose.R[2][j] = -t.rig.cams[1].pose.R[2][j];
-    }
-    t.rig.cams[1].pose.t[0] = -t.rig.cams[1].pose.t[0];
-    t.rig.cams[1].pose.t[2] = -t.rig.cams[1].pose.t[2];
+    turn_about_y(&t.rig.cams[1].pose);
     const int st = dltcal_rig_refine(&t.rig, NULL, w, size, &rep);
     printf("rig refine: a held camera facing away: %s, its %zu observations\n",
            dltcal_status_name(st), t.rig.cams[1].n_obs);
     ck_assert_int_eq(st, DLTCAL_EMIRRORED);
+    /* With the outlier cut too: the marks behind are not outliers to be
+     * cut, they are the camera's. */
+    tu_rig_reset(&t);
+    turn_about_y(&t.rig.cams[1].pose);
+    dltcal_rig_options o = {0};
+    o.reject_outliers = 1;
+    const int st2 = dltcal_rig_refine(&t.rig, &o, w, size, &rep);
+    printf("  with the outlier cut: %s, %zu of its observations cut\n",
+           dltcal_status_name(st2), t.rig.cams[1].n_outliers);
+    ck_assert_int_eq(st2, DLTCAL_EMIRRORED);
+    ck_assert_uint_eq(rep.bad_camera, 1);
     free(w);
     tu_rig_free(&t);
 }

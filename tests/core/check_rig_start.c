@@ -505,6 +505,19 @@ START_TEST(test_start_invalid)
     t.rig.cams[1].lens.p[DLTCAL_PARAM_CX] = INFINITY;
     ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_ENONFINITE);
     ck_assert_uint_eq(rep.bad_camera, 1);
+    t.rig.cams[1].lens = t.truth[1].lens;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_OK);
+    /* A held pose that is not a rotation, or not finite. */
+    t.rig.cams[2].fix_pose = 1;
+    const dltcal_pose held = t.rig.cams[2].pose;
+    for (int j = 0; j < 3; j++)
+        t.rig.cams[2].pose.R[1][j] *= 0.999;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_EINVAL);
+    ck_assert_uint_eq(rep.bad_camera, 2);
+    t.rig.cams[2].pose = held;
+    t.rig.cams[2].pose.t[1] = NAN;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, need, &rep), DLTCAL_ENONFINITE);
+    ck_assert_uint_eq(rep.bad_camera, 2);
     free(w);
     tu_rig_free(&t);
 }
