@@ -254,16 +254,6 @@ START_TEST(test_first_stage_fails)
 }
 END_TEST
 
-/* Camera 2 keeps only its first few observations. */
-static int few(void *ctx, size_t body, const dltcal_rig_obs *o)
-{
-    (void)body;
-    size_t *left = ctx;
-    if (o->camera != 2)
-        return 1;
-    return *left > 0 ? (--*left, 1) : 0;
-}
-
 /* The last stage fails: camera 2's 7 observations (14 residuals) place it
  * and fit its core intrinsics and pose (10 unknowns), not all of its
  * intrinsics too (15): report->rounds 2, the camera named. */
@@ -275,8 +265,7 @@ START_TEST(test_last_stage_fails)
     t.rig.cams[1].fix_pose = 1; /* points alone: the scale held */
     t.rig.cams[1].pose = t.truth[1].pose;
     t.rig.cams[0].pose = t.truth[0].pose;
-    size_t left = 7;
-    tu_rig_keep(&t, few, &left);
+    tu_rig_keep_first(&t, 2, 7);
     dltcal_rig_report rep;
     ck_assert_int_eq(calibrate(&t, NULL, &rep), DLTCAL_ETOOFEW);
     ck_assert_int_eq(rep.rounds, 2);

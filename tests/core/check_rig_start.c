@@ -405,16 +405,6 @@ START_TEST(test_disconnected)
 }
 END_TEST
 
-/* Camera 2 keeps only its first few marks. */
-static int few(void *ctx, size_t body, const dltcal_rig_obs *o)
-{
-    (void)body;
-    size_t *left = ctx;
-    if (o->camera != 2)
-        return 1;
-    return *left > 0 ? (--*left, 1) : 0;
-}
-
 /* A camera that sees too few marks: named. */
 START_TEST(test_toofew_camera)
 {
@@ -424,8 +414,7 @@ START_TEST(test_toofew_camera)
     for (int k = 0; k < 2; k++) {
         tu_rig t;
         status_rig(50 + (uint64_t)k, &specs[k], &t);
-        size_t left = 3;
-        tu_rig_keep(&t, few, &left);
+        tu_rig_keep_first(&t, 2, 3); /* camera 2 sees too few marks */
         no_guess(NULL, &t, 0);
         dltcal_rig_report rep;
         ck_assert_int_eq(start_status(&t, &rep), DLTCAL_ETOOFEW);

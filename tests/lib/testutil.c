@@ -510,6 +510,26 @@ void tu_rig_keep(tu_rig *t, int (*keep)(void *ctx, size_t body, const dltcal_rig
     tu_rig_reset(t);
 }
 
+typedef struct {
+    unsigned camera;
+    size_t left;
+} keep_first;
+
+static int keep_first_of(void *ctx, size_t body, const dltcal_rig_obs *o)
+{
+    (void)body;
+    keep_first *k = ctx;
+    if (o->camera != k->camera)
+        return 1;
+    return k->left > 0 ? (--k->left, 1) : 0;
+}
+
+void tu_rig_keep_first(tu_rig *t, unsigned camera, size_t left)
+{
+    keep_first k = {camera, left};
+    tu_rig_keep(t, keep_first_of, &k);
+}
+
 void tu_rig_reproject(tu_rig *t)
 {
     for (size_t b = 0; b < t->nbodies; b++) {

@@ -131,6 +131,10 @@ void tu_rig_free(tu_rig *t);
 void tu_rig_keep(tu_rig *t, int (*keep)(void *ctx, size_t body, const dltcal_rig_obs *o),
                  void *ctx);
 
+/* Keep only the first `left` observations of camera `camera` (the
+ * others' all): a camera that sees too few marks. */
+void tu_rig_keep_first(tu_rig *t, unsigned camera, size_t left);
+
 /* Every observation's pixel made again from the truth (after a test moved
  * the truth's bodies); noise-free. */
 void tu_rig_reproject(tu_rig *t);
