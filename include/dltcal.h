@@ -509,8 +509,10 @@ DLTCAL_API int dltcal_project_camframe(dltcal_lensmodel model, const double *int
                                    double *dq_dintrinsics /* out, NULL ok */);
 
 /* Project n world points through a lens and a pose, skew included:
- * image[i] = pixel of world[i]. Returns DLTCAL_OK, or DLTCAL_EINVAL (a NULL
- * pointer, an unknown lens model). */
+ * image[i] = pixel of world[i]. Returns DLTCAL_OK, DLTCAL_EINVAL (a NULL
+ * pointer, an unknown lens model, fx or fy not above 0, R not a rotation:
+ * to 1e-9, det +1) or DLTCAL_ENONFINITE (an intrinsic of the model, the
+ * skew or the pose not finite); image is then not written. */
 DLTCAL_API int dltcal_project_world_lens(const dltcal_lens *lens,
                                    const dltcal_pose *pose, size_t n,
                                    const dltcal_point3 *world,

@@ -3,6 +3,7 @@
 /* lens.c: mrcal's OpenCV lens models, projection and analytic Jacobians. */
 #include "dltcal.h"
 #include "lens.h"
+#include "linalg.h"
 #include "portable.h"
 
 /* Each lens model's name and number of intrinsics, from the one list. */
@@ -93,8 +94,23 @@ int dltcal_project_world_lens(const dltcal_lens *lens, const dltcal_pose *pose,
                         size_t n, const dltcal_point3 *world,
                         dltcal_point2 *image)
 {
-    if (!lens || !pose || !world || !image ||
-        dltcal_lensmodel_nparams(lens->lensmodel) < 0)
+    const int np = lens ? dltcal_lensmodel_nparams(lens->lensmodel) : -1;
+    if (!pose || !world || !image || np < 0)
+        return DLTCAL_EINVAL;
+    /* what a camera is (issue 22's rule, as dltcal_triangulate's): finite,
+     * focal lengths above 0, R a rotation */
+    double f = lens->p[DLTCAL_PARAM_SKEW] * 0;
+    for (int k = 0; k < np; k++)
+        f += lens->p[k] * 0;
+    for (int i = 0; i < 3; i++) {
+        f += pose->t[i] * 0;
+        for (int j = 0; j < 3; j++)
+            f += pose->R[i][j] * 0;
+    }
+    if (f != 0)
+        return DLTCAL_ENONFINITE;
+    if (!(lens->p[DLTCAL_PARAM_FX] > 0 && lens->p[DLTCAL_PARAM_FY] > 0) ||
+        !dltcal__is_rotation((const double(*)[3])pose->R))
         return DLTCAL_EINVAL;
     const double fy = lens->p[DLTCAL_PARAM_FY], cy = lens->p[DLTCAL_PARAM_CY];
     const double s = fy != 0 ? lens->p[DLTCAL_PARAM_SKEW] / fy : 0;

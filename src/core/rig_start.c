@@ -610,10 +610,10 @@ static void start_rms(const dltcal_rig *rig, dltcal_rig_report *rep)
             dltcal_point2 q;
             dltcal__rig_mark(&g, o->mark, rig->board, X, 0);
             const dltcal_point3 P = {X[0], X[1], X[2]};
-            dltcal_project_world_lens(&c->lens, &c->pose, 1, &P, &q);
+            const int st = dltcal_project_world_lens(&c->lens, &c->pose, 1, &P, &q);
             const double w = dltcal__rig_weight(rig, i);
             const double du = q.u - o->q.u, dv = q.v - o->q.v;
-            if (dltcal__isfinite(du + dv) && w > 0) {
+            if (st == DLTCAL_OK && dltcal__isfinite(du + dv) && w > 0) {
                 cost += w * w * (du * du + dv * dv);
                 n++;
             }

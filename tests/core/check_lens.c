@@ -216,6 +216,51 @@ START_TEST(test_camera_lens)
 }
 END_TEST
 
+/* dltcal_project_world_lens projects what a camera is and names the
+ * rest; the pixels are not written then. */
+START_TEST(test_project_checks)
+{
+    const dltcal_lens good = {DLTCAL_LENS_OPENCV5, {1000, 990, 320, 240, -0.1}};
+    const dltcal_pose pose = {{{0.36, 0.48, -0.8}, {-0.8, 0.6, 0}, {0.48, 0.64, 0.6}},
+                              {0.1, -0.2, 3}};
+    const dltcal_point3 X = {0.3, -0.2, 2};
+    dltcal_point2 q;
+    ck_assert_int_eq(dltcal_project_world_lens(&good, &pose, 1, &X, &q), DLTCAL_OK);
+    ck_assert(isfinite(q.u) && isfinite(q.v));
+    struct {
+        int param;        /* the intrinsic changed, or -1: the pose's R[1][1] */
+        double value;
+        int status;
+        const char *what;
+    } cases[] = {
+        {DLTCAL_PARAM_FX, 0, DLTCAL_EINVAL, "fx 0"},
+        {DLTCAL_PARAM_FY, -990, DLTCAL_EINVAL, "fy negative"},
+        {DLTCAL_PARAM_K1, NAN, DLTCAL_ENONFINITE, "k1 NaN"},
+        {DLTCAL_PARAM_SKEW, INFINITY, DLTCAL_ENONFINITE, "an infinite skew"},
+        {-1, 0.6 * 1.001, DLTCAL_EINVAL, "R sheared by 1e-3"},
+        {-1, NAN, DLTCAL_ENONFINITE, "R NaN"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        dltcal_lens l = good;
+        dltcal_pose p = pose;
+        if (cases[k].param >= 0)
+            l.p[cases[k].param] = cases[k].value;
+        else
+            p.R[1][1] = cases[k].value;
+        dltcal_point2 out = {-7, -7};
+        ck_assert_int_eq(dltcal_project_world_lens(&l, &p, 1, &X, &out), cases[k].status);
+        ck_assert(out.u == -7 && out.v == -7);
+        printf("  project world lens: %s: %s\n", cases[k].what,
+               dltcal_status_name(cases[k].status));
+    }
+    dltcal_lens unknown = good;
+    unknown.lensmodel = 99;
+    ck_assert_int_eq(dltcal_project_world_lens(&unknown, &pose, 1, &X, &q), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_project_world_lens(NULL, &pose, 1, &X, &q), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_project_world_lens(&good, NULL, 1, &X, &q), DLTCAL_EINVAL);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("lens");
@@ -226,6 +271,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_names);
     tcase_add_test(tc, test_param_names);
     tcase_add_test(tc, test_camera_lens);
+    tcase_add_test(tc, test_project_checks);
     suite_add_tcase(s, tc);
     return s;
 }
