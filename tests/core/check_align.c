@@ -623,7 +623,9 @@ static void make_wand_rig(tu_rng *g, size_t nwand, double L, double noise_px, wa
             const dltcal_point3 X = {c[0] + h * d[0], c[1] + h * d[1], c[2] + h * d[2]};
             for (unsigned k = 0; k < NCAM; k++) {
                 dltcal_point2 q;
-                dltcal_project_world_lens(&w->cams[k].lens, &w->cams[k].pose, 1, &X, &q);
+                ck_assert_int_eq(
+                    dltcal_project_world_lens(&w->cams[k].lens, &w->cams[k].pose, 1, &X, &q),
+                    DLTCAL_OK);
                 w->obs[o].camera = k;
                 w->obs[o].mark = (unsigned)end;
                 w->obs[o].q.u = q.u + noise_px * tu_normal(g);
@@ -731,8 +733,10 @@ START_TEST(test_wand_noisy)
         X.x += 0.3, X.y -= 0.2, X.z += 0.17;
         for (size_t i = first; i < first + w.bodies[b].n; i++)
             if (w.obs[i].mark == 1)
-                dltcal_project_world_lens(&w.cams[w.obs[i].camera].lens,
-                                          &w.cams[w.obs[i].camera].pose, 1, &X, &w.obs[i].q);
+                ck_assert_int_eq(dltcal_project_world_lens(&w.cams[w.obs[i].camera].lens,
+                                                           &w.cams[w.obs[i].camera].pose, 1,
+                                                           &X, &w.obs[i].q),
+                                 DLTCAL_OK);
     }
     ck_assert_int_eq(dltcal_rig_wand_lengths(&w.rig, w.tcams, NULL, w.lengths, &s2), DLTCAL_OK);
     fprintf(stderr, "align: a runaway wand instant (%.3f) moves the mean by %.2g, the median "

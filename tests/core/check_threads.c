@@ -46,20 +46,24 @@ static void make_scene(void)
     for (int i = 0; i < NPT; i++)
         S.rig[i] = (dltcal_point3){tu_uniform(&r, 0, 1), tu_uniform(&r, 0, 1),
                                    tu_uniform(&r, 0, 1)};
-    dltcal_project_world_lens(&lens, &pose, NPT, S.rig, S.rig_q);
+    ck_assert_int_eq(dltcal_project_world_lens(&lens, &pose, NPT, S.rig, S.rig_q), DLTCAL_OK);
     tu_add_noise(&r, 0.3, NPT, S.rig_q);
     S.rig_q[7].u += 40; /* an outlier for RANSAC */
     for (int v = 0; v < NV; v++) {
-        double a = 0.35 * (v - 1.5), R[3][3] = {{cos(a), 0, sin(a)}, {0, 1, 0},
-                                                {-sin(a), 0, cos(a)}};
-        if (v % 2)
-            R[1][1] = cos(0.3), R[1][2] = -sin(0.3), R[2][1] = sin(0.3);
+        /* about y by a, and for odd views about x by 0.3 after (these
+         * were once 3x3s that were not rotations, which the projection
+         * took without a word) */
+        const double a = 0.35 * (v - 1.5), b = v % 2 ? 0.3 : 0;
+        const double R[3][3] = {{cos(a), 0, sin(a)},
+                                {sin(b) * sin(a), cos(b), -sin(b) * cos(a)},
+                                {-cos(b) * sin(a), sin(b), cos(b) * cos(a)}};
         dltcal_pose bp;
         memcpy(bp.R, R, sizeof R);
         bp.t[0] = -0.4, bp.t[1] = -0.3, bp.t[2] = 2.5;
         for (int i = 0; i < NPT; i++)
             S.board[v][i] = (dltcal_point3){0.1 * (i % 10), 0.1 * (i / 10), 0};
-        dltcal_project_world_lens(&lens, &bp, NPT, S.board[v], S.board_q[v]);
+        ck_assert_int_eq(dltcal_project_world_lens(&lens, &bp, NPT, S.board[v], S.board_q[v]),
+                         DLTCAL_OK);
         tu_add_noise(&r, 0.3, NPT, S.board_q[v]);
     }
     for (int k = 0; k < 2; k++) {
@@ -68,7 +72,8 @@ static void make_scene(void)
         S.cams[k].lens = lens;
         S.cams[k].pose = pose;
         S.cams[k].pose.t[0] -= 0.8 * k;
-        dltcal_project_world_lens(&lens, &S.cams[k].pose, NPT, S.rig, q);
+        ck_assert_int_eq(dltcal_project_world_lens(&lens, &S.cams[k].pose, NPT, S.rig, q),
+                         DLTCAL_OK);
         tu_add_noise(&r, 0.3, NPT, q);
         for (int i = 0; i < NPT; i++)
             S.pair_q[2 * i + k] = q[i];

@@ -152,7 +152,7 @@ void rig_camera_rms(const rig_data *d, int outliers, double *rms)
              i++) {
             const unsigned k = d->obs[i].camera;
             const dltcal_point3 X = mark_point(d, body, d->obs[i].mark);
-            dltcal_point2 q;
+            dltcal_point2 q = {NAN, NAN}; /* a camera refused: no residual */
             dltcal_project_world_lens(&d->cams[k].lens, &d->cams[k].pose, 1, &X, &q);
             const double du = q.u - d->obs[i].q.u, dv = q.v - d->obs[i].q.v;
             if ((outliers || !d->outlier[i]) && isfinite(du + dv))
