@@ -102,15 +102,10 @@ int dltcal_project_world_lens(const dltcal_lens *lens, const dltcal_pose *pose,
     double f = lens->p[DLTCAL_PARAM_SKEW] * 0;
     for (int k = 0; k < np; k++)
         f += lens->p[k] * 0;
-    for (int i = 0; i < 3; i++) {
-        f += pose->t[i] * 0;
-        for (int j = 0; j < 3; j++)
-            f += pose->R[i][j] * 0;
-    }
-    if (f != 0)
+    const int ps = dltcal__pose_check(pose);
+    if (f != 0 || ps == DLTCAL_ENONFINITE)
         return DLTCAL_ENONFINITE;
-    if (!(lens->p[DLTCAL_PARAM_FX] > 0 && lens->p[DLTCAL_PARAM_FY] > 0) ||
-        !dltcal__is_rotation((const double(*)[3])pose->R))
+    if (!(lens->p[DLTCAL_PARAM_FX] > 0 && lens->p[DLTCAL_PARAM_FY] > 0) || ps != DLTCAL_OK)
         return DLTCAL_EINVAL;
     const double fy = lens->p[DLTCAL_PARAM_FY], cy = lens->p[DLTCAL_PARAM_CY];
     const double s = fy != 0 ? lens->p[DLTCAL_PARAM_SKEW] / fy : 0;

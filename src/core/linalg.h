@@ -65,6 +65,11 @@ void dltcal__quat_to_rot(double w, double x, double y, double z,
  * checks of a pose a caller gives (rotation.c). */
 int dltcal__is_rotation(const double (*R)[3]);
 
+/* A pose a caller gives: DLTCAL_ENONFINITE (a coordinate not finite),
+ * DLTCAL_EINVAL (R not a rotation, as dltcal__is_rotation) or DLTCAL_OK
+ * (rotation.c). */
+int dltcal__pose_check(const dltcal_pose *p);
+
 /* R <- Rot(d) R, where Rot(d) is the rotation by the small vector d
  * (radians, axis-angle); first order in d it is I + [d]x. Uses no trig:
  * Rot(d) is the unit quaternion (1, d/2) normalized, exact for any d as a

@@ -94,10 +94,6 @@ int dltcal__rig_layout(void *work, size_t work_size, size_t ncams,
  * the culprit. Returns DLTCAL_OK, DLTCAL_EINVAL or DLTCAL_ENONFINITE. */
 int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *report);
 
-/* A camera's pose as the rig functions take it: DLTCAL_ENONFINITE (a
- * coordinate not finite), DLTCAL_EINVAL (R not a rotation: to 1e-9,
- * det +1, as dltcal_rig_transform asks), or DLTCAL_OK. */
-int dltcal__rig_pose_check(const dltcal_pose *p);
 
 /* The options with their defaults into o (opt NULL: all defaults).
  * Returns 0, or -1 when they are invalid. */

@@ -162,19 +162,6 @@ static int check_weights(const dltcal_rig *rig)
     return DLTCAL_OK;
 }
 
-int dltcal__rig_pose_check(const dltcal_pose *p)
-{
-    double f = 0;
-    for (int i = 0; i < 3; i++) {
-        f += p->t[i] * 0;
-        for (int j = 0; j < 3; j++)
-            f += p->R[i][j] * 0;
-    }
-    if (f != 0)
-        return DLTCAL_ENONFINITE;
-    return dltcal__is_rotation((const double(*)[3])p->R) ? DLTCAL_OK : DLTCAL_EINVAL;
-}
-
 int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *rep)
 {
     int st = check_arrays(rig);
@@ -191,7 +178,7 @@ int dltcal__rig_check(const dltcal_rig *rig, dltcal_rig_report *rep)
             return DLTCAL_ENONFINITE;
         if (!(l->p[DLTCAL_PARAM_FX] > 0 && l->p[DLTCAL_PARAM_FY] > 0))
             return DLTCAL_EINVAL;
-        const int ps = rig->cams[k].fix_pose ? dltcal__rig_pose_check(&rig->cams[k].pose)
+        const int ps = rig->cams[k].fix_pose ? dltcal__pose_check(&rig->cams[k].pose)
                                              : DLTCAL_OK;
         if (ps != DLTCAL_OK)
             return ps;

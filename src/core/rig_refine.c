@@ -428,7 +428,7 @@ static int precheck(const dltcal_rig *rig, dltcal_rig_report *rep)
 {
     int held = 0;
     for (size_t k = 0; k < rig->ncams; k++) {
-        const int st = dltcal__rig_pose_check(&rig->cams[k].pose);
+        const int st = dltcal__pose_check(&rig->cams[k].pose);
         if (st != DLTCAL_OK) {
             rep->bad_camera = k;
             return st;

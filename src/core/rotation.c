@@ -17,6 +17,19 @@ void dltcal_matrix_to_rodrigues(double R[3][3], double r[3])
     dltcal__matrix_to_rotvec((const double(*)[3])R, r);
 }
 
+int dltcal__pose_check(const dltcal_pose *p)
+{
+    double f = 0; /* x * 0 is 0 for finite x, NaN otherwise */
+    for (int i = 0; i < 3; i++) {
+        f += p->t[i] * 0;
+        for (int j = 0; j < 3; j++)
+            f += p->R[i][j] * 0;
+    }
+    if (f != 0)
+        return DLTCAL_ENONFINITE;
+    return dltcal__is_rotation((const double(*)[3])p->R) ? DLTCAL_OK : DLTCAL_EINVAL;
+}
+
 /* (On scalars: GCC 12's LTO, inlining this through the firmware's rig
  * program, took the array arguments of dltcal__det3 for regions of size
  * 0 and failed the build.) */
