@@ -267,9 +267,9 @@ def test_a_camera_that_sees_too_few():
 
 def test_a_held_camera_facing_away_is_mirrored():
     """A held camera turned about its y axis sees the same pixels with every
-    mark behind it: the refinement refuses it, naming the camera. (With
-    outliers rejected, the library instead cuts all of that camera's
-    observations: its report says n_obs 0.)"""
+    mark behind it: the refinement refuses it, naming the camera, with the
+    outlier cut too (it once cut all of that camera's observations and
+    called the rig fine)."""
     t, rng = make(3, "LENSMODEL_PINHOLE", "wand")
     cams = [dltcal.Camera(m, p, R, tt) for m, p, R, tt in t.cams]
     F = np.diag([-1.0, 1, -1])
@@ -277,8 +277,9 @@ def test_a_held_camera_facing_away_is_mirrored():
     e = expect(dltcal.MirroredError, cams, t.obs, bodies="wand", wand_length=WAND,
                fix_pose=(0, 1), reject_outliers=False)
     assert e.camera == 1 and "camera 1" in str(e)
-    rig = dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND, fix_pose=(0, 1))
-    assert rig.cameras[1].report["n_obs"] == 0 and rig.cameras[1].report["n_outliers"] == 80
+    e = expect(dltcal.MirroredError, cams, t.obs, bodies="wand", wand_length=WAND,
+               fix_pose=(0, 1))
+    assert e.camera == 1 and "camera 1" in str(e)
 
 
 def test_coplanar_points_name_the_pair():
