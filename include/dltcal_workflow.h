@@ -144,7 +144,11 @@ DLTCAL_API void dltcal_free(void *p);
       "a TOML basic string (\\\" \\\\ \\n \\t, other controls \\uXXXX)")      \
     X(CSV, "csv",                                                              \
       "a CSV field (RFC 4180): in double quotes, a quote doubled, when it "    \
-      "holds a comma, a quote, a line break or a blank at either end")
+      "holds a comma, a quote, a line break or a blank at either end")         \
+    X(VNLOG, "vnlog",                                                          \
+      "one vnlog field, which has no quoting: blanks, controls and bytes "     \
+      "that are not UTF-8 as ?, a leading # (a comment) and a lone - (the "    \
+      "empty field) as ?, the empty text as -")
 
 #define DLTCAL_QUOTE_ENUM_(id, name, what) DLTCAL_QUOTE_##id,
 typedef enum { DLTCAL_QUOTE_LANGS(DLTCAL_QUOTE_ENUM_) } dltcal_quote_lang;

@@ -65,6 +65,10 @@ expect "a directory for a file" 2 "adir: cannot read" -- \
     "$dltcal" calibrate --points adir
 expect "missing image" 1 "nonexistent.png: cannot open" -- \
     "$dltcal" detect nonexistent.png
+# The path column is opened again by later stages: a path vnlog cannot
+# hold as one field is refused by name, not written as two fields.
+expect "an image path with a blank" 1 "IMG 1.png: a vnlog field cannot hold this path" -- \
+    "$dltcal" detect "IMG 1.png"
 
 printf '%s\nimg.png - 0 100 0 1 1 1 1 2 1 2 2 1 2\nimg.png - 0 100 7 1 1 1 1 2 1 2 2 1 2\n' "$D" > unknown.vnl
 expect "tag ids the layout lacks (reported, not fatal)" 0 "tag 7 \(line 3\) is not in the layout" -- \

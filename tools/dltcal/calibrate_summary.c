@@ -21,7 +21,8 @@ void print_row(const options *o, const dltcal_view *v, const result *r,
 {
     const int np = dltcal_lensmodel_nparams(o->lensmodel);
     const size_t nout = r->status == DLTCAL_OK ? v->n - r->lv.n_used : 0;
-    printf("%s %zu %zu", v->name[0] ? v->name : "-", v->n, nout);
+    cli_field(stdout, v->name);
+    printf(" %zu %zu", v->n, nout);
     /* fx fy skew cx cy distortion rms max, then the sigmas */
     double x[64];
     int k = 0;
@@ -113,8 +114,9 @@ void print_outliers(FILE *f, const dltcal_view *v, const result *r,
         dltcal_point2 q = {NAN, NAN}; /* the error '-' where it cannot be projected */
         if (dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q) != DLTCAL_OK)
             q.u = q.v = NAN;
-        fprintf(f, "%s %d %d %ld ", v->name[0] ? v->name : "-", v->origin[i].tag_id,
-                v->origin[i].corner, v->origin[i].line);
+        cli_field(f, v->name);
+        fprintf(f, " %d %d %ld ", v->origin[i].tag_id, v->origin[i].corner,
+                v->origin[i].line);
         cli_number(f, v->image[i].u);
         fputc(' ', f);
         cli_number(f, v->image[i].v);
@@ -132,7 +134,8 @@ void print_residuals(FILE *f, const dltcal_view *v, const result *r,
         if (dltcal_project_world_lens(&r->lens, &r->lv.pose, 1, &v->world[i], &q) != DLTCAL_OK)
             q.u = q.v = NAN;
         const double du = q.u - v->image[i].u, dv = q.v - v->image[i].v;
-        fprintf(f, "%s ", v->name[0] ? v->name : "-");
+        cli_field(f, v->name);
+        fputc(' ', f);
         print_origin(f, v, i);
         const double x[6] = {v->image[i].u, v->image[i].v, du, dv, hypot(du, dv),
                              v->weight ? v->weight[i] : 1};

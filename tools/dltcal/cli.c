@@ -11,6 +11,30 @@
 
 #include "cli.h"
 
+void cli_field(FILE *f, const char *s)
+{
+    if (cli_put_quoted(f, DLTCAL_QUOTE_VNLOG, s) != 0)
+        fputc('?', f); /* out of memory for a name of over 255 bytes */
+}
+
+int cli_field_ok(const char *s)
+{
+    char buf[8];
+    size_t need = 0;
+    const size_t len = strlen(s);
+    const int st = dltcal_quote(DLTCAL_QUOTE_VNLOG, s, len, buf, sizeof buf, &need);
+    if (need != len || (st != DLTCAL_OK && st != DLTCAL_EINVAL))
+        return 0;
+    if (st == DLTCAL_OK)
+        return strcmp(buf, s) == 0;
+    char *big = malloc(need + 1);
+    const int same = big &&
+                     dltcal_quote(DLTCAL_QUOTE_VNLOG, s, len, big, need + 1, NULL) == DLTCAL_OK &&
+                     strcmp(big, s) == 0;
+    free(big);
+    return same;
+}
+
 int cli_put_quoted(FILE *f, dltcal_quote_lang lang, const char *s)
 {
     char small[256], *buf = small;

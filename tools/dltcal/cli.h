@@ -39,6 +39,15 @@ int cmd_import(int argc, char **argv);     /* cmd_import.c */
  * cannot hold s or memory ran out (nothing written). */
 int cli_put_quoted(FILE *f, dltcal_quote_lang lang, const char *s);
 
+/* A name (a file's, a camera's, an image's) as one vnlog field
+ * (DLTCAL_QUOTE_VNLOG: blanks and controls as ?, the empty name as -), so
+ * that the columns after it stay where their header says. */
+void cli_field(FILE *f, const char *s);
+
+/* 1 if s is one vnlog field as it is (cli_field would not change it): a
+ * path that a later stage must open again. */
+int cli_field_ok(const char *s);
+
 /* "dltcal <sub>: message" on stderr, the message quoted for a terminal
  * (controls and bytes that are not UTF-8 shown as \xNN) ("dltcal: message" for sub NULL). */
 void cli_error(const char *sub, const char *fmt, ...)

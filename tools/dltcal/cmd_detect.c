@@ -141,6 +141,12 @@ static int detect(dltcal_detector *det, char **images, int n)
     printf("# path Ndetections hamming margin id xc yc xlb ylb xrb yrb xrt yrt xlt ylt\n");
     for (int i = 0; i < n; i++) {
         cli_progress("detect", (size_t)i, (size_t)n, "images");
+        if (!cli_field_ok(images[i])) { /* the path column must open it again */
+            cli_error("detect", "%s: a vnlog field cannot hold this path (a blank, a "
+                      "control, a leading '#', or a lone '-'); rename the file", images[i]);
+            status = CLI_PARTIAL;
+            continue;
+        }
         dltcal_tag_image img;
         int st = dltcal_detector_detect(det, images[i], &img, &err);
         if (st != DLTCAL_OK) {

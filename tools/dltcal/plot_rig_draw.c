@@ -93,23 +93,13 @@ void plot_rig_script(FILE *f, const void *data, const char *terminal, const char
     fputc('\n', f);
 }
 
-/* A name as one vnlog field: blanks and control bytes as '?', and a
- * leading '#' (a comment) and a lone '-' (vnlog's empty field) too. */
-static void put_field(FILE *f, const char *s)
-{
-    if (strcmp(s, "-") == 0 || *s == '#' || !*s)
-        fputc('?', f), s += *s != 0;
-    for (; *s; s++)
-        fputc((unsigned char)*s <= ' ' || *s == 0x7f ? '?' : *s, f);
-}
-
 void plot_rig_text(FILE *f, const plot_rig_data *d)
 {
     const plot_camera *c0 = &d->cams[0];
     fprintf(f, "# camera x y z from_first axis_x axis_y axis_z angle_deg\n");
     for (size_t k = 0; k < d->ncams; k++) {
         const plot_camera *c = &d->cams[k];
-        put_field(f, c->name);
+        cli_field(f, c->name);
         const double dot = c->R[2][0] * c0->R[2][0] + c->R[2][1] * c0->R[2][1] +
                            c->R[2][2] * c0->R[2][2];
         const double dx = c->C[0] - c0->C[0], dy = c->C[1] - c0->C[1], dz = c->C[2] - c0->C[2];

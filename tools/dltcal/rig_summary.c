@@ -42,8 +42,9 @@ static void row(FILE *f, const rig_data *d, size_t k, int np)
 {
     const dltcal_rig_camera_state *c = &d->cams[k];
     const int own = dltcal_lensmodel_nparams(c->lens.lensmodel);
-    fprintf(f, "%s %s %zu %zu ", d->names[k], dltcal_lensmodel_name(c->lens.lensmodel),
-            c->n_obs, c->n_outliers);
+    cli_field(f, d->names[k]);
+    fprintf(f, " %s %zu %zu ", dltcal_lensmodel_name(c->lens.lensmodel), c->n_obs,
+            c->n_outliers);
     cli_short(f, c->rms_px);
     for (int j = 0; j < np; j++) {
         fputc(' ', f);
@@ -164,14 +165,6 @@ void rig_camera_rms(const rig_data *d, int outliers, double *rms)
 }
 
 /* A name as one vnlog field: blanks as '_', "-" for none. */
-static void put_field(FILE *f, const char *s)
-{
-    if (!*s)
-        fputc('-', f);
-    for (; *s; s++)
-        fputc(*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r' ? '_' : *s, f);
-}
-
 void rig_residuals(FILE *f, const rig_data *d)
 {
     fputs("# image point u v du dv error_px weight outlier\n", f);
@@ -187,8 +180,9 @@ void rig_residuals(FILE *f, const rig_data *d)
                     dltcal_project_world_lens(&d->cams[k].lens, &d->cams[k].pose, 1, &X, &q);
                 }
                 const double du = q.u - d->obs[i].q.u, dv = q.v - d->obs[i].q.v;
-                fprintf(f, "%s ", d->names[k]);
-                put_field(f, d->body_name[b]);
+                cli_field(f, d->names[k]);
+                fputc(' ', f);
+                cli_field(f, d->body_name[b]);
                 fprintf(f, ".%u ", d->obs[i].mark);
                 const double x[6] = {d->obs[i].q.u, d->obs[i].q.v, du, dv, hypot(du, dv),
                                      d->rig.weight ? d->rig.weight[i] : 1};

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause
  * Copyright (c) 2026 The dltcal authors */
 /* quote.c: text that came from outside (a file's name, a camera's name)
- * written into another language: gnuplot, YAML, XML, TOML, CSV or a
- * terminal. One function per language, used by every writer, so that a
+ * written into another language: gnuplot, YAML, XML, TOML, CSV, a vnlog
+ * field or a terminal. One function per language, used by every writer, so that a
  * name can never become code (gnuplot's backquotes run a shell) or
  * markup. */
 #include <stdio.h>
@@ -101,6 +101,8 @@ static int one(dltcal_quote_lang lang, sink *k, const char *s, size_t n, unsigne
         return put(k, s, n), 0;
     case DLTCAL_QUOTE_CSV:
         return c == '"' ? put(k, "\"\"", 2) : put(k, s, n), 0;
+    case DLTCAL_QUOTE_VNLOG: /* no quoting: what would split or end a field */
+        return c <= ' ' || is_control(c) || c == 0xa0 ? putc_(k, '?') : put(k, s, n), 0;
     }
     return -1;
 }
@@ -125,7 +127,12 @@ static int quote(dltcal_quote_lang lang, const char *s, size_t len, sink *k)
                     : lang == DLTCAL_QUOTE_CSV && csv_needs_quotes(s, len) ? "\""
                                                                             : "";
     put(k, q, strlen(q));
-    for (size_t i = 0; i < len;) {
+    size_t i = 0;
+    if (lang == DLTCAL_QUOTE_VNLOG && (len == 0 || (len == 1 && s[0] == '-') || s[0] == '#')) {
+        putc_(k, len ? '?' : '-'); /* vnlog's empty field, or in its place */
+        i = 1;
+    }
+    for (; i < len;) {
         unsigned long c = 0;
         size_t n = utf8((const unsigned char *)s + i, len - i, &c);
         if (n == 0 && utf8_only)
@@ -143,7 +150,7 @@ static int quote(dltcal_quote_lang lang, const char *s, size_t len, sink *k)
 int dltcal_quote(dltcal_quote_lang lang, const char *s, size_t len, char *out, size_t cap,
                  size_t *need)
 {
-    if (!s || (!out && cap) || (unsigned)lang > DLTCAL_QUOTE_CSV)
+    if (!s || (!out && cap) || (unsigned)lang > DLTCAL_QUOTE_VNLOG)
         return DLTCAL_EINVAL;
     sink k = {out, cap, 0, NULL};
     const int st = quote(lang, s, len, &k);

@@ -2,7 +2,7 @@
  * Copyright (c) 2026 The dltcal authors */
 /* check_quote.c: the rule that text from outside stays text in every
  * language a writer produces (dltcal_quote): for each of gnuplot, the
- * terminal, YAML, XML, TOML and CSV, quotes, backquotes, line breaks, NUL,
+ * terminal, YAML, XML, TOML, CSV and a vnlog field, quotes, backquotes, line breaks, NUL,
  * escape sequences and bytes that are not UTF-8 come out inert, and what
  * a language cannot hold is refused, never written half. The YAML, TOML
  * and XML results are read back by their own readers in
@@ -122,12 +122,34 @@ START_TEST(test_sizes)
 }
 END_TEST
 
+/* vnlog has no quoting: what would split a field, end a line or make it
+ * a comment becomes '?', so that the columns after a name stay put. */
+START_TEST(test_vnlog)
+{
+    ck_assert_str_eq(Q(VNLOG, "cam0.png"), "cam0.png");
+    ck_assert_str_eq(Q(VNLOG, "IMG 0001.png"), "IMG?0001.png");
+    ck_assert_str_eq(Q(VNLOG, "a\tb\nc\rd"), "a?b?c?d");
+    ck_assert_str_eq(Q(VNLOG, "a\0b"), "a?b");
+    ck_assert_str_eq(Q(VNLOG, "x\xc2\xa0y"), "x?y");  /* no-break space */
+    ck_assert_str_eq(Q(VNLOG, "\x1b[2J"), "?[2J");
+    ck_assert_str_eq(Q(VNLOG, "\xff\xfe"), "??"); /* not UTF-8 */
+    ck_assert_str_eq(Q(VNLOG, "caf\xc3\xa9"), "caf\xc3\xa9");
+    ck_assert_str_eq(Q(VNLOG, "#c"), "?c");         /* not a comment */
+    ck_assert_str_eq(Q(VNLOG, "a#c"), "a#c");
+    ck_assert_str_eq(Q(VNLOG, "-"), "?");           /* not the empty field */
+    ck_assert_str_eq(Q(VNLOG, "-x"), "-x");
+    ck_assert_str_eq(Q(VNLOG, ""), "-");
+    ck_assert_str_eq(dltcal_quote_lang_name(DLTCAL_QUOTE_VNLOG), "vnlog");
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("quote");
     TCase *tc = tcase_create("languages");
     tcase_add_test(tc, test_gnuplot);
     tcase_add_test(tc, test_terminal);
+    tcase_add_test(tc, test_vnlog);
     tcase_add_test(tc, test_yaml_toml);
     tcase_add_test(tc, test_xml_csv);
     tcase_add_test(tc, test_sizes);
