@@ -715,7 +715,7 @@ DLTCAL__INLINE void lanes_linear(const cam_cache *cc, size_t ncams, const lanes_
                 const double n2 = a0 * a0 + a1 * a1 + a2 * a2;
                 const int fin = dltcal__fabs(n2) <= DBL_MAX;
                 ln->over[l] = fin ? ln->over[l] : 1;
-                const double s = fin & (n2 > 0) ? 1 / (n2 > 0 ? n2 : 1) : 0;
+                const double s = (fin & (n2 > 0)) ? 1 / (n2 > 0 ? n2 : 1) : 0;
                 const double wa0 = a0 * s, wa1 = a1 * s, wa2 = a2 * s;
                 ln->A[0][l] += wa0 * a0;
                 ln->A[1][l] += wa0 * a1;

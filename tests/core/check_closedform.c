@@ -327,7 +327,7 @@ START_TEST(test_ransac_mask)
             c[1] += s.world[i].y / NR;
             c[2] += s.world[i].z / NR;
         }
-        const dltcal__ransac_setup rs = {8, 0.999, 2000, 6, dltcal__minimal_dlt};
+        const dltcal__ransac_setup rs = {8, 0.999, 2000, 6, dltcal__minimal_dlt, NULL};
         uint64_t rng = (uint64_t)trial;
         dltcal_projection P;
         size_t inliers;

@@ -19,7 +19,8 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     while (n < 4) {
         const char *sep = memchr(p, 0x1e, (size_t)(end - p));
         texts[n] = p;
-        lens[n++] = (size_t)((sep && n < 4 ? sep : end) - p);
+        lens[n] = (size_t)((sep && n + 1 < 4 ? sep : end) - p);
+        n++;
         if (!sep || n == 4)
             break;
         p = sep + 1;
