@@ -107,11 +107,16 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
  * element); with 8 lanes, AVX2 needs them 4 at a time (with 8, GCC keeps
  * the sums in memory). With unit set, f is taken as 1 (and the padding is
  * zero in every coordinate, so it adds nothing to the sums that carry a
- * coordinate; the count is kept by the caller). */
+ * coordinate; the count is kept by the caller). With box not NULL (a
+ * constant where it is called), the lanes' boxes of the points, padding
+ * included, widened too: box[0..2][l] the least x, y, z of lane l,
+ * box[3..5][l] the greatest (in the loop that loads the coordinates
+ * anyway: a pass of its own was 7 % of the moments pass in the cache). */
 DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
                                         int weight, int unit, size_t first,
                                         size_t group,
-                                        double (*restrict a)[DLTCAL__MLANES])
+                                        double (*restrict a)[DLTCAL__MLANES],
+                                        double (*restrict box)[DLTCAL__MLANES])
 {
     for (size_t i = first; i < DLTCAL__CHUNK; i += DLTCAL__MLANES)
         for (size_t k = 0; k < group; k++) {
@@ -123,6 +128,14 @@ DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
                        : weight == 2 ? f * v
                                      : f * (u * u + v * v);
             double x = c->x[j], y = c->y[j], z = c->z[j];
+            if (box) {
+                box[0][l] = x < box[0][l] ? x : box[0][l];
+                box[1][l] = y < box[1][l] ? y : box[1][l];
+                box[2][l] = z < box[2][l] ? z : box[2][l];
+                box[3][l] = x > box[3][l] ? x : box[3][l];
+                box[4][l] = y > box[4][l] ? y : box[4][l];
+                box[5][l] = z > box[5][l] ? z : box[5][l];
+            }
             double wx = w * x, wy = w * y, wz = w * z;
             if (!(unit && weight == 0))
                 a[0][l] += w;
@@ -138,30 +151,33 @@ DLTCAL__INLINE void dltcal__chunk_weight(const dltcal__chunk *restrict c,
         }
 }
 
-/* All four weights of a chunk, every lane at once. */
+/* All four weights of a chunk, every lane at once; box as
+ * dltcal__chunk_weight's (may be NULL). */
 DLTCAL__INLINE void dltcal__chunk_moments(const dltcal__chunk *restrict c,
-                                         int unit, dltcal__lanes *restrict s)
+                                         int unit, dltcal__lanes *restrict s,
+                                         double (*restrict box)[DLTCAL__MLANES])
 {
-    dltcal__chunk_weight(c, 0, unit, 0, DLTCAL__MLANES, s->a + 0);
-    dltcal__chunk_weight(c, 1, unit, 0, DLTCAL__MLANES, s->a + 10);
-    dltcal__chunk_weight(c, 2, unit, 0, DLTCAL__MLANES, s->a + 20);
-    dltcal__chunk_weight(c, 3, unit, 0, DLTCAL__MLANES, s->a + 30);
+    dltcal__chunk_weight(c, 0, unit, 0, DLTCAL__MLANES, s->a + 0, box);
+    dltcal__chunk_weight(c, 1, unit, 0, DLTCAL__MLANES, s->a + 10, 0);
+    dltcal__chunk_weight(c, 2, unit, 0, DLTCAL__MLANES, s->a + 20, 0);
+    dltcal__chunk_weight(c, 3, unit, 0, DLTCAL__MLANES, s->a + 30, 0);
 }
 
 #if DLTCAL__MLANES == 8
 /* The same sums, 4 lanes at a time. */
 DLTCAL__INLINE void dltcal__chunk_moments_by4(const dltcal__chunk *restrict c,
-                                             int unit, dltcal__lanes *restrict s)
+                                             int unit, dltcal__lanes *restrict s,
+                                             double (*restrict box)[DLTCAL__MLANES])
 {
     /* The weight a constant in each (a loop over it is not unrolled). */
-    dltcal__chunk_weight(c, 0, unit, 0, 4, s->a + 0);
-    dltcal__chunk_weight(c, 0, unit, 4, 4, s->a + 0);
-    dltcal__chunk_weight(c, 1, unit, 0, 4, s->a + 10);
-    dltcal__chunk_weight(c, 1, unit, 4, 4, s->a + 10);
-    dltcal__chunk_weight(c, 2, unit, 0, 4, s->a + 20);
-    dltcal__chunk_weight(c, 2, unit, 4, 4, s->a + 20);
-    dltcal__chunk_weight(c, 3, unit, 0, 4, s->a + 30);
-    dltcal__chunk_weight(c, 3, unit, 4, 4, s->a + 30);
+    dltcal__chunk_weight(c, 0, unit, 0, 4, s->a + 0, box);
+    dltcal__chunk_weight(c, 0, unit, 4, 4, s->a + 0, box);
+    dltcal__chunk_weight(c, 1, unit, 0, 4, s->a + 10, 0);
+    dltcal__chunk_weight(c, 1, unit, 4, 4, s->a + 10, 0);
+    dltcal__chunk_weight(c, 2, unit, 0, 4, s->a + 20, 0);
+    dltcal__chunk_weight(c, 2, unit, 4, 4, s->a + 20, 0);
+    dltcal__chunk_weight(c, 3, unit, 0, 4, s->a + 30, 0);
+    dltcal__chunk_weight(c, 3, unit, 4, 4, s->a + 30, 0);
 }
 #endif
 
@@ -172,13 +188,17 @@ DLTCAL__INLINE void dltcal__lanes_zero(dltcal__lanes *s)
             s->a[k][l] = 0;
 }
 
-/* total += s, lane by lane (no lane is added to another). */
-DLTCAL__INLINE void dltcal__lanes_fold(const dltcal__lanes *restrict s,
+/* total += s, lane by lane (no lane is added to another), and s = 0:
+ * zeroing s in the same loop, not by a memset of its 2560 bytes (a rep
+ * stos, 3 % of the moments pass in the cache). */
+DLTCAL__INLINE void dltcal__lanes_fold(dltcal__lanes *restrict s,
                                       dltcal__lanes *restrict total)
 {
     for (int k = 0; k < 40; k++)
-        for (int l = 0; l < DLTCAL__MLANES; l++)
+        for (int l = 0; l < DLTCAL__MLANES; l++) {
             total->a[k][l] += s->a[k][l];
+            s->a[k][l] = 0;
+        }
 }
 
 /* m += the lanes of s, added up. */

@@ -33,24 +33,6 @@ int dltcal__moments_finite(const dltcal__moments *m)
 #define MOMENTS_AHEAD (8 * DLTCAL__CHUNK)
 
 #if DLTCAL__MLANES == 8
-/* The box of a chunk's points (its padding, zeros, included) widened into
- * the lanes' boxes b[6][lane] (lo x y z, hi x y z): lane by lane, as the
- * sums, so that the selects vectorize (one running box would be a chain). */
-DLTCAL__INLINE void chunk_box(const dltcal__chunk *restrict c,
-                              double (*restrict b)[DLTCAL__MLANES])
-{
-    for (int i = 0; i < DLTCAL__CHUNK; i += DLTCAL__MLANES)
-        for (int l = 0; l < DLTCAL__MLANES; l++) {
-            const double x = c->x[i + l], y = c->y[i + l], z = c->z[i + l];
-            b[0][l] = x < b[0][l] ? x : b[0][l];
-            b[1][l] = y < b[1][l] ? y : b[1][l];
-            b[2][l] = z < b[2][l] ? z : b[2][l];
-            b[3][l] = x > b[3][l] ? x : b[3][l];
-            b[4][l] = y > b[4][l] ? y : b[4][l];
-            b[5][l] = z > b[5][l] ? z : b[5][l];
-        }
-}
-
 /* The pass, the lanes all at once or (by4) 4 at a time; with box (may be
  * NULL: a constant where it is called, as by4) the box of the points in
  * nm's frame too. */
@@ -82,10 +64,10 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
     dltcal__lanes total;
     dltcal__lanes_zero(&total);
 #endif
+    dltcal__lanes lanes; /* the block's sums, zeroed by each fold */
+    dltcal__lanes_zero(&lanes);
     for (size_t start = 0; start < n; start += DLTCAL_BLOCK) {
         size_t end = n - start > DLTCAL_BLOCK ? start + DLTCAL_BLOCK : n;
-        dltcal__lanes lanes;
-        dltcal__lanes_zero(&lanes);
         /* One copy of the summing loop for full and partial chunks (the
          * partial one padded with zeros): half the code. */
         for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
@@ -96,18 +78,19 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
             else
                 dltcal__chunk_load(&c, i, end - i, world, image, nm);
 #if DLTCAL__MLANES == 8
-            if (box)
-                chunk_box(&c, bx);
             if (by4)
-                dltcal__chunk_moments_by4(&c, 1, &lanes);
+                dltcal__chunk_moments_by4(&c, 1, &lanes, box ? bx : 0);
             else
+                dltcal__chunk_moments(&c, 1, &lanes, box ? bx : 0);
+#else
+            dltcal__chunk_moments(&c, 1, &lanes, 0);
 #endif
-                dltcal__chunk_moments(&c, 1, &lanes);
         }
 #if DLTCAL__MLANES > 1
         dltcal__lanes_fold(&lanes, &total);
 #else
         dltcal__lanes_add_to(&lanes, m);
+        dltcal__lanes_zero(&lanes);
 #endif
     }
 #if DLTCAL__MLANES > 1

@@ -113,7 +113,7 @@ DLTCAL__INLINE void block_weighted(size_t start, size_t end,
                 c.f[j + l] = f * depth * depth;
             }
         track_max(t, e, k, i);
-        dltcal__chunk_moments(&c, 0, lanes);
+        dltcal__chunk_moments(&c, 0, lanes, 0);
     }
     for (size_t l = 0; l < DLTCAL__LANES; l++) {
         t->sum[l] += sum[l];
