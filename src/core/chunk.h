@@ -99,6 +99,93 @@ DLTCAL__INLINE void dltcal__chunk_load(dltcal__chunk *restrict c, size_t start,
         c->x[i] = c->y[i] = c->z[i] = c->u[i] = c->v[i] = c->f[i] = 0;
 }
 
+#if DLTCAL__MLANES == 8 && defined(__GNUC__) && !defined(__clang__)
+/* Loads of the input that never straddle a cache line (x86-64, GCC).
+ *
+ * glibc's malloc returns large arrays 16 bytes past a page boundary: then
+ * every 64-byte read of dltcal__chunk_load's AVX-512 code (13 for 8
+ * points, the permutes' operands included) touches two cache lines, and
+ * the moments pass ran far slower than on the same arrays moved to a
+ * 64-byte boundary, most of all from memory (make bench's huge-n table).
+ * dltcal__chunk_load_lines reads the aligned lines under the chunk, each
+ * once, and shifts them into place with permutes: the same doubles, so
+ * the same sums. It reads up to 63 bytes before the chunk and 64 after
+ * it, so the caller takes it only for a chunk with a chunk of the arrays
+ * on either side. */
+#define DLTCAL__LINES 1
+typedef double dltcal__v8d __attribute__((vector_size(64)));
+typedef long long dltcal__v8i __attribute__((vector_size(64)));
+
+/* *v = the 64-byte line at p (aligned). (Not returned: a vector return
+ * value is an ABI question, GCC's -Wpsabi, for the clones without
+ * AVX-512.) */
+DLTCAL__INLINE void dltcal__line(dltcal__v8d *v, const double *p)
+{
+    __builtin_memcpy(v, __builtin_assume_aligned(p, 64), sizeof *v);
+}
+
+/* The first aligned line under p, and in *shift the index vector that
+ * takes 8 doubles from p on out of two such lines. */
+DLTCAL__INLINE const double *dltcal__lines_of(const void *p, dltcal__v8i *shift)
+{
+    const __UINTPTR_TYPE__ a = (__UINTPTR_TYPE__)p;
+    const long long k = (long long)(a & 63) / 8;
+    const dltcal__v8i s = {k, k + 1, k + 2, k + 3, k + 4, k + 5, k + 6, k + 7};
+    *shift = s;
+    return (const double *)(const void *)((const char *)p - (a & 63));
+}
+
+/* A full chunk, as dltcal__chunk_load, from the aligned lines. */
+DLTCAL__INLINE void dltcal__chunk_load_lines(dltcal__chunk *restrict c, size_t start,
+                                            const dltcal_point3 *restrict world,
+                                            const dltcal_point2 *restrict image,
+                                            const dltcal__norm *restrict nm)
+{
+    /* The deinterleaving of 8 points: x, y and z of 24 doubles in three
+     * registers, u and v of 16 in two (indices into two registers). */
+    const dltcal__v8i ix = {0, 3, 6, 9, 12, 15, 0, 0}, jx = {0, 1, 2, 3, 4, 5, 10, 13};
+    const dltcal__v8i iy = {1, 4, 7, 10, 13, 0, 0, 0}, jy = {0, 1, 2, 3, 4, 8, 11, 14};
+    const dltcal__v8i iz = {2, 5, 8, 11, 14, 0, 0, 0}, jz = {0, 1, 2, 3, 4, 9, 12, 15};
+    const dltcal__v8i iu = {0, 2, 4, 6, 8, 10, 12, 14}, iv = {1, 3, 5, 7, 9, 11, 13, 15};
+    const dltcal__v8d zero = {0, 0, 0, 0, 0, 0, 0, 0};
+    const dltcal__v8d ws = zero + nm->ws, is = zero + nm->is;
+    const dltcal__v8d cx = zero + nm->wc[0], cy = zero + nm->wc[1], cz = zero + nm->wc[2];
+    const dltcal__v8d cu = zero + nm->ic[0], cv = zero + nm->ic[1];
+    dltcal__v8i sw, sq;
+    const double *lw = dltcal__lines_of(world + start, &sw);
+    const double *lq = dltcal__lines_of(image + start, &sq);
+    dltcal__v8d a0, a1, a2, a3, b0, b1, b2;
+    dltcal__line(&a0, lw);
+    dltcal__line(&b0, lq);
+    for (size_t i = 0; i < DLTCAL__CHUNK; i += 8, lw += 24, lq += 16) {
+        dltcal__line(&a1, lw + 8);
+        dltcal__line(&a2, lw + 16);
+        dltcal__line(&a3, lw + 24);
+        dltcal__line(&b1, lq + 8);
+        dltcal__line(&b2, lq + 16);
+        const dltcal__v8d p0 = __builtin_shuffle(a0, a1, sw),
+                          p1 = __builtin_shuffle(a1, a2, sw),
+                          p2 = __builtin_shuffle(a2, a3, sw);
+        const dltcal__v8d q0 = __builtin_shuffle(b0, b1, sq),
+                          q1 = __builtin_shuffle(b1, b2, sq);
+        a0 = a3;
+        b0 = b2;
+        const dltcal__v8d x = ws * (__builtin_shuffle(__builtin_shuffle(p0, p1, ix), p2, jx) - cx);
+        const dltcal__v8d y = ws * (__builtin_shuffle(__builtin_shuffle(p0, p1, iy), p2, jy) - cy);
+        const dltcal__v8d z = ws * (__builtin_shuffle(__builtin_shuffle(p0, p1, iz), p2, jz) - cz);
+        const dltcal__v8d u = is * (__builtin_shuffle(q0, q1, iu) - cu);
+        const dltcal__v8d v = is * (__builtin_shuffle(q0, q1, iv) - cv);
+        __builtin_memcpy(c->x + i, &x, sizeof x);
+        __builtin_memcpy(c->y + i, &y, sizeof y);
+        __builtin_memcpy(c->z + i, &z, sizeof z);
+        __builtin_memcpy(c->u + i, &u, sizeof u);
+        __builtin_memcpy(c->v + i, &v, sizeof v);
+    }
+    for (size_t i = 0; i < DLTCAL__CHUNK; i++)
+        c->f[i] = 1;
+}
+#endif
+
 /* Add the chunk's moments for one weight (0: f, 1: f u, 2: f v,
  * 3: f (u^2 + v^2)) to the lane sums a, for lanes [first, first + group)
  * (constants): lane l gets points l, l + DLTCAL__MLANES, ... however the

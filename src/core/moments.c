@@ -39,7 +39,8 @@ int dltcal__moments_finite(const dltcal__moments *m)
 DLTCAL__INLINE void moments_pass(size_t n, const dltcal_point3 *restrict world,
                                 const dltcal_point2 *restrict image,
                                 const dltcal__norm *restrict nm, int by4,
-                                dltcal__moments *restrict m, double *restrict box)
+                                int lines, dltcal__moments *restrict m,
+                                double *restrict box)
 #else
 /* The pass itself (with fewer lanes, taken all at once). */
 DLTCAL__HOT void dltcal__moments_sum(size_t n,
@@ -53,6 +54,7 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
     m->s[0][0] = (double)n;
 #if DLTCAL__MLANES == 8
     double bx[6][DLTCAL__MLANES] = {{0}};
+    (void)lines; /* without DLTCAL__LINES (clang) */
 #endif
     /* Blocks bound the rounding error of the sums: each lane's total
      * receives n / DLTCAL_BLOCK partial sums instead of n / DLTCAL__MLANES
@@ -73,6 +75,13 @@ DLTCAL__HOT void dltcal__moments_sum(size_t n,
         for (size_t i = start; i < end; i += DLTCAL__CHUNK) {
             dltcal__chunk c;
             dltcal__prefetch_points(i + MOMENTS_AHEAD, n, world, image);
+#ifdef DLTCAL__LINES
+            /* Not the first chunk nor the last two: the lines under the
+             * chunk are the arrays' bytes. */
+            if (lines && i >= DLTCAL__CHUNK && n - i >= 2 * DLTCAL__CHUNK)
+                dltcal__chunk_load_lines(&c, i, world, image, nm);
+            else
+#endif
             if (end - i >= DLTCAL__CHUNK) /* the constant lets it vectorize */
                 dltcal__chunk_load(&c, i, DLTCAL__CHUNK, world, image, nm);
             else
@@ -115,12 +124,12 @@ DLTCAL__HOT void dltcal__moments_sum_wide(size_t n,
                                           const dltcal_point2 *restrict image,
                                           const dltcal__norm *restrict nm,
                                           dltcal__moments *restrict m,
-                                          double *restrict box)
+                                          double *restrict box, int lines)
 {
     if (box)
-        moments_pass(n, world, image, nm, 0, m, box);
+        moments_pass(n, world, image, nm, 0, lines, m, box);
     else
-        moments_pass(n, world, image, nm, 0, m, 0);
+        moments_pass(n, world, image, nm, 0, lines, m, 0);
 }
 
 DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
@@ -131,9 +140,9 @@ DLTCAL__HOT void dltcal__moments_sum_by4(size_t n,
                                          double *restrict box)
 {
     if (box)
-        moments_pass(n, world, image, nm, 1, m, box);
+        moments_pass(n, world, image, nm, 1, 0, m, box);
     else
-        moments_pass(n, world, image, nm, 1, m, 0);
+        moments_pass(n, world, image, nm, 1, 0, m, 0);
 }
 
 void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
@@ -141,15 +150,23 @@ void dltcal__moments_sum_box(size_t n, const dltcal_point3 *world,
                              dltcal__moments *m, double box[6])
 {
     int avx2_only = 0; /* where the AVX2 clone runs */
+    /* The loads from aligned lines where the AVX-512 clone runs: there its
+     * permutes are single instructions (elsewhere GCC takes them element
+     * by element). */
+#if defined(__AVX512F__)
+    int lines = 1;
+#else
+    int lines = 0;
+#endif
 #ifdef DLTCAL__CLONES
     __builtin_cpu_init();
-    avx2_only = __builtin_cpu_supports("x86-64-v3") &&
-                !__builtin_cpu_supports("x86-64-v4");
+    lines = __builtin_cpu_supports("x86-64-v4");
+    avx2_only = __builtin_cpu_supports("x86-64-v3") && !lines;
 #endif
     if (avx2_only)
         dltcal__moments_sum_by4(n, world, image, nm, m, box);
     else
-        dltcal__moments_sum_wide(n, world, image, nm, m, box);
+        dltcal__moments_sum_wide(n, world, image, nm, m, box, lines);
 }
 
 void dltcal__moments_sum(size_t n, const dltcal_point3 *world,
@@ -266,7 +283,7 @@ void dltcal__moments_transform(const dltcal__moments *in, double a,
 #if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
 #define CLONE_DECL_(isa, name)                                                 \
     void sum_##name(size_t, const dltcal_point3 *, const dltcal_point2 *,      \
-                    const dltcal__norm *, dltcal__moments *, double *)         \
+                    const dltcal__norm *, dltcal__moments *, double *, int)    \
         __asm__("dltcal__moments_sum_wide." isa);
 CLONE_DECL_("default", base)
 CLONE_DECL_("arch_x86_64_v3", v3)
@@ -297,17 +314,23 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
                                  const dltcal__norm *nm)
 {
 #if defined(DLTCAL__CLONES) && DLTCAL__MLANES == 8
-    typedef void (*sum_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
+    typedef void (*wide_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
+                            const dltcal__norm *, dltcal__moments *, double *, int);
+    typedef void (*by4_fn)(size_t, const dltcal_point3 *, const dltcal_point2 *,
                            const dltcal__norm *, dltcal__moments *, double *);
-    /* Each clone with the instruction set it needs (0, 3: v3, 4: v4). */
+    /* Each clone with the instruction set it needs (0, 3: v3, 4: v4); the
+     * wide ones with their loads from aligned lines and without (lines 1,
+     * 0; outside AVX-512 GCC takes the permutes element by element). */
     static const struct {
-        sum_fn f;
-        int isa;
-    } clones[] = {{sum_v3, 3},   {sum_v4, 4},   {by4_base, 0},
-                  {by4_v3, 3},   {by4_v4, 4}};
+        wide_fn wide;
+        by4_fn by4;
+        int isa, lines;
+    } clones[] = {{sum_base, 0, 0, 1}, {sum_v3, 0, 3, 0}, {sum_v3, 0, 3, 1},
+                  {sum_v4, 0, 4, 0},   {sum_v4, 0, 4, 1}, {0, by4_base, 0, 0},
+                  {0, by4_v3, 3, 0},   {0, by4_v4, 4, 0}};
     dltcal__moments base, o;
     double box[6], bo[6];
-    sum_base(n, world, image, nm, &base, box);
+    sum_base(n, world, image, nm, &base, box, 0);
     int compared = 1;
     __builtin_cpu_init();
     const int v3 = __builtin_cpu_supports("x86-64-v3"),
@@ -315,7 +338,10 @@ int dltcal__moments_clones_agree(size_t n, const dltcal_point3 *world,
     for (size_t k = 0; k < sizeof clones / sizeof clones[0]; k++) {
         if ((clones[k].isa == 3 && !v3) || (clones[k].isa == 4 && !v4))
             continue;
-        clones[k].f(n, world, image, nm, &o, bo);
+        if (clones[k].wide)
+            clones[k].wide(n, world, image, nm, &o, bo, clones[k].lines);
+        else
+            clones[k].by4(n, world, image, nm, &o, bo);
         for (int b = 0; b < 6; b++)
             if (!(bo[b] == box[b]))
                 return -1;

@@ -7,8 +7,10 @@
  * verdict) give what the full 12x12 path and plain loops give. */
 #include <check.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "dltcal.h"
 #include "dlt.h"
 #include "testutil.h"
@@ -288,6 +290,70 @@ START_TEST(test_passes_clones_agree)
 }
 END_TEST
 
+/* The moments pass reads where the arrays lie (on AVX-512, by aligned
+ * cache lines under each chunk, shifted into place): every offset of the
+ * world and image arrays from a 64-byte boundary (multiples of 8 bytes)
+ * gives the bytes of the arrays at offset 0 on every clone and load, and
+ * the box; arrays of exactly n points (malloc'd: ASan sees any read past
+ * either end) at sizes around the chunks that may take the aligned lines. */
+START_TEST(test_moments_any_alignment)
+{
+    enum { N = 1000, PAD = 128 };
+    static dltcal_point3 w[N];
+    static dltcal_point2 q[N];
+    tu_rng r;
+    tu_seed(&r, 23);
+    dltcal_camera cam;
+    double wd, ht;
+    tu_random_camera(&r, 1, &cam, &wd, &ht);
+    tu_points_in_view(&r, &cam, wd, ht, N, w);
+    tu_project_mrcal(&cam, N, w, q);
+    tu_add_noise(&r, 0.5, N, q);
+    dltcal__norm nm;
+    ck_assert_int_eq(dltcal__normalize_exact(N, w, q, &nm), DLTCAL_OK);
+    dltcal__moments ref, m;
+    double rbox[6], box[6];
+    dltcal__moments_sum_box(N, w, q, &nm, &ref, rbox);
+    unsigned char *rw = malloc(sizeof w + PAD), *rq = malloc(sizeof q + PAD);
+    ck_assert(rw && rq);
+    unsigned char *bw = rw + (64 - (uintptr_t)rw % 64), *bq = rq + (64 - (uintptr_t)rq % 64);
+    int ran = 0;
+    for (int kw = 0; kw < 8; kw++)
+        for (int kq = 0; kq < 8; kq++) {
+            dltcal_point3 *sw = (dltcal_point3 *)(void *)(bw + 8 * kw);
+            dltcal_point2 *sq = (dltcal_point2 *)(void *)(bq + 8 * kq);
+            memcpy(sw, w, sizeof w);
+            memcpy(sq, q, sizeof q);
+            dltcal__moments_sum_box(N, sw, sq, &nm, &m, box);
+            ck_assert_msg(memcmp(&m, &ref, sizeof m) == 0 && memcmp(box, rbox, sizeof box) == 0,
+                          "world at +%d, image at +%d bytes: other sums", 8 * kw, 8 * kq);
+            ran = dltcal__moments_clones_agree(N, sw, sq, &nm);
+            ck_assert_msg(ran >= 0, "world at +%d, image at +%d bytes: the clones differ",
+                          8 * kw, 8 * kq);
+        }
+    free(rw);
+    free(rq);
+    static const size_t sizes[] = {63, 64, 65, 95, 96, 97, 127, 128, 129, 255, 256, 257, N};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        const size_t n = sizes[s];
+        dltcal_point3 *ew = malloc(n * sizeof *ew);
+        dltcal_point2 *eq = malloc(n * sizeof *eq);
+        ck_assert(ew && eq);
+        memcpy(ew, w, n * sizeof *ew);
+        memcpy(eq, q, n * sizeof *eq);
+        dltcal__moments_sum_box(n, w, q, &nm, &ref, rbox);
+        dltcal__moments_sum_box(n, ew, eq, &nm, &m, box);
+        ck_assert_msg(memcmp(&m, &ref, sizeof m) == 0 && memcmp(box, rbox, sizeof box) == 0,
+                      "n %zu in arrays of its own: other sums", n);
+        ck_assert_int_ge(dltcal__moments_clones_agree(n, ew, eq, &nm), 0);
+        free(ew);
+        free(eq);
+    }
+    printf("  moments pass: 64 offsets of the arrays and 13 sizes, %d variants each, "
+           "the same bytes\n", ran);
+}
+END_TEST
+
 /* The planarity the verdict takes without a report (on x86-64 from the
  * roots of the scatter's characteristic polynomial) is on the same side of
  * the three thresholds (0.1: the reduction unpolished; 0.01: thin; 1e-4:
@@ -440,6 +506,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_point_order);
     tcase_add_test(tc, test_reduction_verdicts);
     tcase_add_test(tc, test_passes_clones_agree);
+    tcase_add_test(tc, test_moments_any_alignment);
     tcase_add_test(tc, test_planarity_verdict);
     tcase_add_test(tc, test_depth_pass_sizes);
     tcase_add_test(tc, test_cheirality_box);
