@@ -235,11 +235,7 @@ START_TEST(test_passes_clones_agree)
     tu_rng r;
     tu_seed(&r, 21);
     dltcal_camera cam;
-    double wd, ht;
-    tu_random_camera(&r, 1, &cam, &wd, &ht);
-    tu_points_in_view(&r, &cam, wd, ht, N, w);
-    tu_project_mrcal(&cam, N, w, q);
-    tu_add_noise(&r, 0.5, N, q);
+    tu_noisy_view(&r, 0.5, N, &cam, w, q);
     int ran = 0, ran_depth = 0;
     for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
         const size_t n = sizes[s];
@@ -304,11 +300,7 @@ START_TEST(test_moments_any_alignment)
     tu_rng r;
     tu_seed(&r, 23);
     dltcal_camera cam;
-    double wd, ht;
-    tu_random_camera(&r, 1, &cam, &wd, &ht);
-    tu_points_in_view(&r, &cam, wd, ht, N, w);
-    tu_project_mrcal(&cam, N, w, q);
-    tu_add_noise(&r, 0.5, N, q);
+    tu_noisy_view(&r, 0.5, N, &cam, w, q);
     dltcal__norm nm;
     ck_assert_int_eq(dltcal__normalize_exact(N, w, q, &nm), DLTCAL_OK);
     dltcal__moments ref, m;

@@ -363,11 +363,7 @@ START_TEST(test_clones_agree)
     tu_rng r;
     tu_seed(&r, 64);
     dltcal_camera truth;
-    double w, h;
-    tu_random_camera(&r, 1, &truth, &w, &h);
-    tu_points_in_view(&r, &truth, w, h, N, world);
-    tu_project_mrcal(&truth, N, world, image);
-    tu_add_noise(&r, 0.5, N, image);
+    tu_noisy_view(&r, 0.5, N, &truth, world, image);
     for (size_t i = 0; i < N; i++) {
         weight[i] = tu_uniform(&r, 0.5, 2);
         outlier[i] = tu_index(&r, 10) == 0;

@@ -145,6 +145,16 @@ void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image)
     }
 }
 
+void tu_noisy_view(tu_rng *r, double sigma, size_t n, dltcal_camera *cam,
+                   dltcal_point3 *world, dltcal_point2 *image)
+{
+    double w, h;
+    tu_random_camera(r, 1, cam, &w, &h);
+    tu_points_in_view(r, cam, w, h, n, world);
+    tu_project_mrcal(cam, n, world, image);
+    tu_add_noise(r, sigma, n, image);
+}
+
 void tu_displace(tu_rng *r, double lo, double hi, dltcal_point2 *q)
 {
     const double a = tu_uniform(r, 0, 6.283185307179586), d = tu_uniform(r, lo, hi);

@@ -54,6 +54,12 @@ void tu_project_mrcal(const dltcal_camera *cam, size_t n,
 /* Add N(0, sigma^2) to both coordinates of each pixel. */
 void tu_add_noise(tu_rng *r, double sigma, size_t n, dltcal_point2 *image);
 
+/* The scene most DLT tests take: a random camera with skew
+ * (tu_random_camera), n points in its view (tu_points_in_view), their
+ * pixels through mrcal (tu_project_mrcal) with N(0, sigma^2) noise. */
+void tu_noisy_view(tu_rng *r, double sigma, size_t n, dltcal_camera *cam,
+                   dltcal_point3 *world, dltcal_point2 *image);
+
 /* Move q by a distance drawn from [lo, hi) px, in a direction drawn
  * uniformly (the direction first). */
 void tu_displace(tu_rng *r, double lo, double hi, dltcal_point2 *q);
