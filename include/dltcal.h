@@ -1169,7 +1169,12 @@ typedef struct {
  * (DLTCAL_EUNSEEN, x NaN, for those not placed: a point or a wand end seen
  * by fewer than two cameras, a board by none with 4 marks). fix_pose, free
  * and the lenses are not changed. Deterministic: the same input gives the
- * same bits.
+ * same bits. A tracker's wrong points (a wrong end in a tenth of the
+ * instants, say): a pair's essential matrix that fails or leaves
+ * correspondences beyond 10 robust sigmas is found again by least median
+ * of squares, a resection is done again without the marks beyond 10
+ * robust sigmas (data without such points keep the plain answer); their
+ * bodies stay off, for dltcal_rig_refine()'s outlier cut to take.
  *
  * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs)
  *   bytes, any alignment; the caller owns it; its contents are scratch.
@@ -1239,10 +1244,12 @@ DLTCAL_API int dltcal_rig_start(dltcal_rig *rig, void *work, size_t work_size,
  * to a projective map unless there are 8 of them (zero skew is one
  * constraint each): hold the principal points, or use a wand or boards.
  *
- * With opt->reject_outliers: refine, mark every observation whose error
- * is beyond k_sigma sigma_px (never below 1e-6 px, so that noise-free
- * data keep every one) or behind its camera, refine again while the marks
- * change (at most 10 rounds); a good observation is cut with probability
+ * With opt->reject_outliers: mark the observations beyond 20 times their
+ * camera's median error at the start (a tracker's wrong points), refine,
+ * mark every observation whose error is beyond k_sigma sigma_px (never
+ * below 1e-6 px, so that noise-free data keep every one) or behind its
+ * camera, judging every mark again, refine again while the marks change
+ * (at most 10 rounds); a good observation is cut with probability
  * exp(-k^2/2) (3.7e-6 for k = 5). rig->outlier says which.
  *
  * Then each camera's statistics and the 1-sigma of its free parameters

@@ -13,6 +13,7 @@
 #include "dlt.h"
 #include "linalg.h"
 #include "portable.h"
+#include "random.h"
 
 /* How the spectrum is judged (as estimate.c judges the DLT's): a planar
  * scene or a pure rotation makes a homography H fit every correspondence,
@@ -341,4 +342,142 @@ int dltcal__relative_pose(size_t n, const dltcal_point2 *x1, const dltcal_point2
         info->median_angle_deg = median_angle_deg(n, x1, x2, pose->R);
     }
     return 2 * count[best] > n ? DLTCAL_OK : DLTCAL_EMIRRORED;
+}
+
+/* --- the robust relative pose ------------------------------------------- */
+
+/* Least median of squares over 8-correspondence samples: samples drawn,
+ * correspondences each sample's median is taken over (evenly spaced: the
+ * time does not grow with n), the inliers' band in robust sigmas (no
+ * Gaussian noise reaches it: clean data keep every correspondence), and
+ * the least sigma (ray units, far below any noise: noise-free data keep
+ * their exact fits). */
+#define LMEDS_SAMPLES 300
+#define LMEDS_SUBSET 512
+#define LMEDS_BAND 4.0
+#define LMEDS_SIGMA_FLOOR 1e-12
+#define LMEDS_GROSS 10.0 /* robust sigmas: no Gaussian noise reaches it */
+
+/* Sampson's squared distance of correspondence i from x2^T E x1 = 0; with
+ * step > 0, of correspondence i * step / LMEDS_SUBSET's (the subset). */
+typedef struct {
+    const dltcal_point2 *x1, *x2;
+    double E[3][3];
+    size_t n;
+    int subset;
+} sampson_ctx;
+
+static double sampson_at(const void *ctx, size_t i)
+{
+    const sampson_ctx *c = ctx;
+    if (c->subset)
+        i = (size_t)((double)i * (double)c->n / LMEDS_SUBSET);
+    const double a[3] = {c->x1[i].u, c->x1[i].v, 1}, b[3] = {c->x2[i].u, c->x2[i].v, 1};
+    double ea[3], eb[3], num = 0;
+    for (int r = 0; r < 3; r++) {
+        ea[r] = c->E[r][0] * a[0] + c->E[r][1] * a[1] + c->E[r][2];
+        eb[r] = c->E[0][r] * b[0] + c->E[1][r] * b[1] + c->E[2][r];
+        num += b[r] * ea[r];
+    }
+    const double den = ea[0] * ea[0] + ea[1] * ea[1] + eb[0] * eb[0] + eb[1] * eb[1];
+    return den > 0 ? num * num / den : dltcal__inf();
+}
+
+/* Eight distinct indices below n into idx, drawn with *rng. */
+static void draw_eight(size_t n, uint64_t *rng, size_t idx[8])
+{
+    for (int k = 0; k < 8; k++) {
+        int fresh;
+        do {
+            idx[k] = (size_t)(dltcal__random_unit(rng) * (double)n);
+            fresh = idx[k] < n;
+            for (int j = 0; j < k; j++)
+                fresh &= idx[j] != idx[k];
+        } while (!fresh);
+    }
+}
+
+/* The E of the sample with the least median Sampson distance (over the
+ * subset when n is larger) into c->E; returns 0, or -1 when no sample
+ * could be solved. */
+static int least_median(sampson_ctx *c, uint64_t *rng)
+{
+    const size_t n = c->n, m = n > LMEDS_SUBSET ? LMEDS_SUBSET : n;
+    double best = dltcal__inf(), E[3][3];
+    for (int s = 0; s < LMEDS_SAMPLES; s++) {
+        size_t idx[8];
+        dltcal_point2 y1[8], y2[8];
+        draw_eight(n, rng, idx);
+        for (int k = 0; k < 8; k++) {
+            y1[k] = c->x1[idx[k]];
+            y2[k] = c->x2[idx[k]];
+        }
+        sampson_ctx t = *c;
+        t.subset = n > LMEDS_SUBSET;
+        if (dltcal__essential(8, y1, y2, t.E, 0) != DLTCAL_OK)
+            continue;
+        double med;
+        if (dltcal__kth(m, sampson_at, &t, m / 2, &med) == DLTCAL_OK && med < best) {
+            best = med;
+            for (int r = 0; r < 3; r++)
+                for (int k = 0; k < 3; k++)
+                    E[r][k] = t.E[r][k];
+        }
+    }
+    if (!(best < dltcal__inf()))
+        return -1;
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++)
+            c->E[r][k] = E[r][k];
+    return 0;
+}
+
+int dltcal__relative_pose_robust(size_t n, dltcal_point2 *x1, dltcal_point2 *x2,
+                                 dltcal_pose *pose, dltcal__two_view *info, size_t *inliers)
+{
+    *inliers = 0;
+    if (n < 2 * 8)
+        return DLTCAL_ETOOFEW;
+    uint64_t rng = 0x6c6d656473u ^ (uint64_t)n; /* the same samples for the same data */
+    sampson_ctx c = {x1, x2, {{0}}, n, 0};
+    if (least_median(&c, &rng) != 0)
+        return DLTCAL_EDEGENERATE;
+    /* Rousseeuw's scale, from the median over every correspondence. */
+    double med;
+    if (dltcal__kth(n, sampson_at, &c, n / 2, &med) != DLTCAL_OK)
+        return DLTCAL_EDEGENERATE;
+    double sigma = 1.4826 * (1 + 5.0 / (double)(n - 8)) * dltcal__sqrt(med);
+    sigma = sigma > LMEDS_SIGMA_FLOOR ? sigma : LMEDS_SIGMA_FLOOR;
+    const double band = LMEDS_BAND * LMEDS_BAND * sigma * sigma;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (sampson_at(&c, i) <= band) {
+            const dltcal_point2 a = x1[i], b = x2[i];
+            x1[m] = a;
+            x2[m++] = b;
+        }
+    *inliers = m;
+    return dltcal__relative_pose(m, x1, x2, pose, info);
+}
+
+size_t dltcal__relative_pose_gross(size_t n, const dltcal_point2 *x1, const dltcal_point2 *x2,
+                                   const dltcal_pose *pose)
+{
+    sampson_ctx c = {x1, x2, {{0}}, n, 0};
+    const double *t = pose->t;
+    const double T[3][3] = {{0, -t[2], t[1]}, {t[2], 0, -t[0]}, {-t[1], t[0], 0}};
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++)
+            c.E[r][k] = T[r][0] * pose->R[0][k] + T[r][1] * pose->R[1][k] +
+                        T[r][2] * pose->R[2][k];
+    double med;
+    if (n < 2 * 8 || dltcal__kth(n, sampson_at, &c, n / 2, &med) != DLTCAL_OK)
+        return 0;
+    double sigma = 1.4826 * dltcal__sqrt(med);
+    sigma = sigma > LMEDS_SIGMA_FLOOR ? sigma : LMEDS_SIGMA_FLOOR;
+    const double gross = LMEDS_GROSS * LMEDS_GROSS * sigma * sigma;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        m += !(sampson_at(&c, i) <= gross);
+    return m;
 }

@@ -159,6 +159,14 @@ double dltcal__rig_cost(dltcal__rig_ws *ws, size_t *behind);
  * Returns how many marks changed. */
 size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit);
 
+/* The same with each camera's own limit (limit[ncams]). */
+size_t dltcal__rig_classify_each(dltcal__rig_ws *ws, const double *limit);
+
+/* Each observation's squared error (px^2) at the current state into
+ * err2[i * stride]: NaN where it has none (weight 0, a body not taking
+ * part, behind its camera). */
+void dltcal__rig_errors(dltcal__rig_ws *ws, double *err2, size_t stride);
+
 /* --- rig_sigma.c --------------------------------------------------------- */
 
 /* Each camera's sigmas (sigma, sigma_rot, sigma_centre) at the current

@@ -79,6 +79,27 @@ int dltcal__relative_pose(size_t n, const dltcal_point2 *x1, const dltcal_point2
                           dltcal_pose *pose /* out */,
                           dltcal__two_view *info /* out, NULL ok */);
 
+/* The same from correspondences some of which are wrong (a tracker's
+ * mistakes): the essential matrix of the 8-correspondence sample, of 300
+ * drawn (a fixed seed: the same data, the same answer), whose median
+ * Sampson distance (over at most 512 of them, evenly spaced) is least
+ * (least median of squares: up to half may be wrong), the correspondences
+ * within 4 of its robust sigmas kept (moved to the front of x1 and x2, in
+ * their order; their count in *inliers), and dltcal__relative_pose() of
+ * those: on data without wrong points, every one, so the same pose. Returns its status, DLTCAL_ETOOFEW
+ * (n < 16), or DLTCAL_EDEGENERATE (no sample solved). */
+/* How many of the n correspondences lie further than 10 robust sigmas
+ * (1.4826 times the root of the median squared Sampson distance) from the
+ * pose's essential matrix [t]x R: wrong points that dltcal__relative_pose()
+ * took in (no Gaussian noise reaches that far). */
+size_t dltcal__relative_pose_gross(size_t n, const dltcal_point2 *x1, const dltcal_point2 *x2,
+                                   const dltcal_pose *pose);
+
+int dltcal__relative_pose_robust(size_t n, dltcal_point2 *x1 /* in/out */,
+                                 dltcal_point2 *x2 /* in/out */, dltcal_pose *pose /* out */,
+                                 dltcal__two_view *info /* out, NULL ok */,
+                                 size_t *inliers /* out */);
+
 /* A camera's pose (x_cam = R X + t) from n >= 6 world points X[i] and
  * their normalized rays x[i] (a calibrated camera): the normalized DLT on
  * the rays (dltcal_estimate's, rays for pixels), its left 3x3 block M

@@ -17,6 +17,7 @@
 #include "damping.h"
 #include "linalg.h"
 #include "portable.h"
+#include "rig_geometry.h"
 
 #define MAX_CUT_ROUNDS 10
 #define CUT_FLOOR_PX 1e-6 /* the cut never goes below: noise-free data keep all */
@@ -368,6 +369,47 @@ static int cut(dltcal__rig_ws *ws, const dltcal_rig_options *o,
     return DLTCAL_OK;
 }
 
+/* A start error START_CUT times its camera's median is a wrong point (a
+ * tracker's mistake), not a start still far from the minimum: noise-free
+ * and noisy data with starts tens of pixels off keep every observation
+ * (their errors stay within a few medians); random pixels are hundreds. */
+#define START_CUT 20.0
+
+/* The median start error of camera k: ctx the squared errors. */
+typedef struct {
+    const dltcal_rig *rig;
+    const double *err2;
+    size_t k;
+} cam_errors;
+
+static double cam_error_at(const void *ctx, size_t i)
+{
+    const cam_errors *c = ctx;
+    return c->rig->obs[i].camera == c->k ? c->err2[i * DLTCAL__RIG_OBS_DOUBLES]
+                                         : dltcal__inf() - dltcal__inf();
+}
+
+/* Before the first round, with outliers to reject: the observations
+ * START_CUT times beyond their camera's median error marked, so that
+ * wrong points do not steer the first round (the cut's rounds judge every
+ * mark again). The errors are kept in the observations' scratch, free
+ * before the first round. */
+static void start_cut(dltcal__rig_ws *ws)
+{
+    const dltcal_rig *rig = ws->rig;
+    double limit[DLTCAL_RIG_MAX_CAMERAS];
+    dltcal__rig_errors(ws, ws->obs, DLTCAL__RIG_OBS_DOUBLES);
+    for (size_t k = 0; k < rig->ncams; k++) {
+        const cam_errors ctx = {rig, ws->obs, k};
+        double med2;
+        limit[k] = dltcal__median(rig->nobs, cam_error_at, &ctx, &med2, 0) == DLTCAL_OK
+                       ? START_CUT * dltcal__sqrt(med2)
+                       : dltcal__inf();
+        limit[k] = limit[k] > CUT_FLOOR_PX ? limit[k] : CUT_FLOOR_PX;
+    }
+    dltcal__rig_classify_each(ws, limit);
+}
+
 /* The cameras' state back into the rig, with their statistics. */
 static void store(dltcal__rig_ws *ws)
 {
@@ -485,6 +527,11 @@ static int refine(dltcal_rig *rig, const dltcal_rig_options *opt, void *work,
         rig->outlier[i] = 0;
     if ((st = setup(&ws, &info, rep)) != DLTCAL_OK)
         return st;
+    if (o.reject_outliers) {
+        start_cut(&ws);
+        if ((st = take_part(&ws, &info, rep)) != DLTCAL_OK)
+            return st;
+    }
     st = lm_round(&ws, &o, 1, &info);
     rep->rms_start_px = dltcal__sqrt(info.cost_start / (double)info.n);
     rep->rounds = 1;

@@ -418,13 +418,13 @@ double dltcal__rig_cost(dltcal__rig_ws *ws, size_t *behind)
     return cost;
 }
 
-size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit)
+/* Each observation with a weight above 0 of the bodies taking part:
+ * visit(ctx, i, front, e2), its squared error e2 (px^2) and whether it is
+ * in front of its camera. */
+static void each_judged(dltcal__rig_ws *ws, void (*visit)(void *, size_t, int, double),
+                        void *ctx)
 {
     const dltcal_rig *rig = ws->rig;
-    const double lim2 = limit * limit;
-    size_t changed = 0;
-    for (size_t k = 0; k < rig->ncams; k++)
-        ws->cam[k].n_judged = ws->cam[k].n_cut_behind = 0;
     for (size_t bi = 0; bi < rig->nbodies; bi++) {
         const dltcal_rig_body *B = &rig->bodies[bi];
         dltcal__rig_geom g;
@@ -435,15 +435,64 @@ size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit)
             obs_lin e;
             if (!(dltcal__rig_weight(rig, i) > 0))
                 continue;
-            dltcal__rig_cam *c = &ws->cam[rig->obs[i].camera];
-            const int front = eval_obs(rig, c, 0, &g, i, 0, &e);
-            const unsigned char out =
-                !(front && e.r[0] * e.r[0] + e.r[1] * e.r[1] <= lim2);
-            c->n_judged++;
-            c->n_cut_behind += !front;
-            changed += rig->outlier[i] != out;
-            rig->outlier[i] = out;
+            const int front = eval_obs(rig, &ws->cam[rig->obs[i].camera], 0, &g, i, 0, &e);
+            visit(ctx, i, front, e.r[0] * e.r[0] + e.r[1] * e.r[1]);
         }
     }
-    return changed;
+}
+
+typedef struct {
+    double *err2;
+    size_t stride;
+} errors_ctx;
+
+static void record_error(void *ctx, size_t i, int front, double e2)
+{
+    errors_ctx *c = ctx;
+    if (front)
+        c->err2[i * c->stride] = e2;
+}
+
+void dltcal__rig_errors(dltcal__rig_ws *ws, double *err2, size_t stride)
+{
+    for (size_t i = 0; i < ws->rig->nobs; i++)
+        err2[i * stride] = dltcal__inf() - dltcal__inf();
+    errors_ctx c = {err2, stride};
+    each_judged(ws, record_error, &c);
+}
+
+size_t dltcal__rig_classify(dltcal__rig_ws *ws, double limit)
+{
+    double each[DLTCAL_RIG_MAX_CAMERAS];
+    for (size_t k = 0; k < ws->rig->ncams; k++)
+        each[k] = limit;
+    return dltcal__rig_classify_each(ws, each);
+}
+
+typedef struct {
+    dltcal__rig_ws *ws;
+    const double *limit;
+    size_t changed;
+} classify_ctx;
+
+static void judge_obs(void *ctx, size_t i, int front, double e2)
+{
+    classify_ctx *c = ctx;
+    const dltcal_rig *rig = c->ws->rig;
+    const size_t k = rig->obs[i].camera;
+    dltcal__rig_cam *cam = &c->ws->cam[k];
+    const unsigned char out = !(front && e2 <= c->limit[k] * c->limit[k]);
+    cam->n_judged++;
+    cam->n_cut_behind += !front;
+    c->changed += rig->outlier[i] != out;
+    rig->outlier[i] = out;
+}
+
+size_t dltcal__rig_classify_each(dltcal__rig_ws *ws, const double *limit)
+{
+    for (size_t k = 0; k < ws->rig->ncams; k++)
+        ws->cam[k].n_judged = ws->cam[k].n_cut_behind = 0;
+    classify_ctx c = {ws, limit, 0};
+    each_judged(ws, judge_obs, &c);
+    return c.changed;
 }

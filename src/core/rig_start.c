@@ -196,6 +196,22 @@ static DLTCAL__NOINLINE void pair_pose(dltcal__rig_start *s, size_t a, size_t b)
     dltcal_pose pose;
     dltcal__two_view info;
     p->status = dltcal__relative_pose(n, x1, x2, &pose, &info);
+    /* A failure, or correspondences far off the pose, may be a tracker's
+     * wrong points: the pair again, robustly (data without them keep the
+     * plain answer to the bit, and its status where the robust fit finds
+     * none either). */
+    if (p->status == DLTCAL_ECOPLANAR || p->status == DLTCAL_EDEGENERATE ||
+        p->status == DLTCAL_EMIRRORED ||
+        (p->status == DLTCAL_OK && dltcal__relative_pose_gross(n, x1, x2, &pose) > 0)) {
+        size_t kept;
+        dltcal_pose robust;
+        dltcal__two_view again;
+        if (dltcal__relative_pose_robust(n, x1, x2, &robust, &again, &kept) == DLTCAL_OK) {
+            p->status = DLTCAL_OK;
+            pose = robust;
+            info = again;
+        }
+    }
     if (p->status == DLTCAL_ECOPLANAR && p->wand == p->shared)
         p->status = DLTCAL_EDEGENERATE;
     if (p->status != DLTCAL_OK)
@@ -272,6 +288,53 @@ static void triangulate_all(dltcal__rig_start *s)
 /* --- placing the cameras ------------------------------------------------ */
 
 /* Camera c resected on the triangulated marks it sees. Returns 0 or -1. */
+/* Robust sigmas beyond which a resected mark is a wrong point (no
+ * Gaussian noise reaches it), the least sigma (ray units: noise-free data
+ * keep their exact fits), and the resections at most. */
+#define RESECT_GROSS 10.0
+#define RESECT_SIGMA_FLOOR 1e-12
+#define RESECT_ROUNDS 3
+
+/* The squared ray error of mark i under a pose. */
+typedef struct {
+    const dltcal_point3 *X;
+    const dltcal_point2 *x;
+    const dltcal_pose *pose;
+} resect_errors;
+
+static double resect_error_at(const void *ctx, size_t i)
+{
+    const resect_errors *c = ctx;
+    const double P[3] = {c->X[i].x, c->X[i].y, c->X[i].z};
+    double q[3];
+    for (int r = 0; r < 3; r++)
+        q[r] = dltcal__dot3(c->pose->R[r], P) + c->pose->t[r];
+    const double du = q[0] / q[2] - c->x[i].u, dv = q[1] / q[2] - c->x[i].v;
+    return q[2] > 0 ? du * du + dv * dv : dltcal__inf();
+}
+
+/* The marks within RESECT_GROSS robust sigmas of pose moved to the front
+ * of X and x (in their order); returns how many. */
+static size_t drop_gross(size_t n, dltcal_point3 *X, dltcal_point2 *x, const dltcal_pose *pose)
+{
+    const resect_errors ctx = {X, x, pose};
+    double med;
+    if (dltcal__median(n, resect_error_at, &ctx, &med, 0) != DLTCAL_OK)
+        return n;
+    double sigma = 1.4826 * dltcal__sqrt(med);
+    sigma = sigma > RESECT_SIGMA_FLOOR ? sigma : RESECT_SIGMA_FLOOR;
+    const double gross = RESECT_GROSS * RESECT_GROSS * sigma * sigma;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (resect_error_at(&ctx, i) <= gross) {
+            const dltcal_point3 Y = X[i];
+            const dltcal_point2 y = x[i];
+            X[m] = Y;
+            x[m++] = y;
+        }
+    return m;
+}
+
 static int resect_camera(dltcal__rig_start *s, size_t c)
 {
     const dltcal_rig *rig = s->rig;
@@ -302,6 +365,15 @@ static int resect_camera(dltcal__rig_start *s, size_t c)
     dltcal_pose pose;
     if (dltcal__resect(n, X, x, &pose) != DLTCAL_OK)
         return -1;
+    /* A tracker's wrong points triangulate far off: the resection again
+     * without the marks beyond RESECT_GROSS robust sigmas of its rays,
+     * while some are (data without them keep the first answer). */
+    for (int again = 0; again < RESECT_ROUNDS; again++) {
+        const size_t m = drop_gross(n, X, x, &pose);
+        if (m == n || m < DLTCAL__RIG_MIN_RESECT || dltcal__resect(m, X, x, &pose) != DLTCAL_OK)
+            break;
+        n = m;
+    }
     s->rig->cams[c].pose = pose;
     return 0;
 }

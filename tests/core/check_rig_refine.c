@@ -462,9 +462,11 @@ START_TEST(test_exact_points_scale)
 }
 END_TEST
 
-/* Outliers planted (2 % of the observations moved 10 to 50 px) are all
- * found, no good one is cut, and the result is the clean fit's. */
-START_TEST(test_outliers)
+/* Outliers planted in a noisy wand rig (a share rate of the observations
+ * moved lo to hi px) are all found, at most two good ones are cut, and the
+ * centres are the clean fit's (within sigmas; with fewer observations kept
+ * the fit moves by about sqrt(rate) sigma). Returns the rounds. */
+static int planted_outliers(double rate, double lo, double hi, double within, const char *what)
 {
     const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0, 0};
     tu_rig t;
@@ -480,8 +482,8 @@ START_TEST(test_outliers)
     unsigned char *planted = calloc(t.rig.nobs, 1);
     size_t np = 0;
     for (size_t i = 0; i < t.rig.nobs; i++)
-        if (tu_uniform(&r, 0, 1) < 0.02) {
-            const double a = tu_uniform(&r, 0, 6.283185307179586), d = tu_uniform(&r, 10, 50);
+        if (tu_uniform(&r, 0, 1) < rate) {
+            const double a = tu_uniform(&r, 0, 6.283185307179586), d = tu_uniform(&r, lo, hi);
             t.obs[i].q.u += d * cos(a);
             t.obs[i].q.v += d * sin(a);
             planted[i] = 1;
@@ -505,17 +507,35 @@ START_TEST(test_outliers)
         for (int i = 0; i < 3; i++)
             dmax = worst(dmax, fabs(a[i] - b[i]) / (clean[k].sigma_centre[i] + 1e-300));
     }
-    printf("rig outliers: %zu planted in %zu, %zu found, %zu good ones cut, %d rounds; "
+    printf("rig outliers, %s: %zu planted in %zu, %zu found, %zu good ones cut, %d rounds; "
            "rms %.3f px (clean %.3f); centres within %.3g sigma of the clean fit's\n",
-           np, t.rig.nobs, found, wrong, rep.rounds, rep.rms_px, clean_rep.rms_px, dmax);
+           what, np, t.rig.nobs, found, wrong, rep.rounds, rep.rms_px, clean_rep.rms_px, dmax);
     ck_assert_uint_eq(found, np);
     ck_assert_uint_le(wrong, 2);
     ck_assert_uint_eq(rep.n_outliers, found + wrong);
     ck_assert_uint_eq(per_cam, rep.n_outliers);
-    ck_assert(rep.rounds >= 2);
-    ck_assert(dmax <= 0.5);
+    ck_assert(dmax <= within);
     free(planted);
     tu_rig_free(&t);
+    return rep.rounds;
+}
+
+/* 2 % of the observations moved 10 to 50 px: those far beyond their
+ * camera's median start error are marked before the first round, the cut's
+ * rounds judge every mark again. */
+START_TEST(test_outliers)
+{
+    ck_assert_int_ge(planted_outliers(0.02, 10, 50, 0.5, "2 % moved 10 to 50 px"), 1);
+}
+END_TEST
+
+/* A tracker's wrong points: 15 % of the observations moved 200 to 800 px.
+ * Left in the first round (plain least squares over every observation)
+ * they steered it away; marked before it (20 times their camera's median
+ * start error) they do not. */
+START_TEST(test_wrong_points)
+{
+    ck_assert_int_ge(planted_outliers(0.15, 200, 800, 1.5, "15 % moved 200 to 800 px"), 1);
 }
 END_TEST
 
@@ -986,6 +1006,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_exact_16);
     tcase_add_test(tc, test_known_intrinsics);
     tcase_add_test(tc, test_outliers);
+    tcase_add_test(tc, test_wrong_points);
     tcase_add_test(tc, test_deterministic);
     tcase_add_test(tc, test_weights);
     tcase_add_test(tc, test_rotation_vectors);

@@ -747,15 +747,19 @@ def test_inputs(tmp):
           "--min-likelihood 0.5 leaving out the wrong points of likelihood 0.1",
           model_args(tmp, wcams) + ["--free", "none", "--wand-length", "0.5", ",".join(dlc),
                                     "--min-likelihood", "0.5"], wcams)
+    exact(tmp, "wand in DeepLabCut's CSV without --min-likelihood: the start passes over "
+          "the wrong points of every 7th frame (robust pairs and resections), the cut takes "
+          "them", model_args(tmp, wcams) + ["--free", "none", "--wand-length", "0.5",
+                                             ",".join(dlc)], wcams)
     expect_failure(tmp, "DeepLabCut's CSV of 3 cameras for 4", model_args(tmp, wcams) +
                    ["--wand-length", "0.5", ",".join(dlc[:3])], 2,
                    ["3 files for 4 cameras: DeepLabCut's CSV is a file per camera"])
 
 
-def deeplabcut_files(tmp, cams, ends, rng):
+def deeplabcut_files(tmp, cams, ends, rng, every=7):
     """The wand's ends as DeepLabCut's CSV of each camera (frames from 0,
-    body parts end1 and end2); every 7th frame's end1 a wrong point of
-    likelihood 0.1."""
+    body parts end1 and end2); every 7th (every) frame's end1 a wrong point
+    of likelihood 0.1."""
     paths = []
     for k, cam in enumerate(cams):
         rows = ["scorer" + ",dlc" * 6, "bodyparts,end1,end1,end1,end2,end2,end2",
@@ -764,7 +768,7 @@ def deeplabcut_files(tmp, cams, ends, rng):
             row = [str(f)]
             for p in range(2):
                 q, inside = rt.project(cam, pair[p])
-                if f % 7 == 3 and p == 0:
+                if f % every == 3 and p == 0:
                     row += ["%.17g" % x for x in rng.uniform(0, 1000, 2)] + ["0.1"]
                 else:
                     row += ["%.17g" % q[0], "%.17g" % q[1], "0.95"] if inside else ["", "", ""]
@@ -772,6 +776,20 @@ def deeplabcut_files(tmp, cams, ends, rng):
         paths.append(os.path.join(tmp, "cam%d-DLC.csv" % k))
         open(paths[-1], "w").write("\n".join(rows) + "\n")
     return paths
+
+
+def test_wrong_points(tmp):
+    """A tracker's wrong points, not left out: one end of every 10th frame a
+    random pixel in each camera (4 pinhole cameras, 150 frames, noise-free).
+    The start poses the pairs robustly and resects again without the marks
+    far off; the cut takes the rest: the true rig back. (With the
+    resections taking every mark this one did not converge.)"""
+    rng = np.random.default_rng(7)
+    cams = rt.cameras(rng, 4, "LENSMODEL_PINHOLE")
+    ends = rt.wand_frames(rng, 150, 0.5)
+    dlc = deeplabcut_files(tmp, cams, ends, rng, every=10)
+    exact(tmp, "a wrong end in every 10th frame, not left out", model_args(tmp, cams) +
+          ["--free", "none", "--wand-length", "0.5", ",".join(dlc)], cams)
 
 
 def test_rendered(tmp):
@@ -931,6 +949,7 @@ def main():
         test_frame(tmp)
         test_failures(tmp)
         test_inputs(tmp)
+        test_wrong_points(tmp)
         test_rendered(tmp)
         test_real(tmp)
     return 1 if failed else 0

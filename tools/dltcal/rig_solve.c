@@ -139,10 +139,10 @@ static void explain_pair(const rig_data *d, const dltcal_rig_report *r, int st)
     else if (st == DLTCAL_EDEGENERATE && a != b)
         cli_error(RIG_SUB, "%s and %s: the %zu wand ends they share never move in depth "
                   "(the wand stayed in one plane for them), and nothing else places them: "
-                  "no rig; wave the wand towards and away from the cameras (the start takes "
-                  "every end as given: a tracker's wrong points, such as DeepLabCut's of "
-                  "low likelihood, make it fail so too: --min-likelihood, or clean the "
-                  "tracks)", an, bn, m);
+                  "no rig; wave the wand towards and away from the cameras (the start "
+                  "passes over a tenth or so of wrong ends, but more of a tracker's wrong "
+                  "points, such as DeepLabCut's of low likelihood, make it fail so too: "
+                  "--min-likelihood, or clean the tracks)", an, bn, m);
     else if (st == DLTCAL_EDEGENERATE)
         cli_error(RIG_SUB, "the wand's median length is 0: its two ends are one point "
                   "(are both tracks the same marker?): no rig");
