@@ -44,6 +44,16 @@
 #endif
 #define NPACK(m) ((m) * ((m) + 1) / 2)
 
+/* The rational model's own steps and damping (projective_step, damping):
+ * the firmware programs (-Os off x86-64) keep damping.h's rule and plain
+ * steps for every model: the pinhole program has no room for them, and
+ * none of them refines the rational model. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
+#define VALLEY 0
+#else
+#define VALLEY 1
+#endif
+
 /* One point evaluated: pixel, depth, and optionally the Jacobians. */
 typedef struct {
     double q[2];
@@ -88,6 +98,7 @@ typedef struct {
     dltcal_lensmodel model;   /* lens model */
     int np;                   /* its number of intrinsics */
     int nf, fi[NA];           /* the free intrinsics, by index */
+    int projective;           /* steps by projective_step */
 } pmap;
 
 static int used(const dltcal_lens_view *v)
@@ -582,6 +593,41 @@ static DLTCAL__NOINLINE int pose_step(dltcal_lens_work_ *w, int nf, double mu,
     return 0;
 }
 
+/* The rational model's step taken in projective coordinates. Its ratio
+ * (1 + k1 r2 + k2 r4 + k3 r6) / (1 + k4 r2 + k5 r4 + k6 r6) is the same for
+ * the coefficients h = (h0, h0 k1, .., h0 k6) at any h0 != 0: the k's are
+ * the chart h0 = 1 of a point of projective 6-space, and the valley of
+ * OPENCV8 runs toward h0 = 0, along which the k's grow together (to 1e5
+ * on some of make bench's scenes), a curve that straight steps in the k's
+ * follow only a short way each. So the step dk the linear model gives
+ * (p[K1..K6] to pt[K1..K6], all six free) is taken along the tangent of
+ * the sphere |h|_c = 1 at h instead: k + dk / (1 - s), with
+ * s = <k, dk>_c / (1 + |k|_c^2). It is the same step to first order, so
+ * the gain the linear model predicts holds. The metric c weighs the
+ * coefficients of r2, r4 and r6 by 0.1, 0.01 and 0.001, about their terms'
+ * size squared (r2 about 0.3 over a frame). Returns -1 for a step with s
+ * above 0.5, one the chart would more than double (or take across
+ * h0 = 0): it is refused as a failed one, and damped. FIGURES.md
+ * ("History: the benchmark") has what it changed on make bench's scenes
+ * and on test_rational_valley's (check_calibrate_lens). */
+static int projective_step(const double *p, double *pt)
+{
+    static const int ks[6] = {DLTCAL_PARAM_K1, DLTCAL_PARAM_K2, DLTCAL_PARAM_K3,
+                              DLTCAL_PARAM_K4, DLTCAL_PARAM_K5, DLTCAL_PARAM_K6};
+    static const double c[6] = {0.1, 0.01, 0.001, 0.1, 0.01, 0.001};
+    double kk = 1, kd = 0;
+    for (int i = 0; i < 6; i++) {
+        kk += c[i] * p[ks[i]] * p[ks[i]];
+        kd += c[i] * p[ks[i]] * (pt[ks[i]] - p[ks[i]]);
+    }
+    const double s = kd / kk;
+    if (!(s <= 0.5))
+        return -1;
+    for (int i = 0; i < 6; i++)
+        pt[ks[i]] = p[ks[i]] + (pt[ks[i]] - p[ks[i]]) / (1 - s);
+    return 0;
+}
+
 /* One damped step: trial intrinsics pt and the views' trial poses, and
  * the decrease of the cost the linear model predicts (*pred, out).
  * Returns 0 or -1 (not positive definite at this damping). */
@@ -603,6 +649,8 @@ static DLTCAL__NOINLINE int lm_step(const pmap *L, size_t nviews,
         pt[k] = p[k];
     for (int a = 0; a < L->nf; a++)
         pt[L->fi[a]] += da[a];
+    if (VALLEY && L->projective && projective_step(p, pt) != 0)
+        return -1;
     for (size_t j = 0; j < nviews; j++) {
         dltcal_lens_view *v = &views[j];
         if (!used(v))
@@ -751,6 +799,11 @@ static void make_pmap(const dltcal__bundle_setup *setup, pmap *L)
     for (int k = 0; k < NA; k++)
         if ((setup->free >> k & 1u) && (k < L->np || k == DLTCAL_PARAM_SKEW))
             L->fi[L->nf++] = k;
+    const unsigned ks = 1u << DLTCAL_PARAM_K1 | 1u << DLTCAL_PARAM_K2 |
+                        1u << DLTCAL_PARAM_K3 | 1u << DLTCAL_PARAM_K4 |
+                        1u << DLTCAL_PARAM_K5 | 1u << DLTCAL_PARAM_K6;
+    L->projective = VALLEY && L->model == DLTCAL_LENS_OPENCV8 &&
+                    (setup->free & ks) == ks;
 }
 
 /* Write back each used view's pose and statistics; fresh: the statistics
@@ -840,14 +893,6 @@ typedef struct {
 } damping;
 
 #define MU_VALLEY 1e-16
-/* The firmware programs (-Os off x86-64) keep damping.h's rule for every
- * model: the pinhole program has no room for the valley's, and none of
- * them refines the rational model. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(__x86_64__)
-#define VALLEY 0
-#else
-#define VALLEY 1
-#endif
 
 static damping damping_for(const pmap *L)
 {

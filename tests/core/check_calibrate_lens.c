@@ -307,6 +307,34 @@ START_TEST(test_exact)
 }
 END_TEST
 
+/* The rational model's valley (bundle.c, projective_step): OPENCV8 fitted
+ * to one view of an OPENCV5 lens, where k1..k3 and k4..k6 grow together
+ * toward the bottom (k2 and k5 near 1500 here). Straight steps in the k's
+ * crept there in 86 iterations (this scene, found among 60 drawn as
+ * test_exact's, was the slowest that ended at the same minimum); steps
+ * along the projective chart take 40. Both end at one RMS, to 1e-9. */
+START_TEST(test_rational_valley)
+{
+    static view_data data;
+    dltcal_lens_view view;
+    tu_rng r;
+    tu_seed(&r, 7005);
+    dltcal_lens truth, got;
+    random_lens(&r, &truth);
+    make_view(&r, &truth, 0, &data);
+    load_views(1, &data, &view);
+    dltcal_lens_options opt = {0};
+    opt.lensmodel = DLTCAL_LENS_OPENCV8;
+    dltcal_lens_report rep;
+    ck_assert_int_eq(dltcal_calibrate_lens(1, &view, &opt, &got, &rep), DLTCAL_OK);
+    printf("  OPENCV8 valley: %d iterations, RMS %.10f px, k2 %.4g k5 %.4g\n",
+           rep.iterations, rep.rms_px, got.p[DLTCAL_PARAM_K2], got.p[DLTCAL_PARAM_K5]);
+    ck_assert_msg(rep.iterations <= 60, "%d iterations", rep.iterations);
+    ck_assert_msg(fabs(rep.rms_px - 0.4061633135) <= 1e-9, "RMS %.12f", rep.rms_px);
+    ck_assert(fabs(got.p[DLTCAL_PARAM_K2]) > 10 && fabs(got.p[DLTCAL_PARAM_K5]) > 10);
+}
+END_TEST
+
 /* Held intrinsics stay at their start, bit for bit; held poses too. */
 START_TEST(test_fixed)
 {
@@ -558,6 +586,7 @@ int main(void)
     tcase_add_test(tc, test_outliers_five_views);
     tcase_add_test(tc, test_monte_carlo);
     tcase_add_test(tc, test_exact);
+    tcase_add_test(tc, test_rational_valley);
     tcase_add_test(tc, test_fixed);
     tcase_add_test(tc, test_skew);
     tcase_add_test(tc, test_names);
