@@ -965,6 +965,29 @@ static int point_alone(size_t ncams, const dltcal_rig_camera *cams, const dltcal
     return st;
 }
 
+/* The minimum angle between rays that opt asks. */
+static double min_angle_of(const dltcal_triangulate_options *opt)
+{
+    return opt && opt->min_ray_angle_deg > 0 ? opt->min_ray_angle_deg : TRI_MIN_ANGLE_DEG;
+}
+
+/* A point's last checks after its report (st: its status so far): rays
+ * too parallel, a camera it is behind; X (or NaN) into Xout. Returns the
+ * status. */
+DLTCAL__INLINE int point_last(const dltcal_triangulate_options *opt, const double X[3],
+                              const verdict *v, int st, dltcal_point3 *Xout)
+{
+    if (st == DLTCAL_OK && too_parallel(v->pair, min_angle_of(opt)))
+        st = DLTCAL_ERAYS;
+    if (st == DLTCAL_OK && v->n_behind)
+        st = DLTCAL_EBEHIND;
+    const int keep = st == DLTCAL_OK || st == DLTCAL_EBEHIND;
+    Xout->x = keep ? X[0] : nan_value();
+    Xout->y = keep ? X[1] : nan_value();
+    Xout->z = keep ? X[2] : nan_value();
+    return st;
+}
+
 /* What follows X (st: DLTCAL_OK so far, or the point's failure) and its
  * verdict v: with full, the report; the status; X written (NaN unless
  * DLTCAL_OK or DLTCAL_EBEHIND). r is scratch when full is 0. */
@@ -986,17 +1009,7 @@ static int point_end(size_t ncams, const dltcal_rig_camera *cams, const dltcal_p
     }
     for (size_t i = 0; st != DLTCAL_OK && camera_px && i < ncams; i++)
         camera_px[i] = nan_value();
-    const double min_angle =
-        opt && opt->min_ray_angle_deg > 0 ? opt->min_ray_angle_deg : TRI_MIN_ANGLE_DEG;
-    if (st == DLTCAL_OK && too_parallel(v->pair, min_angle))
-        st = DLTCAL_ERAYS;
-    if (st == DLTCAL_OK && r->n_behind)
-        st = DLTCAL_EBEHIND;
-    const int keep = st == DLTCAL_OK || st == DLTCAL_EBEHIND;
-    Xout->x = keep ? X[0] : nan_value();
-    Xout->y = keep ? X[1] : nan_value();
-    Xout->z = keep ? X[2] : nan_value();
-    return r->status = st;
+    return r->status = point_last(opt, X, v, st, Xout);
 }
 
 /* One point, the options and cameras already checked, on its own. */
@@ -1029,14 +1042,19 @@ static DLTCAL__NOINLINE int lane_end(size_t ncams, const dltcal_rig_camera *cams
     double X[3], JtJ[9] = {0}, s = 1 / (cc->d * cc->d);
     for (int k = 0; k < 3; k++)
         X[k] = cc->c[k] + cc->d * ln->X[k][l];
-    static const int at[6] = {0, 1, 2, 4, 5, 8}; /* J' = d J in the frame */
-    for (int k = 0; k < 6; k++)
-        JtJ[at[k]] = ln->A[k][l] * s;
     int st = ln->over[l] != 0 ? DLTCAL_ENONFINITE : ln->ok[l] != 0 ? DLTCAL_OK : DLTCAL_ERAYS;
     if (st == DLTCAL_OK && (!finite_n(X, 3) || !dltcal__isfinite(ln->cost[l])))
         st = DLTCAL_ENONFINITE;
     const verdict v = {(size_t)ln->behind[l], (size_t)ln->first[l], {ln->pc[l], ln->pd[l]},
                        ln->inv[l] != 0};
+    if (!full) { /* no report wanted (r is scratch): the status and X alone */
+        if (st == DLTCAL_OK && !v.invertible)
+            st = DLTCAL_ERAYS;
+        return r->status = point_last(opt, X, &v, st, Xout);
+    }
+    static const int at[6] = {0, 1, 2, 4, 5, 8}; /* J' = d J in the frame */
+    for (int k = 0; k < 6; k++)
+        JtJ[at[k]] = ln->A[k][l] * s;
     return point_end(ncams, cams, q, opt, full, X, JtJ, &v, ncams, (int)ln->it[l], st, Xout,
                      r, camera_px);
 }

@@ -654,6 +654,61 @@ START_TEST(test_batch)
 }
 END_TEST
 
+/* Without reports (results NULL, the lanes' lean end) the batch gives
+ * the bytes of X and the count of failures it gives with them: on points
+ * in a 12 m box around a rig of 3 P cameras, many behind one of them,
+ * some with a non-finite pixel, refined and linear, at the default least
+ * angle between rays and at 20 degrees; each status of the lean end's
+ * rules (ok, behind, rays too parallel, not finite) is met. */
+START_TEST(test_batch_without_reports)
+{
+    tu_rng r;
+    tu_seed(&r, 17);
+    enum { NP = 300, NC = 3 };
+    dltcal_rig_camera cams[NC];
+    dltcal_camera K[NC];
+    for (int i = 0; i < NC; i++)
+        rig_P_camera(&r, &cams[i], &K[i]);
+    static dltcal_point2 q[NP * NC];
+    static dltcal_point3 X[NP], Xr[NP];
+    static dltcal_triangulation res[NP];
+    for (int p = 0; p < NP; p++) {
+        const dltcal_point3 w = {tu_uniform(&r, -6, 6), tu_uniform(&r, -6, 6),
+                                 tu_uniform(&r, -6, 6)};
+        for (int i = 0; i < NC; i++)
+            pixel_of(&cams[i], &K[i], &w, &q[p * NC + i]);
+    }
+    tu_add_noise(&r, 0.5, NP * NC, q);
+    for (int p = 0; p < NP; p += 23)
+        q[p * NC + p % NC].v = INFINITY;
+    int seen[4] = {0};
+    for (int linear = 0; linear < 2; linear++)
+        for (int wide = 0; wide < 2; wide++) {
+            dltcal_triangulate_options o = {0};
+            o.linear = linear;
+            o.min_ray_angle_deg = wide ? 20 : 0;
+            size_t nr = 0, nn = 0;
+            ck_assert_int_eq(dltcal_triangulate_batch(NC, cams, NP, q, &o, Xr, res, &nr),
+                             DLTCAL_OK);
+            ck_assert_int_eq(dltcal_triangulate_batch(NC, cams, NP, q, &o, X, NULL, &nn),
+                             DLTCAL_OK);
+            ck_assert_uint_eq(nn, nr);
+            ck_assert(memcmp(X, Xr, sizeof X) == 0);
+            for (int p = 0; p < NP; p++) {
+                const int st = res[p].status;
+                seen[0] += st == DLTCAL_OK;
+                seen[1] += st == DLTCAL_EBEHIND;
+                seen[2] += st == DLTCAL_ERAYS;
+                seen[3] += st == DLTCAL_ENONFINITE;
+            }
+        }
+    printf("triangulate: the batch without reports, the same bytes: %d ok, %d behind, "
+           "%d rays too parallel, %d not finite\n", seen[0], seen[1], seen[2], seen[3]);
+    for (int k = 0; k < 4; k++)
+        ck_assert_int_gt(seen[k], 0);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("triangulate");
@@ -675,6 +730,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_absurd_pixels);
     tcase_add_test(tc, test_lanes);
     tcase_add_test(tc, test_batch);
+    tcase_add_test(tc, test_batch_without_reports);
     suite_add_tcase(s, tc);
     return s;
 }
