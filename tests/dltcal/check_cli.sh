@@ -463,6 +463,22 @@ awk 'NR == 1 || NR > 171 { print; next } { $5 = (NR * 7919) % 640; $6 = (NR * 10
 expect "a consensus of less than half is too-many-outliers" 1 "fewer than half the points" -- \
     "$dltcal" calibrate --points honest-half.vnl
 check "too-many-outliers in the summary" all_status out too-many-outliers
+# A lens the pinhole model cannot follow: frame041 of the synthetic OPENCV8
+# board (tests/data/mrcal-board) fails the consensus; the message says
+# that a lens model may be what is missing, and with one it passes.
+board="$src/tests/data/mrcal-board/corners.vnl"
+expect "a distorted frame under the pinhole model: too-many-outliers, --lensmodel named" 1 \
+    "frame041.png: fewer than half.*pinhole model.*--lensmodel LENSMODEL_OPENCV5" -- \
+    "$dltcal" calibrate --corners-cache "$board" --object-spacing 0.1 --object-width-n 10 \
+    --imagersize 4000 2200
+expect "the same frames with OPENCV5: every one calibrated" 0 EMPTY -- \
+    "$dltcal" calibrate --corners-cache "$board" --object-spacing 0.1 --object-width-n 10 \
+    --imagersize 4000 2200 --lensmodel LENSMODEL_OPENCV5
+expect "with OPENCV5 the message has no pinhole hint" 1 "fewer than half the points" -- \
+    "$dltcal" calibrate --points honest-half.vnl --lensmodel LENSMODEL_OPENCV5
+if grep -q "pinhole model" "$tmp/err"; then
+    echo "FAIL cli: the pinhole hint under --lensmodel LENSMODEL_OPENCV5"; failed=1
+fi
 
 # Item 2: no model file without the skew of the summary's camera.
 for opts in "--skew" "--no-refine"; do

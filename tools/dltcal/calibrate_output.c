@@ -55,7 +55,7 @@ static void mismatched(const char *name, const dltcal_view *v, const char *what)
 
 /* The reason of a failure in words, with what the DLT of the image
  * measured: only what was seen. */
-static void explain(const dltcal_view *v, const result *r)
+static void explain(const options *o, const dltcal_view *v, const result *r)
 {
     const int st = r->status;
     const char *name = v->name[0] ? v->name : "(the points)";
@@ -103,8 +103,12 @@ static void explain(const dltcal_view *v, const result *r)
                   "calibrated together (with weights, such as corner levels, that differ "
                   "between images, an image whose weighted residuals stand out loses "
                   "its points: a noisier one, or one whose levels claim more precision "
-                  "than the others', such as level 0 among images at level 8)",
-                  name, dltcal_strerror(st));
+                  "than the others', such as level 0 among images at level 8)%s",
+                  name, dltcal_strerror(st),
+                  o->lensmodel != DLTCAL_LENS_PINHOLE ? ""
+                  : "; with the pinhole model (the default) a lens's distortion, "
+                    "largest near the image's edges, can leave too few points within "
+                    "the threshold: --lensmodel LENSMODEL_OPENCV5 (or OPENCV8) models it");
         break;
     default:
         cli_error("calibrate", "%s: %s", name, dltcal_strerror(st));
@@ -408,7 +412,7 @@ static void stage_image(const options *o, const dltcal_view *v, calibration *cal
             ri->status = finish_model(b, &ready[i], &ri->word);
         *lost |= ri->status == DLTCAL_EIO;
     } else if (ri->status != DLTCAL_OK && !cal->whole_failed) {
-        explain(v, ri);
+        explain(o, v, ri);
     }
 }
 
