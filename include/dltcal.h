@@ -1173,8 +1173,10 @@ typedef struct {
  * instants, say): a pair's essential matrix that fails or leaves
  * correspondences beyond 10 robust sigmas is found again by least median
  * of squares, a resection is done again without the marks beyond 10
- * robust sigmas (data without such points keep the plain answer); their
- * bodies stay off, for dltcal_rig_refine()'s outlier cut to take.
+ * robust sigmas, and a wand's end seen by three cameras or more is
+ * triangulated again without its one ray beyond 10 robust sigmas (data
+ * without such points keep the plain answer); points, and ends of two
+ * rays, stay off, for dltcal_rig_refine()'s outlier cut to take.
  *
  * work[work_size]: at least dltcal_rig_work_size(ncams, 6 * ncams, nobs)
  *   bytes, any alignment; the caller owns it; its contents are scratch.

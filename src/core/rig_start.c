@@ -227,26 +227,28 @@ static DLTCAL__NOINLINE void pair_pose(dltcal__rig_start *s, size_t a, size_t b)
 
 /* --- triangulation ------------------------------------------------------ */
 
-/* Mark m of body B from the placed cameras that see it: the linear least
- * squares of the rays' rows, (x r3 - r1) X = t1 - x t3 and the same for y;
- * NaN unless two cameras see it, their rays not parallel, and it is in
- * front of each. */
-static DLTCAL__NOINLINE void triangulate_mark(dltcal__rig_start *s,
-                                              const dltcal_rig_body *B,
-                                              unsigned m)
+/* Whether observation i is a ray of mark m from a placed camera. */
+static int mark_ray(const dltcal__rig_start *s, size_t i, unsigned m)
+{
+    const dltcal_rig_obs *o = &s->rig->obs[i];
+    return o->mark == m && has_ray(s, i) && s->placed[o->camera];
+}
+
+/* Mark m of body B from the placed cameras that see it, leaving out
+ * observation skip (none: B->first + B->n): the linear least squares of
+ * the rays' rows, (x r3 - r1) X = t1 - x t3 and the same for y, into X.
+ * Returns 0, or -1 unless two cameras see it, their rays not parallel,
+ * and it is in front of each. */
+static int solve_mark(const dltcal__rig_start *s, const dltcal_rig_body *B, unsigned m,
+                      size_t skip, double X[3])
 {
     const dltcal_rig *rig = s->rig;
-    dltcal_point3 *out = slot(s, B, m);
-    double A[9] = {0}, r[3] = {0}, X[3];
+    double A[9] = {0}, r[3] = {0};
     int seen = 0;
-    if (!out)
-        return;
-    out->x = out->y = out->z = nan_value();
     for (size_t i = B->first; i < B->first + B->n; i++) {
-        const dltcal_rig_obs *o = &rig->obs[i];
-        if (o->mark != m || !has_ray(s, i) || !s->placed[o->camera])
+        if (i == skip || !mark_ray(s, i, m))
             continue;
-        const dltcal_pose *P = &rig->cams[o->camera].pose;
+        const dltcal_pose *P = &rig->cams[rig->obs[i].camera].pose;
         const double x[2] = {s->ray[i].u, s->ray[i].v};
         for (int row = 0; row < 2; row++) {
             double a[3];
@@ -263,18 +265,30 @@ static DLTCAL__NOINLINE void triangulate_mark(dltcal__rig_start *s,
     }
     const double tr = A[0] + A[4] + A[8];
     if (seen < 2 || dltcal__cholesky(3, A, 0) != 0 || !(A[8] * A[8] > 1e-6 * tr))
-        return; /* the last pivot: the rays parallel within about 0.1 degree */
+        return -1; /* the last pivot: the rays parallel within about 0.1 degree */
     dltcal__cholesky_solve(3, A, r, X);
     for (size_t i = B->first; i < B->first + B->n; i++) {
-        const dltcal_rig_obs *o = &rig->obs[i];
-        const dltcal_pose *P = &rig->cams[o->camera].pose;
-        if (o->mark == m && has_ray(s, i) && s->placed[o->camera] &&
-            !(dltcal__dot3(P->R[2], X) + P->t[2] > 0))
-            return;
+        const dltcal_pose *P = &rig->cams[rig->obs[i].camera].pose;
+        if (i != skip && mark_ray(s, i, m) && !(dltcal__dot3(P->R[2], X) + P->t[2] > 0))
+            return -1;
     }
-    out->x = X[0];
-    out->y = X[1];
-    out->z = X[2];
+    return 0;
+}
+
+/* Mark m of body B from the placed cameras that see it (solve_mark), NaN
+ * where it cannot be. */
+static DLTCAL__NOINLINE void triangulate_mark(dltcal__rig_start *s,
+                                              const dltcal_rig_body *B,
+                                              unsigned m)
+{
+    dltcal_point3 *out = slot(s, B, m);
+    double X[3];
+    if (!out)
+        return;
+    const int ok = solve_mark(s, B, m, B->first + B->n, X) == 0;
+    out->x = ok ? X[0] : nan_value();
+    out->y = ok ? X[1] : nan_value();
+    out->z = ok ? X[2] : nan_value();
 }
 
 static void triangulate_all(dltcal__rig_start *s)
@@ -285,15 +299,118 @@ static void triangulate_all(dltcal__rig_start *s)
             triangulate_mark(s, &rig->bodies[b], m);
 }
 
-/* --- placing the cameras ------------------------------------------------ */
-
-/* Camera c resected on the triangulated marks it sees. Returns 0 or -1. */
 /* Robust sigmas beyond which a resected mark is a wrong point (no
  * Gaussian noise reaches it), the least sigma (ray units: noise-free data
  * keep their exact fits), and the resections at most. */
 #define RESECT_GROSS 10.0
 #define RESECT_SIGMA_FLOOR 1e-12
 #define RESECT_ROUNDS 3
+
+/* A wrong ray (a tracker's wrong end) pulls its mark's least squares
+ * away, and the wand with it: the start's error of every observation of
+ * that wand then looks gross, and the refinement's first cut marked them
+ * all (check_rig_start's test_wrong_wand_ends). So a wand's mark seen by
+ * three cameras or more whose worst ray is beyond MARK_GROSS robust
+ * sigmas of the rig's ray errors (their median over every observation)
+ * is solved again without the ray whose leaving out fits the others
+ * best, if they then all fit within that bound. Data without such rays
+ * keep their marks to the bit. Points are left as they are: mended too,
+ * test_outliers_from_start's refinement took another path and cut three
+ * good observations of one point. */
+#define MARK_GROSS 10.0
+
+/* The squared error of ray i (its camera placed) at X; inf behind it. */
+static double ray_error(const dltcal__rig_start *s, size_t i, const double X[3])
+{
+    const dltcal_rig *rig = s->rig;
+    const dltcal_pose *P = &rig->cams[rig->obs[i].camera].pose;
+    double q[3];
+    for (int r = 0; r < 3; r++)
+        q[r] = dltcal__dot3(P->R[r], X) + P->t[r];
+    const double du = q[0] / q[2] - s->ray[i].u, dv = q[1] / q[2] - s->ray[i].v;
+    return q[2] > 0 ? du * du + dv * dv : dltcal__inf();
+}
+
+static double scratch_at(const void *ctx, size_t i)
+{
+    return ((const double *)ctx)[i];
+}
+
+/* The largest squared error at X of mark m's rays but skip's (B->first +
+ * B->n: none). */
+static double worst_ray(const dltcal__rig_start *s, const dltcal_rig_body *B, unsigned m,
+                        size_t skip, const double X[3])
+{
+    double e = 0;
+    for (size_t i = B->first; i < B->first + B->n; i++)
+        if (i != skip && mark_ray(s, i, m)) {
+            const double ei = ray_error(s, i, X);
+            e = ei > e ? ei : e;
+        }
+    return e;
+}
+
+/* Mark m of wand B without its one wrong ray, if it has one (errs: each
+ * observation's squared error at its mark; gross: the bound). */
+static void mend_mark(dltcal__rig_start *s, const dltcal_rig_body *B, unsigned m,
+                      const double *errs, double gross)
+{
+    dltcal_point3 *out = slot(s, B, m);
+    size_t n = 0, skip = B->first + B->n;
+    double worst = 0, best = gross, X[3] = {0, 0, 0}, Y[3];
+    for (size_t i = B->first; i < B->first + B->n; i++)
+        if (mark_ray(s, i, m)) {
+            n++;
+            worst = errs[i] > worst ? errs[i] : worst;
+        }
+    if (!out || !has_mark(out) || n < 3 || !(worst > gross))
+        return;
+    for (size_t j = B->first; j < B->first + B->n; j++) {
+        double e;
+        if (mark_ray(s, j, m) && solve_mark(s, B, m, j, Y) == 0 &&
+            (e = worst_ray(s, B, m, j, Y)) <= best) {
+            best = e;
+            skip = j;
+            for (int k = 0; k < 3; k++)
+                X[k] = Y[k];
+        }
+    }
+    if (skip == B->first + B->n)
+        return;
+    out->x = X[0];
+    out->y = X[1];
+    out->z = X[2];
+}
+
+/* Every wand's mark of three rays or more mended (mend_mark); s->scratch
+ * holds the rays' errors meanwhile. */
+static void mend_marks(dltcal__rig_start *s)
+{
+    const dltcal_rig *rig = s->rig;
+    double *errs = s->scratch, med;
+    for (size_t b = 0; b < rig->nbodies; b++) {
+        const dltcal_rig_body *B = &rig->bodies[b];
+        for (size_t i = B->first; i < B->first + B->n; i++) {
+            const unsigned m = rig->obs[i].mark;
+            const dltcal_point3 *X = m < marks_of(B) ? slot(s, B, m) : NULL;
+            errs[i] = nan_value();
+            if (X && has_mark(X) && mark_ray(s, i, m)) {
+                const double P[3] = {X->x, X->y, X->z};
+                errs[i] = ray_error(s, i, P);
+            }
+        }
+    }
+    if (dltcal__median(rig->nobs, scratch_at, errs, &med, 0) != DLTCAL_OK)
+        return;
+    double sigma = 1.4826 * dltcal__sqrt(med);
+    sigma = sigma > RESECT_SIGMA_FLOOR ? sigma : RESECT_SIGMA_FLOOR;
+    const double gross = MARK_GROSS * MARK_GROSS * sigma * sigma;
+    for (size_t b = 0; b < rig->nbodies; b++)
+        for (unsigned m = 0; rig->bodies[b].kind == DLTCAL_RIG_WAND && m < 2; m++)
+            mend_mark(s, &rig->bodies[b], m, errs, gross);
+}
+
+/* --- placing the cameras ------------------------------------------------ */
 
 /* The squared ray error of mark i under a pose. */
 typedef struct {
@@ -335,6 +452,7 @@ static size_t drop_gross(size_t n, dltcal_point3 *X, dltcal_point2 *x, const dlt
     return m;
 }
 
+/* Camera c resected on the triangulated marks it sees. Returns 0 or -1. */
 static int resect_camera(dltcal__rig_start *s, size_t c)
 {
     const dltcal_rig *rig = s->rig;
@@ -654,6 +772,7 @@ static DLTCAL__NOINLINE int start_points(dltcal__rig_start *s)
     if (st != DLTCAL_OK)
         return st;
     triangulate_all(s);
+    mend_marks(s);
     double scale;
     if (start_scale(s, &scale) != 0)
         return DLTCAL_EDEGENERATE;

@@ -763,6 +763,82 @@ START_TEST(test_outliers_from_start)
 }
 END_TEST
 
+/* The largest distance (m) of a camera's centre from the truth's, in the
+ * result's frame. */
+static double centre_error(const tu_rig *t, const frame *f)
+{
+    double e = 0;
+    for (size_t k = 0; k < t->rig.ncams; k++) {
+        double Ca[3], Ct[3], Cb[3];
+        centre_of(&t->rig.cams[k].pose, Ca);
+        centre_of(&t->truth[k].pose, Ct);
+        frame_point(f, Ct, Cb);
+        e = worst(e, sqrt((Ca[0] - Cb[0]) * (Ca[0] - Cb[0]) + (Ca[1] - Cb[1]) * (Ca[1] - Cb[1]) +
+                          (Ca[2] - Cb[2]) * (Ca[2] - Cb[2])));
+    }
+    return e;
+}
+
+/* A tracker's wrong points (DeepLabCut's low-likelihood ends, kept): in
+ * every 10th wand instant one end in one camera is 200 to 800 px off,
+ * over 0.25 px of noise. The start mends those wands' marks (rig_start.c,
+ * mend_marks), so the refinement with outlier rejection marks the wrong
+ * ends alone: before, the start's wands followed them, and the first cut
+ * marked each such wand's every observation (42 good ones here). The
+ * cameras' centres end within 4 mm (2.4 mm on the same rig without the
+ * wrong ends), at the noise. */
+START_TEST(test_wrong_wand_ends)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 4, 60, 150, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    tu_rng r;
+    tu_seed(&r, 71);
+    tu_rig_make(&r, &spec, &t);
+    no_guess(&r, &t, 0);
+    tu_rig_noise(&r, &t, 0.25);
+    unsigned char *planted = calloc(t.rig.nobs, 1);
+    size_t np = 0, found = 0, wrong = 0;
+    for (size_t b = 0; b < t.rig.nbodies; b += 10) {
+        const dltcal_rig_body *B = &t.rig.bodies[b];
+        if (B->kind != DLTCAL_RIG_WAND || B->n == 0)
+            continue;
+        const size_t i = B->first + (size_t)tu_uniform(&r, 0, (double)B->n - 1e-9);
+        const double a = tu_uniform(&r, 0, 2 * M_PI), d = tu_uniform(&r, 200, 800);
+        t.obs[i].q.u += d * cos(a);
+        t.obs[i].q.v += d * sin(a);
+        planted[i] = 1;
+        np++;
+    }
+    size_t size;
+    void *w = workspace(&t.rig, &size);
+    dltcal_rig_options o = {0};
+    o.reject_outliers = 1;
+    dltcal_rig_report rs, rr;
+    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rs), DLTCAL_OK);
+    const frame f0 = truth_frame(&t);
+    const double e_start = centre_error(&t, &f0);
+    ck_assert_int_eq(dltcal_rig_refine(&t.rig, &o, w, size, &rr), DLTCAL_OK);
+    for (size_t i = 0; i < t.rig.nobs; i++) {
+        found += planted[i] && t.outlier[i];
+        wrong += !planted[i] && t.outlier[i];
+    }
+    const frame f = truth_frame(&t);
+    const double e = centre_error(&t, &f);
+    printf("rig start + refine, wand: %zu wrong ends in %zu observations; cameras' centres "
+           "within %.2g m at the start (rms %.1f px); %zu found, %zu good ones cut, centres "
+           "within %.2g m, rms %.3f px after %d rounds\n",
+           np, t.rig.nobs, e_start, rs.rms_px, found, wrong, e, rr.rms_px, rr.rounds);
+    fflush(stdout);
+    ck_assert_msg(e_start <= 1e-2, "start: centres %g m off", e_start);
+    ck_assert_uint_eq(found, np);
+    ck_assert_uint_le(wrong, 2);
+    ck_assert_msg(e <= 4e-3 && rr.rms_px <= 0.3, "centres %g m, rms %g px", e, rr.rms_px);
+    free(planted);
+    free(w);
+    tu_rig_free(&t);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("rig_start");
@@ -788,6 +864,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_work_size);
     tcase_add_test(tc, test_exact_target3d);
     tcase_add_test(tc, test_outliers_from_start);
+    tcase_add_test(tc, test_wrong_wand_ends);
     suite_add_tcase(s, tc);
     return s;
 }
