@@ -720,48 +720,30 @@ START_TEST(test_exact_target3d)
 }
 END_TEST
 
-/* Planted outliers (2 % of the observations 10 to 50 px off) through the
- * start (no robust estimator there) and the refinement's cut: all found. */
-START_TEST(test_outliers_from_start)
+/* A rig of spec drawn from seed (r, out), without a guess (its model's
+ * intrinsics free), 0.25 px of noise; returns its planted marks, none yet
+ * (calloc'd). */
+static unsigned char *noisy_rig(tu_rng *r, uint64_t seed, const tu_rig_spec *spec, tu_rig *t)
 {
-    const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0, 0};
-    tu_rig t;
-    tu_rng r;
-    tu_seed(&r, 69);
-    tu_rig_make(&r, &spec, &t);
-    no_guess(&r, &t, model_bits(DLTCAL_LENS_OPENCV5));
-    tu_rig_noise(&r, &t, 0.25);
-    unsigned char *planted = calloc(t.rig.nobs, 1);
-    size_t np = 0, found = 0, wrong = 0;
-    for (size_t i = 0; i < t.rig.nobs; i++)
-        if (tu_uniform(&r, 0, 1) < 0.02) {
-            const double a = tu_uniform(&r, 0, 2 * M_PI), d = tu_uniform(&r, 10, 50);
-            t.obs[i].q.u += d * cos(a);
-            t.obs[i].q.v += d * sin(a);
-            planted[i] = 1;
-            np++;
-        }
-    size_t size;
-    void *w = workspace(&t.rig, &size);
-    dltcal_rig_options o = {0};
-    o.reject_outliers = 1;
-    dltcal_rig_report rs, rr;
-    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rs), DLTCAL_OK);
-    ck_assert_int_eq(dltcal_rig_refine(&t.rig, &o, w, size, &rr), DLTCAL_OK);
-    for (size_t i = 0; i < t.rig.nobs; i++) {
-        found += planted[i] && t.outlier[i];
-        wrong += !planted[i] && t.outlier[i];
-    }
-    printf("rig start + refine: %zu outliers planted in %zu, start rms %.2f px; %zu found, "
-           "%zu good ones cut, rms %.3f px after %d rounds\n", np, t.rig.nobs, rs.rms_px,
-           found, wrong, rr.rms_px, rr.rounds);
-    ck_assert_uint_eq(found, np);
-    ck_assert_uint_le(wrong, 2);
-    free(planted);
-    free(w);
-    tu_rig_free(&t);
+    tu_seed(r, seed);
+    tu_rig_make(r, spec, t);
+    no_guess(r, t, spec->model == DLTCAL_LENS_PINHOLE ? 0 : model_bits(spec->model));
+    tu_rig_noise(r, t, 0.25);
+    unsigned char *planted = calloc(t->rig.nobs, 1);
+    ck_assert(planted);
+    return planted;
 }
-END_TEST
+
+/* Observation i of t moved lo to hi px in a random direction, and marked
+ * in planted. */
+static void plant(tu_rng *r, tu_rig *t, size_t i, double lo, double hi,
+                  unsigned char *planted)
+{
+    const double a = tu_uniform(r, 0, 2 * M_PI), d = tu_uniform(r, lo, hi);
+    t->obs[i].q.u += d * cos(a);
+    t->obs[i].q.v += d * sin(a);
+    planted[i] = 1;
+}
 
 /* The largest distance (m) of a camera's centre from the truth's, in the
  * result's frame. */
@@ -779,6 +761,58 @@ static double centre_error(const tu_rig *t, const frame *f)
     return e;
 }
 
+/* t's start (its cameras' centres then within *e_start of the truth, if
+ * not NULL), then its refinement with outlier rejection, both asserted
+ * to succeed, their reports into rs and rr; *found and *wrong (out): the
+ * planted observations marked outliers, and the others marked. */
+static void start_and_cut(tu_rig *t, const unsigned char *planted, double *e_start,
+                          dltcal_rig_report *rs, dltcal_rig_report *rr, size_t *found,
+                          size_t *wrong)
+{
+    size_t size;
+    void *w = workspace(&t->rig, &size);
+    dltcal_rig_options o = {0};
+    o.reject_outliers = 1;
+    ck_assert_int_eq(dltcal_rig_start(&t->rig, w, size, rs), DLTCAL_OK);
+    if (e_start) {
+        const frame f = truth_frame(t);
+        *e_start = centre_error(t, &f);
+    }
+    ck_assert_int_eq(dltcal_rig_refine(&t->rig, &o, w, size, rr), DLTCAL_OK);
+    free(w);
+    *found = *wrong = 0;
+    for (size_t i = 0; i < t->rig.nobs; i++) {
+        *found += planted[i] && t->outlier[i];
+        *wrong += !planted[i] && t->outlier[i];
+    }
+}
+
+/* Planted outliers (2 % of the observations 10 to 50 px off) through the
+ * start (no robust estimator there) and the refinement's cut: all found. */
+START_TEST(test_outliers_from_start)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 5, 80, 40, DLTCAL_LENS_OPENCV5, 0, 0};
+    tu_rig t;
+    tu_rng r;
+    unsigned char *planted = noisy_rig(&r, 69, &spec, &t);
+    size_t np = 0, found = 0, wrong = 0;
+    for (size_t i = 0; i < t.rig.nobs; i++)
+        if (tu_uniform(&r, 0, 1) < 0.02) {
+            plant(&r, &t, i, 10, 50, planted);
+            np++;
+        }
+    dltcal_rig_report rs, rr;
+    start_and_cut(&t, planted, NULL, &rs, &rr, &found, &wrong);
+    printf("rig start + refine: %zu outliers planted in %zu, start rms %.2f px; %zu found, "
+           "%zu good ones cut, rms %.3f px after %d rounds\n", np, t.rig.nobs, rs.rms_px,
+           found, wrong, rr.rms_px, rr.rounds);
+    ck_assert_uint_eq(found, np);
+    ck_assert_uint_le(wrong, 2);
+    free(planted);
+    tu_rig_free(&t);
+}
+END_TEST
+
 /* A tracker's wrong points (DeepLabCut's low-likelihood ends, kept): in
  * every 10th wand instant one end in one camera is 200 to 800 px off,
  * over 0.25 px of noise. The start mends those wands' marks (rig_start.c,
@@ -792,36 +826,19 @@ START_TEST(test_wrong_wand_ends)
     const tu_rig_spec spec = {TU_RIG_WAND, 4, 60, 150, DLTCAL_LENS_PINHOLE, 0, 0};
     tu_rig t;
     tu_rng r;
-    tu_seed(&r, 71);
-    tu_rig_make(&r, &spec, &t);
-    no_guess(&r, &t, 0);
-    tu_rig_noise(&r, &t, 0.25);
-    unsigned char *planted = calloc(t.rig.nobs, 1);
+    unsigned char *planted = noisy_rig(&r, 71, &spec, &t);
     size_t np = 0, found = 0, wrong = 0;
     for (size_t b = 0; b < t.rig.nbodies; b += 10) {
         const dltcal_rig_body *B = &t.rig.bodies[b];
         if (B->kind != DLTCAL_RIG_WAND || B->n == 0)
             continue;
-        const size_t i = B->first + (size_t)tu_uniform(&r, 0, (double)B->n - 1e-9);
-        const double a = tu_uniform(&r, 0, 2 * M_PI), d = tu_uniform(&r, 200, 800);
-        t.obs[i].q.u += d * cos(a);
-        t.obs[i].q.v += d * sin(a);
-        planted[i] = 1;
+        plant(&r, &t, B->first + (size_t)tu_uniform(&r, 0, (double)B->n - 1e-9), 200, 800,
+              planted);
         np++;
     }
-    size_t size;
-    void *w = workspace(&t.rig, &size);
-    dltcal_rig_options o = {0};
-    o.reject_outliers = 1;
     dltcal_rig_report rs, rr;
-    ck_assert_int_eq(dltcal_rig_start(&t.rig, w, size, &rs), DLTCAL_OK);
-    const frame f0 = truth_frame(&t);
-    const double e_start = centre_error(&t, &f0);
-    ck_assert_int_eq(dltcal_rig_refine(&t.rig, &o, w, size, &rr), DLTCAL_OK);
-    for (size_t i = 0; i < t.rig.nobs; i++) {
-        found += planted[i] && t.outlier[i];
-        wrong += !planted[i] && t.outlier[i];
-    }
+    double e_start;
+    start_and_cut(&t, planted, &e_start, &rs, &rr, &found, &wrong);
     const frame f = truth_frame(&t);
     const double e = centre_error(&t, &f);
     printf("rig start + refine, wand: %zu wrong ends in %zu observations; cameras' centres "
@@ -834,7 +851,6 @@ START_TEST(test_wrong_wand_ends)
     ck_assert_uint_le(wrong, 2);
     ck_assert_msg(e <= 4e-3 && rr.rms_px <= 0.3, "centres %g m, rms %g px", e, rr.rms_px);
     free(planted);
-    free(w);
     tu_rig_free(&t);
 }
 END_TEST

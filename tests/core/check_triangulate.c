@@ -611,25 +611,38 @@ START_TEST(test_lanes)
 }
 END_TEST
 
+/* The batch tests' scene: BATCH_CAMS P cameras (cams, out) and np points
+ * drawn in the cube of half side h, their pixels in q (point-major) with
+ * sigma px of noise. */
+#define BATCH_CAMS 3
+static void batch_scene(tu_rng *r, int np, double h, double sigma,
+                        dltcal_rig_camera cams[BATCH_CAMS], dltcal_point2 *q)
+{
+    dltcal_camera K[BATCH_CAMS];
+    for (int i = 0; i < BATCH_CAMS; i++)
+        rig_P_camera(r, &cams[i], &K[i]);
+    for (int p = 0; p < np; p++) {
+        dltcal_point3 w;
+        w.x = tu_uniform(r, -h, h);
+        w.y = tu_uniform(r, -h, h);
+        w.z = tu_uniform(r, -h, h);
+        for (int i = 0; i < BATCH_CAMS; i++)
+            pixel_of(&cams[i], &K[i], &w, &q[p * BATCH_CAMS + i]);
+    }
+    tu_add_noise(r, sigma, (size_t)np * BATCH_CAMS, q);
+}
+
 /* The batch form is the single form, point by point, bit for bit. */
 START_TEST(test_batch)
 {
     tu_rng r;
     tu_seed(&r, 14);
-    enum { NP = 50, NC = 3 };
+    enum { NP = 50, NC = BATCH_CAMS };
     dltcal_rig_camera cams[NC];
-    dltcal_camera K[NC];
-    for (int i = 0; i < NC; i++)
-        rig_P_camera(&r, &cams[i], &K[i]);
     static dltcal_point2 q[NP * NC];
     static dltcal_point3 X[NP];
     static dltcal_triangulation res[NP];
-    for (int p = 0; p < NP; p++) {
-        dltcal_point3 w = random_point(&r);
-        for (int i = 0; i < NC; i++)
-            pixel_of(&cams[i], &K[i], &w, &q[p * NC + i]);
-    }
-    tu_add_noise(&r, 0.3, NP * NC, q);
+    batch_scene(&r, NP, 0.4, 0.3, cams, q);
     q[7 * NC + 0].u = q[7 * NC + 1].v = NAN; /* point 7: one camera only */
     size_t nfailed = 99;
     ck_assert_int_eq(dltcal_triangulate_batch(NC, cams, NP, q, NULL, X, res, &nfailed),
@@ -664,21 +677,12 @@ START_TEST(test_batch_without_reports)
 {
     tu_rng r;
     tu_seed(&r, 17);
-    enum { NP = 300, NC = 3 };
+    enum { NP = 300, NC = BATCH_CAMS };
     dltcal_rig_camera cams[NC];
-    dltcal_camera K[NC];
-    for (int i = 0; i < NC; i++)
-        rig_P_camera(&r, &cams[i], &K[i]);
     static dltcal_point2 q[NP * NC];
     static dltcal_point3 X[NP], Xr[NP];
     static dltcal_triangulation res[NP];
-    for (int p = 0; p < NP; p++) {
-        const dltcal_point3 w = {tu_uniform(&r, -6, 6), tu_uniform(&r, -6, 6),
-                                 tu_uniform(&r, -6, 6)};
-        for (int i = 0; i < NC; i++)
-            pixel_of(&cams[i], &K[i], &w, &q[p * NC + i]);
-    }
-    tu_add_noise(&r, 0.5, NP * NC, q);
+    batch_scene(&r, NP, 6, 0.5, cams, q);
     for (int p = 0; p < NP; p += 23)
         q[p * NC + p % NC].v = INFINITY;
     int seen[4] = {0};
