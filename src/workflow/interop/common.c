@@ -214,6 +214,11 @@ void dltcal__fmt_smallest(dltcal_lens *l)
                                : DLTCAL_LENS_OPENCV8;
 }
 
+void dltcal__fmt_skew(dltcal_lens *l, double s)
+{
+    l->p[DLTCAL_PARAM_SKEW] = s == 0 ? 0.0 : s;
+}
+
 int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t nd,
                      int by_count)
 {

@@ -74,6 +74,11 @@ int dltcal__fmt_lens(dltcal_lens *l, const double k[4], const double *d, size_t 
  * dltcal__fmt_lens without by_count). */
 void dltcal__fmt_smallest(dltcal_lens *l);
 
+/* The skew s of a file's camera matrix into l: -0 as 0, the camera
+ * without skew (the writers write its skew as 0: fuzz_ros found -0
+ * coming back as 0). */
+void dltcal__fmt_skew(dltcal_lens *l, double s);
+
 /* Append a zeroed camera to *c (*n of *cap). NULL when out of memory. */
 dltcal_xcamera *dltcal__fmt_push(dltcal_xcamera **c, size_t *n, size_t *cap);
 

@@ -127,7 +127,7 @@ int dltcal__cv_camera(const char *name, long lk, const double K[9], size_t nk, l
                             "distortion_coefficients: %zu of them (dltcal reads 0, 4, 5 "
                             "or 8%s)", nd, nd == 12 || nd == 14 ? "; no dltcal lens model "
                             "has OpenCV's thin-prism or tilt terms" : "");
-    c->lens.p[DLTCAL_PARAM_SKEW] = K[1];
+    dltcal__fmt_skew(&c->lens, K[1]);
     return DLTCAL_OK;
 }
 

@@ -213,7 +213,7 @@ static int camera(toml *t, const table *b, dltcal_xcamera *c, dltcal_error *err)
         return dltcal__fail(err, DLTCAL_EUNSUPPORTED, t->name, b->line,
                             "[%s]: %zu distortions (dltcal reads 0, 4, 5 or 8)", b->name,
                             v[K_DIST].n);
-    c->lens.p[DLTCAL_PARAM_SKEW] = K[1];
+    dltcal__fmt_skew(&c->lens, K[1]);
     memcpy(c->rt, v[K_ROT].x, 3 * sizeof *c->rt);
     memcpy(c->rt + 3, v[K_TRANS].x, 3 * sizeof *c->rt);
     c->imagersize[0] = (unsigned)s[0];

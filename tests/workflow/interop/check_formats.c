@@ -382,6 +382,56 @@ static const struct {
      DLTCAL_EPARSE, ":1: nested deeper than 32"},
 };
 
+/* A camera matrix whose skew is -0 (found by fuzz_ros:
+ * tests/fuzz/corpus/ros/fuzz-negative-zero-skew.yaml) is the camera
+ * without skew, +0: the writers write its skew as 0, so -0 read as such
+ * came back with another bit. ROS, OpenCV's YAML and Anipose's TOML, read,
+ * written and read again: the same bytes. */
+typedef int (*skew_reader)(const char *, size_t *, dltcal_xcamera **, dltcal_error *);
+static int ros_one(const dltcal_xcamera *c, dltcal_error *e)
+{
+    return dltcal_ros_write(path, c, e);
+}
+static int cv_one(const dltcal_xcamera *c, dltcal_error *e)
+{
+    return dltcal_opencv_write(path, c, NAN, 0, e);
+}
+static int anipose_one(const dltcal_xcamera *c, dltcal_error *e)
+{
+    return dltcal_anipose_write(path, 1, c, e);
+}
+
+START_TEST(test_negative_zero_skew)
+{
+    static const char *text[3] = {
+        "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+        "  data: [500.0, -0.0, 320, 0, 500, 240, 0, 0, 1]\n" ROS_D,
+        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+        "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+        "  data: [500.0, -0.0, 320, 0, 500, 240, 0, 0, 1]\n" CV_D,
+        "[cam_0]\nname = \"a\"\nsize = [640, 480]\n"
+        "matrix = [[500.0, -0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]]\n"
+        "distortions = [0.1, 0.0, 0.0, 0.0, 0.0]\n" ANI_RT};
+    static const skew_reader read[3] = {dltcal_ros_read, dltcal_opencv_read,
+                                        dltcal_anipose_read};
+    static int (*const write[3])(const dltcal_xcamera *, dltcal_error *) = {
+        ros_one, cv_one, anipose_one};
+    for (int f = 0; f < 3; f++) {
+        dltcal_error e = {0};
+        dltcal_xcamera *c, *back;
+        size_t n;
+        put(path, text[f], strlen(text[f]));
+        ck_assert_msg(read[f](path, &n, &c, &e) == DLTCAL_OK, "%d: %s", f, e.message);
+        ck_assert(c->lens.p[DLTCAL_PARAM_SKEW] == 0 && !signbit(c->lens.p[DLTCAL_PARAM_SKEW]));
+        ck_assert_int_eq(write[f](c, &e), DLTCAL_OK);
+        ck_assert_int_eq(read[f](path, &n, &back, &e), DLTCAL_OK);
+        ck_assert(memcmp(back->lens.p, c->lens.p, sizeof c->lens.p) == 0);
+        dltcal_free(back);
+        dltcal_free(c);
+    }
+}
+END_TEST
+
 /* Each broken file gives its status and says what is wrong; the NUL byte
  * and the truncated copies of the good ones are errors too, never a crash. */
 START_TEST(test_broken)
@@ -627,6 +677,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_round_trips);
     tcase_add_test(tc, test_kalibr_chain);
     tcase_add_test(tc, test_refused);
+    tcase_add_test(tc, test_negative_zero_skew);
     tcase_add_test(tc, test_models);
     tcase_add_test(tc, test_xml_cuts);
     tcase_add_test(tc, test_colmap_points_lines);
