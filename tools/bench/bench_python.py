@@ -18,7 +18,9 @@ against mrcal from Python (make bench). It measures; it asserts nothing
 2. Triangulation, 10^5 points, 2 and 4 cameras, 0.3 px noise: dltcal.triangulate
    (the report of statuses alone, and full=True) against
    dltcal_triangulate_batch without results (build/bench-triangulate, the
-   same data). Target: the default call within 1.2x of the C batch's rate.
+   same data), each round the best of 5 calls on either side (the C's
+   best of 5 had been set against the mean of 3 Python calls). Target:
+   the default call within 1.2x of the C batch's rate.
 3. Pinhole calibration at n = 6 from Python: dltcal.calibrate (the DLT and
    its refinement; the report, computed when first read, read too in a
    second line) against mrcal.optimize started from dltcal's DLT, mrcal's
@@ -59,6 +61,17 @@ def per_call(f, reps):
     for _ in range(reps):
         f()
     return (time.process_time() - t0) / reps
+
+
+def best_call(f, reps):
+    """The least CPU time of reps calls of f (bench-triangulate's statistic:
+    the best of its 5 calls)."""
+    best = 1e300
+    for _ in range(reps):
+        t0 = time.process_time()
+        f()
+        best = min(best, time.process_time() - t0)
+    return best
 
 
 def alternate(*fns, rounds=ROUNDS):
@@ -175,8 +188,8 @@ def triangulation(dltcal, build, rng):
                                      check=True).stdout
                 return float(dict(l.split() for l in out.splitlines())["refined"])
             (c, cm), (p, pm), (fu, fm) = alternate(
-                c_batch, lambda: per_call(lambda: dltcal.triangulate(Ps, q), 3),
-                lambda: per_call(lambda: dltcal.triangulate(Ps, q, full=True), 3))
+                c_batch, lambda: best_call(lambda: dltcal.triangulate(Ps, q), 5),
+                lambda: best_call(lambda: dltcal.triangulate(Ps, q, full=True), 5))
             Xp, rep = dltcal.triangulate(Ps, q)
             ours = np.fromfile(path + ".out").reshape(n, 3)
             same = "same points" if Xp.tobytes() == ours.tobytes() else \
