@@ -14,8 +14,9 @@
  * quadratically. (The plain iteration lambda <- mu_min(G(lambda)) has the
  * slope |p1|^2 + |p2|^2 at the root, which exceeds 1 for normalized data,
  * and diverges.) The 4x4 homogeneous problem at lambda = 0, where G is the
- * Schur complement of N and positive semidefinite, goes to the SVD
- * (dgesvd, or the built-in Jacobi SVD), whose smallest singular vector is
+ * Schur complement of N and positive semidefinite, goes to the built-in
+ * Jacobi SVD (in every build: on a 4x4, dgesvd's call and setup cost
+ * more than all of Jacobi's rotations), whose smallest singular vector is
  * there the smallest eigenvector. Past the root G(lambda) - lambda is
  * indefinite and a singular value would drop the sign of its negative
  * eigenvalue: each later lambda moves p3 by one shifted inverse iteration
@@ -285,7 +286,7 @@ static double complete(const elim *e, double p[12])
 /* The start: lambda = 0, where G is the Schur complement of the 12x12,
  * positive semidefinite: its smallest singular vector is its smallest
  * eigenvector (a negative eigenvalue there is rounding, and smallest in
- * magnitude too), found by dltcal__svd_small; mu its Rayleigh quotient,
+ * magnitude too), found by dltcal__svd_jacobi; mu its Rayleigh quotient,
  * with its sign. */
 static int start(double M[4][4][4], elim *e, double p[12], double *mu)
 {
@@ -294,7 +295,7 @@ static int start(double M[4][4][4], elim *e, double p[12], double *mu)
         return 0;
     for (int k = 0; k < 16; k++)
         a[k] = g[k];
-    if (dltcal__svd_small(4, a, sv, q) != DLTCAL_OK)
+    if (dltcal__svd_jacobi(4, a, sv, q) < 0)
         return 0;
     for (int i = 0; i < 4; i++)
         p[8 + i] = q[i * 4 + 3];
