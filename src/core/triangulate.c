@@ -745,14 +745,15 @@ DLTCAL__INLINE void lanes_linear(const cam_cache *cc, size_t ncams, const lanes_
     }
 }
 
-/* One round of refine() on every lane still active (act): the damped step,
- * its tests, the trial's cost and its acceptance. */
-DLTCAL__INLINE void lanes_round(const cam_cache *cc, size_t ncams, int max_iter,
-                                const lanes_in *px, lanes *ln, double *act, double *lambda)
+/* The first half of a round of refine() on every lane still active (act):
+ * the damped step and its tests; the trial points into Xt, act to the
+ * lanes whose trial is to be evaluated. Returns whether any is. */
+DLTCAL__INLINE int lanes_step(const cam_cache *cc, lanes *ln, double *act,
+                              const double *lambda, double Xt[3][TRI_LANES],
+                              double tiny[TRI_LANES])
 {
-    double Xt[3][TRI_LANES], At[6][TRI_LANES], gt[3][TRI_LANES], ct[TRI_LANES];
-    double tiny[TRI_LANES];
     const double *c = cc->c, d = cc->d;
+    int going = 0;
     for (int l = 0; l < TRI_LANES; l++) {
         const double lm = lambda[l];
         double s0, s1, s2;
@@ -783,8 +784,18 @@ DLTCAL__INLINE void lanes_round(const cam_cache *cc, size_t ncams, int max_iter,
                                               s2 * ln->g[2][l] <=
                                           1e-8 * ln->cost[l]));
         act[l] = go;
+        going |= go != 0;
     }
-    lanes_cost(cc, ncams, px, (const double(*)[TRI_LANES])Xt, ct, At, gt);
+    return going;
+}
+
+/* The second half: the trials' cost and their acceptance. */
+DLTCAL__INLINE void lanes_take(const cam_cache *cc, size_t ncams, int max_iter,
+                               const lanes_in *px, lanes *ln, double *act, double *lambda,
+                               const double Xt[3][TRI_LANES], const double tiny[TRI_LANES])
+{
+    double At[6][TRI_LANES], gt[3][TRI_LANES], ct[TRI_LANES];
+    lanes_cost(cc, ncams, px, Xt, ct, At, gt);
     for (int l = 0; l < TRI_LANES; l++) {
         const double a = act[l], c = ct[l];
         const double take = a * (double)((tiny[l] != 0) | ((c < ln->cost[l]) & (c - c == 0)));
@@ -882,7 +893,13 @@ DLTCAL__HOT DLTCAL__NOINLINE void dltcal__triangulate_lanes(const cam_cache *cc,
         any |= act[l] != 0;
     }
     for (int round = 0; round < max_iter && any; round++) {
-        lanes_round(cc, ncams, max_iter, px, ln, act, lambda);
+        double Xt[3][TRI_LANES], tiny[TRI_LANES];
+        /* When no lane's trial is to be evaluated (each stopped, or took
+         * its step unevaluated), the second half would change nothing. */
+        if (!lanes_step(cc, ln, act, lambda, Xt, tiny))
+            break;
+        lanes_take(cc, ncams, max_iter, px, ln, act, lambda,
+                   (const double(*)[TRI_LANES])Xt, tiny);
         any = 0;
         for (int l = 0; l < TRI_LANES; l++)
             any |= act[l] != 0;
