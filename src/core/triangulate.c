@@ -1049,26 +1049,50 @@ static DLTCAL__NOINLINE int triangulate_alone(size_t ncams, const dltcal_rig_cam
                      camera_px);
 }
 
-/* Lane l's point after dltcal__triangulate_lanes: X and J^T J into the
- * world, its status. */
-static DLTCAL__NOINLINE int lane_end(size_t ncams, const dltcal_rig_camera *cams, const cam_cache *cc,
-                    const lanes *ln, int l, const dltcal_point2 *q,
-                    const dltcal_triangulate_options *opt, int full, dltcal_point3 *Xout,
-                    dltcal_triangulation *r, double *camera_px)
+/* Lane l's point after dltcal__triangulate_lanes: X into the world (X),
+ * what its status needs (v) and its status so far. */
+DLTCAL__INLINE int lane_point(const cam_cache *cc, const lanes *ln, int l, double X[3],
+                              verdict *v)
 {
-    double X[3], JtJ[9] = {0}, s = 1 / (cc->d * cc->d);
     for (int k = 0; k < 3; k++)
         X[k] = cc->c[k] + cc->d * ln->X[k][l];
     int st = ln->over[l] != 0 ? DLTCAL_ENONFINITE : ln->ok[l] != 0 ? DLTCAL_OK : DLTCAL_ERAYS;
     if (st == DLTCAL_OK && (!finite_n(X, 3) || !dltcal__isfinite(ln->cost[l])))
         st = DLTCAL_ENONFINITE;
-    const verdict v = {(size_t)ln->behind[l], (size_t)ln->first[l], {ln->pc[l], ln->pd[l]},
-                       ln->inv[l] != 0};
-    if (!full) { /* no report wanted (r is scratch): the status and X alone */
-        if (st == DLTCAL_OK && !v.invertible)
-            st = DLTCAL_ERAYS;
-        return r->status = point_last(opt, X, &v, st, Xout);
-    }
+    v->n_behind = (size_t)ln->behind[l];
+    v->behind_camera = (size_t)ln->first[l];
+    v->pair[0] = ln->pc[l];
+    v->pair[1] = ln->pd[l];
+    v->invertible = ln->inv[l] != 0;
+    return st;
+}
+
+/* Lane l's point when no report is wanted: its status, and X (or NaN)
+ * into Xout, by the rules of the reported path (point_end's). Inlined in
+ * the batch's loop over the lanes. */
+DLTCAL__INLINE int lane_last(const cam_cache *cc, const lanes *ln, int l,
+                             const dltcal_triangulate_options *opt, dltcal_point3 *Xout)
+{
+    double X[3];
+    verdict v;
+    int st = lane_point(cc, ln, l, X, &v);
+    if (st == DLTCAL_OK && !v.invertible)
+        st = DLTCAL_ERAYS;
+    return point_last(opt, X, &v, st, Xout);
+}
+
+/* Lane l's point after dltcal__triangulate_lanes: X and J^T J into the
+ * world, its status (r scratch when full is 0). */
+static DLTCAL__NOINLINE int lane_end(size_t ncams, const dltcal_rig_camera *cams, const cam_cache *cc,
+                    const lanes *ln, int l, const dltcal_point2 *q,
+                    const dltcal_triangulate_options *opt, int full, dltcal_point3 *Xout,
+                    dltcal_triangulation *r, double *camera_px)
+{
+    if (!full)
+        return r->status = lane_last(cc, ln, l, opt, Xout);
+    double X[3], JtJ[9] = {0}, s = 1 / (cc->d * cc->d);
+    verdict v;
+    const int st = lane_point(cc, ln, l, X, &v);
     static const int at[6] = {0, 1, 2, 4, 5, 8}; /* J' = d J in the frame */
     for (int k = 0; k < 6; k++)
         JtJ[at[k]] = ln->A[k][l] * s;
@@ -1151,9 +1175,11 @@ static DLTCAL__NOINLINE int triangulate_points(size_t ncams, const dltcal_rig_ca
             solve_lanes(&cc, ncams, opt, &px, &ln);
             for (size_t l = 0; l < px.n; l++) {
                 const size_t k = idx[l];
-                failed += lane_end(ncams, cams, &cc, &ln, (int)l, pixels + k * ncams, opt,
-                                   results != NULL, &X[k], results ? &results[k] : &scratch,
-                                   NULL) != DLTCAL_OK;
+                if (results)
+                    failed += lane_end(ncams, cams, &cc, &ln, (int)l, pixels + k * ncams, opt,
+                                       1, &X[k], &results[k], NULL) != DLTCAL_OK;
+                else
+                    failed += lane_last(&cc, &ln, (int)l, opt, &X[k]) != DLTCAL_OK;
             }
             px.n = 0;
         }
