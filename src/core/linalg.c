@@ -114,7 +114,12 @@ void dltcal__rotvec_to_matrix(const double r[3], double R[3][3])
 {
     const double theta = dltcal__sqrt(dltcal__dot3(r, r));
     const double turns = theta / (2 * PI);
-    if (!(theta > 0) || !(turns < 4503599627370496.0)) { /* 2^52 */
+    if (!(turns < 4503599627370496.0)) { /* 2^52: NaN, infinite, or no */
+        const double nan = dltcal__inf() - dltcal__inf(); /* angle left */
+        dltcal__quat_to_rot(nan, nan, nan, nan, R);
+        return;
+    }
+    if (!(theta > 0)) {
         dltcal__quat_to_rot(1, 0, 0, 0, R);
         return;
     }

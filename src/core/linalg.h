@@ -77,8 +77,9 @@ int dltcal__pose_check(const dltcal_pose *p);
 void dltcal__rot_update(double R[3][3], const double d[3]);
 
 /* The rotation matrix of the rotation vector r (axis times angle, radians;
- * Rodrigues'), without libm: sine and cosine by their series. An angle
- * beyond 2^52 turns is taken as 0 (nothing of it is left in a double). */
+ * Rodrigues'), without libm: sine and cosine by their series. A vector
+ * with a NaN or an infinity, or of 2^52 turns or more (nothing of the
+ * angle is left in a double), gives a matrix of NaN. */
 void dltcal__rotvec_to_matrix(const double r[3], double R[3][3]);
 
 /* The unit quaternion q = (w, x, y, z), w >= 0, of the rotation matrix R
