@@ -647,7 +647,8 @@ typedef struct {
     const dltcal_lens *start; /* NULL: fx fy cx cy from the views' DLTs,
                              * distortion and skew 0. Else the start (its
                              * lensmodel is ignored; the poses still come
-                             * from the DLTs). */
+                             * from the DLTs); DLTCAL_EINVAL unless all
+                             * its p are finite, fx and fy > 0. */
     int max_iterations;     /* per refinement; 0: DLTCAL_MAX_ITER */
     int reject_outliers;    /* nonzero: RANSAC, then the k-sigma cut */
     double ransac_px;       /* RANSAC's inlier threshold (px); 0: 8 */
@@ -1347,7 +1348,8 @@ DLTCAL_API int dltcal_rig_calibrate(dltcal_rig *rig, const dltcal_rig_options *o
  * and finite, t finite. A rig with boards keeps the board's unit: s must
  * be 1 (scale the board's points instead). Returns DLTCAL_OK, or
  * DLTCAL_EINVAL (a NULL pointer, R not a rotation, s or t bad, s not 1
- * with boards; nothing is changed). */
+ * with boards) or DLTCAL_ENONFINITE (a number moved would overflow: a
+ * huge s or t); nothing is changed then. */
 DLTCAL_API int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
                                     const double t[3], double s);
 

@@ -14,6 +14,16 @@
 /* The cut never goes below this: noise-free data keep all their points. */
 #define CUT_FLOOR_PX 1e-6
 
+/* The caller's start is a camera: all its parameters finite (the starts
+ * copy all of them), fx and fy above 0 (the refinement divides by them). */
+static int start_ok(const dltcal_lens *start)
+{
+    for (int k = 0; k < DLTCAL_NPARAMS; k++)
+        if (!dltcal__isfinite(start->p[k]))
+            return 0;
+    return start->p[DLTCAL_PARAM_FX] > 0 && start->p[DLTCAL_PARAM_FY] > 0;
+}
+
 /* The options with their defaults filled in, or -1 if one is invalid. */
 static int resolve(const dltcal_lens_options *opt, dltcal_lens_options *o)
 {
@@ -23,7 +33,8 @@ static int resolve(const dltcal_lens_options *opt, dltcal_lens_options *o)
         o->ransac_max_iterations < 0 || !(o->ransac_px >= 0) ||
         !(o->ransac_px < dltcal__inf()) || !(o->confidence >= 0) ||
         !(o->confidence < 1) || !(o->k_sigma >= 0) ||
-        !(o->k_sigma < dltcal__inf()) || (o->fixed >> DLTCAL_NPARAMS) != 0)
+        !(o->k_sigma < dltcal__inf()) || (o->fixed >> DLTCAL_NPARAMS) != 0 ||
+        (o->start && !start_ok(o->start)))
         return -1;
     if (!o->max_iterations)
         o->max_iterations = DLTCAL_MAX_ITER;

@@ -452,6 +452,24 @@ START_TEST(test_errors)
     opt.fixed = 1u << DLTCAL_NPARAMS;
     ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
     opt.fixed = 0;
+    /* A start that is no camera (it was refined into a lens with fx 0) */
+    dltcal_lens bad_start = truth;
+    opt.start = &bad_start;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_OK);
+    bad_start.p[DLTCAL_PARAM_FX] = 0;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
+    ck_assert_int_eq(dltcal_calibrate_planar(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
+    bad_start = truth;
+    bad_start.p[DLTCAL_PARAM_SKEW] = INFINITY;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
+    bad_start = truth;
+    bad_start.p[DLTCAL_PARAM_K1] = NAN; /* of the model: OPENCV4's */
+    opt.lensmodel = DLTCAL_LENS_OPENCV4;
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
+    opt.lensmodel = DLTCAL_LENS_PINHOLE; /* beyond the pinhole's: still refused */
+    ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, NULL), DLTCAL_EINVAL);
+    opt.lensmodel = 0;
+    opt.start = NULL;
     opt.reject_outliers = 1;
     views[1].outlier = NULL;
     ck_assert_int_eq(dltcal_calibrate_lens(2, views, &opt, &got, &rep), DLTCAL_EINVAL);
