@@ -345,6 +345,29 @@ static void transform_camera(dltcal_rig_camera_state *c, const double R[3][3],
     }
 }
 
+/* Whether every number the transform writes stays finite: each is at most
+ * s times the largest of the rig's lengths (camera translations and
+ * sigmas, body positions, the wand) plus |t|, R being a rotation. */
+static int transform_fits(const dltcal_rig *rig, const double t[3], double s)
+{
+    double m = rig->wand_length;
+    for (size_t k = 0; k < rig->ncams; k++)
+        for (int i = 0; i < 3; i++) {
+            const double a = dltcal__fabs(rig->cams[k].pose.t[i]),
+                         b = dltcal__fabs(rig->cams[k].sigma_centre[i]);
+            m = a > m ? a : m;
+            m = b > m ? b : m;
+        }
+    for (size_t b = 0; b < rig->nbodies; b++) {
+        const double *x = rig->bodies[b].kind == DLTCAL_RIG_BOARD ? rig->bodies[b].x + 3
+                                                                   : rig->bodies[b].x;
+        for (int i = 0; i < 3; i++)
+            m = dltcal__fabs(x[i]) > m ? dltcal__fabs(x[i]) : m;
+    }
+    const double tn = dltcal__fabs(t[0]) + dltcal__fabs(t[1]) + dltcal__fabs(t[2]);
+    return 2 * (s * m + tn) < DBL_MAX; /* 2: the rotation's rounding */
+}
+
 int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
                          const double t[3], double s)
 {
@@ -355,6 +378,8 @@ int dltcal_rig_transform(dltcal_rig *rig, const double R[3][3],
     for (size_t b = 0; b < rig->nbodies; b++)
         if (rig->bodies[b].kind == DLTCAL_RIG_BOARD && s != 1)
             return DLTCAL_EINVAL; /* the board's points fix the unit */
+    if (!transform_fits(rig, t, s))
+        return DLTCAL_ENONFINITE;
     for (size_t k = 0; k < rig->ncams; k++)
         transform_camera(&rig->cams[k], R, t, s);
     for (size_t b = 0; b < rig->nbodies; b++)

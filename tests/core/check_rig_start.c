@@ -671,6 +671,15 @@ START_TEST(test_transform)
     ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, 0), DLTCAL_EINVAL);
     ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, NAN), DLTCAL_EINVAL);
     ck_assert_int_eq(dltcal_rig_transform(NULL, (const double(*)[3])R, tr, 1), DLTCAL_EINVAL);
+    /* a scale or a shift that would overflow: refused, nothing changed (it
+     * wrote infinite translations) */
+    const double wand = t.rig.wand_length, t0 = t.rig.cams[1].pose.t[0];
+    const double huge[3] = {1e308, 0, 0};
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, tr, 1e308),
+                     DLTCAL_ENONFINITE);
+    ck_assert_int_eq(dltcal_rig_transform(&t.rig, (const double(*)[3])R, huge, 1),
+                     DLTCAL_ENONFINITE);
+    ck_assert(t.rig.wand_length == wand && t.rig.cams[1].pose.t[0] == t0);
     free(w);
     tu_rig_free(&t);
     const tu_rig_spec bs = {TU_RIG_BOARDS, 2, 3, 0, DLTCAL_LENS_PINHOLE, 0, 0};
