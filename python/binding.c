@@ -136,8 +136,11 @@ PyArrayObject *dltcal__py_floats(PyObject *obj, const dltcal__py_arg *a)
             bad_shape(a, arr);
             goto fail;
         }
+    /* The caller's memory: obj itself, or a view of it or of its buffer
+     * (an ndarray subclass, a memoryview): what DLTCAL_PY_COPY must copy. */
+    const int aliased = (PyObject *)arr == obj || PyArray_BASE(arr) != NULL;
     if (PyArray_TYPE(arr) == NPY_DOUBLE && PyArray_ISCARRAY_RO(arr) &&
-        PyArray_ISNOTSWAPPED(arr) && !((a->flags & DLTCAL_PY_COPY) && (PyObject *)arr == obj))
+        PyArray_ISNOTSWAPPED(arr) && !((a->flags & DLTCAL_PY_COPY) && aliased))
         return arr;
     PyArrayObject *out = (PyArrayObject *)PyArray_FROMANY(
         (PyObject *)arr, NPY_DOUBLE, 0, 0,
@@ -394,9 +397,16 @@ PyObject *dltcal__py_new(const dltcal__py_bcast *b, int ntail, const npy_intp *t
 {
     npy_intp dims[NPY_MAXDIMS];
     int nd = 0;
+    if ((b ? b->ndim : 0) + ntail > NPY_MAXDIMS) {
+        /* a result of fewer dimensions would be written past its end */
+        PyErr_Format(PyExc_ValueError,
+                     "too many dimensions: %d leading and the result's %d exceed numpy's %d",
+                     b->ndim, ntail, NPY_MAXDIMS);
+        return NULL;
+    }
     for (int d = 0; b && d < b->ndim; d++)
         dims[nd++] = b->dim[d];
-    for (int d = 0; d < ntail && nd < NPY_MAXDIMS; d++)
+    for (int d = 0; d < ntail; d++)
         dims[nd++] = tail[d];
     PyArray_Descr *descr = rec >= 0 ? dtypes[rec] : PyArray_DescrFromType(
         rec == -2 ? NPY_INT32 : NPY_DOUBLE);

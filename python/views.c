@@ -34,6 +34,26 @@ static void views_free(views_ *w)
     free(w->outliers);
 }
 
+/* The pending exception, its message prefixed by "views[i] ", of its own
+ * class; or kept as it was when that class cannot be made from a message
+ * (numpy's MemoryError for an array too large wants its shape). */
+static void view_named(Py_ssize_t i)
+{
+    PyObject *type, *value, *tb, *t2, *v2, *tb2;
+    PyErr_Fetch(&type, &value, &tb);
+    PyErr_NormalizeException(&type, &value, &tb);
+    PyErr_Format(type, "views[%zd] %S", i, value);
+    PyErr_Fetch(&t2, &v2, &tb2);
+    PyErr_NormalizeException(&t2, &v2, &tb2);
+    if (t2 == type) {
+        Py_XDECREF(type); Py_XDECREF(value); Py_XDECREF(tb);
+        PyErr_Restore(t2, v2, tb2);
+    } else {
+        Py_XDECREF(t2); Py_XDECREF(v2); Py_XDECREF(tb2);
+        PyErr_Restore(type, value, tb);
+    }
+}
+
 /* View i from its (points (N,3), pixels (N,2), weights (N,) or None). */
 static int view_fill(views_ *w, Py_ssize_t i, PyObject *item, dltcal_lens_view *v)
 {
@@ -48,10 +68,7 @@ static int view_fill(views_ *w, Py_ssize_t i, PyObject *item, dltcal_lens_view *
     }
     dltcal__py_bcast b;
     if (dltcal__py_broadcast(&b, o[2] == Py_None ? 2 : 3, a, o) < 0) {
-        PyObject *type, *value, *tb;
-        PyErr_Fetch(&type, &value, &tb);
-        PyErr_Format(type, "views[%zd] %S", i, value);
-        Py_XDECREF(type); Py_XDECREF(value); Py_XDECREF(tb);
+        view_named(i);
         return -1;
     }
     npy_intp n = b.named[0];

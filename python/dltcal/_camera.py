@@ -7,7 +7,7 @@ import numbers
 import numpy as _np
 
 from . import _dltcal
-from ._errors import InvalidError, UnsupportedError, raise_status
+from ._errors import InvalidError, NonFiniteError, UnsupportedError, raise_status
 from ._tables import LENSMODELS, PARAMS, SKEW, lensmodel as _lensmodel
 
 _EYE = _np.eye(3)
@@ -235,6 +235,9 @@ def from_mrcal(model):
     if lens not in LENSMODELS:
         raise_status(UnsupportedError.status, "from_mrcal: lens model %s" % lens)
     rt = _np.asarray(model.extrinsics_rt_fromref(), dtype=_np.float64)
+    if not _np.isfinite(rt).all():
+        raise_status(NonFiniteError.status, "from_mrcal: a NaN or infinity in the extrinsics "
+                     "(rt_cam_ref %s)" % (rt.tolist(),))
     return Camera(lens, intrinsics, rodrigues(rt[:3]), rt[3:], imagersize=model.imagersize())
 
 

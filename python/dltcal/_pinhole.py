@@ -6,7 +6,7 @@ import numpy as _np
 from . import _dltcal
 from ._camera import Camera, _imagersize, pinhole_sigmas
 from ._errors import InvalidError, NonFiniteError, raise_status
-from ._tables import Report
+from ._tables import Report, count
 
 # The report mode of _dltcal.estimate and calibrate: the report with the
 # call (1), or, for inputs small enough to keep, when first read (2).
@@ -151,11 +151,8 @@ def calibrate(points, pixels, skew=False, refine=True, max_iterations=0, imagers
         >>> cam = dltcal.calibrate(X, q)
         >>> cam.K, cam.report['rms_px'], cam.report['sigma_fx']
     """
-    if not isinstance(max_iterations, (int, _np.integer)) or isinstance(max_iterations, bool) \
-            or max_iterations < 0:
-        raise ValueError("max_iterations: expected an integer >= 0, got %r" % (max_iterations,))
     size = _imagersize(imagersize, "calibrate")
-    opts = (int(bool(skew)), int(not refine), int(max_iterations))
+    opts = (int(bool(skew)), int(not refine), count(max_iterations, "max_iterations"))
     parts, rec, kept, status, _bad = _dltcal.calibrate(points, pixels, *opts, _LAZY)
     if status:
         if rec is None:

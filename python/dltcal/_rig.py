@@ -12,8 +12,8 @@ from . import _dltcal
 from ._camera import Camera, as_camera, rodrigues
 from ._errors import (CoplanarError, DegenerateError, DisconnectedError, InvalidError,
                       MirroredError, NonFiniteError, TooFewPointsError, raise_status)
-from ._tables import (DTYPES, LENSMODEL_NAMES, MAX_CAMERAS, PARAMS, SKEW, Report, floats,
-                      lensmodel as _lensmodel)
+from ._tables import (DTYPES, LENSMODEL_NAMES, MAX_CAMERAS, PARAMS, SKEW, Report, count,
+                      floats, lensmodel as _lensmodel, real)
 from ._triangulate import triangulate, triangulate_options
 
 # What a body is: dltcal_rig_body_kind.
@@ -37,14 +37,15 @@ def _starting_cameras(cameras):
 
 
 def _indices(col, what, limit=None):
-    """A column of whole numbers >= 0 (below limit) as int64."""
-    ok = _np.isfinite(col) & (col >= 0) & (col == _np.floor(col))
+    """A column of whole numbers >= 0 (below limit, and below 2^53, where
+    doubles stop being whole numbers one by one) as int64."""
+    ok = _np.isfinite(col) & (col >= 0) & (col == _np.floor(col)) & (col < 2.0 ** 53)
     if limit is not None:
         ok &= col < limit
     if not ok.all():
         i = int(_np.flatnonzero(~ok)[0])
         raise_status(InvalidError.status, "calibrate_rig: %s %r: expected a whole number >= 0%s"
-                     % (what, col[i], "" if limit is None else " below %d" % limit),
+                     % (what, col[i], " below 2^53" if limit is None else " below %d" % limit),
                      observation=i)
     return col.astype(_np.int64)
 
@@ -116,9 +117,13 @@ def _state(cams, free, fix_pose):
         rec[k]["p"] = c._params()
         rec[k]["R"], rec[k]["t"] = c.R, c.t
     rec["free"] = _free_bits(free, cams)
+    if isinstance(fix_pose, bool) or not isinstance(fix_pose, (numbers.Integral, list, tuple,
+                                                                 range, _np.ndarray)):
+        raise ValueError("fix_pose: expected a camera's index or a sequence of them, got %r"
+                         % (fix_pose,))
     held = [fix_pose] if isinstance(fix_pose, numbers.Integral) else list(fix_pose)
     for k in held:
-        if not isinstance(k, numbers.Integral) or not 0 <= k < len(cams):
+        if not isinstance(k, numbers.Integral) or isinstance(k, bool) or not 0 <= k < len(cams):
             raise ValueError("fix_pose: camera %r is not one of the %d" % (k, len(cams)))
         rec[k]["fix_pose"] = 1
     return rec
@@ -136,11 +141,10 @@ def _board(board):
 
 
 def _options(reject_outliers, k_sigma, max_iterations):
-    if not isinstance(max_iterations, numbers.Integral) or max_iterations < 0:
-        raise ValueError("max_iterations: expected an integer >= 0, got %r" % (max_iterations,))
     opt = _np.zeros((), DTYPES["rig_options"])
-    opt["max_iterations"], opt["reject_outliers"] = max_iterations, bool(reject_outliers)
-    opt["k_sigma"] = k_sigma
+    opt["max_iterations"] = count(max_iterations, "max_iterations")
+    opt["reject_outliers"] = bool(reject_outliers)
+    opt["k_sigma"] = real(k_sigma, "k_sigma")
     return opt
 
 
@@ -284,6 +288,11 @@ def calibrate_rig(cameras, observations, bodies="point", wand_length=None, board
     w = None
     if weights is not None:
         w = floats(weights, "weights", (len(order),))[order]
+        bad = ~(_np.isfinite(w) & (w >= 0))
+        if bad.any():
+            i = int(order[_np.flatnonzero(bad)[0]])
+            raise_status(InvalidError.status, "calibrate_rig: weights: %r: expected a finite "
+                         "number >= 0" % (float(w[bad][0]),), observation=i)
     state = _state(cams, free, fix_pose)
     outlier = _np.zeros(len(order), _np.uint8)
     stage, status, rep = _dltcal.rig_run(
@@ -387,7 +396,8 @@ class Rig:
         status, wand = _dltcal.rig_transform(state, bodies, self._obs, self.wand_length, R, t,
                                              float(s))
         if status:
-            raise_status(status, "transform (R a rotation, s > 0, s = 1 with boards)")
+            raise_status(status, "transform (R a rotation, s > 0, s = 1 with boards, the moved "
+                         "rig finite)")
         return Rig(state, bodies, self._obs, self._outlier, self._order, wand, self._board,
                    self.report, self._sizes)
 

@@ -4,10 +4,11 @@
 names, the records' numpy dtypes (python/records.h: each dtype's layout is
 the C struct's), the reports made of those records, and the one rule by
 which arguments become arrays."""
+import numbers
 from collections.abc import Mapping
 
 from . import _dltcal
-from ._errors import UnsupportedError, raise_status
+from ._errors import InvalidError, UnsupportedError, raise_status
 
 # {name: numpy dtype} of every C struct the module hands over; the tests
 # build their ctypes calls on the same dtypes.
@@ -35,6 +36,23 @@ def floats(a, name, tail, leading=False):
     float64, float32 or integers of 16 bits or more, not masked; its last
     dimensions tail (-1: any size), with leading dimensions if leading."""
     return _dltcal.floats(a, name, tuple(tail), leading)
+
+
+def count(x, name, limit=2 ** 31):
+    """x as an int: a whole number (not a bool) from 0 to below limit (the
+    C field's range: 2^31 for an int); else InvalidError naming it."""
+    if not isinstance(x, numbers.Integral) or isinstance(x, bool) or not 0 <= x < limit:
+        raise InvalidError("%s: expected an integer >= 0 and below %s, got %r"
+                           % (name, "2^31" if limit == 2 ** 31 else "2^64", x))
+    return int(x)
+
+
+def real(x, name, lo=0.0, hi=float("inf")):
+    """x as a float: a real number (not a bool) with lo <= x < hi; else
+    InvalidError naming it."""
+    if not isinstance(x, numbers.Real) or isinstance(x, bool) or not lo <= x < hi:
+        raise InvalidError("%s: expected a number >= %g and below %g, got %r" % (name, lo, hi, x))
+    return float(x)
 
 
 class Report(Mapping):

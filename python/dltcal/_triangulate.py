@@ -9,7 +9,7 @@ import numpy as _np
 from . import _dltcal
 from ._camera import Camera, as_camera
 from ._errors import BehindCameraError, raise_status
-from ._tables import DTYPES, Report, lensmodel as _lensmodel
+from ._tables import DTYPES, Report, count, lensmodel as _lensmodel
 
 
 def project(camera_or_lens, points):
@@ -69,10 +69,8 @@ def triangulate_options(linear, sigma_px, min_ray_angle_deg, max_iterations):
         if not isinstance(x, (int, float, _np.floating, _np.integer)) or not math.isfinite(x) \
                 or x < 0:
             raise ValueError("%s: expected a finite number >= 0, got %r" % (name, x))
-    if not isinstance(max_iterations, (int, _np.integer)) or max_iterations < 0:
-        raise ValueError("max_iterations: expected an integer >= 0, got %r" % (max_iterations,))
     return _options(int(bool(linear)), float(sigma_px), float(min_ray_angle_deg),
-                    int(max_iterations))
+                    count(max_iterations, "max_iterations"))
 
 
 _STATUS_ONLY = _np.dtype([("status", _np.int32)])

@@ -5,8 +5,8 @@ import numpy as _np
 
 from . import _dltcal
 from ._camera import Camera, _imagersize, unrodrigues
-from ._errors import raise_status
-from ._tables import DTYPES, PARAMS, SKEW, Report, floats, lensmodel as _lensmodel
+from ._errors import InvalidError, raise_status
+from ._tables import DTYPES, PARAMS, SKEW, Report, count, floats, real, lensmodel as _lensmodel
 
 
 class Calibration:
@@ -85,12 +85,6 @@ def _fixed(fix):
     return bits
 
 
-def _count(name, x):
-    if not isinstance(x, (int, _np.integer)) or isinstance(x, bool) or x < 0:
-        raise ValueError("%s: expected an integer >= 0, got %r" % (name, x))
-    return int(x)
-
-
 def _calibrate(planar, views, lensmodel, fix, shared_intrinsics, reject_outliers, seed,
                skew, start, max_iterations, ransac_px, confidence, ransac_max_iterations,
                k_sigma, skip_bad_views, imagersize):
@@ -105,14 +99,19 @@ def _calibrate(planar, views, lensmodel, fix, shared_intrinsics, reject_outliers
     if start is not None:
         s = _np.zeros(len(PARAMS))
         s[:n] = floats(start, "start", (n,))
+        if not _np.isfinite(s).all() or not (s[0] > 0 and s[1] > 0):
+            raise InvalidError("start: expected a camera's intrinsics (finite, fx and fy > 0), "
+                               "got %r" % (s[:n].tolist(),))
         start = s
     opt = _np.zeros((), DTYPES["lens_options"])
     opt["lensmodel"], opt["free_skew"], opt["fixed"] = value, bool(skew), _fixed(fix)
-    opt["max_iterations"] = _count("max_iterations", max_iterations)
-    opt["ransac_max_iterations"] = _count("ransac_max_iterations", ransac_max_iterations)
-    opt["seed"] = _count("seed", seed)
+    opt["max_iterations"] = count(max_iterations, "max_iterations")
+    opt["ransac_max_iterations"] = count(ransac_max_iterations, "ransac_max_iterations")
+    opt["seed"] = count(seed, "seed", 2 ** 64)
     opt["reject_outliers"], opt["skip_bad_views"] = bool(reject_outliers), bool(skip_bad_views)
-    opt["ransac_px"], opt["confidence"], opt["k_sigma"] = ransac_px, confidence, k_sigma
+    opt["ransac_px"] = real(ransac_px, "ransac_px")
+    opt["confidence"] = real(confidence, "confidence", 0.0, 1.0)
+    opt["k_sigma"] = real(k_sigma, "k_sigma")
     status, lens, report, views, outliers = _dltcal.calibrate_views(planar, vs, start, opt)
     if status:
         view = int(report["bad_view"]) if _np.any(views["status"] != 0) else None
