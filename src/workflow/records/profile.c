@@ -167,6 +167,9 @@ int dltcal_profile_write_batch(dltcal_file_batch *b, const char *path, size_t n,
 #define PROFILE_COLS_MAX 17
 
 /* One row of 12 or 17 numbers into p; row (1-based) the row's place. */
+/* The largest image side a profile may give (as --imagersize). */
+#define PROFILE_SIZE_MAX 1000000
+
 static int profile_row(const double *x, size_t n, size_t row, dltcal_profile *p,
                        const char *name, long line, dltcal_error *err)
 {
@@ -197,6 +200,12 @@ static int profile_row(const double *x, size_t n, size_t row, dltcal_profile *p,
     if (!(p->f > 0) || !(p->width > 0) || !(p->height > 0))
         return dltcal__fail(err, DLTCAL_EPARSE, name, line,
                             "the focal length and the image size must be positive");
+    /* --imagersize's range: a size is a whole number of pixels to its users
+     * (a model's imagersize), and beyond it a cast would wrap */
+    if (!(p->width < PROFILE_SIZE_MAX + 0.5) || !(p->height < PROFILE_SIZE_MAX + 0.5))
+        return dltcal__fail(err, DLTCAL_EPARSE, name, line,
+                            "an image of %.17g x %.17g pixels: at most %d a side", p->width,
+                            p->height, PROFILE_SIZE_MAX);
     return DLTCAL_OK;
 }
 

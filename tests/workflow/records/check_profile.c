@@ -125,6 +125,12 @@ START_TEST(test_refused)
         {"1 1000 640 x 320 240 1 0 0 0 0 0\n", DLTCAL_EPARSE, "t.txt:1: field 4 is not"},
         {"1 -1000 640 480 320 240 1 0 0 0 0 0\n", DLTCAL_EPARSE, "t.txt:1: the focal"},
         {"# nothing\n\n", DLTCAL_EPARSE, "no camera profile row"},
+        /* an image size beyond --imagersize's: it wrapped in the rig's
+         * (unsigned) sizes, and a model said 1410065408 */
+        {"1 1000 1280 1e10 640 512 1 0 0 0 0 0\n", DLTCAL_EPARSE,
+         "t.txt:1: an image of 1280 x 10000000000 pixels: at most 1000000"},
+        {"1 1000 4294967296.4 1024 640 512 1 0 0 0 0 0\n", DLTCAL_EPARSE, "t.txt:1: an image"},
+        {"1 1000 1000000.5 1024 640 512 1 0 0 0 0 0\n", DLTCAL_EPARSE, "t.txt:1: an image"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char path[256];
@@ -139,6 +145,11 @@ START_TEST(test_refused)
     dltcal_error e = {0};
     size_t n;
     dltcal_profile *p;
+    char path[256];
+    put("t.txt", "1 1000 1000000 1000000 640 512 1 0 0 0 0 0\n", path); /* the largest */
+    ck_assert_int_eq(dltcal_profile_read(path, &n, &p, &e), DLTCAL_OK);
+    ck_assert(n == 1 && p[0].width == 1000000);
+    dltcal_free(p);
     ck_assert_int_eq(dltcal_profile_read(NULL, &n, &p, &e), DLTCAL_EINVAL);
     const dltcal_profile z = {0};
     dltcal_lens l;
