@@ -447,6 +447,18 @@ def test_frame(tmp):
     check(r.returncode == 0 and 0 <= ee <= 1e-9 and line and float(line[0].split()[6]) <= 1e-9,
           "--reference: the rig in the survey's frame to %.1g, the similarity's residual %s"
           % (ee, line[0].split()[6] if line else "-"))
+    # point numbers that are none (1e30 was cast to a long: UBSan; 4.7 read
+    # as 4), one surveyed twice, none at all: refused up front, by line
+    for rows, says in ((["1e30 0 0 0.3"], "survey.vnl:7: point 1e+30"),
+                       (["4.7 0 0 0.3"], "survey.vnl:7: point 4.7"),
+                       (["4 0 0 0.3"], "point 4 is surveyed twice"), (None, "no surveyed")):
+        text = "# point X Y Z\n" + ("".join("%d %.17g %.17g %.17g\n" % (i + 1, *p)
+                                             for i, p in enumerate(survey)) +
+                                     "".join(l + "\n" for l in rows) if rows else "")
+        open(xyz, "w").write(text)
+        expect_failure(tmp, "--reference, %s" % says, args + ["--reference", xyz,
+                                                              "--reference-tracks", ref],
+                       2, [says])
 
 
 def fewer_axes(tmp, rng, cams, args):

@@ -263,6 +263,36 @@ static int frame_of(const rig_options *o, rig_data *d, rig_frame *f)
     return st;
 }
 
+static int by_id(const void *a, const void *b)
+{
+    const long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+/* The surveyed points are there, each once (a point surveyed twice would
+ * weigh twice, or hold two places). */
+static int reference_once(const rig_options *o, const rig_data *d)
+{
+    if (d->nref == 0)
+        return cli_error(RIG_SUB, "--reference %s: no surveyed points (# point X Y Z)",
+                         o->reference), CLI_USAGE;
+    long *id = malloc(d->nref * sizeof *id);
+    if (!id)
+        return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
+    memcpy(id, d->ref_id, d->nref * sizeof *id);
+    qsort(id, d->nref, sizeof *id, by_id);
+    long twice = 0;
+    int dup = 0;
+    for (size_t i = 1; i < d->nref && !dup; i++)
+        if (id[i] == id[i - 1])
+            dup = 1, twice = id[i];
+    free(id);
+    if (dup)
+        return cli_error(RIG_SUB, "--reference %s: point %ld is surveyed twice", o->reference,
+                         twice), CLI_USAGE;
+    return CLI_OK;
+}
+
 /* --reference XYZ: '# point X Y Z'. */
 static int read_reference(const rig_options *o, rig_data *d)
 {
@@ -295,7 +325,11 @@ static int read_reference(const rig_options *o, rig_data *d)
             d->ref_id = id ? id : d->ref_id;
             st = r && id ? DLTCAL_OK : DLTCAL_ENOMEM;
         }
-        if (st == DLTCAL_OK) {
+        if (st == DLTCAL_OK && !(x[0] == floor(x[0]) && fabs(x[0]) <= 2147483647.0)) {
+            cli_error(RIG_SUB, "%s:%ld: point %.17g: a point's number is a whole number "
+                      "(of at most 10 digits)", o->reference, dltcal_vnlog_line(v), x[0]);
+            st = 1;
+        } else if (st == DLTCAL_OK) {
             d->ref_id[d->nref] = (long)x[0];
             d->ref[d->nref].x = x[1], d->ref[d->nref].y = x[2], d->ref[d->nref].z = x[3];
             d->nref++;
@@ -304,7 +338,11 @@ static int read_reference(const rig_options *o, rig_data *d)
     dltcal_vnlog_close(v);
     if (st == DLTCAL_ENOMEM)
         return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
-    return st == 0 ? CLI_OK : cli_fail(RIG_SUB, &err);
+    if (st == 1)
+        return CLI_USAGE;
+    if (st != 0)
+        return cli_fail(RIG_SUB, &err);
+    return reference_once(o, d);
 }
 
 int rig_align_ready(const rig_options *o, rig_data *d)
