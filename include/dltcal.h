@@ -1467,7 +1467,8 @@ DLTCAL_API int dltcal_align_plane(size_t n, const dltcal_point3 *points,
  * the rig's unit per s^2 (9.81 for metres: a check of the scale);
  * sigma_g (out, may be NULL): its 1-sigma from the residuals. Returns
  * DLTCAL_OK, or
- *   DLTCAL_EINVAL       a NULL pointer;
+ *   DLTCAL_EINVAL       a NULL pointer, or times within about 1e-154
+ *                       seconds of each other (their squares underflow);
  *   DLTCAL_ETOOFEW      fewer than 4 positions seen at distinct times: too
  *                       short a track for a parabola and its residual;
  *   DLTCAL_ENONFINITE   an infinite coordinate, a non-finite time;

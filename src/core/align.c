@@ -3,6 +3,7 @@
 /* align.c: a rig's scale, origin and axes (dltcal.h, "Rigs: scale, origin
  * and axes"): a similarity fit to reference points, the frame of axis
  * points, of a plane, of gravity. Every frame is right-handed. */
+#include <float.h>
 #include "dltcal.h"
 #include "linalg.h"
 #include "portable.h"
@@ -409,7 +410,10 @@ static int track_frame_of(size_t n, const double *time, const dltcal_point3 *tra
         return DLTCAL_ETOOFEW;
     f->t0 = 0.5 * lo + 0.5 * hi;
     f->T = 0.5 * hi - 0.5 * lo;
-    return f->T > 0 && dltcal__isfinite(f->T) ? DLTCAL_OK : DLTCAL_ENONFINITE;
+    if (!(f->T > 0) || !dltcal__isfinite(f->T))
+        return DLTCAL_ENONFINITE;
+    /* g divides by T^2: times within about 1e-154 of each other underflow */
+    return f->T * f->T >= DBL_MIN ? DLTCAL_OK : DLTCAL_EINVAL;
 }
 
 /* Solve the symmetric positive definite 3x3 M x = b (upper triangle of M

@@ -690,8 +690,10 @@ static int start_scale(dltcal__rig_start *s, double *scale)
     double len;
     size_t count;
     if (dltcal__median(rig->nbodies, wand_length_at, s, &len, &count) == DLTCAL_OK) {
+        if (!(len > 0)) /* both ends one point in every instant */
+            return -1;
         *scale = rig->wand_length / len;
-        return len > 0 && dltcal__isfinite(*scale) ? 0 : -1;
+        return dltcal__isfinite(*scale) ? 0 : -1;
     }
     size_t second = rig->ncams, best = rig->ncams;
     double w = 0;
@@ -738,9 +740,10 @@ static void point_bodies(dltcal__rig_start *s)
             B->x[0] = 0.5 * (e0->x + e1->x);
             B->x[1] = 0.5 * (e0->y + e1->y);
             B->x[2] = 0.5 * (e0->z + e1->z);
-            for (int k = 0; k < 3; k++)
-                B->x[3 + k] = d[k] / n;
-            if (!(n > 0))
+            if (n > 0)
+                for (int k = 0; k < 3; k++)
+                    B->x[3 + k] = d[k] / n;
+            else
                 B->status = DLTCAL_EUNSEEN;
         } else {
             B->status = DLTCAL_EUNSEEN;

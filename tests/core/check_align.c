@@ -548,6 +548,15 @@ START_TEST(test_gravity)
     track[8].y = 0;
     time[9] = NAN;
     ck_assert_int_eq(dltcal_align_gravity(30, time, track, &a, NULL, NULL), DLTCAL_ENONFINITE);
+    /* frames 1e-300 s apart (--fps 1e300): T^2 underflowed to 0 and g was
+     * divided by it (UBSan: float-divide-by-zero) */
+    make_throw(&g, Q, 30, 0, time, track);
+    for (size_t i = 0; i < 30; i++)
+        time[i] = 1e-300 * (double)i;
+    ck_assert_int_eq(dltcal_align_gravity(30, time, track, &a, NULL, NULL), DLTCAL_EINVAL);
+    for (size_t i = 0; i < 30; i++)
+        time[i] = 1e-150 * (double)i; /* T^2 about 2e-298: still a parabola */
+    ck_assert_int_ne(dltcal_align_gravity(30, time, track, &a, NULL, NULL), DLTCAL_EINVAL);
 }
 END_TEST
 

@@ -469,6 +469,31 @@ START_TEST(test_wand_without_depth)
 }
 END_TEST
 
+/* Both ends of the wand tracked as one marker (a tracker's mistake): each
+ * instant's two ends are one point. The start divided by their distance,
+ * and by the median of the lengths, before it tested them for 0 (UBSan:
+ * float-divide-by-zero, found by a hostile-input review of calibrate-rig). */
+START_TEST(test_wand_ends_one_point)
+{
+    const tu_rig_spec spec = {TU_RIG_WAND, 3, 30, 0, DLTCAL_LENS_PINHOLE, 0, 0};
+    tu_rig t;
+    status_rig(62, &spec, &t);
+    for (size_t b = 0; b < t.rig.nbodies; b++) {
+        const dltcal_rig_body *B = &t.rig.bodies[b];
+        for (size_t i = B->first; i < B->first + B->n; i++)
+            for (size_t j = B->first; j < B->first + B->n; j++)
+                if (t.obs[i].mark == 1 && t.obs[j].mark == 0 &&
+                    t.obs[j].camera == t.obs[i].camera)
+                    t.obs[i].q = t.obs[j].q;
+    }
+    dltcal_rig_report rep;
+    const int st = start_status(&t, &rep);
+    printf("rig start: both wand ends one point: %s\n", dltcal_status_name(st));
+    ck_assert_int_ne(st, DLTCAL_OK);
+    tu_rig_free(&t);
+}
+END_TEST
+
 /* Bad arguments and non-finite input. */
 START_TEST(test_start_invalid)
 {
@@ -881,6 +906,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_toofew_camera);
     tcase_add_test(tc, test_coplanar_pair);
     tcase_add_test(tc, test_wand_without_depth);
+    tcase_add_test(tc, test_wand_ends_one_point);
     tcase_add_test(tc, test_start_invalid);
     tcase_add_test(tc, test_start_deterministic);
     tcase_add_test(tc, test_wand_runaway);
