@@ -692,6 +692,14 @@ DLTCAL_API int dltcal_views_from_detections(const dltcal_detections *d,
 DLTCAL_API int dltcal_file_write(const char *path, const void *data,
                                  size_t size, dltcal_error *err);
 
+/* Whether dltcal_file_write() could write path, without writing: what it
+ * names is a regular file (symlinks followed) or nothing yet, in a folder
+ * that is there; "-" (standard output) is. For a program's outputs,
+ * checked before it computes them (permissions and space are known only
+ * when writing). Returns DLTCAL_OK, DLTCAL_EINVAL (NULL or '') or
+ * DLTCAL_EIO (the message names path and why). */
+DLTCAL_API int dltcal_file_check(const char *path, dltcal_error *err);
+
 /* Files written together, whole or not at all, at the cost of about one
  * sync instead of one per file: dltcal_file_batch_add() writes each file's
  * bytes to a temporary file beside it, dltcal_file_batch_commit() syncs

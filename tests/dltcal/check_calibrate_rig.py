@@ -370,8 +370,8 @@ def test_outputs(tmp):
           "says: %s" % (p.returncode, left or "nothing", p.stderr.strip()))
     full = os.path.join(tmp, "full.vnl")
     os.symlink("/dev/full", full)
-    expect_failure(tmp, "--residuals that cannot be written (a link to /dev/full), found "
-                   "after the rig", args + ["--focal-px", "1150", "--imagersize", "1280",
+    expect_failure(tmp, "--residuals that cannot be written (a link to /dev/full), refused "
+                   "before the rig", args + ["--focal-px", "1150", "--imagersize", "1280",
                                             "1024", "--residuals", full], 2,
                    ["full.vnl: a character device"])
 
@@ -626,6 +626,21 @@ def cli_failures(tmp, start, tracks, corners):
     expect_failure(tmp, "an output that is an input", start +
                    ["--wand-length", "0.5", tracks, "--residuals", tracks], 2,
                    [tracks, "WANDTRACKS"])
+    # outputs that cannot be written, refused before the solve (they ran it
+    # first, and --residuals - wrote the residuals to standard output
+    # before a later failure; found by a hostile-input review)
+    folder = os.path.join(tmp, "a-folder")
+    os.makedirs(folder, exist_ok=True)
+    r = rt.run(DLTCAL, start + ["--wand-length", "0.5", tracks, "--outdir", tracks], 2)
+    check(r.returncode == 2 and "not a folder" in r.stderr,
+          "--outdir a file: exit %d, says: %s" % (r.returncode, r.stderr.strip()))
+    for what, extra, says in (
+            ("--residuals a folder", ["--residuals", folder], "a directory: dltcal writes"),
+            ("--residuals in no folder", ["--residuals", os.path.join(tmp, "no", "r.vnl")],
+             "there is no folder"),
+            ("--residuals /dev/null", ["--residuals", "/dev/null"], "a character device"),
+            ("--residuals -", ["--residuals", "-"], "standard output holds the summary")):
+        expect_failure(tmp, what, start + ["--wand-length", "0.5", tracks] + extra, 2, [says])
     expect_failure(tmp, "two globs that match one image", start + board +
                    ["frame*-cam0.png", "frame*.png"], 2,
                    ["matches the globs of camera 0 ('frame*-cam0.png') and camera 1"])

@@ -200,6 +200,10 @@ void cli_files_free(cli_files *fs);
  * (printed). */
 int cli_outdir(const char *sub, const char *dir);
 
+/* An output file, checked before anything is computed as the writing will
+ * check it (dltcal_file_check). Returns CLI_OK or CLI_USAGE (printed). */
+int cli_output_file(const char *sub, const char *path);
+
 /* ---------------------------------------------------------------------------
  * cli_target.c: a target layout and its detections.
  */

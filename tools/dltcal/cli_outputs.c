@@ -174,3 +174,12 @@ int cli_outdir(const char *sub, const char *dir)
     }
     return CLI_OK;
 }
+
+int cli_output_file(const char *sub, const char *path)
+{
+    dltcal_error err = {0};
+    if (dltcal_file_check(path, &err) == DLTCAL_OK)
+        return CLI_OK;
+    cli_error(sub, "%s", err.message);
+    return CLI_USAGE;
+}

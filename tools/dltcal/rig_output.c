@@ -132,6 +132,8 @@ static int no_clobber(const rig_options *o, const rig_data *d)
         for (size_t i = 0; out[i]; i++)
             cli_files_add(&fs, out[i], "an output", 1);
         st = cli_files_check(RIG_SUB, &fs);
+        for (size_t i = 0; st == CLI_OK && out[i]; i++)
+            st = cli_output_file(RIG_SUB, out[i]);
     }
     cli_files_free(&fs);
     for (size_t i = 0; out && out[i]; i++)
@@ -215,10 +217,16 @@ int rig_outputs_ready(const rig_options *o, const rig_data *d)
         }
     if (dlt_ready(o, d) != CLI_OK || exports_ready(o, d) != CLI_OK)
         return CLI_USAGE;
-    if (mkdir(o->outdir, 0777) != 0 && errno != EEXIST) {
-        cli_error(RIG_SUB, "%s: cannot make the directory: %s", o->outdir, strerror(errno));
-        return CLI_USAGE;
+    for (int k = 0; k < 2; k++) { /* standard output holds the summary */
+        const char *path = k ? o->residuals : o->dlt;
+        if (path && !strcmp(path, "-")) {
+            cli_error(RIG_SUB, "%s -: standard output holds the summary; give a file",
+                      k ? "--residuals" : "--dlt");
+            return CLI_USAGE;
+        }
     }
+    if (cli_outdir(RIG_SUB, o->outdir) != CLI_OK)
+        return CLI_USAGE;
     return no_clobber(o, d);
 }
 

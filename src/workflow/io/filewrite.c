@@ -164,6 +164,28 @@ int dltcal__file_stage(const char *path, const void *bytes, size_t size, int syn
     return DLTCAL_OK;
 }
 
+int dltcal_file_check(const char *path, dltcal_error *err)
+{
+    if (!path)
+        return dltcal__fail(err, DLTCAL_EINVAL, "file", 0, "invalid argument");
+    if (!path[0])
+        return dltcal__fail(err, DLTCAL_EINVAL, "''", 0, "no file name");
+    if (strcmp(path, "-") == 0)
+        return DLTCAL_OK;
+    char target[PATH_MAX];
+    int st = resolve(path, target, err);
+    if (st != DLTCAL_OK)
+        return st;
+    /* the folder the temporary file goes in (beside the target) */
+    char *slash = strrchr(target, '/');
+    const char *folder = !slash ? "." : slash == target ? "/" : (*slash = 0, target);
+    struct stat sb;
+    if (stat(folder, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        return dltcal__fail(err, DLTCAL_EIO, path, 0, "there is no folder %s to write it in",
+                            folder);
+    return DLTCAL_OK;
+}
+
 int dltcal__file_put(dltcal_file_batch *b, const char *path, const void *data, size_t size,
                      dltcal_error *err)
 {
