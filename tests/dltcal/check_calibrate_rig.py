@@ -597,6 +597,25 @@ def test_failures(tmp):
                    ["--wand-length", "0.5", noisy, "--max-iterations", "2"], 1,
                    ["the bundle adjustment did not converge (2 steps", "no model written"])
     cli_failures(tmp, start, noisy, apart)
+    # image names whose '*' matches more than 512 bytes: they matched no
+    # camera's glob ('16 of 16 images match no camera's glob'), and each
+    # step of '*' copied its whole run (quadratic; found by a hostile-input
+    # review). The same cameras as with the short names.
+    board = start + ["--corners-cache"]
+    short = os.path.join(tmp, "short.vnl")
+    open(short, "w").write(text)
+    stem = "a" * 5000
+    long_ = os.path.join(tmp, "long.vnl")
+    open(long_, "w").write("\n".join(l if l.startswith("#") else "frame" + stem + l[5:]
+                                     for l in text.splitlines()) + "\n")
+    r1, out1 = calibrate(tmp, board + [short] + BOARD + globs(n))
+    got1 = [m.extrinsics_rt_fromref() for m in rt.models(out1, n)] if r1.returncode == 0 else []
+    r2, out2 = calibrate(tmp, board + [long_] + BOARD + globs(n))
+    got2 = [m.extrinsics_rt_fromref() for m in rt.models(out2, n)] if r2.returncode == 0 else []
+    check(r1.returncode == 0 and r2.returncode == 0 and len(got2) == n and
+          all(np.array_equal(a, b) for a, b in zip(got1, got2)),
+          "names of 5000 bytes and more matched by the globs: exit %d, the same %d cameras"
+          % (r2.returncode, len(got2)))
 
 
 def mirrored_boards(tmp, cams, text):

@@ -268,18 +268,23 @@ static int read_views(rig_options *o, dltcal_views *v, rig_board *grid, int *hav
 static int image_sizes(const rig_options *o, const dltcal_views *v, rig_data *d)
 {
     for (size_t i = 0; i < v->nviews; i++) {
-        char key[512];
+        const size_t cap = rig_glob_cap(v->views[i].name);
+        char *key = malloc(cap);
         struct stat sb;
+        if (!key)
+            return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
         for (size_t c = 0; c < o->nglobs; c++) {
-            if (d->sizes[2 * c] || !rig_glob_key(o->globs[c], v->views[i].name, key,
-                                                 sizeof key) ||
+            if (d->sizes[2 * c] || !rig_glob_key(o->globs[c], v->views[i].name, key, cap) ||
                 stat(v->views[i].name, &sb) != 0)
                 continue;
             dltcal_error err = {0};
             if (dltcal_image_size(v->views[i].name, &d->sizes[2 * c], &d->sizes[2 * c + 1],
-                                  &err) != DLTCAL_OK)
+                                  &err) != DLTCAL_OK) {
+                free(key);
                 return cli_fail(RIG_SUB, &err);
+            }
         }
+        free(key);
     }
     return CLI_OK;
 }

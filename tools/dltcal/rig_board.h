@@ -22,8 +22,10 @@ long rig_board_mark(const rig_board *b, const dltcal_point3 *X);
 
 /* Match name against the glob pattern (*, ?, [...], \ escapes): 1 on a
  * match, with what each run of * and ? matched in key[cap] ('/' between
- * runs; [...] names no instant: it may tell the cameras apart). */
+ * runs; [...] names no instant: it may tell the cameras apart); cap
+ * rig_glob_cap(name) holds any key of name. */
 int rig_glob_key(const char *pattern, const char *name, char *key, size_t cap);
+size_t rig_glob_cap(const char *name);
 
 /* A board body per instant of the views v (their cameras by o's globs)
  * into d. Returns CLI_OK or CLI_USAGE (printed). */

@@ -46,20 +46,25 @@ static int in_bracket(const char *p, const char *end, char c)
  * matched is appended to key (runs separated by '/', shortest first for
  * '*'); [...] matches without naming the instant. join: the previous
  * element of the pattern was * or ?, whose run this one continues.
- * Returns 1 on a match. */
+ * Returns 1 on a match. key[cap] holds any key of name when cap is
+ * rig_glob_cap(name). */
 static int match(const char *pat, const char *name, char *key, size_t cap, size_t len,
                  int join)
 {
     for (;; pat++, name++) {
         const char *sep = len && !join ? "/" : "";
-        if (*pat == '*') {
+        if (*pat == '*') { /* its run grows by a character a try */
+            size_t k = strlen(sep);
+            if (len + k + strlen(name) >= cap)
+                return 0; /* the callers' cap holds any name: not reached */
+            memcpy(key + len, sep, k);
             for (size_t n = 0;; n++) {
-                const int k = snprintf(key + len, cap - len, "%s%.*s", sep, (int)n, name);
-                if (k >= 0 && (size_t)k < cap - len &&
-                    match(pat + 1, name + n, key, cap, len + (size_t)k, 1))
+                key[len + k] = 0;
+                if (match(pat + 1, name + n, key, cap, len + k, 1))
                     return 1;
                 if (!name[n])
                     break;
+                key[len + k++] = name[n];
             }
             key[len] = 0;
             return 0;
@@ -87,6 +92,11 @@ static int match(const char *pat, const char *name, char *key, size_t cap, size_
     }
 }
 
+size_t rig_glob_cap(const char *name)
+{
+    return 2 * strlen(name) + 2; /* each character, a '/' before each */
+}
+
 int rig_glob_key(const char *pattern, const char *name, char *key, size_t cap)
 {
     key[0] = 0;
@@ -98,18 +108,22 @@ int rig_glob_key(const char *pattern, const char *name, char *key, size_t cap)
 static long camera_of(const rig_options *o, const char *image, char *key, size_t cap)
 {
     long cam = -1;
-    char k2[512];
+    char *k2 = malloc(cap);
+    if (!k2)
+        return cli_error(RIG_SUB, "out of memory"), -2;
     for (size_t c = 0; c < o->nglobs; c++) {
-        if (!rig_glob_key(o->globs[c], image, cam < 0 ? key : k2, cam < 0 ? cap : sizeof k2))
+        if (!rig_glob_key(o->globs[c], image, cam < 0 ? key : k2, cap))
             continue;
         if (cam >= 0) {
             cli_error(RIG_SUB, "%s matches the globs of camera %ld ('%s') and camera %zu "
                       "('%s'): make them tell the cameras apart", image, cam,
                       o->globs[cam], c, o->globs[c]);
-            return -2;
+            cam = -2;
+            break;
         }
         cam = (long)c;
     }
+    free(k2);
     return cam;
 }
 
@@ -131,16 +145,20 @@ static int view_instants(const rig_options *o, const dltcal_views *v, instant *i
     size_t unmatched = 0;
     *m = 0;
     for (size_t i = 0; i < v->nviews; i++) {
-        char key[512];
-        const long c = camera_of(o, v->views[i].name, key, sizeof key);
+        const size_t cap = rig_glob_cap(v->views[i].name);
+        char *key = malloc(cap);
+        if (!key)
+            return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
+        const long c = camera_of(o, v->views[i].name, key, cap);
+        if (c < 0)
+            free(key);
         if (c == -2)
             return CLI_USAGE;
         if (c < 0) {
             unmatched++;
             continue;
         }
-        if (!(in[*m].key = strdup(key)))
-            return cli_error(RIG_SUB, "out of memory"), CLI_USAGE;
+        in[*m].key = key;
         for (size_t k = 0; k < DLTCAL_RIG_MAX_CAMERAS; k++)
             in[*m].view[k] = -1;
         in[(*m)++].view[c] = (long)i;
