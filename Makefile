@@ -440,7 +440,7 @@ bench: deps-bench
 	@echo
 	$(BENCH_RUN) 45-rig $(PYTHON) tools/bench/bench_rig.py $(BUILD) $(BENCH_FIGURES)
 	@echo
-	$(BENCH_RUN) 50-firmware sh -c '$(MAKE) --no-print-directory firmware-sizes && \
+	$(BENCH_RUN) 50-firmware sh -c '$(MAKE) -s --no-print-directory firmware-sizes && \
 	    tools/firmware/run.sh --count $(FW_DIR) $(FW_TARGETS)'
 	@echo
 	$(BENCH_RUN) 60-parse sh -c '$(BUILD)/bench-parse $(DLTCAL) $(BUILD)/bench-points.vnlog 1000000 && \
