@@ -503,6 +503,17 @@ def fewer_axes(tmp, rng, cams, args):
                      np.max(np.abs(rtm[3:] - c[2][3:])))
     check(r.returncode == 0 and 0 <= ee <= 1e-9, "--axes (2 points, origin and +x): the "
           "truth's origin and x axis, one turn about x for every camera, to %.1g (1e-9)" % ee)
+    # a fifth point was called "not triangulated"; points 7 to 9 of a
+    # survey that the tracks lack, "too few points: the DLT needs ..."
+    five = tracks_file(tmp, "axes5.vnl", cams, [[(0, 0, 0), (0.4, 0, 0), (0.1, 0.3, 0),
+                                                 (0.05, 0, 0.3), (0.2, 0.2, 0.2)]], rng)
+    expect_failure(tmp, "--axes with a fifth point", args + ["--axes", five], 1,
+                   ["point 5 is none of the axis points"])
+    xyz = os.path.join(tmp, "survey789.vnl")
+    open(xyz, "w").write("# point X Y Z\n7 0 0 0\n8 0.4 0 0\n9 0 0.3 0\n")
+    expect_failure(tmp, "--reference of points the tracks lack", args +
+                   ["--reference", xyz, "--reference-tracks", three], 1,
+                   ["0 of its 3 points are in the tracks and triangulated"])
 
 
 def rt_centre_y(cam):
@@ -515,7 +526,9 @@ def expect_failure(tmp, what, args, status, says):
     """A run that must fail with status, say each of says on stderr, and
     write no model."""
     r, out = calibrate(tmp, args, status)
-    written = os.path.isdir(out) and any(f.endswith(".cameramodel") for f in os.listdir(out))
+    # nothing written: not even the --outdir the run made (it was left
+    # behind empty)
+    written = os.path.exists(out)
     missing = [x for x in says if x not in r.stderr]
     check(r.returncode == status and not missing and not written,
           "%s: exit %d, no model written, says: %s" %

@@ -133,12 +133,20 @@ static int axes(const rig_options *o, const dltcal_tracks *t, const dltcal_point
 {
     dltcal_point3 axis[4];
     size_t n = 0;
+    for (size_t p = 0; p < t->npoints; p++) /* ascending */
+        if (t->point[p] < 1 || t->point[p] > 4) {
+            cli_error(RIG_SUB, "--axes %s: point %ld is none of the axis points: 1 (the "
+                      "origin), 2 (+x), 3 (+y side), 4 (+z side)", o->axes, t->point[p]);
+            return CLI_PARTIAL;
+        }
     while (n < 4 && point_mean(t, X, ok, (long)n + 1, &axis[n]))
         n++;
+    /* the points there are 1 .. npoints: each must be triangulated */
+    const int there = n < t->npoints && t->point[n] == (long)n + 1;
     if (n == 0 || n < t->npoints) {
         cli_error(RIG_SUB, "--axes %s: point %zu is %s: the axis points are 1 (the origin), "
                   "2 (+x), 3 (+y side), 4 (+z side), each seen by 2 cameras", o->axes, n + 1,
-                  n < t->npoints ? "not triangulated" : "not there");
+                  there ? "not triangulated" : "not there");
         return CLI_PARTIAL;
     }
     f->status = dltcal_align_axes(n, axis, &f->a);
@@ -220,6 +228,15 @@ static int reference(const rig_options *o, rig_data *d, const dltcal_tracks *t,
         if (!w[i])
             from[i].x = from[i].y = from[i].z = 0;
         seen += w[i] > 0;
+    }
+    if (seen < 3) { /* what the similarity would call too few, named */
+        cli_error(RIG_SUB, "--reference %s: %zu of its %zu points are in the tracks and "
+                  "triangulated; 3 not on a line are needed: no model written", o->reference,
+                  seen, d->nref);
+        free(from);
+        free(w);
+        f->status = DLTCAL_ETOOFEW;
+        return CLI_PARTIAL;
     }
     f->status = dltcal_align_similarity(d->nref, from, d->ref, w, &f->a);
     free(from);
