@@ -997,6 +997,15 @@ def test_real(tmp):
                      ["--models", ",".join(paths), "--free", "none", "--caliscope",
                       os.path.join(d, "calibration/extrinsic/xy.csv")],
                      [mrcal.cameramodel(p) for p in paths])
+        # a row given twice: named by file and line (it was by the image
+        # and line alone; found by a hostile-input review)
+        rows = open(os.path.join(d, "calibration/extrinsic/xy.csv")).read().splitlines()
+        dup = os.path.join(tmp, "xy.csv")
+        open(dup, "w").write("\n".join(rows[:3] + [rows[2]] + rows[3:]) + "\n")
+        expect_failure(tmp, "a caliscope row given twice", ["--models", ",".join(paths),
+                                                            "--free", "none", "--caliscope",
+                                                            dup], 2,
+                       ["xy.csv:4: a board point seen before in this image"])
 
 
 def main():

@@ -297,6 +297,11 @@ int rig_board_read(rig_options *o, rig_data *d)
     int st = read_views(o, &v, &grid, &have_grid);
     if (st == CLI_OK)
         st = rig_cameras_read(o, o->nglobs, d);
+    /* (after rig_cameras_read, which clears d) the file the lines are of */
+    d->src_name[RIG_SRC_MAIN] = o->corners   ? o->corners
+                                : o->points  ? o->points
+                                : o->target  ? (o->detections ? o->detections : "the images")
+                                             : o->caliscope;
     if (st == CLI_OK)
         st = image_sizes(o, &v, d);
     if (st == CLI_OK)
@@ -312,10 +317,6 @@ int rig_board_read(rig_options *o, rig_data *d)
         d->grid_spacing = b.spacing;
         d->board_origin[0] = b.grid_w ? b.x0 : 0;
         d->board_origin[1] = b.grid_w ? b.y0 : 0;
-        d->src_name[RIG_SRC_MAIN] = o->corners   ? o->corners
-                                    : o->points  ? o->points
-                                    : o->target  ? (o->detections ? o->detections : "the images")
-                                                 : o->caliscope;
         b.X = NULL;
     }
     free(b.X);

@@ -247,8 +247,9 @@ static int repeated(const rig_data *d, const dltcal_view *v, size_t first,
         twice = seen[d->obs[i].mark];
         seen[d->obs[i].mark] = 1;
         if (twice)
-            cli_error(RIG_SUB, "%s: line %ld is a board point seen before in this image",
-                      v->name, d->line[i]);
+            cli_error(RIG_SUB, "%s:%ld: a board point seen before in this image (%s)",
+                      d->src_name[RIG_SRC_MAIN] ? d->src_name[RIG_SRC_MAIN] : "the input",
+                      d->line[i], v->name);
     }
     for (size_t i = first; i < d->nobs; i++)
         seen[d->obs[i].mark] = 0;

@@ -335,14 +335,16 @@ typedef struct {
     dltcal__track_entry *e;
     size_t n, cap;
     double *row;     /* [npoints][3] of this file */
-    long *frames;    /* this file's, to refuse one given twice */
+    long (*frames)[2]; /* this file's frames and their lines, to refuse
+                        * one given twice */
     size_t nframes, fcap;
 } dlc_rows;
 
-static int cmp_long(const void *a, const void *b)
+/* By frame, then line. */
+static int cmp_frame(const void *a, const void *b)
 {
-    const long x = *(const long *)a, y = *(const long *)b;
-    return (x > y) - (x < y);
+    const long *x = a, *y = b;
+    return x[0] != y[0] ? (x[0] > y[0]) - (x[0] < y[0]) : (x[1] > y[1]) - (x[1] < y[1]);
 }
 
 /* One data row: frame, then each point's x, y, likelihood. */
@@ -370,7 +372,8 @@ static int data_row(dlc_rows *r, const dlc_line *l, const dlc_col *cols, size_t 
     if (dltcal__reserve((void **)&r->e, &r->cap, r->n + ncols / 3 + 1, sizeof *r->e) ||
         dltcal__reserve((void **)&r->frames, &r->fcap, r->nframes + 1, sizeof *r->frames))
         return dltcal__fail(err, DLTCAL_ENOMEM, name, 0, "out of memory");
-    r->frames[r->nframes++] = frame;
+    r->frames[r->nframes][0] = frame;
+    r->frames[r->nframes++][1] = l->line;
     r->e[r->n++] = (dltcal__track_entry){frame, 1, cam, 0, l->line, {0, 0}};
     for (size_t k = 1; k < ncols; k++) {
         if (cols[k].coord != 0)
@@ -389,11 +392,12 @@ static int data_row(dlc_rows *r, const dlc_line *l, const dlc_col *cols, size_t 
 static int frames_once(dlc_rows *r, const char *name, dltcal_error *err)
 {
     if (r->nframes > 1) /* (none: frames NULL) */
-        qsort(r->frames, r->nframes, sizeof *r->frames, cmp_long);
+        qsort(r->frames, r->nframes, sizeof *r->frames, cmp_frame);
     for (size_t i = 1; i < r->nframes; i++)
-        if (r->frames[i] == r->frames[i - 1])
-            return dltcal__fail(err, DLTCAL_EPARSE, name, 0, "frame %ld given twice",
-                                r->frames[i]);
+        if (r->frames[i][0] == r->frames[i - 1][0])
+            return dltcal__fail(err, DLTCAL_EPARSE, name, r->frames[i][1],
+                                "frame %ld given twice (line %ld too)", r->frames[i][0],
+                                r->frames[i - 1][1]);
     r->nframes = 0;
     return DLTCAL_OK;
 }
