@@ -417,9 +417,14 @@ PyObject *dltcal__py_new(const dltcal__py_bcast *b, int ntail, const npy_intp *t
 
 PyObject *dltcal__py_frozen(PyObject *a)
 {
-    if (a && PyArray_Check(a))
-        PyArray_CLEARFLAGS((PyArrayObject *)a, NPY_ARRAY_WRITEABLE);
-    return a;
+    if (!a || !PyArray_Check(a))
+        return a;
+    /* numpy lets the owner of its data be made writeable again, but not a
+     * view of a read-only owner: the caller gets the view */
+    PyArray_CLEARFLAGS((PyArrayObject *)a, NPY_ARRAY_WRITEABLE);
+    PyObject *v = PyArray_View((PyArrayObject *)a, NULL, NULL);
+    Py_DECREF(a);
+    return v;
 }
 
 PyObject *dltcal__py_result(int n, PyObject **outs, PyObject *status, npy_intp bad)

@@ -112,7 +112,9 @@ int dltcal__py_record_array(PyObject *obj, int rec, const char *name, npy_intp n
  * layout, read-only too) into dst. Returns 0, or -1 with TypeError. */
 int dltcal__py_record_copy(PyObject *obj, int rec, const char *name, void *dst);
 
-/* An array that Python may read but not change. */
+/* An array that Python may read but not change: a view of a (steals it)
+ * made read-only, whose WRITEABLE flag numpy will not set again (it would
+ * on a itself, which owns its data). NULL (an exception) on failure. */
 PyObject *dltcal__py_frozen(PyObject *a);
 
 /* (outputs..., status, first failed index) as the functions return them:

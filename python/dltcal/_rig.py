@@ -334,6 +334,8 @@ class Rig:
     """
 
     def __init__(self, state, bodies, obs, outlier, order, wand_length, board, report, sizes):
+        for a in (state, bodies):  # their views (reports, cameras) stay read-only
+            a.flags.writeable = False
         self._state, self._bodies, self._obs = state, bodies, obs
         self._outlier, self._order = outlier, order  # the C's order, and the caller's
         self.outliers = _np.zeros(len(order), bool)
@@ -376,8 +378,9 @@ class Rig:
         triangulated). The options are triangulate()'s. Raises
         TooFewPointsError when no instant has both ends triangulated."""
         opt = triangulate_options(linear, sigma_px, min_ray_angle_deg, max_iterations)
-        status, _cams, lengths, stats = _dltcal.rig_wand_lengths(
-            self._state, self._bodies, self._obs, self._outlier.copy(), self.wand_length, opt)
+        status, _cams, lengths, stats = _dltcal.rig_wand_lengths(  # (the C wants them writable)
+            self._state.copy(), self._bodies.copy(), self._obs, self._outlier.copy(),
+            self.wand_length, opt)
         if status:
             raise_status(status, "wand_lengths")
         return Report(stats, extra={"lengths": lengths})

@@ -55,6 +55,15 @@ def real(x, name, lo=0.0, hi=float("inf")):
     return float(x)
 
 
+def _read_only(a):
+    """a, or a view of it, that cannot be made writeable again (numpy lets
+    an array that owns its data be, not a view of a read-only one)."""
+    if a.flags.writeable or a.base is None:
+        a.flags.writeable = False
+        return a.view()
+    return a
+
+
 class Report(Mapping):
     """What a call measured: a read-only mapping from field name to value,
     over one C record (a scalar per field) or an array of them (an array
@@ -72,15 +81,15 @@ class Report(Mapping):
     __slots__ = ("_rec", "_make", "_extra")
 
     def __init__(self, record=None, make=None, extra=None):
-        self._rec = record
+        self._rec = None if record is None else _read_only(record)
         self._make = make
         self._extra = extra or {}
 
     @property
     def record(self):
-        """The numpy structured array of the C records."""
+        """The numpy structured array of the C records (read-only)."""
         if self._rec is None:
-            self._rec = self._make()
+            self._rec = _read_only(self._make())
             self._make = None
         return self._rec
 

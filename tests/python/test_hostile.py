@@ -136,3 +136,25 @@ def test_a_transform_that_overflows_is_refused():
         rig.transform(t=[1e308, 0, 0])
     moved = rig.transform(s=2.0)
     assert np.isfinite(moved.centres).all()
+
+
+def test_read_only_arrays_stay_read_only(rng):
+    """numpy lets the owner of an array's data be made writeable again:
+    Camera's R changed under project(), a rig's report changed its cameras.
+    What the module hands out are views of read-only arrays."""
+    c = dltcal.Camera(intrinsics=[1000, 1000, 640, 480])
+    for a in (c.R, c.t, c.intrinsics):
+        with pytest.raises(ValueError):
+            a.flags.writeable = True
+    t, cams = _wand()
+    rig = dltcal.calibrate_rig(cams, t.obs, bodies="wand", wand_length=WAND)
+    p = rig.cameras[1].report["p"]
+    with pytest.raises(ValueError):
+        p.flags.writeable = True
+    with pytest.raises(ValueError):
+        rig.bodies["x"][:] = 0
+    X, q = pinhole_view(rng)
+    _, rep = dltcal.estimate(X, q)
+    with pytest.raises(ValueError):
+        rep.record.flags.writeable = True
+    assert np.isfinite(rig.wand_lengths()["mean"])  # still works on its own copies
