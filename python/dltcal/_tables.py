@@ -41,6 +41,8 @@ def floats(a, name, tail, leading=False):
 def count(x, name, limit=2 ** 31):
     """x as an int: a whole number (not a bool) from 0 to below limit (the
     C field's range: 2^31 for an int); else InvalidError naming it."""
+    if type(x) is int and 0 <= x < limit:  # the common case, without the ABC's check
+        return x
     if not isinstance(x, numbers.Integral) or isinstance(x, bool) or not 0 <= x < limit:
         raise InvalidError("%s: expected an integer >= 0 and below %s, got %r"
                            % (name, "2^31" if limit == 2 ** 31 else "2^64", x))
@@ -50,6 +52,8 @@ def count(x, name, limit=2 ** 31):
 def real(x, name, lo=0.0, hi=float("inf")):
     """x as a float: a real number (not a bool) with lo <= x < hi; else
     InvalidError naming it."""
+    if type(x) is float and lo <= x < hi:
+        return x
     if not isinstance(x, numbers.Real) or isinstance(x, bool) or not lo <= x < hi:
         raise InvalidError("%s: expected a number >= %g and below %g, got %r" % (name, lo, hi, x))
     return float(x)
